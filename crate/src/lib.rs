@@ -1,0 +1,34 @@
+//! Popup: origamic-architecture pop-up cards from 3D models.
+//!
+//! An implementation of Li, Shen, Huang, Ju and Hu, *Popup: Automatic Paper Architectures from
+//! 3D Models* (SIGGRAPH 2010). Modules follow the pipeline in order (DESIGN §3); data flows one
+//! way: bytes → triangles → grid → S0 → S → refined layout → exports and render meshes.
+//!
+//! The algorithm is plain Rust. The wasm boundary ([`wasm`]) and the wgpu renderer
+//! ([`render`]) are thin outer layers compiled for the browser only.
+
+pub mod error;
+pub mod options;
+pub mod card;
+
+pub mod import;
+pub mod voxelize;
+pub mod visible;
+pub mod realize;
+pub mod refine;
+pub mod layout;
+pub mod verify;
+pub mod fold;
+pub mod export;
+
+pub mod fidelity;
+pub mod pipeline;
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
+#[cfg(target_arch = "wasm32")]
+pub mod render;
+
+pub use error::{Error, ErrorKind};
+pub use options::Options;
+pub use pipeline::{generate, Card, InputFile};

@@ -1,0 +1,159 @@
+//! Placement, resolution, sheet and safety-limit options (DESIGN §1). One set of options for the
+//! command line, the JS API and the tests.
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// Which axis of the file points up. glTF says +Y; some exporters write +Z anyway.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "camelCase")]
+pub enum UpAxis {
+    #[default]
+    Y,
+    Z,
+}
+
+/// The style of an SVG layout (DESIGN §6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "camelCase")]
+pub enum SvgStyle {
+    /// Solid cuts, dashed valleys, dash-dot mountains.
+    #[default]
+    Print,
+    /// Solid, colour-coded lines for cutting machines.
+    Cutter,
+    /// Origami Simulator's conventions: flat coloured lines, opacity 0.5 for 90°.
+    Simulator,
+}
+
+impl SvgStyle {
+    pub const ALL: [SvgStyle; 3] = [SvgStyle::Print, SvgStyle::Cutter, SvgStyle::Simulator];
+    pub fn name(self) -> &'static str {
+        match self {
+            SvgStyle::Print => "print",
+            SvgStyle::Cutter => "cutter",
+            SvgStyle::Simulator => "simulator",
+        }
+    }
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "print" => Ok(SvgStyle::Print),
+            "cutter" => Ok(SvgStyle::Cutter),
+            "simulator" => Ok(SvgStyle::Simulator),
+            _ => Err(Error::options(format!(
+                "unknown SVG style '{s}': use print, cutter or simulator"
+            ))),
+        }
+    }
+}
+
+/// Safety limits, each checked before the work it guards.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, rename_all = "camelCase")]
+pub struct Limits {
+    /// Total bytes of all input files.
+    pub max_input_bytes: u64,
+    /// Triangles after expanding strips and fans.
+    pub max_triangles: u64,
+    /// Largest resolution N accepted.
+    pub max_resolution: u32,
+    /// Cells of the voxel grid (nx·ny·nz).
+    pub max_grid_cells: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_input_bytes: 256 << 20,
+            max_triangles: 4_000_000,
+            max_resolution: 512,
+            max_grid_cells: 160_000_000,
+        }
+    }
+}
+
+/// Everything the generator can be told.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, rename_all = "camelCase")]
+pub struct Options {
+    /// N: cells along the model's largest extent (paper: 128). 16 to 512.
+    pub resolution: u32,
+    /// Rotation of the model about the vertical axis, degrees, counter-clockwise seen from above.
+    pub rotate_deg: f64,
+    /// Which axis of the file is up.
+    pub up_axis: UpAxis,
+    /// Ground height as a fraction of the model's height (0 = its lowest point).
+    pub ground: f64,
+    /// Backdrop depth as a fraction of the model's depth (0 = its rearmost point).
+    pub backdrop: f64,
+    /// Laplacian smoothing passes over the cut lines (paper §5.3); 0 keeps the grid's stairs.
+    pub smoothing: u32,
+    /// Sheet width in mm (the direction of the central fold).
+    pub sheet_width_mm: f64,
+    /// Sheet height in mm (backdrop above, ground below).
+    pub sheet_height_mm: f64,
+    /// Empty border kept around the card on the sheet, mm.
+    pub margin_mm: f64,
+    pub limits: Limits,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            resolution: 128,
+            rotate_deg: 0.0,
+            up_axis: UpAxis::Y,
+            ground: 0.0,
+            backdrop: 0.0,
+            smoothing: 20,
+            sheet_width_mm: 210.0,
+            sheet_height_mm: 297.0,
+            margin_mm: 10.0,
+            limits: Limits::default(),
+        }
+    }
+}
+
+impl Options {
+    /// Checks every option's range; the message names the option and the accepted values.
+    pub fn validate(&self) -> Result<()> {
+        let max_n = self.limits.max_resolution;
+        if self.resolution < 16 {
+            return Err(Error::options(format!(
+                "resolution {} is too small: use at least 16",
+                self.resolution
+            )));
+        }
+        if self.resolution > max_n {
+            return Err(Error::limit(format!(
+                "resolution {} is above the limit of {max_n}: lower it, or raise limits.maxResolution",
+                self.resolution
+            )));
+        }
+        if !self.rotate_deg.is_finite() {
+            return Err(Error::options("rotation must be a finite number of degrees"));
+        }
+        for (name, v) in [("ground", self.ground), ("backdrop", self.backdrop)] {
+            if !(0.0..1.0).contains(&v) {
+                return Err(Error::options(format!(
+                    "{name} is {v}: give a fraction of the model's extent, at least 0 and below 1"
+                )));
+            }
+        }
+        if self.smoothing > 1000 {
+            return Err(Error::options("smoothing passes must be at most 1000"));
+        }
+        for (name, v) in [("sheet width", self.sheet_width_mm), ("sheet height", self.sheet_height_mm)] {
+            if !(v.is_finite() && (20.0..=5000.0).contains(&v)) {
+                return Err(Error::options(format!("{name} {v} mm is out of range: use 20 to 5000 mm")));
+            }
+        }
+        let m = self.margin_mm;
+        if !(m.is_finite() && m >= 0.0 && 2.0 * m < self.sheet_width_mm.min(self.sheet_height_mm) - 10.0) {
+            return Err(Error::options(format!(
+                "margin {m} mm leaves no room on the sheet: use 0 mm or more, under half the sheet's shorter side"
+            )));
+        }
+        Ok(())
+    }
+}
