@@ -21,6 +21,7 @@ pub mod verify;
 pub mod fold;
 pub mod export;
 
+pub mod sample;
 pub mod fidelity;
 pub mod pipeline;
 

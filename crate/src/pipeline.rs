@@ -39,6 +39,11 @@ pub struct Timing {
     pub ms: f64,
 }
 
+/// Runs the pipeline on an already imported mesh (glTF frame: Y up).
+pub fn generate_mesh(_mesh: &crate::import::Mesh, _options: &Options) -> Result<Card> {
+    unimplemented!("being written")
+}
+
 /// Runs import → place/voxelize → visible → realize → refine → layout → verify.
 pub fn generate(_files: &[InputFile], _options: &Options) -> Result<Card> {
     unimplemented!("being written")

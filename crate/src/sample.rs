@@ -1,0 +1,81 @@
+//! Procedural models: the built-in sample the page opens on, and scenes for tests.
+//! Coordinates are glTF's: Y up, the front facing +Z, metres.
+
+use crate::import::Mesh;
+
+/// Appends an axis-aligned box [lo, hi] (12 triangles, outward-facing, counter-clockwise).
+pub fn push_box(mesh: &mut Mesh, lo: [f32; 3], hi: [f32; 3]) {
+    let c = |x: bool, y: bool, z: bool| {
+        [if x { hi[0] } else { lo[0] }, if y { hi[1] } else { lo[1] }, if z { hi[2] } else { lo[2] }]
+    };
+    // Each face as four corners counter-clockwise seen from outside.
+    let quads = [
+        [c(false, false, true), c(true, false, true), c(true, true, true), c(false, true, true)], // +Z
+        [c(true, false, false), c(false, false, false), c(false, true, false), c(true, true, false)], // −Z
+        [c(true, false, true), c(true, false, false), c(true, true, false), c(true, true, true)], // +X
+        [c(false, false, false), c(false, false, true), c(false, true, true), c(false, true, false)], // −X
+        [c(false, true, true), c(true, true, true), c(true, true, false), c(false, true, false)], // +Y
+        [c(false, false, false), c(true, false, false), c(true, false, true), c(false, false, true)], // −Y
+    ];
+    for q in quads {
+        mesh.triangles.push([q[0], q[1], q[2]]);
+        mesh.triangles.push([q[0], q[2], q[3]]);
+    }
+}
+
+/// A mesh of boxes, each given as (lo, hi).
+pub fn boxes(list: &[([f32; 3], [f32; 3])]) -> Mesh {
+    let mut m = Mesh::default();
+    for &(lo, hi) in list {
+        push_box(&mut m, lo, hi);
+    }
+    m
+}
+
+/// The built-in sample: a small classical temple on a stepped plinth, with a colonnade, an
+/// entablature, a stepped pediment and a cella behind the columns.
+pub fn temple() -> Mesh {
+    let mut m = Mesh::default();
+    let (w, d) = (1.6f32, 1.0f32);
+    // Three steps of the plinth, each set back.
+    for s in 0..3 {
+        let inset = 0.05 * s as f32;
+        let y0 = 0.05 * s as f32;
+        push_box(&mut m, [-w / 2.0 + inset, y0, -d / 2.0 + inset], [w / 2.0 - inset, y0 + 0.05, d / 2.0 - inset]);
+    }
+    let top = 0.15;
+    // The cella: a closed room behind the colonnade.
+    push_box(&mut m, [-0.5, top, -0.35], [0.5, top + 0.6, 0.1]);
+    // Six columns across the front, square in section.
+    let col_h = 0.6;
+    for c in 0..6 {
+        let x = -0.62 + c as f32 * 0.248;
+        push_box(&mut m, [x - 0.045, top, 0.22], [x + 0.045, top + col_h, 0.31]);
+    }
+    // Entablature over the columns and cella.
+    let e0 = top + col_h;
+    push_box(&mut m, [-0.7, e0, -0.38], [0.7, e0 + 0.1, 0.34]);
+    // Stepped pediment: a gable roof made of receding slabs.
+    for s in 0..4 {
+        let inset = 0.14 * s as f32;
+        let y0 = e0 + 0.1 + 0.06 * s as f32;
+        push_box(&mut m, [-0.7 + inset, y0, -0.38], [0.7 - inset, y0 + 0.06, 0.34 - 0.02 * s as f32]);
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn temple_is_a_closed_box_soup() {
+        let t = temple();
+        assert_eq!(t.triangles.len(), 12 * (3 + 1 + 6 + 1 + 4));
+        for tri in &t.triangles {
+            for v in tri {
+                assert!(v.iter().all(|c| c.is_finite()));
+            }
+        }
+    }
+}
