@@ -28,9 +28,15 @@ pub struct Card {
     pub fidelity: Fidelity,
     pub report: Report,
     pub timings: Vec<Timing>,
-    /// Input triangles used (after clipping away degenerate ones).
+    /// Input triangles used (after dropping degenerate ones).
     pub triangles: usize,
+    /// The placed input model as a triangle soup in the card frame at 90°, mm on the sheet
+    /// (flattened xyz), for drawing a translucent ghost over the card.
+    pub ghost: Vec<f32>,
 }
+
+/// Called between stages with the stage about to run and the share of the work done (0..1).
+pub type Progress<'a> = &'a mut dyn FnMut(&'static str, f64);
 
 #[derive(Debug, Clone, Serialize)]
 #[serde(rename_all = "camelCase")]
@@ -40,11 +46,16 @@ pub struct Timing {
 }
 
 /// Runs the pipeline on an already imported mesh (glTF frame: Y up).
-pub fn generate_mesh(_mesh: &crate::import::Mesh, _options: &Options) -> Result<Card> {
+pub fn generate_mesh(_mesh: &crate::import::Mesh, _options: &Options, _progress: Progress) -> Result<Card> {
     unimplemented!("being written")
 }
 
 /// Runs import → place/voxelize → visible → realize → refine → layout → verify.
-pub fn generate(_files: &[InputFile], _options: &Options) -> Result<Card> {
+pub fn generate(files: &[InputFile], options: &Options) -> Result<Card> {
+    generate_with(files, options, &mut |_, _| {})
+}
+
+/// [`generate`] with a progress callback.
+pub fn generate_with(_files: &[InputFile], _options: &Options, _progress: Progress) -> Result<Card> {
     unimplemented!("being written")
 }
