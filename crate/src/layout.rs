@@ -1,7 +1,8 @@
 //! The planar layout (DESIGN §3.6): one face per base face with its refined corners, patch
 //! polygons, cut lines, mountain and valley folds, and the frame that places it on the sheet.
 
-use crate::card::{Depths, GridDims, Orientation};
+use crate::card::{column_edge, lift, plane, row_edge, Depths, EdgeKind, FoldKind, GridDims, Orientation};
+use crate::refine;
 use serde::Serialize;
 
 /// One base face of the layout and the card face that covers it.
@@ -120,6 +121,278 @@ impl Vertices {
 
 /// Builds the layout of card `s` with refined vertex positions `v`, on a sheet of the given
 /// size and margin (the card is scaled to fit and centred).
-pub fn build(_s: &Depths, _v: &Vertices, _sheet_mm: [f64; 2], _margin_mm: f64) -> Layout {
-    unimplemented!("being written")
+pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> Layout {
+    let d = s.dims;
+    let rows = d.rows();
+    // Faces, with their corners lifted onto their planes (Prop. 1).
+    let mut faces = Vec::with_capacity(d.nx * rows);
+    for i in 0..d.nx {
+        for m in s.rows() {
+            let q = s.get(i, m);
+            let corners = [v.get(i, m), v.get(i + 1, m), v.get(i + 1, m + 1), v.get(i, m + 1)];
+            let corners3d = corners.map(|c| lift(m, q, c[0], c[1]));
+            faces.push(Face { col: i as u32, row: m, q, patch: 0, corners, corners3d });
+        }
+    }
+    // Patches: faces joined by flat edges.
+    let mut uf = UnionFind::new(faces.len());
+    let fi = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
+    for i in 0..d.nx {
+        for m in s.rows() {
+            if m + 1 < d.m_end() && row_edge(s.get(i, m), s.get(i, m + 1)) == EdgeKind::Flat {
+                uf.union(fi(i, m), fi(i, m + 1));
+            }
+            if i + 1 < d.nx && column_edge(s.get(i, m), s.get(i + 1, m)) == EdgeKind::Flat {
+                uf.union(fi(i, m), fi(i + 1, m));
+            }
+        }
+    }
+    let mut id = vec![u32::MAX; faces.len()];
+    let mut patches: Vec<Patch> = Vec::new();
+    for k in 0..faces.len() {
+        let r = uf.find(k);
+        if id[r] == u32::MAX {
+            id[r] = patches.len() as u32;
+            let (orientation, plane) = plane(faces[k].row, faces[k].q);
+            patches.push(Patch { orientation, plane, faces: Vec::new(), outline: Vec::new() });
+        }
+        faces[k].patch = id[r];
+        patches[id[r] as usize].faces.push(k as u32);
+    }
+    for p in &mut patches {
+        p.outline = outline(&faces, &p.faces, d, v);
+    }
+    let ground = faces[fi(0, d.m_end() - 1)].patch;
+    let backdrop = faces[fi(0, d.m_min())].patch;
+    // Cut lines: chains of cut edges, broken where cuts meet or end.
+    let g = refine::cut_graph(s, v);
+    let cuts = chain_cuts(&g, v);
+    // Folds: maximal runs of one kind along each layout line s = m.
+    let (mut mountains, mut valleys) = (Vec::new(), Vec::new());
+    for m in d.m_min() + 1..d.m_end() {
+        let mut i = 0;
+        while i < d.nx {
+            let kind = row_edge(s.get(i, m - 1), s.get(i, m));
+            if let EdgeKind::Fold(f) = kind {
+                let start = i;
+                while i < d.nx && row_edge(s.get(i, m - 1), s.get(i, m)) == kind {
+                    i += 1;
+                }
+                let seg = [v.get(start, m), v.get(i, m)];
+                match f {
+                    FoldKind::Mountain => mountains.push(seg),
+                    FoldKind::Valley => valleys.push(seg),
+                }
+            } else {
+                i += 1;
+            }
+        }
+    }
+    // Fit the layout rectangle into the sheet inside the margin, centred.
+    let (w, h) = (d.nx as f64, rows as f64);
+    let mm_per_cell = ((sheet_mm[0] - 2.0 * margin_mm) / w).min((sheet_mm[1] - 2.0 * margin_mm) / h);
+    let origin_mm = [
+        (sheet_mm[0] - w * mm_per_cell) / 2.0,
+        (sheet_mm[1] - h * mm_per_cell) / 2.0 - d.m_min() as f64 * mm_per_cell,
+    ];
+    let sheet = SheetFrame { width_mm: sheet_mm[0], height_mm: sheet_mm[1], mm_per_cell, origin_mm };
+    Layout { dims: d, faces, patches, ground, backdrop, cuts, mountains, valleys, sheet }
+}
+
+/// Boundary loops of a patch, outer first, as refined positions with straight runs merged.
+fn outline(faces: &[Face], members: &[u32], d: GridDims, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
+    use std::collections::HashMap;
+    let rows = d.rows();
+    let patch = faces[members[0] as usize].patch;
+    let in_patch = |i: i64, m: i64| {
+        i >= 0
+            && (i as usize) < d.nx
+            && m >= d.m_min() as i64
+            && m < d.m_end() as i64
+            && faces[i as usize * rows + (m - d.m_min() as i64) as usize].patch == patch
+    };
+    // Directed boundary edges, counter-clockwise around each face in (x, s).
+    let mut next: HashMap<(usize, i32), Vec<(usize, i32)>> = HashMap::new();
+    for &k in members {
+        let f = &faces[k as usize];
+        let (i, m) = (f.col as usize, f.row);
+        let (ii, mm) = (i as i64, m as i64);
+        let c = [(i, m), (i + 1, m), (i + 1, m + 1), (i, m + 1)];
+        let across = [(ii, mm - 1), (ii + 1, mm), (ii, mm + 1), (ii - 1, mm)];
+        for e in 0..4 {
+            if !in_patch(across[e].0, across[e].1) {
+                next.entry(c[e]).or_default().push(c[(e + 1) % 4]);
+            }
+        }
+    }
+    let mut starts: Vec<(usize, i32)> = next.keys().copied().collect();
+    starts.sort_unstable();
+    let mut loops = Vec::new();
+    for s0 in starts {
+        while let Some(first) = next.get_mut(&s0).and_then(|l| l.pop()) {
+            let mut ring = vec![s0];
+            let mut cur = first;
+            while cur != s0 {
+                ring.push(cur);
+                match next.get_mut(&cur).and_then(|l| l.pop()) {
+                    Some(n) => cur = n,
+                    None => break,
+                }
+            }
+            let pts: Vec<[f64; 2]> = ring.iter().map(|&(i, m)| v.get(i, m)).collect();
+            loops.push(simplify(pts));
+        }
+    }
+    loops.sort_by(|a, b| area(b).abs().total_cmp(&area(a).abs()));
+    loops
+}
+
+/// Drops vertices that lie on the straight line through their neighbours.
+fn simplify(pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    let n = pts.len();
+    if n < 4 {
+        return pts;
+    }
+    let keep: Vec<[f64; 2]> = (0..n)
+        .filter(|&k| {
+            let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
+            ((b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0])).abs() > 1e-12
+        })
+        .map(|k| pts[k])
+        .collect();
+    if keep.len() >= 3 {
+        keep
+    } else {
+        pts
+    }
+}
+
+fn area(p: &[[f64; 2]]) -> f64 {
+    let n = p.len();
+    (0..n).map(|k| p[k][0] * p[(k + 1) % n][1] - p[(k + 1) % n][0] * p[k][1]).sum::<f64>() / 2.0
+}
+
+/// Chains the cut graph into polylines: from every vertex where cuts end or meet, then the
+/// closed loops that remain.
+fn chain_cuts(g: &refine::CutGraph, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
+    use std::collections::HashSet;
+    let mut used: HashSet<(u32, u32)> = HashSet::new();
+    let key = |a: u32, b: u32| (a.min(b), a.max(b));
+    let mut lines = Vec::new();
+    let walk = |start: usize, first: u32, used: &mut HashSet<(u32, u32)>| {
+        let mut line = vec![v.pos[start]];
+        let (mut prev, mut cur) = (start as u32, first);
+        used.insert(key(prev, cur));
+        loop {
+            line.push(v.pos[cur as usize]);
+            if g.deg[cur as usize] != 2 {
+                break;
+            }
+            let [a, b, ..] = g.nbr[cur as usize];
+            let nxt = if a == prev { b } else { a };
+            if !used.insert(key(cur, nxt)) {
+                break;
+            }
+            prev = cur;
+            cur = nxt;
+        }
+        line
+    };
+    let order: Vec<usize> = (0..g.deg.len()).filter(|&k| g.deg[k] > 0).collect();
+    for pass in 0..2 {
+        for &k in &order {
+            if pass == 0 && g.deg[k] == 2 {
+                continue;
+            }
+            for e in 0..g.deg[k] as usize {
+                let n = g.nbr[k][e];
+                if !used.contains(&key(k as u32, n)) {
+                    lines.push(walk(k, n, &mut used));
+                }
+            }
+        }
+    }
+    lines
+}
+
+struct UnionFind(Vec<u32>);
+
+impl UnionFind {
+    fn new(n: usize) -> Self {
+        UnionFind((0..n as u32).collect())
+    }
+    fn find(&mut self, mut x: usize) -> usize {
+        while self.0[x] as usize != x {
+            let p = self.0[x] as usize;
+            self.0[x] = self.0[p];
+            x = p;
+        }
+        x
+    }
+    fn union(&mut self, a: usize, b: usize) {
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra != rb {
+            let (lo, hi) = (ra.min(rb), ra.max(rb));
+            self.0[hi] = lo as u32;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::card::q_min;
+
+    fn box_card() -> Depths {
+        let dims = GridDims { nx: 7, ny: 6, nz: 5 };
+        let mut s = Depths::new(dims, 0);
+        for i in 0..dims.nx {
+            for m in s.rows() {
+                s.set(i, m, q_min(m));
+            }
+        }
+        // A box 3 high and 2 deep against the backdrop in columns 2..5.
+        for i in 2..5 {
+            for m in -3..-1 {
+                s.set(i, m, 6);
+            }
+            for (m, q) in [(-1, 5), (0, 3), (1, 1)] {
+                s.set(i, m, q);
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn a_box_card_has_its_patches_folds_and_cuts() {
+        let s = box_card();
+        let v = Vertices::lattice(s.dims);
+        let l = build(&s, &v, [210.0, 297.0], 10.0);
+        // Ground, backdrop, the box's top and front.
+        assert_eq!(l.patches.len(), 4);
+        assert_ne!(l.ground, l.backdrop);
+        // Valleys: the central fold beside the box (two runs), the top's back edge, the
+        // front's foot. Mountain: the top's front edge.
+        assert_eq!(l.mountains.len(), 1);
+        assert_eq!(l.valleys.len(), 4);
+        // Two side cuts, one per side of the box.
+        assert_eq!(l.cuts.len(), 2);
+        for c in &l.cuts {
+            assert_eq!(c.len(), 6, "{c:?}"); // from row −3 to row 2: five unit edges
+        }
+        // The ground has a notch where the box stands; its outline is one loop.
+        let g = &l.patches[l.ground as usize];
+        assert_eq!(g.outline.len(), 1);
+        assert!((area(&g.outline[0]).abs() - (7.0 * 6.0 - 3.0 * 2.0)).abs() < 1e-9);
+        // Every 3D corner projects back onto its layout corner.
+        for f in &l.faces {
+            for (c, p) in f.corners.iter().zip(f.corners3d) {
+                assert!((p[1] - p[2] - c[1]).abs() < 1e-12 && p[0] == c[0]);
+            }
+        }
+        // The card fits the sheet inside the margin.
+        let (lo, hi) = l.bounds();
+        let (a, b) = (l.sheet.to_mm(lo), l.sheet.to_mm(hi));
+        assert!(a[0] >= 10.0 - 1e-9 && a[1] >= 10.0 - 1e-9 && b[0] <= 200.0 + 1e-9 && b[1] <= 287.0 + 1e-9);
+    }
 }

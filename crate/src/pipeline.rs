@@ -1,7 +1,9 @@
 //! The whole pipeline, stage by stage (DESIGN §3), with the time of each stage.
 
 use crate::card::Depths;
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::import::{self, Mesh};
+use crate::{fidelity, layout, realize, refine, verify, visible, voxelize};
 use crate::fidelity::Fidelity;
 use crate::layout::Layout;
 use crate::options::Options;
@@ -46,8 +48,10 @@ pub struct Timing {
 }
 
 /// Runs the pipeline on an already imported mesh (glTF frame: Y up).
-pub fn generate_mesh(_mesh: &crate::import::Mesh, _options: &Options, _progress: Progress) -> Result<Card> {
-    unimplemented!("being written")
+pub fn generate_mesh(mesh: &Mesh, options: &Options, progress: Progress) -> Result<Card> {
+    options.validate()?;
+    let mut clock = Clock::new();
+    run(mesh, options, progress, &mut clock)
 }
 
 /// Runs import → place/voxelize → visible → realize → refine → layout → verify.
@@ -56,6 +60,89 @@ pub fn generate(files: &[InputFile], options: &Options) -> Result<Card> {
 }
 
 /// [`generate`] with a progress callback.
-pub fn generate_with(_files: &[InputFile], _options: &Options, _progress: Progress) -> Result<Card> {
-    unimplemented!("being written")
+pub fn generate_with(files: &[InputFile], options: &Options, progress: Progress) -> Result<Card> {
+    options.validate()?;
+    let mut clock = Clock::new();
+    progress("import", 0.0);
+    let mesh = import::load(files, &options.limits)?;
+    clock.lap("import");
+    run(&mesh, options, progress, &mut clock)
+}
+
+fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) -> Result<Card> {
+    progress("voxelize", 0.1);
+    let vox = voxelize::voxelize(mesh, options)?;
+    clock.lap("voxelize");
+    progress("visible", 0.3);
+    let s0 = visible::visible(&vox);
+    clock.lap("visible");
+    progress("realize", 0.35);
+    let (s, _) = realize::realize(&s0);
+    clock.lap("realize");
+    progress("refine", 0.7);
+    let v = refine::refine(&s, options.smoothing);
+    clock.lap("refine");
+    progress("layout", 0.75);
+    let layout = layout::build(&s, &v, [options.sheet_width_mm, options.sheet_height_mm], options.margin_mm);
+    clock.lap("layout");
+    progress("verify", 0.85);
+    let report = verify::verify(&layout);
+    clock.lap("verify");
+    if !report.ok {
+        return Err(Error::internal(format!(
+            "the generated card failed verification ({}); this is a bug in Popup, please report it with the model and options",
+            report.problems.iter().take(3).cloned().collect::<Vec<_>>().join("; ")
+        )));
+    }
+    let fidelity = fidelity::fidelity(&s, &s0);
+    // The placed model in the card frame, mm, for drawing a ghost.
+    let k = layout.sheet.mm_per_cell;
+    let mut ghost = Vec::with_capacity(mesh.triangles.len() * 9);
+    for t in &mesh.triangles {
+        for p in t {
+            let g = vox.placement.to_grid(*p);
+            ghost.extend_from_slice(&[(g[0] * k) as f32, (g[1] * k) as f32, (g[2] * k) as f32]);
+        }
+    }
+    progress("done", 1.0);
+    Ok(Card {
+        cell_size: vox.placement.cell,
+        visible: s0,
+        realized: s,
+        layout,
+        fidelity,
+        report,
+        timings: std::mem::take(&mut clock.laps),
+        triangles: vox.triangles,
+        ghost,
+    })
+}
+
+/// Stage timer that works natively and in wasm (where `std::time::Instant` panics).
+struct Clock {
+    last: f64,
+    laps: Vec<Timing>,
+}
+
+impl Clock {
+    fn new() -> Self {
+        Clock { last: now_ms(), laps: Vec::new() }
+    }
+    fn lap(&mut self, stage: &'static str) {
+        let t = now_ms();
+        self.laps.push(Timing { stage, ms: t - self.last });
+        self.last = t;
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn now_ms() -> f64 {
+    use std::sync::OnceLock;
+    static START: OnceLock<std::time::Instant> = OnceLock::new();
+    START.get_or_init(std::time::Instant::now).elapsed().as_secs_f64() * 1e3
+}
+
+#[cfg(target_arch = "wasm32")]
+fn now_ms() -> f64 {
+    js_sys::Date::now()
 }

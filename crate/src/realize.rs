@@ -1,1 +1,513 @@
-//! Being written.
+//! The realizable surface S (paper §5.2, DESIGN §3.4): greedy region growing over a priority
+//! queue, from the ground and backdrop patches inwards, keeping the patch ordering of
+//! Proposition 2 by construction.
+//!
+//! Two kinds of queue element:
+//! - a *face*: an unvisited base face next to a visited one, taking a candidate that continues
+//!   a neighbour's plane; its cost is that candidate's error |q − q0|;
+//! - a *path*: in one column, a maximal run of unvisited rows between two visited ones, filled
+//!   by one staircase that joins the two end faces and adds at most the new patches Prop. 2
+//!   allows (one between parallel ends, a step of two between orthogonal ones; Fig. 8). Its
+//!   cost is the mean error per face of the path (a measured choice, DESIGN §3.4). Levels only
+//!   drop going forward, which is exactly the overhang rule of Fig. 8 (c, d).
+
+use crate::card::{back_level, front_level, orientation, q_min, Depths, Orientation, UNSET};
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, VecDeque};
+
+/// What the growing did, for reports and tests.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct GrowStats {
+    /// Faces added one at a time (queue elements of the first kind).
+    pub faces: usize,
+    /// Paths committed (queue elements of the second kind).
+    pub paths: usize,
+    /// Faces added by paths.
+    pub path_faces: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+struct Entry {
+    /// Bits of a non-negative f64: ordered like the number.
+    cost: u64,
+    /// 0 for a path, 1 for a face: at equal cost a path (many faces at once) goes first.
+    kind: u8,
+    i: u32,
+    m: i32,
+    ver: u32,
+    q: i32,
+}
+
+const PATH: u8 = 0;
+const FACE: u8 = 1;
+
+struct Grower<'a> {
+    s0: &'a Depths,
+    s: Depths,
+    heap: BinaryHeap<Reverse<Entry>>,
+    face_ver: Vec<u32>,
+    run_ver: Vec<u32>,
+    stats: GrowStats,
+    dp: PathDp,
+}
+
+/// Computes S from S0.
+pub fn realize(s0: &Depths) -> (Depths, GrowStats) {
+    let dims = s0.dims;
+    let n = dims.nx * dims.rows();
+    let mut g = Grower {
+        s0,
+        s: Depths::new(dims, UNSET),
+        heap: BinaryHeap::new(),
+        face_ver: vec![0; n],
+        run_ver: vec![0; n],
+        stats: GrowStats::default(),
+        dp: PathDp::default(),
+    };
+    g.seed();
+    g.grow();
+    (g.s, g.stats)
+}
+
+impl Grower<'_> {
+    #[inline]
+    fn key(&self, i: usize, m: i32) -> usize {
+        i * self.s.dims.rows() + (m - self.s.dims.m_min()) as usize
+    }
+    #[inline]
+    fn visited(&self, i: usize, m: i32) -> bool {
+        self.s.get(i, m) != UNSET
+    }
+    #[inline]
+    fn err(&self, i: usize, m: i32, q: i32) -> u32 {
+        (q - self.s0.get(i, m)).unsigned_abs()
+    }
+
+    /// The ground and backdrop patches: S0 faces on those planes connected to the outer ring.
+    fn seed(&mut self) {
+        let d = self.s.dims;
+        let (nx, m0, m1) = (d.nx, d.m_min(), d.m_end());
+        let mut queue = VecDeque::new();
+        let start = |g: &mut Self, i: usize, m: i32, queue: &mut VecDeque<(usize, i32)>| {
+            if !g.visited(i, m) && g.s0.get(i, m) == q_min(m) {
+                g.s.set(i, m, q_min(m));
+                queue.push_back((i, m));
+            }
+        };
+        for m in m0..m1 {
+            start(self, 0, m, &mut queue);
+            start(self, nx - 1, m, &mut queue);
+        }
+        for i in 0..nx {
+            start(self, i, m0, &mut queue);
+            start(self, i, m1 - 1, &mut queue);
+        }
+        while let Some((i, m)) = queue.pop_front() {
+            let ground = m >= 0;
+            for (ni, nm) in neighbours(i, m, nx, m0, m1) {
+                // Stay on the plane the seed came from: ground rows or backdrop rows.
+                if (nm >= 0) == ground {
+                    start(self, ni, nm, &mut queue);
+                }
+            }
+        }
+        for i in 0..nx {
+            for m in m0..m1 {
+                if self.visited(i, m) {
+                    for (ni, nm) in neighbours(i, m, nx, m0, m1) {
+                        if !self.visited(ni, nm) {
+                            self.push_face(ni, nm);
+                        }
+                    }
+                }
+            }
+            let mut m = m0;
+            while m < m1 {
+                if !self.visited(i, m) {
+                    let a = m;
+                    while m < m1 && !self.visited(i, m) {
+                        m += 1;
+                    }
+                    self.push_run(i, a, m - 1);
+                }
+                m += 1;
+            }
+        }
+    }
+
+    /// Best candidate continuing a visited neighbour's plane (DESIGN §3.4, element type 1).
+    fn best_face(&self, i: usize, m: i32) -> Option<(u32, i32)> {
+        let d = self.s.dims;
+        let mut best: Option<(u32, i32)> = None;
+        let mut offer = |q: i32| {
+            if q >= q_min(m) && q <= d.q_max(m) {
+                let e = self.err(i, m, q);
+                if best.is_none_or(|(be, bq)| (e, q) < (be, bq)) {
+                    best = Some((e, q));
+                }
+            }
+        };
+        if i > 0 && self.visited(i - 1, m) {
+            offer(self.s.get(i - 1, m));
+        }
+        if i + 1 < d.nx && self.visited(i + 1, m) {
+            offer(self.s.get(i + 1, m));
+        }
+        if m > d.m_min() && self.visited(i, m - 1) {
+            let q = self.s.get(i, m - 1);
+            offer(if orientation(q) == Orientation::Horizontal { q } else { q - 2 });
+        }
+        if m + 1 < d.m_end() && self.visited(i, m + 1) {
+            let q = self.s.get(i, m + 1);
+            offer(if orientation(q) == Orientation::Horizontal { q } else { q + 2 });
+        }
+        best
+    }
+
+    fn push_face(&mut self, i: usize, m: i32) {
+        let k = self.key(i, m);
+        self.face_ver[k] += 1;
+        if let Some((e, q)) = self.best_face(i, m) {
+            let cost = (e as f64).to_bits();
+            let ver = self.face_ver[k];
+            self.heap.push(Reverse(Entry { cost, kind: FACE, i: i as u32, m, ver, q }));
+        }
+    }
+
+    /// Queues the run of unvisited rows a..=b of column i (both ends' neighbours visited).
+    fn push_run(&mut self, i: usize, a: i32, b: i32) {
+        let k = self.key(i, a);
+        self.run_ver[k] += 1;
+        let ver = self.run_ver[k];
+        if let Some(sum) = self.solve_run(i, a, b) {
+            let cost = (sum as f64 / (b - a + 1) as f64).to_bits();
+            self.heap.push(Reverse(Entry { cost, kind: PATH, i: i as u32, m: a, ver, q: b }));
+        }
+    }
+
+    /// Runs the path DP on rows a..=b of column i; returns the total error of the best path.
+    fn solve_run(&mut self, i: usize, a: i32, b: i32) -> Option<u32> {
+        let d = self.s.dims;
+        if a <= d.m_min() || b + 1 >= d.m_end() {
+            return None;
+        }
+        let qa = self.s.get(i, a - 1);
+        let qb = self.s.get(i, b + 1);
+        let s0 = self.s0.column(i);
+        let off = d.m_min();
+        self.dp.solve(qa, qb, a, b, |m| s0[(m - off) as usize], |m| d.q_max(m))
+    }
+
+    fn grow(&mut self) {
+        let d = self.s.dims;
+        while let Some(Reverse(e)) = self.heap.pop() {
+            let i = e.i as usize;
+            if e.kind == FACE {
+                let k = self.key(i, e.m);
+                if self.face_ver[k] != e.ver || self.visited(i, e.m) {
+                    continue;
+                }
+                self.s.set(i, e.m, e.q);
+                self.face_ver[k] += 1;
+                self.stats.faces += 1;
+                self.after_commit(i, e.m, e.m);
+                // The run that held row m splits in two.
+                let mut a = e.m;
+                while a > d.m_min() && !self.visited(i, a - 1) {
+                    a -= 1;
+                }
+                let mut b = e.m;
+                while b + 1 < d.m_end() && !self.visited(i, b + 1) {
+                    b += 1;
+                }
+                if a < e.m {
+                    self.push_run(i, a, e.m - 1);
+                }
+                if e.m < b {
+                    self.push_run(i, e.m + 1, b);
+                }
+            } else {
+                let (a, b) = (e.m, e.q);
+                let k = self.key(i, a);
+                if self.run_ver[k] != e.ver || self.visited(i, a) {
+                    continue;
+                }
+                if self.solve_run(i, a, b).is_none() {
+                    continue;
+                }
+                let path = self.dp.path.clone();
+                for (t, &q) in path.iter().enumerate() {
+                    let m = a + t as i32;
+                    self.s.set(i, m, q);
+                    let k = self.key(i, m);
+                    self.face_ver[k] += 1;
+                }
+                self.run_ver[k] += 1;
+                self.stats.paths += 1;
+                self.stats.path_faces += path.len();
+                self.after_commit(i, a, b);
+            }
+        }
+    }
+
+    /// Re-queues the unvisited side, front and back neighbours of rows a..=b of column i.
+    fn after_commit(&mut self, i: usize, a: i32, b: i32) {
+        let d = self.s.dims;
+        for m in a..=b {
+            for ni in [i.wrapping_sub(1), i + 1] {
+                if ni < d.nx && !self.visited(ni, m) {
+                    self.push_face(ni, m);
+                }
+            }
+        }
+        if a > d.m_min() && !self.visited(i, a - 1) {
+            self.push_face(i, a - 1);
+        }
+        if b + 1 < d.m_end() && !self.visited(i, b + 1) {
+            self.push_face(i, b + 1);
+        }
+    }
+}
+
+/// The 4-neighbours of base face (i, m) inside the sheet.
+fn neighbours(i: usize, m: i32, nx: usize, m0: i32, m1: i32) -> impl Iterator<Item = (usize, i32)> {
+    let mut v = [(usize::MAX, 0); 4];
+    if i > 0 {
+        v[0] = (i - 1, m);
+    }
+    if i + 1 < nx {
+        v[1] = (i + 1, m);
+    }
+    if m > m0 {
+        v[2] = (i, m - 1);
+    }
+    if m + 1 < m1 {
+        v[3] = (i, m + 1);
+    }
+    v.into_iter().filter(|&(i, _)| i != usize::MAX)
+}
+
+/// The dynamic programme for a path element over (row, level, orientation, runs so far).
+///
+/// A staircase from line s = a (level La = ⌊qa/2⌋) to line s = b + 1 (level Lb = ⌈qb/2⌉):
+/// each face keeps the level (horizontal, q = 2l) or drops it by one (vertical, q = 2l − 1).
+/// Counting maximal same-orientation runs over end face, path, end face, at most four runs
+/// means at most two new patches: one between parallel ends, two (a step) between
+/// orthogonal ones — the patterns of Fig. 8 that keep Prop. 2.
+#[derive(Default)]
+struct PathDp {
+    cost: Vec<u32>,
+    next: Vec<u32>,
+    back: Vec<u16>,
+    /// The best path's depths, rows a..=b.
+    path: Vec<i32>,
+}
+
+const MAX_RUNS: usize = 4;
+const STATES: usize = 2 * MAX_RUNS;
+const INF: u32 = u32::MAX;
+
+impl PathDp {
+    fn solve(
+        &mut self,
+        qa: i32,
+        qb: i32,
+        a: i32,
+        b: i32,
+        q0: impl Fn(i32) -> i32,
+        q_max: impl Fn(i32) -> i32,
+    ) -> Option<u32> {
+        let r = (b - a + 1) as usize;
+        let (la, lb) = (front_level(qa), back_level(qb));
+        if la < lb || (la - lb) as usize > r {
+            return None;
+        }
+        let width = (la - lb + 1) as usize;
+        let n = width * STATES;
+        if n > u16::MAX as usize {
+            return None;
+        }
+        let st = |l: i32, o: usize, c: usize| ((l - lb) as usize * 2 + o) * MAX_RUNS + c;
+        let (oa, ob) = (orientation(qa) as usize, orientation(qb) as usize);
+        self.cost.clear();
+        self.cost.resize(n, INF);
+        self.back.clear();
+        self.back.resize(r * n, u16::MAX);
+        self.cost[st(la, oa, 0)] = 0;
+        for t in 0..r {
+            let m = a + t as i32;
+            let (lo, hi, base) = (q_min(m), q_max(m), q0(m));
+            self.next.clear();
+            self.next.resize(n, INF);
+            // Levels still able to reach Lb in the rows left.
+            let rest = (r - t) as i32;
+            for l in lb..=la {
+                if l - lb > rest {
+                    break;
+                }
+                for o in 0..2 {
+                    for c in 0..MAX_RUNS {
+                        let from = st(l, o, c);
+                        let cur = self.cost[from];
+                        if cur == INF {
+                            continue;
+                        }
+                        // Horizontal face at level l, or vertical face dropping to l − 1.
+                        for (no, q, nl) in [(0usize, 2 * l, l), (1usize, 2 * l - 1, l - 1)] {
+                            if q < lo || q > hi || nl < lb || nl - lb > rest - 1 {
+                                continue;
+                            }
+                            let nc = c + (no != o) as usize;
+                            if nc >= MAX_RUNS {
+                                continue;
+                            }
+                            let to = st(nl, no, nc);
+                            let v = cur + (q - base).unsigned_abs();
+                            if v < self.next[to] {
+                                self.next[to] = v;
+                                self.back[t * n + to] = from as u16;
+                            }
+                        }
+                    }
+                }
+            }
+            std::mem::swap(&mut self.cost, &mut self.next);
+        }
+        // Close on the far end face: its orientation may add one more run.
+        let mut best: Option<(u32, usize, usize)> = None;
+        for o in 0..2 {
+            for c in 0..MAX_RUNS {
+                let v = self.cost[st(lb, o, c)];
+                let total = c + (o != ob) as usize;
+                if v == INF || total >= MAX_RUNS {
+                    continue;
+                }
+                if best.is_none_or(|(bv, bt, _)| (v, total) < (bv, bt)) {
+                    best = Some((v, total, st(lb, o, c)));
+                }
+            }
+        }
+        let (v, _, mut state) = best?;
+        self.path.clear();
+        self.path.resize(r, 0);
+        for t in (0..r).rev() {
+            let l = (state / (2 * MAX_RUNS)) as i32 + lb;
+            let o = state / MAX_RUNS % 2;
+            // The face entering this state: horizontal at l, or vertical from l + 1.
+            self.path[t] = if o == 0 { 2 * l } else { 2 * l + 1 };
+            state = self.back[t * n + state] as usize;
+        }
+        Some(v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::card::{row_edge, EdgeKind, GridDims};
+
+    /// S0 of a box standing on the ground against the backdrop: columns 2..5, 3 cells deep,
+    /// 4 cells high.
+    fn box_s0(dims: GridDims, cols: std::ops::Range<usize>, depth: i32, height: i32, gap: i32) -> Depths {
+        let mut s0 = Depths::new(dims, 0);
+        for i in 0..dims.nx {
+            for m in s0.rows() {
+                let mut q = q_min(m);
+                if cols.contains(&i) {
+                    // Top face at z = height over y ∈ [gap, gap + depth]: rows gap − height ..
+                    if m >= gap - height && m < gap + depth - height {
+                        q = 2 * height;
+                    }
+                    // Front face at y = gap + depth, z ∈ [0, height].
+                    if m >= gap + depth - height && m < gap + depth {
+                        q = 2 * (gap + depth - 1 - m) + 1;
+                    }
+                }
+                s0.set(i, m, q);
+            }
+        }
+        s0
+    }
+
+    fn joined_column(s: &Depths, i: usize) -> bool {
+        s.rows().skip(1).all(|m| row_edge(s.get(i, m - 1), s.get(i, m)) != EdgeKind::Cut)
+    }
+
+    #[test]
+    fn a_flat_card_stays_flat() {
+        let dims = GridDims { nx: 6, ny: 5, nz: 4 };
+        let s0 = box_s0(dims, 0..0, 0, 0, 0);
+        let (s, stats) = realize(&s0);
+        assert_eq!(s, s0);
+        assert_eq!(stats.faces + stats.path_faces, 0);
+    }
+
+    #[test]
+    fn a_box_against_the_backdrop_is_kept_exactly() {
+        let dims = GridDims { nx: 8, ny: 7, nz: 6 };
+        let s0 = box_s0(dims, 2..5, 3, 4, 0);
+        let (s, stats) = realize(&s0);
+        assert_eq!(s, s0, "the box is realizable as it is");
+        assert!(stats.paths >= 1);
+        assert!(joined_column(&s, 3));
+    }
+
+    #[test]
+    fn path_dp_makes_a_step_between_backdrop_and_ground() {
+        let mut dp = PathDp::default();
+        // Backdrop q = 9 at row −5 (front level 4), ground q = 0 at row 3; S0 of a box 4
+        // high, 3 deep: top q = 8 on rows −4..−2, front q = 5, 3, 1 on rows −1..1... and so on.
+        let s0 = |m: i32| match m {
+            -4..=-2 => 8,
+            -1 => 7,
+            0 => 5,
+            1 => 3,
+            2 => 1,
+            _ => 0,
+        };
+        let v = dp.solve(9, 0, -4, 2, s0, |_| 99).unwrap();
+        assert_eq!(v, 0);
+        assert_eq!(dp.path, vec![8, 8, 8, 7, 5, 3, 1]);
+    }
+
+    #[test]
+    fn path_dp_refuses_an_overhang_and_more_than_two_new_patches() {
+        let mut dp = PathDp::default();
+        // The upper end face in front of the lower one: level would have to rise.
+        assert!(dp.solve(0, 4, 1, 3, |_| 0, |_| 99).is_none());
+        // Parallel horizontal ends two levels apart across 5 rows: H V H is allowed, but a
+        // staircase H V H V H (three new patches) is not, even if S0 asks for it.
+        let s0 = |m: i32| [4, 3, 2, 1, 0][(m - 1) as usize];
+        let v = dp.solve(6, 0, 1, 5, s0, |_| 99).unwrap();
+        let runs = dp.path.windows(2).filter(|w| orientation(w[0]) != orientation(w[1])).count();
+        assert!(runs <= 2, "{:?}", dp.path);
+        assert!(v > 0);
+    }
+
+    #[test]
+    fn a_floating_cube_is_pushed_to_a_supported_position() {
+        // Fig. 14a: S0 has a floating square (its front face hangs in mid-air). The result
+        // must still join every column into one staircase.
+        let dims = GridDims { nx: 8, ny: 9, nz: 8 };
+        let mut s0 = box_s0(dims, 0..0, 0, 0, 0);
+        for i in 3..5 {
+            // A cube of side 2 at height 3..5, 2 cells from the backdrop.
+            for m in -3..=-2 {
+                s0.set(i, m, 10);
+            }
+            for (m, q) in [(-1, 9), (0, 7)] {
+                s0.set(i, m, q);
+            }
+        }
+        let (s, _) = realize(&s0);
+        for i in 0..dims.nx {
+            assert!(joined_column(&s, i) || (3..5).contains(&i));
+        }
+        for i in 0..dims.nx {
+            for m in s.rows() {
+                assert_ne!(s.get(i, m), UNSET);
+            }
+        }
+    }
+}

@@ -64,6 +64,42 @@ pub fn temple() -> Mesh {
     m
 }
 
+/// Appends a parametric surface: `f(u, v)` for u, v in [0, 1] on a `nu` × `nv` grid of quads.
+pub fn push_surface(mesh: &mut Mesh, nu: usize, nv: usize, f: impl Fn(f32, f32) -> [f32; 3]) {
+    let p = |a: usize, b: usize| f(a as f32 / nu as f32, b as f32 / nv as f32);
+    for a in 0..nu {
+        for b in 0..nv {
+            let (p00, p10, p11, p01) = (p(a, b), p(a + 1, b), p(a + 1, b + 1), p(a, b + 1));
+            mesh.triangles.push([p00, p10, p11]);
+            mesh.triangles.push([p00, p11, p01]);
+        }
+    }
+}
+
+/// A sphere of radius r around c (glTF frame), as a latitude–longitude mesh.
+pub fn sphere(c: [f32; 3], r: f32, segments: usize) -> Mesh {
+    let mut m = Mesh::default();
+    let tau = std::f32::consts::TAU;
+    push_surface(&mut m, segments * 2, segments, |u, v| {
+        let (th, ph) = (u * tau, v * std::f32::consts::PI);
+        [c[0] + r * ph.sin() * th.cos(), c[1] + r * ph.cos(), c[2] + r * ph.sin() * th.sin()]
+    });
+    m
+}
+
+/// Half a torus standing on the ground, its hole facing the viewer (paper Fig. 14b): major
+/// radius `big`, tube radius `small`.
+pub fn half_torus(big: f32, small: f32, segments: usize) -> Mesh {
+    let mut m = Mesh::default();
+    let (pi, tau) = (std::f32::consts::PI, std::f32::consts::TAU);
+    push_surface(&mut m, segments, segments, |u, v| {
+        let (a, b) = (u * pi, v * tau);
+        let rr = big + small * b.cos();
+        [rr * a.cos(), rr * a.sin(), small * b.sin()]
+    });
+    m
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

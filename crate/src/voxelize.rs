@@ -1,1 +1,406 @@
-//! Being written.
+//! Placement (DESIGN §1) and exact voxelization (DESIGN §3.2, paper §5.1).
+//!
+//! The model is mapped into the card frame (X along the fold, Y towards the viewer, Z up),
+//! rotated about Z, clipped at the ground and backdrop planes, and covered by a grid of cubic
+//! cells with N cells along its largest extent. A cell is marked when a triangle touches it
+//! (closed boxes), decided exactly by clipping each triangle to the cell's column.
+
+use crate::card::GridDims;
+use crate::error::{Error, Result};
+use crate::import::Mesh;
+use crate::options::{Options, UpAxis};
+
+/// Empty cells kept left and right of the model (a vertex on a cell boundary touches both
+/// neighbours, so two cells keep the outermost column empty).
+pub const MARGIN_X: usize = 2;
+/// Empty cells kept in front of and above the model.
+pub const MARGIN_FRONT_TOP: usize = 1;
+
+/// How model coordinates map onto the grid: card-frame point p lies at grid coordinate
+/// (p − origin) / cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placement {
+    pub origin: [f64; 3],
+    pub cell: f64,
+    /// Rotation about Z, radians, applied after the axis map.
+    pub rotate: f64,
+    pub up: UpAxis,
+}
+
+impl Placement {
+    /// Maps a model point (file frame) into the card frame, before scaling.
+    #[inline]
+    pub fn to_card(&self, p: [f32; 3]) -> [f64; 3] {
+        to_card(p, self.up, self.rotate)
+    }
+    /// Maps a model point (file frame) to grid coordinates (cells).
+    #[inline]
+    pub fn to_grid(&self, p: [f32; 3]) -> [f64; 3] {
+        let c = self.to_card(p);
+        [
+            (c[0] - self.origin[0]) / self.cell,
+            (c[1] - self.origin[1]) / self.cell,
+            (c[2] - self.origin[2]) / self.cell,
+        ]
+    }
+}
+
+/// glTF is Y-up with the front facing +Z: file (x, y, z) ↦ card (x, z, y). A Z-up file facing
+/// −Y (the common CAD convention) maps as (x, −y, z). Both keep orientation in the
+/// left-handed card frame. Then rotate about Z by `rot` (counter-clockwise seen from above).
+#[inline]
+fn to_card(p: [f32; 3], up: UpAxis, rot: f64) -> [f64; 3] {
+    let [x, y, z] = p.map(|v| v as f64);
+    let (cx, cy, cz) = match up {
+        UpAxis::Y => (x, z, y),
+        UpAxis::Z => (x, -y, z),
+    };
+    let (s, c) = rot.sin_cos();
+    [c * cx - s * cy, s * cx + c * cy, cz]
+}
+
+/// The marked cells of the grid: bit ((i · ny) + j) · nz + k.
+#[derive(Debug, Clone)]
+pub struct Voxels {
+    pub dims: GridDims,
+    pub placement: Placement,
+    bits: Vec<u64>,
+    /// Triangles that touched the grid (degenerate ones dropped).
+    pub triangles: usize,
+}
+
+impl Voxels {
+    /// An empty grid (for tests and synthetic scenes).
+    pub fn empty(dims: GridDims) -> Self {
+        let n = dims.nx * dims.ny * dims.nz;
+        Voxels {
+            dims,
+            placement: Placement { origin: [0.0; 3], cell: 1.0, rotate: 0.0, up: UpAxis::Y },
+            bits: vec![0; n.div_ceil(64)],
+            triangles: 0,
+        }
+    }
+    #[inline]
+    fn bit(&self, i: usize, j: usize, k: usize) -> usize {
+        (i * self.dims.ny + j) * self.dims.nz + k
+    }
+    #[inline]
+    pub fn get(&self, i: usize, j: usize, k: usize) -> bool {
+        let b = self.bit(i, j, k);
+        self.bits[b >> 6] >> (b & 63) & 1 == 1
+    }
+    #[inline]
+    pub fn set(&mut self, i: usize, j: usize, k: usize) {
+        let b = self.bit(i, j, k);
+        self.bits[b >> 6] |= 1 << (b & 63);
+    }
+    /// Marks the cells k in [k0, k1] of column (i, j).
+    #[inline]
+    fn set_run(&mut self, i: usize, j: usize, k0: usize, k1: usize) {
+        for k in k0..=k1 {
+            self.set(i, j, k);
+        }
+    }
+    /// Number of marked cells.
+    pub fn count(&self) -> usize {
+        self.bits.iter().map(|w| w.count_ones() as usize).sum()
+    }
+    /// Calls `f(i, j, k)` for every marked cell, in index order.
+    pub fn for_each(&self, mut f: impl FnMut(usize, usize, usize)) {
+        let (ny, nz) = (self.dims.ny, self.dims.nz);
+        for (w, &word) in self.bits.iter().enumerate() {
+            let mut bits = word;
+            while bits != 0 {
+                let b = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let k = b % nz;
+                let j = (b / nz) % ny;
+                let i = b / (nz * ny);
+                f(i, j, k);
+            }
+        }
+    }
+}
+
+/// Places the model on the card and voxelizes it.
+pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
+    let rot = opts.rotate_deg.to_radians();
+    // Bounds of the non-degenerate triangles in the card frame.
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    let mut tris: Vec<[[f64; 3]; 3]> = Vec::with_capacity(mesh.triangles.len());
+    for t in &mesh.triangles {
+        let p = t.map(|v| to_card(v, opts.up_axis, rot));
+        if p.iter().flatten().any(|c| !c.is_finite()) {
+            return Err(Error::input("the model has a vertex position that is not a finite number"));
+        }
+        tris.push(p);
+        for v in &p {
+            for a in 0..3 {
+                lo[a] = lo[a].min(v[a]);
+                hi[a] = hi[a].max(v[a]);
+            }
+        }
+    }
+    if tris.is_empty() {
+        return Err(Error::input("the model has no triangles: export it with its meshes"));
+    }
+    let extent = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+    if !(extent.is_finite() && extent > 0.0) {
+        return Err(Error::input(if extent.is_finite() {
+            "the model is a single point: every vertex is at the same place".to_string()
+        } else {
+            "the model's coordinates are too large to place (its extent overflows)".to_string()
+        }));
+    }
+    // Degenerate triangles (no area at the model's scale) are dropped.
+    let eps = extent * extent * 1e-14;
+    tris.retain(|t| {
+        let u = sub(t[1], t[0]);
+        let v = sub(t[2], t[0]);
+        let c = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+        c[0] * c[0] + c[1] * c[1] + c[2] * c[2] > eps * eps
+    });
+    if tris.is_empty() {
+        return Err(Error::input(
+            "every triangle of the model is degenerate (zero area): there is no surface to fold",
+        ));
+    }
+    // Ground and backdrop planes, then what remains above and in front of them.
+    let ground = lo[2] + opts.ground * (hi[2] - lo[2]);
+    let backdrop = lo[1] + opts.backdrop * (hi[1] - lo[1]);
+    let ext = [hi[0] - lo[0], hi[1] - backdrop, hi[2] - ground];
+    let size = ext[0].max(ext[1]).max(ext[2]);
+    let n = opts.resolution as f64;
+    let cell = size / n;
+    if !(cell.is_finite() && cell > 0.0) {
+        return Err(Error::input("the model has no extent to place on the card"));
+    }
+    let cells = |e: f64| (e / cell).floor() as usize + 1;
+    let dims = GridDims {
+        nx: cells(ext[0]) + 2 * MARGIN_X,
+        ny: cells(ext[1]) + MARGIN_FRONT_TOP,
+        nz: cells(ext[2]) + MARGIN_FRONT_TOP,
+    };
+    let total = dims.nx as u64 * dims.ny as u64 * dims.nz as u64;
+    if total > opts.limits.max_grid_cells {
+        return Err(Error::limit(format!(
+            "the voxel grid would have {total} cells ({} × {} × {}), above the limit of {}: lower the resolution, or raise limits.maxGridCells",
+            dims.nx, dims.ny, dims.nz, opts.limits.max_grid_cells
+        )));
+    }
+    let placement = Placement {
+        origin: [lo[0] - MARGIN_X as f64 * cell, backdrop, ground],
+        cell,
+        rotate: rot,
+        up: opts.up_axis,
+    };
+    let mut vox = Voxels::empty(dims);
+    vox.placement = placement;
+    let o = placement.origin;
+    let mut used = 0;
+    for t in &tris {
+        let g = t.map(|p| [(p[0] - o[0]) / cell, (p[1] - o[1]) / cell, (p[2] - o[2]) / cell]);
+        if mark_triangle(&mut vox, &g) {
+            used += 1;
+        }
+    }
+    vox.triangles = used;
+    Ok(vox)
+}
+
+#[inline]
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// Clips a convex polygon to lo ≤ p[axis] ≤ hi (closed), Sutherland–Hodgman.
+fn clip(poly: &[[f64; 3]], axis: usize, lo: f64, hi: f64, out: &mut Vec<[f64; 3]>) {
+    let mut tmp: Vec<[f64; 3]> = Vec::with_capacity(poly.len() + 2);
+    clip_half(poly, axis, lo, 1.0, &mut tmp);
+    out.clear();
+    clip_half(&tmp, axis, hi, -1.0, out);
+}
+
+/// Keeps the part of `poly` with sign·(p[axis] − at) ≥ 0.
+fn clip_half(poly: &[[f64; 3]], axis: usize, at: f64, sign: f64, out: &mut Vec<[f64; 3]>) {
+    out.clear();
+    let n = poly.len();
+    if n == 0 {
+        return;
+    }
+    for idx in 0..n {
+        let a = poly[idx];
+        let b = poly[(idx + 1) % n];
+        let da = sign * (a[axis] - at);
+        let db = sign * (b[axis] - at);
+        if da >= 0.0 {
+            out.push(a);
+        }
+        if (da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0) {
+            let t = da / (da - db);
+            let mut p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])];
+            p[axis] = at;
+            out.push(p);
+        }
+    }
+}
+
+/// Range of cells [lo, hi] whose closed extent [c, c+1] meets [a, b], clamped to [0, n).
+#[inline]
+fn cell_range(a: f64, b: f64, n: usize) -> Option<(usize, usize)> {
+    let lo = (a.ceil() - 1.0).max(0.0);
+    let hi = b.floor().min(n as f64 - 1.0);
+    if hi < lo {
+        None
+    } else {
+        Some((lo as usize, hi as usize))
+    }
+}
+
+fn bounds(poly: &[[f64; 3]], axis: usize) -> (f64, f64) {
+    poly.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p[axis]), h.max(p[axis])))
+}
+
+/// Marks every cell the triangle touches; exact for closed cells: the triangle's part inside
+/// a column is convex and connected, so it meets exactly the cells its z-range spans.
+fn mark_triangle(vox: &mut Voxels, t: &[[f64; 3]; 3]) -> bool {
+    let d = vox.dims;
+    let (x0, x1) = bounds(t, 0);
+    let Some((i0, i1)) = cell_range(x0, x1, d.nx) else { return false };
+    let mut any = false;
+    let mut slab = Vec::with_capacity(8);
+    let mut col = Vec::with_capacity(10);
+    for i in i0..=i1 {
+        clip(t, 0, i as f64, i as f64 + 1.0, &mut slab);
+        if slab.is_empty() {
+            continue;
+        }
+        let (y0, y1) = bounds(&slab, 1);
+        let Some((j0, j1)) = cell_range(y0, y1, d.ny) else { continue };
+        for j in j0..=j1 {
+            clip(&slab, 1, j as f64, j as f64 + 1.0, &mut col);
+            if col.is_empty() {
+                continue;
+            }
+            let (z0, z1) = bounds(&col, 2);
+            if let Some((k0, k1)) = cell_range(z0, z1, d.nz) {
+                vox.set_run(i, j, k0, k1);
+                any = true;
+            }
+        }
+    }
+    any
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sample;
+
+    fn opts(n: u32) -> Options {
+        Options { resolution: n, ..Options::default() }
+    }
+
+    #[test]
+    fn unit_cube_fills_its_cells_and_keeps_the_margin() {
+        // A 1 m cube at N = 16: 16 model cells per axis plus the margins.
+        let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 1.0, 1.0])]);
+        let v = voxelize(&mesh, &opts(16)).unwrap();
+        assert_eq!(v.dims, GridDims { nx: 17 + 4, ny: 18, nz: 18 });
+        // The surface is marked, the inside is not (only faces are triangles).
+        assert!(v.get(MARGIN_X, 0, 0));
+        assert!(v.get(MARGIN_X + 8, 16, 8)); // front face (y = 16 touches cells 15 and 16)
+        assert!(!v.get(MARGIN_X + 8, 8, 8));
+        // Margins stay empty.
+        for j in 0..v.dims.ny {
+            for k in 0..v.dims.nz {
+                assert!(!v.get(0, j, k) && !v.get(v.dims.nx - 1, j, k));
+            }
+        }
+        for i in 0..v.dims.nx {
+            for j in 0..v.dims.ny {
+                assert!(!v.get(i, j, v.dims.nz - 1));
+            }
+            for k in 0..v.dims.nz {
+                assert!(!v.get(i, v.dims.ny - 1, k));
+            }
+        }
+    }
+
+    #[test]
+    fn a_diagonal_triangle_marks_exactly_the_cells_it_touches() {
+        // Compare against brute-force sampling on a tilted triangle: every sampled cell must
+        // be marked, and every marked cell must be within one cell of the triangle.
+        let d = GridDims { nx: 12, ny: 12, nz: 12 };
+        let mut v = Voxels::empty(d);
+        let t = [[1.3, 2.2, 1.1], [9.7, 3.9, 6.4], [4.4, 10.1, 9.8]];
+        assert!(mark_triangle(&mut v, &t));
+        let steps = 400;
+        for a in 0..=steps {
+            for b in 0..=(steps - a) {
+                let (u, w) = (a as f64 / steps as f64, b as f64 / steps as f64);
+                let p: Vec<f64> = (0..3).map(|c| t[0][c] + u * (t[1][c] - t[0][c]) + w * (t[2][c] - t[0][c])).collect();
+                let (i, j, k) = (p[0].floor() as usize, p[1].floor() as usize, p[2].floor() as usize);
+                assert!(v.get(i, j, k), "sampled point in unmarked cell {i} {j} {k}");
+            }
+        }
+        // Marked cells far from the plane would be a bug: check the plane distance of centres.
+        let n = {
+            let u = sub(t[1], t[0]);
+            let w = sub(t[2], t[0]);
+            let c = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+            let l = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+            c.map(|x| x / l)
+        };
+        v.for_each(|i, j, k| {
+            let c = [i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5];
+            let dist = (0..3).map(|a| (c[a] - t[0][a]) * n[a]).sum::<f64>().abs();
+            assert!(dist <= 0.5 * 3f64.sqrt() + 1e-9, "cell {i} {j} {k} is {dist} from the plane");
+        });
+    }
+
+    #[test]
+    fn ground_and_backdrop_clip_the_model() {
+        let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 1.0, 1.0])]);
+        let o = Options { ground: 0.5, backdrop: 0.5, ..opts(16) };
+        let v = voxelize(&mesh, &o).unwrap();
+        assert_eq!((v.dims.ny, v.dims.nz), (10, 10)); // 8 cells + 1 touching + margin
+        assert!(v.get(MARGIN_X + 4, 8, 0)); // the front face, cut at the ground
+    }
+
+    #[test]
+    fn rotation_and_up_axis() {
+        let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [2.0, 1.0, 1.0])]);
+        let v = voxelize(&mesh, &Options { rotate_deg: 90.0, ..opts(16) }).unwrap();
+        // Rotated a quarter turn the long side runs along Y.
+        assert!(v.dims.ny > v.dims.nx - 2 * MARGIN_X);
+        let z = voxelize(&mesh, &Options { up_axis: UpAxis::Z, ..opts(16) }).unwrap();
+        // Z up: the file's z (1 m) is the height; y becomes depth.
+        assert_eq!(z.dims.nz, 9 + 1);
+    }
+
+    #[test]
+    fn bad_geometry_gets_clear_errors() {
+        let mut m = Mesh::default();
+        m.triangles.push([[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]);
+        let e = voxelize(&m, &opts(16)).unwrap_err();
+        assert!(e.message.contains("degenerate"), "{e}");
+        let m = Mesh { triangles: vec![[[f32::NAN, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]] };
+        assert!(voxelize(&m, &opts(16)).unwrap_err().message.contains("finite"));
+        let m = Mesh { triangles: vec![[[-1e30, 0.0, 0.0], [1e30, 0.0, 0.0], [0.0, 1e30, 1e30]]] };
+        // Huge but finite coordinates still place.
+        assert!(voxelize(&m, &opts(16)).is_ok());
+        assert!(voxelize(&Mesh::default(), &opts(16)).is_err());
+    }
+
+    #[test]
+    fn grid_limit_is_checked_before_allocating() {
+        let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 1.0, 1.0])]);
+        let mut o = opts(64);
+        o.limits.max_grid_cells = 1000;
+        let e = voxelize(&mesh, &o).unwrap_err();
+        assert_eq!(e.kind, crate::ErrorKind::Limit);
+        assert!(e.message.contains("maxGridCells"));
+    }
+}
