@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Runs every test: native `cargo test`, wasm-bindgen tests in headless Chromium, and the
+# end-to-end page tests. Installs what is missing first (scripts/setup.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+[ -d ../shared/models ] || { echo "test: ../shared/models is missing: the tests read the shared models from ../shared beside this checkout" >&2; exit 1; }
+
+T0=$(date +%s)
+SUMMARY=()
+phase() {
+  local name="$1"; shift
+  local t=$(date +%s)
+  echo "==> test: $name"
+  if ! "$@"; then
+    echo "test FAILED in phase: $name" >&2
+    exit 1
+  fi
+  SUMMARY+=("$name: $(( $(date +%s) - t ))s")
+}
+
+phase "setup" bash scripts/setup.sh
+phase "native tests (cargo test)" cargo test --workspace --locked
+phase "wasm tests in headless Chromium (wasm-bindgen-test)" \
+  env CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_TIMEOUT=300 \
+  cargo test -p popup --locked --target wasm32-unknown-unknown --test web --test render
+phase "build the page (wasm-pack, release)" bash scripts/build-web.sh
+phase "end-to-end page tests (Playwright, headless Chromium)" bash -c 'cd tests && npm test'
+
+echo "==> test: all passed in $(( $(date +%s) - T0 ))s"
+printf '    %s\n' "${SUMMARY[@]}"
