@@ -11,7 +11,7 @@
 //!   cost is the mean error per face of the path (a measured choice, DESIGN §3.4). Levels only
 //!   drop going forward, which is exactly the overhang rule of Fig. 8 (c, d).
 
-use crate::card::{back_level, front_level, orientation, q_min, Depths, Orientation, UNSET};
+use crate::card::{back_level, front_level, orientation, q_min, row_edge, Depths, EdgeKind, Orientation, UNSET};
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, VecDeque};
 
@@ -37,6 +37,8 @@ struct Entry {
     m: i32,
     ver: u32,
     q: i32,
+    /// For a path whose cost is only a lower bound (see [`Grower::shrink_run`]): 1.
+    lazy: u8,
 }
 
 const PATH: u8 = 0;
@@ -48,6 +50,9 @@ struct Grower<'a> {
     heap: BinaryHeap<Reverse<Entry>>,
     face_ver: Vec<u32>,
     run_ver: Vec<u32>,
+    /// Per run (keyed by its first row): the total error of its best path, or a lower bound
+    /// of it; `NONE` when the run has no path.
+    run_sum: Vec<u32>,
     stats: GrowStats,
     dp: PathDp,
 }
@@ -62,6 +67,7 @@ pub fn realize(s0: &Depths) -> (Depths, GrowStats) {
         heap: BinaryHeap::new(),
         face_ver: vec![0; n],
         run_ver: vec![0; n],
+        run_sum: vec![NONE; n],
         stats: GrowStats::default(),
         dp: PathDp::default(),
     };
@@ -171,7 +177,7 @@ impl Grower<'_> {
         if let Some((e, q)) = self.best_face(i, m) {
             let cost = (e as f64).to_bits();
             let ver = self.face_ver[k];
-            self.heap.push(Reverse(Entry { cost, kind: FACE, i: i as u32, m, ver, q }));
+            self.heap.push(Reverse(Entry { cost, kind: FACE, i: i as u32, m, ver, q, lazy: 0 }));
         }
     }
 
@@ -179,10 +185,45 @@ impl Grower<'_> {
     fn push_run(&mut self, i: usize, a: i32, b: i32) {
         let k = self.key(i, a);
         self.run_ver[k] += 1;
-        let ver = self.run_ver[k];
-        if let Some(sum) = self.solve_run(i, a, b) {
+        let sum = self.solve_run(i, a, b);
+        self.queue_run(i, a, b, sum.unwrap_or(NONE), false);
+    }
+
+    /// Queues run a..=b of column i at mean cost `sum / len` (exact, or a lower bound).
+    fn queue_run(&mut self, i: usize, a: i32, b: i32, sum: u32, lazy: bool) {
+        let k = self.key(i, a);
+        self.run_sum[k] = sum;
+        if sum != NONE {
             let cost = (sum as f64 / (b - a + 1) as f64).to_bits();
-            self.heap.push(Reverse(Entry { cost, kind: PATH, i: i as u32, m: a, ver, q: b }));
+            let ver = self.run_ver[k];
+            self.heap.push(Reverse(Entry { cost, kind: PATH, i: i as u32, m: a, ver, q: b, lazy: lazy as u8 }));
+        }
+    }
+
+    /// A face just committed at row `m`, one end of run a..=b of column i, shrinks the run.
+    ///
+    /// When the face continues the plane of the run's old end face (a flat join), any path
+    /// of the shorter run extends by that face to a path of the old run with the same
+    /// patches, so C_old ≤ e + C_new: the old total minus the face's error is a lower bound
+    /// of the new total. The run is then queued at that bound and solved only if it reaches
+    /// the top of the queue — the order of commits is exactly that of solving at once.
+    fn shrink_run(&mut self, i: usize, a: i32, b: i32, m: i32, q: i32) {
+        let ka = self.key(i, a);
+        let old = self.run_sum[ka];
+        self.run_ver[ka] += 1;
+        let (na, nb, end) = if m == a { (a + 1, b, a - 1) } else { (a, b - 1, b + 1) };
+        let flat = if m == a {
+            row_edge(self.s.get(i, end), q) == EdgeKind::Flat
+        } else {
+            row_edge(q, self.s.get(i, end)) == EdgeKind::Flat
+        };
+        if old == NONE || !flat {
+            self.push_run(i, na, nb);
+        } else {
+            let k = self.key(i, na);
+            self.run_ver[k] += 1;
+            let lb = old.saturating_sub(self.err(i, m, q));
+            self.queue_run(i, na, nb, lb, true);
         }
     }
 
@@ -221,11 +262,13 @@ impl Grower<'_> {
                 while b + 1 < d.m_end() && !self.visited(i, b + 1) {
                     b += 1;
                 }
-                if a < e.m {
+                if a < e.m && e.m < b {
+                    let ka = self.key(i, a);
+                    self.run_ver[ka] += 1;
                     self.push_run(i, a, e.m - 1);
-                }
-                if e.m < b {
                     self.push_run(i, e.m + 1, b);
+                } else if a < b {
+                    self.shrink_run(i, a, b, e.m, e.q);
                 }
             } else {
                 let (a, b) = (e.m, e.q);
@@ -233,7 +276,13 @@ impl Grower<'_> {
                 if self.run_ver[k] != e.ver || self.visited(i, a) {
                     continue;
                 }
-                if self.solve_run(i, a, b).is_none() {
+                let Some(sum) = self.solve_run(i, a, b) else {
+                    self.run_sum[k] = NONE;
+                    continue;
+                };
+                if e.lazy == 1 {
+                    // Only a bound so far: queue the exact cost (often this very one again).
+                    self.queue_run(i, a, b, sum, false);
                     continue;
                 }
                 let path = self.dp.path.clone();
@@ -307,6 +356,7 @@ struct PathDp {
 const MAX_RUNS: usize = 4;
 const STATES: usize = 2 * MAX_RUNS;
 const INF: u32 = u32::MAX;
+const NONE: u32 = u32::MAX;
 
 impl PathDp {
     fn solve(
@@ -342,10 +392,8 @@ impl PathDp {
             self.next.resize(n, INF);
             // Levels still able to reach Lb in the rows left.
             let rest = (r - t) as i32;
-            for l in lb..=la {
-                if l - lb > rest {
-                    break;
-                }
+            // Reachable levels: at most t drops so far, and at most `rest` still to come.
+            for l in (la - t as i32).max(lb)..=la.min(lb + rest) {
                 for o in 0..2 {
                     for c in 0..MAX_RUNS {
                         let from = st(l, o, c);
