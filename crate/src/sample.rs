@@ -100,6 +100,23 @@ pub fn half_torus(big: f32, small: f32, segments: usize) -> Mesh {
     m
 }
 
+/// A dense organic blob standing on the ground: a sphere with lobes and bumps, about
+/// `triangles` triangles (for benchmarks: smooth, curved, and nothing like a building).
+pub fn organic(triangles: usize) -> Mesh {
+    let nv = ((triangles as f64 / 4.0).sqrt().round() as usize).max(4);
+    let mut m = Mesh::default();
+    let (pi, tau) = (std::f32::consts::PI, std::f32::consts::TAU);
+    push_surface(&mut m, 2 * nv, nv, |u, v| {
+        let (th, ph) = (u * tau, v * pi);
+        let r = 0.5
+            + 0.12 * (3.0 * th).sin() * (2.0 * ph).sin()
+            + 0.05 * (7.0 * th + 1.0).cos() * (5.0 * ph).sin()
+            + 0.02 * (17.0 * th).sin() * (13.0 * ph).cos();
+        [r * ph.sin() * th.cos(), 0.6 + 0.6 * r * ph.cos(), r * ph.sin() * th.sin()]
+    });
+    m
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
