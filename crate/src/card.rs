@@ -182,6 +182,50 @@ impl Depths {
     }
 }
 
+/// Patch of every base face (index `i * rows + (m − m_min)`), numbered in that order: the
+/// maximal sets of faces joined by flat edges (DESIGN §2). Returns the ids and their count.
+pub fn patch_ids(s: &Depths) -> (Vec<u32>, usize) {
+    let d = s.dims;
+    let rows = d.rows();
+    let mut uf: Vec<u32> = (0..(d.nx * rows) as u32).collect();
+    fn find(uf: &mut [u32], mut x: usize) -> usize {
+        while uf[x] as usize != x {
+            let p = uf[x] as usize;
+            uf[x] = uf[p];
+            x = p;
+        }
+        x
+    }
+    let mut union = |a: usize, b: usize| {
+        let (ra, rb) = (find(&mut uf, a), find(&mut uf, b));
+        if ra != rb {
+            uf[ra.max(rb)] = ra.min(rb) as u32;
+        }
+    };
+    for i in 0..d.nx {
+        let col = s.column(i);
+        for t in 0..rows {
+            if t + 1 < rows && row_edge(col[t], col[t + 1]) == EdgeKind::Flat {
+                union(i * rows + t, i * rows + t + 1);
+            }
+            if i + 1 < d.nx && column_edge(col[t], s.column(i + 1)[t]) == EdgeKind::Flat {
+                union(i * rows + t, (i + 1) * rows + t);
+            }
+        }
+    }
+    let mut ids = vec![u32::MAX; uf.len()];
+    let mut count = 0;
+    for k in 0..uf.len() {
+        let r = find(&mut uf, k);
+        if ids[r] == u32::MAX {
+            ids[r] = count;
+            count += 1;
+        }
+        ids[k] = ids[r];
+    }
+    (ids, count as usize)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

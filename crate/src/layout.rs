@@ -1,7 +1,7 @@
 //! The planar layout (DESIGN §3.6): one face per base face with its refined corners, patch
 //! polygons, cut lines, mountain and valley folds, and the frame that places it on the sheet.
 
-use crate::card::{column_edge, lift, plane, row_edge, Depths, EdgeKind, FoldKind, GridDims, Orientation};
+use crate::card::{lift, patch_ids, plane, row_edge, Depths, EdgeKind, FoldKind, GridDims, Orientation};
 use crate::refine;
 use serde::Serialize;
 
@@ -135,30 +135,17 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
         }
     }
     // Patches: faces joined by flat edges.
-    let mut uf = UnionFind::new(faces.len());
-    let fi = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
-    for i in 0..d.nx {
-        for m in s.rows() {
-            if m + 1 < d.m_end() && row_edge(s.get(i, m), s.get(i, m + 1)) == EdgeKind::Flat {
-                uf.union(fi(i, m), fi(i, m + 1));
-            }
-            if i + 1 < d.nx && column_edge(s.get(i, m), s.get(i + 1, m)) == EdgeKind::Flat {
-                uf.union(fi(i, m), fi(i + 1, m));
-            }
-        }
-    }
-    let mut id = vec![u32::MAX; faces.len()];
-    let mut patches: Vec<Patch> = Vec::new();
-    for k in 0..faces.len() {
-        let r = uf.find(k);
-        if id[r] == u32::MAX {
-            id[r] = patches.len() as u32;
+    let (ids, count) = patch_ids(s);
+    let mut patches: Vec<Patch> = Vec::with_capacity(count);
+    for (k, &id) in ids.iter().enumerate() {
+        if id as usize == patches.len() {
             let (orientation, plane) = plane(faces[k].row, faces[k].q);
             patches.push(Patch { orientation, plane, faces: Vec::new(), outline: Vec::new() });
         }
-        faces[k].patch = id[r];
-        patches[id[r] as usize].faces.push(k as u32);
+        faces[k].patch = id;
+        patches[id as usize].faces.push(k as u32);
     }
+    let fi = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
     for p in &mut patches {
         p.outline = outline(&faces, &p.faces, d, v);
     }
@@ -313,29 +300,6 @@ fn chain_cuts(g: &refine::CutGraph, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
         }
     }
     lines
-}
-
-struct UnionFind(Vec<u32>);
-
-impl UnionFind {
-    fn new(n: usize) -> Self {
-        UnionFind((0..n as u32).collect())
-    }
-    fn find(&mut self, mut x: usize) -> usize {
-        while self.0[x] as usize != x {
-            let p = self.0[x] as usize;
-            self.0[x] = self.0[p];
-            x = p;
-        }
-        x
-    }
-    fn union(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            let (lo, hi) = (ra.min(rb), ra.max(rb));
-            self.0[hi] = lo as u32;
-        }
-    }
 }
 
 #[cfg(test)]
