@@ -177,13 +177,18 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
     }
     // Fit the layout rectangle into the sheet inside the margin, centred.
     let (w, h) = (d.nx as f64, rows as f64);
-    let mm_per_cell = ((sheet_mm[0] - 2.0 * margin_mm) / w).min((sheet_mm[1] - 2.0 * margin_mm) / h);
+    let mm_per_cell = mm_per_cell(d, sheet_mm, margin_mm);
     let origin_mm = [
         (sheet_mm[0] - w * mm_per_cell) / 2.0,
         (sheet_mm[1] - h * mm_per_cell) / 2.0 - d.m_min() as f64 * mm_per_cell,
     ];
     let sheet = SheetFrame { width_mm: sheet_mm[0], height_mm: sheet_mm[1], mm_per_cell, origin_mm };
     Layout { dims: d, faces, patches, ground, backdrop, cuts, mountains, valleys, sheet }
+}
+
+/// The scale that fits a layout of these dimensions into the sheet inside the margin.
+pub fn mm_per_cell(d: GridDims, sheet_mm: [f64; 2], margin_mm: f64) -> f64 {
+    ((sheet_mm[0] - 2.0 * margin_mm) / d.nx as f64).min((sheet_mm[1] - 2.0 * margin_mm) / d.rows() as f64)
 }
 
 /// Boundary loops of a patch, outer first, as refined positions with straight runs merged.

@@ -94,6 +94,8 @@ pub struct Options {
     pub sheet_height_mm: f64,
     /// Empty border kept around the card on the sheet, mm.
     pub margin_mm: f64,
+    /// Patches narrower than this on the sheet (mm) are merged into their neighbours.
+    pub min_feature_mm: f64,
     pub limits: Limits,
 }
 
@@ -109,6 +111,7 @@ impl Default for Options {
             sheet_width_mm: 210.0,
             sheet_height_mm: 297.0,
             margin_mm: 10.0,
+            min_feature_mm: 1.0,
             limits: Limits::default(),
         }
     }
@@ -153,6 +156,10 @@ impl Options {
             return Err(Error::options(format!(
                 "margin {m} mm leaves no room on the sheet: use 0 mm or more, under half the sheet's shorter side"
             )));
+        }
+        let f = self.min_feature_mm;
+        if !(f.is_finite() && (0.0..=50.0).contains(&f)) {
+            return Err(Error::options(format!("minimum feature width {f} mm is out of range: use 0 to 50 mm")));
         }
         Ok(())
     }

@@ -32,6 +32,8 @@ pub struct Card {
     pub timings: Vec<Timing>,
     /// Input triangles used (after dropping degenerate ones).
     pub triangles: usize,
+    /// Patches narrower than the minimum feature width that were merged away.
+    pub slivers_merged: usize,
     /// The placed input model as a triangle soup in the card frame at 90°, mm on the sheet
     /// (flattened xyz), for drawing a translucent ghost over the card.
     pub ghost: Vec<f32>,
@@ -80,10 +82,14 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
     let (s, _) = realize::realize(&s0);
     clock.lap("realize");
     progress("refine", 0.7);
+    let sheet = [options.sheet_width_mm, options.sheet_height_mm];
+    let mpc = layout::mm_per_cell(s.dims, sheet, options.margin_mm);
+    let min_cells = (options.min_feature_mm / mpc).ceil().max(0.0) as usize;
+    let (s, slivers_merged) = refine::merge_slivers(&s0, s, min_cells);
     let v = refine::refine(&s, options.smoothing);
     clock.lap("refine");
     progress("layout", 0.75);
-    let layout = layout::build(&s, &v, [options.sheet_width_mm, options.sheet_height_mm], options.margin_mm);
+    let layout = layout::build(&s, &v, sheet, options.margin_mm);
     clock.lap("layout");
     progress("verify", 0.85);
     let report = verify::verify(&layout);
@@ -114,6 +120,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
         report,
         timings: std::mem::take(&mut clock.laps),
         triangles: vox.triangles,
+        slivers_merged,
         ghost,
     })
 }

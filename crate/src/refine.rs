@@ -5,7 +5,7 @@
 //! (`card::lift`), which moves a point of a horizontal patch by (Δx, Δs, 0) and of a vertical
 //! one by (Δx, 0, −Δs), as the paper describes.
 
-use crate::card::{column_edge, row_edge, Depths, EdgeKind};
+use crate::card::{column_edge, patch_ids, plane, q_min, row_edge, Depths, EdgeKind, Orientation};
 use crate::layout::Vertices;
 
 /// Half-width of a safe zone, in cells: under half a cell, so faces stay simple and disjoint.
@@ -82,6 +82,112 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
     v
 }
 
+/// Removes slivers: patches narrower than `min_cells` cells across X or along s (too thin
+/// to cut and fold). Each sliver's faces are asked, in a copy of S0, to continue the widest
+/// neighbouring plane, and S is grown again from that copy — so the result keeps every
+/// guarantee of region growing (Prop. 2) while the slivers are merged into their neighbours.
+/// Returns the new S and how many slivers were merged; a few rounds at most.
+pub fn merge_slivers(s0: &Depths, s: Depths, min_cells: usize) -> (Depths, usize) {
+    if min_cells <= 1 {
+        return (s, 0);
+    }
+    let mut target = s0.clone();
+    let mut s = s;
+    let mut merged = 0;
+    for _round in 0..4 {
+        let slivers = slivers(&s, min_cells);
+        if slivers.is_empty() {
+            break;
+        }
+        let mut changed = false;
+        for faces in &slivers {
+            if let Some(q_of) = widest_neighbour(&s, faces) {
+                for &(i, m) in faces {
+                    let q = q_of(i, m);
+                    if target.get(i, m) != q {
+                        target.set(i, m, q);
+                        changed = true;
+                    }
+                }
+                merged += 1;
+            }
+        }
+        if !changed {
+            break;
+        }
+        s = crate::realize::realize(&target).0;
+    }
+    (s, merged)
+}
+
+/// The faces of every patch (other than ground and backdrop) whose longest run of faces in a
+/// row, or in a column, is shorter than `min_cells`.
+fn slivers(s: &Depths, min_cells: usize) -> Vec<Vec<(usize, i32)>> {
+    let d = s.dims;
+    let rows = d.rows();
+    let (ids, count) = patch_ids(s);
+    let at = |i: usize, t: usize| ids[i * rows + t] as usize;
+    let mut run_x = vec![0usize; count];
+    let mut run_s = vec![0usize; count];
+    for t in 0..rows {
+        let mut len = 0;
+        for i in 0..d.nx {
+            len = if i > 0 && at(i - 1, t) == at(i, t) { len + 1 } else { 1 };
+            let p = at(i, t);
+            run_x[p] = run_x[p].max(len);
+        }
+    }
+    for i in 0..d.nx {
+        let mut len = 0;
+        for t in 0..rows {
+            len = if t > 0 && at(i, t - 1) == at(i, t) { len + 1 } else { 1 };
+            let p = at(i, t);
+            run_s[p] = run_s[p].max(len);
+        }
+    }
+    let (ground, backdrop) = (at(0, rows - 1), at(0, 0));
+    let mut out: Vec<Vec<(usize, i32)>> = vec![Vec::new(); count];
+    for i in 0..d.nx {
+        for t in 0..rows {
+            let p = at(i, t);
+            if p != ground && p != backdrop && (run_x[p] < min_cells || run_s[p] < min_cells) {
+                out[p].push((i, t as i32 + d.m_min()));
+            }
+        }
+    }
+    out.into_iter().filter(|f| !f.is_empty()).collect()
+}
+
+/// How a sliver's faces continue the plane of the neighbour patch it borders most: the same
+/// depth across columns, the plane continued across rows.
+fn widest_neighbour(s: &Depths, faces: &[(usize, i32)]) -> Option<impl Fn(usize, i32) -> i32> {
+    use std::collections::HashMap;
+    let d = s.dims;
+    let inside: std::collections::HashSet<(usize, i32)> = faces.iter().copied().collect();
+    // Count shared edges per neighbouring plane (orientation and offset).
+    let mut votes: HashMap<(Orientation, i32), usize> = HashMap::new();
+    for &(i, m) in faces {
+        let mut vote = |ni: usize, nm: i32| {
+            if ni < d.nx && nm >= d.m_min() && nm < d.m_end() && !inside.contains(&(ni, nm)) {
+                *votes.entry(plane(nm, s.get(ni, nm))).or_default() += 1;
+            }
+        };
+        vote(i.wrapping_sub(1), m);
+        vote(i + 1, m);
+        vote(i, m - 1);
+        vote(i, m + 1);
+    }
+    let (&(o, c), _) = votes.iter().max_by_key(|(&k, &v)| (v, std::cmp::Reverse(k.1), k.0 == Orientation::Horizontal))?;
+    Some(move |_i: usize, m: i32| -> i32 {
+        let q = match o {
+            Orientation::Horizontal => 2 * c,
+            // Vertical plane y = c holds, in row m, the face with ⌊q/2⌋ = c − m − 1.
+            Orientation::Vertical => 2 * (c - m - 1) + 1,
+        };
+        q.clamp(q_min(m), d.q_max(m))
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -113,6 +219,28 @@ mod tests {
             moved += (p != h) as usize;
         }
         assert!(moved > 0, "the staircase's corners are smoothed");
+    }
+
+    #[test]
+    fn slivers_are_merged_and_the_card_stays_realizable() {
+        // A box with a one-column-wide pillar in front of it.
+        let mesh = crate::sample::boxes(&[
+            ([0.0, 0.0, 0.0], [1.0, 0.6, 0.4]),
+            ([0.48, 0.0, 0.4], [0.52, 0.5, 0.6]),
+        ]);
+        let opts = crate::Options { resolution: 32, ..Default::default() };
+        let vox = crate::voxelize::voxelize(&mesh, &opts).unwrap();
+        let s0 = crate::visible::visible(&vox);
+        let (s, _) = crate::realize::realize(&s0);
+        assert!(!slivers(&s, 3).is_empty(), "the pillar is a sliver at 3 cells");
+        let (t, merged) = merge_slivers(&s0, s.clone(), 3);
+        assert!(merged > 0);
+        assert!(slivers(&t, 3).len() < slivers(&s, 3).len());
+        let layout = crate::layout::build(&t, &Vertices::lattice(t.dims), [210.0, 297.0], 10.0);
+        let r = crate::verify::verify(&layout);
+        assert!(r.ok, "{:?}", r.problems);
+        // Nothing to do at one cell.
+        assert_eq!(merge_slivers(&s0, s.clone(), 1), (s, 0));
     }
 
     #[test]

@@ -1,0 +1,283 @@
+//! End-to-end tests of the generator: synthetic scenes with known answers, the shared models,
+//! and a property test. Every card goes through the verifier (the pipeline refuses a card the
+//! verifier rejects, and each test checks the report again).
+#![cfg(not(target_arch = "wasm32"))]
+
+use popup::card::{q_min, Depths};
+use popup::import::Mesh;
+use popup::pipeline::{generate, generate_mesh, Card, InputFile};
+use popup::{sample, verify, Options};
+
+fn opts(n: u32) -> Options {
+    Options { resolution: n, ..Options::default() }
+}
+
+fn card(mesh: &Mesh, o: &Options) -> Card {
+    let c = generate_mesh(mesh, o, &mut |_, _| {}).unwrap_or_else(|e| panic!("generation failed: {e}"));
+    let r = verify::verify(&c.layout);
+    assert!(r.ok, "verifier: {:?}", r.problems);
+    c
+}
+
+/// Rows of one column of S where S differs from S0.
+fn differing_rows(c: &Card, i: usize) -> Vec<i32> {
+    c.realized.rows().filter(|&m| c.realized.get(i, m) != c.visible.get(i, m)).collect()
+}
+
+fn is_flat(d: &Depths) -> bool {
+    (0..d.cols()).all(|i| d.rows().all(|m| d.get(i, m) == q_min(m)))
+}
+
+#[test]
+fn a_flat_model_gives_a_flat_card() {
+    // A thin plate lying on the ground: nothing stands up.
+    let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 0.0001, 1.0])]);
+    let c = card(&mesh, &opts(32));
+    assert!(is_flat(&c.realized));
+    assert_eq!(c.layout.patches.len(), 2, "ground and backdrop only");
+    assert!(c.layout.cuts.is_empty());
+    assert_eq!(c.layout.mountains.len(), 0);
+}
+
+#[test]
+fn a_box_against_the_backdrop_is_reproduced_exactly() {
+    let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 0.6, 0.5])]);
+    let c = card(&mesh, &opts(32));
+    assert_eq!(c.realized, c.visible, "S = S0");
+    assert_eq!(c.fidelity.exact_share, 1.0);
+    assert_eq!(c.layout.patches.len(), 4, "ground, backdrop, top, front");
+    assert_eq!(c.layout.mountains.len(), 1);
+    assert_eq!(c.layout.cuts.len(), 2, "one cut each side of the box");
+}
+
+#[test]
+fn a_box_away_from_the_backdrop_keeps_its_front_and_is_joined_to_the_backdrop() {
+    // The backdrop plane is at the model's rear: a thin post far back fixes it.
+    let mesh = sample::boxes(&[
+        ([0.0, 0.0, 0.0], [1.0, 0.3, 0.4]), // box, its back 0.6 m in front of the backdrop
+        ([0.0, 0.0, -0.6], [0.02, 0.02, -0.58]), // a small marker at the rear
+    ]);
+    let c = card(&mesh, &opts(32));
+    let mid = c.layout.dims.nx / 2;
+    // The front face of the box (at the ground) is reproduced in the middle column.
+    let front_rows: Vec<i32> =
+        c.visible.rows().filter(|&m| c.visible.get(mid, m) % 2 == 1 && m >= 0).collect();
+    assert!(!front_rows.is_empty());
+    for &m in &front_rows {
+        assert_eq!(c.realized.get(mid, m), c.visible.get(mid, m), "front face row {m}");
+    }
+    assert!(c.layout.patches.len() >= 4);
+}
+
+#[test]
+fn a_step_pyramid_keeps_its_steps() {
+    let mut list = Vec::new();
+    for s in 0..4 {
+        let h = 0.5 - 0.1 * s as f32;
+        list.push(([-h, 0.1 * s as f32, -h], [h, 0.1 * (s + 1) as f32, h]));
+    }
+    let mesh = sample::boxes(&list);
+    let c = card(&mesh, &opts(48));
+    // Four terraces, each a top and a front, plus ground and backdrop.
+    assert!(c.layout.patches.len() >= 10, "{} patches", c.layout.patches.len());
+    assert!(c.layout.mountains.len() >= 4);
+    assert!(c.fidelity.exact_share > 0.8, "{:?}", c.fidelity);
+}
+
+#[test]
+fn an_arch_with_an_overhang_is_realizable() {
+    // Two pillars and a lintel that overhangs them at the front.
+    let mesh = sample::boxes(&[
+        ([-0.5, 0.0, 0.0], [-0.3, 0.6, 0.3]),
+        ([0.3, 0.0, 0.0], [0.5, 0.6, 0.3]),
+        ([-0.6, 0.6, 0.0], [0.6, 0.8, 0.45]),
+    ]);
+    let c = card(&mesh, &opts(40));
+    assert!(c.layout.patches.len() >= 6);
+    // The lintel's top is kept in the middle of the span.
+    let mid = c.layout.dims.nx / 2;
+    let top = c.visible.rows().map(|m| c.visible.get(mid, m)).max().unwrap();
+    assert!(c.visible.rows().any(|m| c.realized.get(mid, m) == top));
+}
+
+#[test]
+fn a_floating_cube_is_pushed_to_the_corner() {
+    // Paper Fig. 14a: a cube in mid-air; a tiny marker fixes the ground and backdrop planes.
+    let mesh = sample::boxes(&[
+        ([0.0, 0.5, 0.0], [0.5, 1.0, 0.5]),
+        ([0.0, 0.0, -0.5], [0.01, 0.01, -0.49]),
+    ]);
+    let c = card(&mesh, &opts(32));
+    let mid = c.layout.dims.nx / 2;
+    assert!(!differing_rows(&c, mid).is_empty(), "the cube cannot float: S differs from S0");
+    assert!(!is_flat(&c.realized), "but it is not dropped: something stands up");
+}
+
+#[test]
+fn a_half_torus_has_its_hole_filled() {
+    // Paper Fig. 14b.
+    let mesh = sample::half_torus(0.5, 0.15, 48);
+    let c = card(&mesh, &opts(48));
+    let mid = c.layout.dims.nx / 2;
+    // Looking through the hole S0 sees the backdrop and ground; S fills it.
+    assert!(!differing_rows(&c, mid).is_empty());
+    assert!(c.layout.patches.len() >= 4);
+}
+
+#[test]
+fn the_sample_temple_makes_a_card() {
+    let c = card(&sample::temple(), &opts(64));
+    assert!(c.layout.patches.len() > 10);
+}
+
+fn shared(name: &str) -> InputFile {
+    let path = format!("{}/../../shared/models/{name}", env!("CARGO_MANIFEST_DIR"));
+    let bytes = std::fs::read(&path)
+        .unwrap_or_else(|e| panic!("cannot read {path}: {e} (tests expect ../shared beside the repository)"));
+    InputFile { name: name.into(), bytes }
+}
+
+const MODELS: [&str; 4] = ["building-garage.glb", "building-small-b.glb", "building-small-c.glb", "grass-trees-tall.glb"];
+
+#[test]
+fn every_shared_model_at_32_64_and_128() {
+    for name in MODELS {
+        for n in [32, 64, 128] {
+            let c = generate(&[shared(name)], &opts(n)).unwrap_or_else(|e| panic!("{name} at N = {n}: {e}"));
+            let r = verify::verify(&c.layout);
+            assert!(r.ok, "{name} at N = {n}: {:?}", r.problems);
+            assert!(c.layout.patches.len() > 2, "{name} at N = {n} came out flat");
+            eprintln!(
+                "{name:24} N = {n:3}: {:4} patches, mean deviation {:.3}, S = S0 on {:.1} %",
+                c.layout.patches.len(),
+                c.fidelity.mean_deviation,
+                c.fidelity.exact_share * 100.0
+            );
+        }
+    }
+}
+
+/// DESIGN §7: an independent prototype's figures at N = 64, a floor to beat.
+#[test]
+fn fidelity_beats_the_baseline_at_64() {
+    let baseline = [("building-garage.glb", 1.30, 0.53), ("building-small-b.glb", 0.82, 0.57), ("building-small-c.glb", 0.85, 0.55), ("grass-trees-tall.glb", 5.35, 0.65)];
+    for (name, dev, share) in baseline {
+        let c = generate(&[shared(name)], &opts(64)).unwrap();
+        assert!(verify::verify(&c.layout).ok);
+        let f = &c.fidelity;
+        assert!(
+            f.mean_deviation <= dev && f.exact_share >= share,
+            "{name}: mean deviation {:.3} (baseline {dev}), S = S0 on {:.3} (baseline {share})",
+            f.mean_deviation,
+            f.exact_share
+        );
+    }
+}
+
+mod property {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn scene() -> impl Strategy<Value = Vec<([f32; 3], [f32; 3])>> {
+        let b = (0.0f32..1.0, 0.0f32..1.0, 0.0f32..1.0, 0.02f32..0.6, 0.02f32..0.6, 0.02f32..0.6)
+            .prop_map(|(x, y, z, w, h, d)| ([x, y, z], [x + w, y + h, z + d]));
+        proptest::collection::vec(b, 1..6)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+        #[test]
+        fn random_scenes_and_placements_always_verify(
+            boxes in scene(),
+            n in 16u32..40,
+            rotate in -180.0f64..180.0,
+            ground in 0.0f64..0.6,
+            backdrop in 0.0f64..0.6,
+            smoothing in 0u32..30,
+        ) {
+            let o = Options { resolution: n, rotate_deg: rotate, ground, backdrop, smoothing, ..Options::default() };
+            let mesh = sample::boxes(&boxes);
+            match generate_mesh(&mesh, &o, &mut |_, _| {}) {
+                Ok(c) => {
+                    let r = verify::verify(&c.layout);
+                    prop_assert!(r.ok, "{:?}", r.problems);
+                }
+                // Clipping can leave nothing above the ground; that must be a clear input error.
+                Err(e) => prop_assert!(e.kind != popup::ErrorKind::Internal, "{}", e),
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+        /// Random voxel scenes straight into the stages after voxelization: arbitrary cell
+        /// soups, floating bits and overhangs included.
+        #[test]
+        fn random_voxel_grids_always_verify(
+            nx in 5usize..24, ny in 3usize..16, nz in 3usize..16,
+            cells in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.0f64..1.0), 0..120),
+            smoothing in 0u32..25,
+        ) {
+            use popup::card::GridDims;
+            use popup::voxelize::Voxels;
+            let dims = GridDims { nx, ny, nz };
+            let mut v = Voxels::empty(dims);
+            for (a, b, c) in cells {
+                // Keep the margins empty, as voxelization does.
+                let i = 2 + (a * (nx - 4) as f64) as usize;
+                let j = (b * (ny - 1) as f64) as usize;
+                let k = (c * (nz - 1) as f64) as usize;
+                if i < nx - 2 {
+                    v.set(i, j, k);
+                }
+            }
+            let s0 = popup::visible::visible(&v);
+            let (s, _) = popup::realize::realize(&s0);
+            let verts = popup::refine::refine(&s, smoothing);
+            let layout = popup::layout::build(&s, &verts, [210.0, 297.0], 10.0);
+            let r = verify::verify(&layout);
+            prop_assert!(r.ok, "{:?}", r.problems);
+        }
+    }
+}
+
+/// FNV-1a over the depths of S: a stable fingerprint of a card.
+fn fingerprint(s: &Depths) -> u64 {
+    let mut h: u64 = 0xcbf29ce484222325;
+    for i in 0..s.cols() {
+        for q in s.column(i) {
+            for b in q.to_le_bytes() {
+                h ^= b as u64;
+                h = h.wrapping_mul(0x100000001b3);
+            }
+        }
+    }
+    h
+}
+
+/// Optimisations must not change a result: the cards of the shared models are pinned. A
+/// deliberate change of the algorithm updates these numbers in the same commit, with the
+/// fidelity figures before and after in its message.
+#[test]
+fn shared_model_cards_are_unchanged() {
+    let pinned = [
+        ("building-garage.glb", 64, 0xe7905bf621ebfada_u64),
+        ("building-garage.glb", 128, 0xf6fc6faed7613053),
+        ("building-small-b.glb", 64, 0x253ec6ce921a09a8),
+        ("building-small-b.glb", 128, 0x456013025cd7c0bb),
+        ("building-small-c.glb", 64, 0x9d4ccb78f540dbda),
+        ("building-small-c.glb", 128, 0x10cfeb0a53e6264e),
+        ("grass-trees-tall.glb", 64, 0xe87cd925a412963f),
+        ("grass-trees-tall.glb", 128, 0x5724bfd44687c149),
+    ];
+    let mut changed = Vec::new();
+    for (name, n, want) in pinned {
+        let c = generate(&[shared(name)], &opts(n)).unwrap();
+        assert!(verify::verify(&c.layout).ok);
+        let got = fingerprint(&c.realized);
+        if got != want {
+            changed.push(format!("{name} N = {n}: {got:#018x}"));
+        }
+    }
+    assert!(changed.is_empty(), "cards changed: {changed:?}");
+}
