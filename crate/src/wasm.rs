@@ -1,0 +1,503 @@
+//! The JavaScript API (DESIGN §5): a thin layer over [`crate::pipeline`] for the page and its
+//! Web Worker. No algorithm lives here; this module only converts values at the boundary.
+//!
+//! - `generate(files, options?, onProgress?)` runs the pipeline on dropped files;
+//! - `generateSample(options?, onProgress?)` runs it on the procedural temple of
+//!   [`crate::sample::temple`] (the page's built-in sample);
+//! - `defaultOptions()` and `version()`.
+//!
+//! Every failure comes back as a JS `Error` carrying the Rust message and a `kind`
+//! (`input`, `unsupported`, `limit`, `options`, `internal`). Large arrays (the render mesh and
+//! the ghost) are typed arrays built with `js_sys`, ready to be transferred between threads.
+
+use crate::error::{Error, ErrorKind};
+use crate::export;
+use crate::fold::{folded_mesh, FoldedMesh};
+use crate::options::{Limits, Options, SvgStyle};
+use crate::pipeline::{self, Card, InputFile};
+use js_sys::{Array, Float32Array, Float64Array, Function, Object, Reflect, Uint32Array, Uint8Array};
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+#[wasm_bindgen(typescript_custom_section)]
+const TS_TYPES: &'static str = r#"
+/** One input file: a `.glb`, or a `.gltf` with the `.bin` files it names (matched by name). */
+export interface InputFile {
+  name: string;
+  bytes: Uint8Array | ArrayBuffer;
+}
+
+/** Safety limits, each checked before the work it guards. */
+export interface GenerateLimits {
+  maxInputBytes?: number;
+  maxTriangles?: number;
+  maxResolution?: number;
+  maxGridCells?: number;
+}
+
+/** Options of the generator (all optional; see `defaultOptions()`). */
+export interface GenerateOptions {
+  /** Cells along the model's largest extent, 16..512 (default 128). */
+  resolution?: number;
+  /** Rotation about the vertical axis, degrees, counter-clockwise seen from above. */
+  rotateDeg?: number;
+  /** Which axis of the file points up (glTF says "y"). */
+  upAxis?: "y" | "z";
+  /** Ground height as a fraction of the model's height, 0 <= ground < 1. */
+  ground?: number;
+  /** Backdrop depth as a fraction of the model's depth, 0 <= backdrop < 1. */
+  backdrop?: number;
+  /** Laplacian smoothing passes over the cut lines (0 keeps the grid's stairs). */
+  smoothing?: number;
+  /** Sheet width in mm (the direction of the central fold). */
+  sheetWidthMm?: number;
+  /** Sheet height in mm. */
+  sheetHeightMm?: number;
+  /** Empty border around the card on the sheet, mm. */
+  marginMm?: number;
+  limits?: GenerateLimits;
+}
+
+/** Called between stages with the stage about to run and the share of work done (0..1). */
+export type ProgressCallback = (stage: string, fraction: number) => void;
+
+/** The folded card at 90°, mm, for `Renderer.setCard`. Each layout face is two triangles. */
+export interface CardMesh {
+  /** Vertex positions at 90°, flattened xyz, mm. */
+  positions: Float32Array;
+  /** Per vertex: 0 horizontal face, 1 vertical face. */
+  orientation: Uint8Array;
+  /** Per vertex: patch index (into `CardResult.patches`). */
+  patch: Uint32Array;
+  /** Triangle list. */
+  indices: Uint32Array;
+  /** Cut and fold segments at 90°: flattened pairs of xyz, mm. */
+  lines: Float32Array;
+  /** Per segment: 0 cut, 1 mountain, 2 valley. */
+  lineKind: Uint8Array;
+  /** Bounding box at 90°, mm: min xyz then max xyz. */
+  bounds: Float32Array;
+}
+
+/** One patch of the layout, for the 2D view. */
+export interface PatchOutline {
+  index: number;
+  orientation: "horizontal" | "vertical";
+  /** "ground", "backdrop" or "popup" (a patch that stands up). */
+  role: "ground" | "backdrop" | "popup";
+  /** Boundary loops (outer first, then holes) on the sheet, flattened xy, mm. */
+  outline: Float64Array[];
+}
+
+export interface SheetInfo {
+  widthMm: number;
+  heightMm: number;
+  mmPerCell: number;
+  /** Where layout cell (0, 0) lands on the sheet, mm. */
+  originMm: [number, number];
+}
+
+export interface Fidelity {
+  /** E(S, S0) of Eq. 3, cells. */
+  error: number;
+  /** Mean deviation per base face, cells. */
+  meanDeviation: number;
+  /** Share of base faces where S equals S0 (0..1). */
+  exactShare: number;
+  [key: string]: unknown;
+}
+
+/** The verifier's report (DESIGN §4). */
+export interface VerifierReport {
+  ok: boolean;
+  problems: string[];
+  [key: string]: unknown;
+}
+
+export interface StageTiming {
+  stage: string;
+  ms: number;
+}
+
+export interface CardStats {
+  patches: number;
+  /** Fold segments (mountains + valleys, merged along each fold line). */
+  folds: number;
+  mountains: number;
+  valleys: number;
+  /** Cut polylines. */
+  cuts: number;
+  /** Input triangles used. */
+  triangles: number;
+  resolution: number;
+  /** Edge of one cell on the sheet, mm. */
+  cellSizeMm: number;
+  /** Edge of one cell in model units (metres for glTF). */
+  cellSize: number;
+  grid: { nx: number; ny: number; nz: number };
+  /** Triangles of the render mesh. */
+  meshTriangles: number;
+}
+
+/** A finished, verified card. */
+export interface CardResult {
+  /** The model's name without extension ("temple" for the sample). */
+  title: string;
+  svg: { print: string; cutter: string; simulator: string };
+  /** FOLD 1.2 JSON. */
+  fold: string;
+  mesh: CardMesh;
+  /** The placed model as a triangle soup at 90°, flattened xyz, mm. */
+  ghost: Float32Array;
+  patches: PatchOutline[];
+  sheet: SheetInfo;
+  fidelity: Fidelity;
+  report: VerifierReport;
+  timings: StageTiming[];
+  stats: CardStats;
+  /** The options the card was made with, defaults filled in. */
+  options: Required<Omit<GenerateOptions, "limits">> & { limits: Required<GenerateLimits> };
+}
+
+/** Errors thrown by `generate`: a JS `Error` with the Rust message and its kind. */
+export interface PopupError extends Error {
+  kind: "input" | "unsupported" | "limit" | "options" | "internal";
+}
+"#;
+
+// ---------------------------------------------------------------------------------------------
+// Errors and panics
+
+/// A JS `Error` with the message and a `kind` property.
+fn js_error(e: &Error) -> JsValue {
+    let err = js_sys::Error::new(&e.message);
+    let kind = match e.kind {
+        ErrorKind::Input => "input",
+        ErrorKind::Unsupported => "unsupported",
+        ErrorKind::Limit => "limit",
+        ErrorKind::Options => "options",
+        ErrorKind::Internal => "internal",
+    };
+    let _ = Reflect::set(&err, &"kind".into(), &kind.into());
+    err.into()
+}
+
+/// Installs (once) a panic hook that leaves the message where the caller can read it after
+/// the trap (`globalThis.__popupPanic`) and logs it: a panic is a bug, and the wasm instance
+/// is unusable after one, so the worker reports it and starts afresh.
+fn install_panic_hook() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        std::panic::set_hook(Box::new(|info| {
+            let msg = info.to_string();
+            let _ = Reflect::set(&js_sys::global(), &"__popupPanic".into(), &JsValue::from_str(&msg));
+            web_sys::console::error_1(&JsValue::from_str(&format!("popup panicked: {msg}")));
+        }));
+    });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inputs
+
+fn input_err(msg: impl Into<String>) -> JsValue {
+    js_error(&Error::input(msg))
+}
+
+fn options_err(msg: impl Into<String>) -> JsValue {
+    js_error(&Error::options(msg))
+}
+
+/// Reads `InputFile[]` (also accepts a single `InputFile`).
+fn read_files(files: &JsValue) -> Result<Vec<InputFile>, JsValue> {
+    let list: Vec<JsValue> = if Array::is_array(files) {
+        Array::from(files).iter().collect()
+    } else if files.is_object() {
+        vec![files.clone()]
+    } else {
+        return Err(input_err("no files given: pass an array of {name, bytes} objects"));
+    };
+    if list.is_empty() {
+        return Err(input_err("no files given: drop a .glb, or a .gltf with its .bin files"));
+    }
+    let mut out = Vec::with_capacity(list.len());
+    for (i, item) in list.iter().enumerate() {
+        if !item.is_object() {
+            return Err(input_err(format!("file {i} is not an object with name and bytes")));
+        }
+        let name = Reflect::get(item, &"name".into())
+            .ok()
+            .and_then(|v| v.as_string())
+            .ok_or_else(|| input_err(format!("file {i} has no name: give each file a string `name`")))?;
+        let bytes = Reflect::get(item, &"bytes".into()).unwrap_or(JsValue::UNDEFINED);
+        let bytes = if let Some(a) = bytes.dyn_ref::<Uint8Array>() {
+            a.to_vec()
+        } else if let Some(b) = bytes.dyn_ref::<js_sys::ArrayBuffer>() {
+            Uint8Array::new(b).to_vec()
+        } else {
+            return Err(input_err(format!(
+                "file '{name}' has no bytes: give `bytes` as a Uint8Array or an ArrayBuffer"
+            )));
+        };
+        out.push(InputFile { name, bytes });
+    }
+    Ok(out)
+}
+
+/// The names of a struct's fields as serialized (camelCase), from its default value.
+fn field_names<T: Serialize>(value: &T) -> Vec<String> {
+    match serde_json::to_value(value) {
+        Ok(serde_json::Value::Object(map)) => map.keys().cloned().collect(),
+        _ => Vec::new(),
+    }
+}
+
+fn check_known_keys(obj: &JsValue, known: &[String], prefix: &str) -> Result<(), JsValue> {
+    for key in Object::keys(obj.unchecked_ref::<Object>()).iter() {
+        let key = key.as_string().unwrap_or_default();
+        if !known.iter().any(|k| *k == key) {
+            return Err(options_err(format!(
+                "unknown option '{prefix}{key}': known options are {}",
+                known.iter().map(|k| format!("{prefix}{k}")).collect::<Vec<_>>().join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Reads `GenerateOptions`: unknown keys and values of the wrong type are errors that name the
+/// option; ranges are checked by [`Options::validate`].
+fn read_options(options: &JsValue) -> Result<Options, JsValue> {
+    if options.is_null() || options.is_undefined() {
+        return Ok(Options::default());
+    }
+    if !options.is_object() || Array::is_array(options) {
+        return Err(options_err("options must be an object such as {resolution: 128}"));
+    }
+    check_known_keys(options, &field_names(&Options::default()), "")?;
+    let limits = Reflect::get(options, &"limits".into()).unwrap_or(JsValue::UNDEFINED);
+    if !(limits.is_undefined() || limits.is_null()) {
+        if !limits.is_object() || Array::is_array(&limits) {
+            return Err(options_err("option 'limits' must be an object such as {maxResolution: 512}"));
+        }
+        check_known_keys(&limits, &field_names(&Limits::default()), "limits.")?;
+    }
+    // Each option alone first, so that a wrong type is reported with the option's name.
+    for key in Object::keys(options.unchecked_ref::<Object>()).iter() {
+        let value = Reflect::get(options, &key).unwrap_or(JsValue::UNDEFINED);
+        if value.is_undefined() {
+            continue;
+        }
+        let one = Object::new();
+        let _ = Reflect::set(&one, &key, &value);
+        if let Err(e) = serde_wasm_bindgen::from_value::<Options>(one.into()) {
+            let key = key.as_string().unwrap_or_default();
+            let shown = js_sys::JSON::stringify(&value)
+                .ok()
+                .and_then(|s| s.as_string())
+                .unwrap_or_else(|| format!("{value:?}"));
+            return Err(options_err(format!("option '{key}' has an invalid value {shown}: {e}")));
+        }
+    }
+    let opts: Options = serde_wasm_bindgen::from_value(options.clone())
+        .map_err(|e| options_err(format!("invalid options: {e}")))?;
+    opts.validate().map_err(|e| js_error(&e))?;
+    Ok(opts)
+}
+
+/// The model's name without directory and extension: the `.gltf` or `.glb` among the files.
+fn title_of(files: &[InputFile]) -> String {
+    let pick = files
+        .iter()
+        .find(|f| {
+            let n = f.name.to_ascii_lowercase();
+            n.ends_with(".gltf") || n.ends_with(".glb")
+        })
+        .or(files.first());
+    let name = pick.map(|f| f.name.as_str()).unwrap_or("card");
+    let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
+    let stem = match base.rfind('.') {
+        Some(i) if i > 0 => &base[..i],
+        _ => base,
+    };
+    if stem.is_empty() {
+        "card".to_string()
+    } else {
+        stem.to_string()
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Outputs
+
+fn set(obj: &Object, key: &str, value: impl Into<JsValue>) {
+    let _ = Reflect::set(obj, &JsValue::from_str(key), &value.into());
+}
+
+fn to_js<T: Serialize + ?Sized>(value: &T) -> JsValue {
+    let ser = serde_wasm_bindgen::Serializer::json_compatible();
+    value.serialize(&ser).unwrap_or(JsValue::NULL)
+}
+
+fn mesh_to_js(m: &FoldedMesh) -> Object {
+    let o = Object::new();
+    set(&o, "positions", Float32Array::from(&m.positions[..]));
+    set(&o, "orientation", Uint8Array::from(&m.orientation[..]));
+    set(&o, "patch", Uint32Array::from(&m.patch[..]));
+    set(&o, "indices", Uint32Array::from(&m.indices[..]));
+    set(&o, "lines", Float32Array::from(&m.lines[..]));
+    set(&o, "lineKind", Uint8Array::from(&m.line_kind[..]));
+    set(&o, "bounds", Float32Array::from(&m.bounds[..]));
+    o
+}
+
+fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, JsValue> {
+    let layout = &card.layout;
+    let mesh = folded_mesh(layout);
+    let out = Object::new();
+    set(&out, "title", title);
+
+    let svg = Object::new();
+    for style in SvgStyle::ALL {
+        set(&svg, style.name(), export::svg(layout, style, title));
+    }
+    set(&out, "svg", svg);
+    set(&out, "fold", export::fold(layout, title));
+
+    let mesh_triangles = mesh.indices.len() / 3;
+    set(&out, "mesh", mesh_to_js(&mesh));
+    set(&out, "ghost", Float32Array::from(&card.ghost[..]));
+
+    let sheet = &layout.sheet;
+    let patches = Array::new();
+    for (index, p) in layout.patches.iter().enumerate() {
+        let o = Object::new();
+        set(&o, "index", index as u32);
+        set(&o, "orientation", to_js(&p.orientation));
+        let role = if index as u32 == layout.ground {
+            "ground"
+        } else if index as u32 == layout.backdrop {
+            "backdrop"
+        } else {
+            "popup"
+        };
+        set(&o, "role", role);
+        let loops = Array::new();
+        for ring in &p.outline {
+            let mut flat = Vec::with_capacity(ring.len() * 2);
+            for &pt in ring {
+                flat.extend_from_slice(&sheet.to_mm(pt));
+            }
+            loops.push(&Float64Array::from(&flat[..]));
+        }
+        set(&o, "outline", loops);
+        patches.push(&o);
+    }
+    set(&out, "patches", patches);
+
+    let s = Object::new();
+    set(&s, "widthMm", sheet.width_mm);
+    set(&s, "heightMm", sheet.height_mm);
+    set(&s, "mmPerCell", sheet.mm_per_cell);
+    let origin = Array::new();
+    origin.push(&sheet.origin_mm[0].into());
+    origin.push(&sheet.origin_mm[1].into());
+    set(&s, "originMm", origin);
+    set(&out, "sheet", s);
+
+    set(&out, "fidelity", to_js(&card.fidelity));
+    set(&out, "report", to_js(&card.report));
+    set(&out, "timings", to_js(&card.timings));
+
+    let stats = Object::new();
+    set(&stats, "patches", layout.patches.len() as u32);
+    set(&stats, "folds", (layout.mountains.len() + layout.valleys.len()) as u32);
+    set(&stats, "mountains", layout.mountains.len() as u32);
+    set(&stats, "valleys", layout.valleys.len() as u32);
+    set(&stats, "cuts", layout.cuts.len() as u32);
+    set(&stats, "triangles", card.triangles as u32);
+    set(&stats, "resolution", options.resolution);
+    set(&stats, "cellSizeMm", sheet.mm_per_cell);
+    set(&stats, "cellSize", card.cell_size);
+    let grid = Object::new();
+    set(&grid, "nx", layout.dims.nx as u32);
+    set(&grid, "ny", layout.dims.ny as u32);
+    set(&grid, "nz", layout.dims.nz as u32);
+    set(&stats, "grid", grid);
+    set(&stats, "meshTriangles", mesh_triangles as u32);
+    set(&out, "stats", stats);
+
+    set(&out, "options", to_js(options));
+    Ok(out.into())
+}
+
+fn progress_fn(on_progress: &Option<Function>) -> impl FnMut(&'static str, f64) + '_ {
+    move |stage, fraction| {
+        if let Some(f) = on_progress {
+            // A throwing callback must not stop the run.
+            let _ = f.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Exports
+
+/// Makes a pop-up card from a glTF model: one `.glb`, or one `.gltf` with its `.bin` files.
+/// Throws a `PopupError` (with `kind`) if the files cannot be read or an option is invalid.
+#[allow(non_snake_case)]
+#[wasm_bindgen(js_name = generate, unchecked_return_type = "CardResult")]
+pub fn generate(
+    #[wasm_bindgen(unchecked_param_type = "InputFile[]")] files: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "GenerateOptions")] options: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "ProgressCallback")] onProgress: JsValue,
+) -> Result<JsValue, JsValue> {
+    install_panic_hook();
+    let files = read_files(&files)?;
+    let options = read_options(&options)?;
+    let on_progress = callback(onProgress)?;
+    let title = title_of(&files);
+    let mut progress = progress_fn(&on_progress);
+    let card = pipeline::generate_with(&files, &options, &mut progress).map_err(|e| js_error(&e))?;
+    card_to_js(&card, &options, &title)
+}
+
+/// Makes the card of the built-in sample, a procedural temple (no file involved).
+#[allow(non_snake_case)]
+#[wasm_bindgen(js_name = generateSample, unchecked_return_type = "CardResult")]
+pub fn generate_sample(
+    #[wasm_bindgen(unchecked_optional_param_type = "GenerateOptions")] options: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "ProgressCallback")] onProgress: JsValue,
+) -> Result<JsValue, JsValue> {
+    install_panic_hook();
+    let options = read_options(&options)?;
+    let on_progress = callback(onProgress)?;
+    let mesh = crate::sample::temple();
+    let mut progress = progress_fn(&on_progress);
+    let card = pipeline::generate_mesh(&mesh, &options, &mut progress).map_err(|e| js_error(&e))?;
+    card_to_js(&card, &options, "temple")
+}
+
+/// The default options, every field filled in.
+#[wasm_bindgen(js_name = defaultOptions, unchecked_return_type = "CardResult['options']")]
+pub fn default_options() -> JsValue {
+    install_panic_hook();
+    to_js(&Options::default())
+}
+
+/// The library's version.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
+
+fn callback(value: JsValue) -> Result<Option<Function>, JsValue> {
+    if value.is_undefined() || value.is_null() {
+        Ok(None)
+    } else {
+        value
+            .dyn_into::<Function>()
+            .map(Some)
+            .map_err(|_| options_err("onProgress must be a function (stage, fraction) => void"))
+    }
+}

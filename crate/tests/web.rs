@@ -1,0 +1,224 @@
+//! The JS API (`crate::wasm`) in a real browser: headless Chromium via wasm-bindgen-test.
+//!
+//!     CHROMEDRIVER=/usr/bin/chromedriver cargo test -p popup --target wasm32-unknown-unknown --test web
+//!
+//! The shared model is read at compile time from the repository's sibling `shared/` directory.
+#![cfg(target_arch = "wasm32")]
+
+use js_sys::{Array, Float32Array, Function, Object, Reflect, Uint32Array, Uint8Array, JSON};
+use popup::wasm;
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_test::*;
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+static BUILDING: &[u8] = include_bytes!("../../../shared/models/building-small-b.glb");
+
+fn get(v: &JsValue, key: &str) -> JsValue {
+    Reflect::get(v, &JsValue::from_str(key)).unwrap_or_else(|_| panic!("no property {key}"))
+}
+
+fn file(name: &str, bytes: &[u8]) -> JsValue {
+    let o = Object::new();
+    Reflect::set(&o, &"name".into(), &name.into()).unwrap();
+    Reflect::set(&o, &"bytes".into(), &Uint8Array::from(bytes)).unwrap();
+    o.into()
+}
+
+fn files(list: &[(&str, &[u8])]) -> JsValue {
+    let a = Array::new();
+    for (n, b) in list {
+        a.push(&file(n, b));
+    }
+    a.into()
+}
+
+fn options(json: &str) -> JsValue {
+    JSON::parse(json).unwrap()
+}
+
+fn error_message(e: &JsValue) -> String {
+    let err = e.dyn_ref::<js_sys::Error>().expect("errors are JS Error objects");
+    String::from(err.message())
+}
+
+fn error_kind(e: &JsValue) -> String {
+    get(e, "kind").as_string().unwrap_or_default()
+}
+
+/// The checks every generated card must pass at the boundary.
+fn check_card(card: &JsValue) {
+    let report = get(card, "report");
+    assert_eq!(
+        get(&report, "ok").as_bool(),
+        Some(true),
+        "the verifier rejected the card: {:?}",
+        JSON::stringify(&get(&report, "problems")).ok()
+    );
+
+    let svg = get(card, "svg");
+    for style in ["print", "cutter"] {
+        let s = get(&svg, style).as_string().unwrap();
+        assert!(s.contains("<svg"), "{style} SVG has no <svg>");
+        for layer in ["cut", "mountain", "valley"] {
+            assert!(s.contains(&format!("id=\"{layer}\"")), "{style} SVG has no {layer} layer");
+        }
+        assert!(s.contains("mm\""), "{style} SVG is not in millimetres");
+    }
+    let sim = get(&svg, "simulator").as_string().unwrap();
+    assert!(sim.contains("<svg") && sim.contains("<line"));
+
+    let fold = get(card, "fold").as_string().unwrap();
+    let parsed = JSON::parse(&fold).expect("FOLD is JSON");
+    assert!(get(&parsed, "vertices_coords").is_object(), "FOLD has vertices_coords");
+    assert!(get(&parsed, "edges_assignment").is_object(), "FOLD has edges_assignment");
+
+    let mesh = get(card, "mesh");
+    let positions: Float32Array = get(&mesh, "positions").dyn_into().expect("positions is a Float32Array");
+    let indices: Uint32Array = get(&mesh, "indices").dyn_into().expect("indices is a Uint32Array");
+    let orientation: Uint8Array = get(&mesh, "orientation").dyn_into().expect("orientation is a Uint8Array");
+    let patch: Uint32Array = get(&mesh, "patch").dyn_into().expect("patch is a Uint32Array");
+    let lines: Float32Array = get(&mesh, "lines").dyn_into().expect("lines is a Float32Array");
+    let line_kind: Uint8Array = get(&mesh, "lineKind").dyn_into().expect("lineKind is a Uint8Array");
+    let bounds: Float32Array = get(&mesh, "bounds").dyn_into().expect("bounds is a Float32Array");
+    let nv = positions.length() / 3;
+    assert!(nv > 0 && positions.length() % 3 == 0);
+    assert_eq!(orientation.length(), nv);
+    assert_eq!(patch.length(), nv);
+    assert!(indices.length() > 0 && indices.length() % 3 == 0);
+    assert!(indices.to_vec().iter().all(|&i| i < nv));
+    assert_eq!(lines.length() % 6, 0);
+    assert_eq!(line_kind.length(), lines.length() / 6);
+    assert!(line_kind.to_vec().iter().all(|&k| k <= 2));
+    assert_eq!(bounds.length(), 6);
+    let b = bounds.to_vec();
+    assert!(b[0] <= b[3] && b[1] <= b[4] && b[2] <= b[5]);
+
+    let ghost: Float32Array = get(card, "ghost").dyn_into().expect("ghost is a Float32Array");
+    assert!(ghost.length() > 0 && ghost.length() % 9 == 0);
+
+    let patches: Array = get(card, "patches").dyn_into().unwrap();
+    let stats = get(card, "stats");
+    let n_patches = get(&stats, "patches").as_f64().unwrap() as u32;
+    assert_eq!(patches.length(), n_patches);
+    assert!(n_patches >= 3, "a pop-up has ground, backdrop and something standing");
+    let max_patch = patch.to_vec().into_iter().max().unwrap();
+    assert!(max_patch < n_patches);
+    let sheet = get(card, "sheet");
+    let (w, h) = (get(&sheet, "widthMm").as_f64().unwrap(), get(&sheet, "heightMm").as_f64().unwrap());
+    for p in patches.iter() {
+        let role = get(&p, "role").as_string().unwrap();
+        assert!(["ground", "backdrop", "popup"].contains(&role.as_str()));
+        let outline: Array = get(&p, "outline").dyn_into().unwrap();
+        assert!(outline.length() >= 1);
+        for ring in outline.iter() {
+            let ring: js_sys::Float64Array = ring.dyn_into().expect("outline rings are Float64Arrays");
+            assert!(ring.length() >= 6 && ring.length() % 2 == 0);
+            for (k, v) in ring.to_vec().into_iter().enumerate() {
+                let lim = if k % 2 == 0 { w } else { h };
+                assert!((-1e-6..=lim + 1e-6).contains(&v), "outline point off the sheet: {v}");
+            }
+        }
+    }
+    for key in ["folds", "cuts", "triangles", "resolution", "cellSizeMm"] {
+        assert!(get(&stats, key).as_f64().is_some(), "stats.{key}");
+    }
+    let fidelity = get(card, "fidelity");
+    assert!(get(&fidelity, "meanDeviation").as_f64().is_some());
+    let share = get(&fidelity, "exactShare").as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&share));
+    let timings: Array = get(card, "timings").dyn_into().unwrap();
+    assert!(timings.length() > 0);
+}
+
+#[wasm_bindgen_test]
+fn building_makes_a_verified_card() {
+    let calls = Array::new();
+    let record = Function::new_with_args("stage, fraction", "this.push([stage, fraction])");
+    let record = record.bind(&calls);
+    let card = wasm::generate(
+        files(&[("building-small-b.glb", BUILDING)]),
+        options(r#"{"resolution": 64}"#),
+        record.into(),
+    )
+    .map_err(|e| error_message(&e))
+    .expect("building-small-b.glb makes a card");
+    check_card(&card);
+    assert_eq!(get(&card, "title").as_string().unwrap(), "building-small-b");
+    assert_eq!(get(&get(&card, "stats"), "resolution").as_f64(), Some(64.0));
+    assert!(calls.length() > 0, "progress was reported");
+    for c in calls.iter() {
+        let c: Array = c.dyn_into().unwrap();
+        assert!(c.get(0).as_string().is_some());
+        let f = c.get(1).as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&f));
+    }
+}
+
+#[wasm_bindgen_test]
+fn sample_temple_makes_a_verified_card() {
+    let card = wasm::generate_sample(JsValue::UNDEFINED, JsValue::UNDEFINED)
+        .map_err(|e| error_message(&e))
+        .expect("the sample makes a card");
+    check_card(&card);
+    assert_eq!(get(&card, "title").as_string().unwrap(), "temple");
+    assert_eq!(get(&get(&card, "stats"), "resolution").as_f64(), Some(128.0));
+}
+
+#[wasm_bindgen_test]
+fn corrupt_input_is_an_error_with_a_message() {
+    // A GLB header that promises more than is there.
+    let mut bytes = b"glTF".to_vec();
+    bytes.extend_from_slice(&2u32.to_le_bytes());
+    bytes.extend_from_slice(&4096u32.to_le_bytes());
+    bytes.extend_from_slice(b"this is not a model");
+    for input in [files(&[("broken.glb", &bytes)]), files(&[("noise.glb", &[7u8; 100])]), files(&[("empty.gltf", b"")])] {
+        let err = wasm::generate(input, JsValue::UNDEFINED, JsValue::UNDEFINED).expect_err("corrupt input fails");
+        let msg = error_message(&err);
+        assert!(!msg.trim().is_empty(), "the error has a message");
+        assert_eq!(error_kind(&err), "input", "kind of: {msg}");
+    }
+    // No files, or not files at all.
+    let err = wasm::generate(Array::new().into(), JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
+    assert!(error_message(&err).contains("no files"));
+    let err = wasm::generate(JsValue::from_f64(3.0), JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
+    assert!(!error_message(&err).is_empty());
+    let no_bytes = options(r#"[{"name": "a.glb"}]"#);
+    let err = wasm::generate(no_bytes, JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
+    assert!(error_message(&err).contains("a.glb"));
+}
+
+#[wasm_bindgen_test]
+fn invalid_options_name_the_option() {
+    let cases = [
+        (r#"{"resolution": 8}"#, "resolution"),
+        (r#"{"resolution": 100000}"#, "resolution"),
+        (r#"{"resolution": "high"}"#, "resolution"),
+        (r#"{"ground": 1.5}"#, "ground"),
+        (r#"{"backdrop": -0.1}"#, "backdrop"),
+        (r#"{"sheetWidthMm": 1}"#, "sheet width"),
+        (r#"{"smoothing": -1}"#, "smoothing"),
+        (r#"{"upAxis": "x"}"#, "upAxis"),
+        (r#"{"resolutoin": 64}"#, "resolutoin"),
+        (r#"{"limits": {"maxTriangle": 5}}"#, "limits.maxTriangle"),
+    ];
+    for (json, name) in cases {
+        let err = wasm::generate_sample(options(json), JsValue::UNDEFINED).expect_err(json);
+        let msg = error_message(&err);
+        assert!(msg.contains(name), "error for {json} names {name}: {msg}");
+        let kind = error_kind(&err);
+        assert!(kind == "options" || kind == "limit", "kind for {json}: {kind}");
+    }
+    let err = wasm::generate_sample(JsValue::from_str("fast"), JsValue::UNDEFINED).unwrap_err();
+    assert!(error_message(&err).contains("options"));
+    let err = wasm::generate_sample(JsValue::UNDEFINED, JsValue::from_f64(1.0)).unwrap_err();
+    assert!(error_message(&err).contains("onProgress"));
+}
+
+#[wasm_bindgen_test]
+fn defaults_and_version() {
+    let d = wasm::default_options();
+    assert_eq!(get(&d, "resolution").as_f64(), Some(128.0));
+    assert!(get(&d, "sheetWidthMm").as_f64().is_some());
+    assert!(!wasm::version().is_empty());
+}

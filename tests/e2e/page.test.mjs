@@ -1,0 +1,362 @@
+// End-to-end tests of the Popup page in headless Chromium (Playwright, Debian's /usr/bin/chromium).
+//
+//   cd tests && npm test          (scripts/test.sh builds web/pkg first)
+//
+// One browser and one page for the whole file; the tests run in order and build on each other:
+// the sample on load, the 3D view, opening a real model, downloads, a corrupt file, cancelling.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { startServer } from '../../web/serve.mjs';
+
+const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+const MODELS = resolve(ROOT, '../shared/models');
+const BUILDING = join(MODELS, 'building-small-b.glb');
+const CORRUPT = join(ROOT, 'tests/fixtures/corrupt.glb');
+const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+const GEN_TIMEOUT = 90_000;
+
+let server;
+let context;
+let page;
+let userDataDir;
+const consoleErrors = [];
+const foreignRequests = [];
+
+before(async () => {
+  for (const f of ['web/pkg/popup.js', 'web/pkg/popup_bg.wasm']) {
+    if (!existsSync(join(ROOT, f))) {
+      throw new Error(`${f} is missing: build the page first with scripts/build-web.sh (scripts/test.sh does)`);
+    }
+  }
+  if (!existsSync(BUILDING)) throw new Error(`${BUILDING} is missing: the tests read the shared models from ../shared/models`);
+  if (!existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} is missing: run scripts/setup.sh (it installs Debian's chromium)`);
+
+  server = await startServer({ root: ROOT, port: 0 });
+  const origin = new URL(server.url).origin;
+  userDataDir = mkdtempSync(join(tmpdir(), 'popup-e2e-'));
+  context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: [
+      '--no-sandbox',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+      '--no-first-run',
+      '--enable-unsafe-webgpu',
+      '--enable-unsafe-swiftshader',
+      '--use-angle=swiftshader',
+      // Without these, headless Chromium hands out a WebGPU adapter whose canvas never reaches
+      // the screen (screenshots and toDataURL stay transparent); with Vulkan on SwiftShader it does.
+      '--enable-features=Vulkan',
+      '--use-vulkan=swiftshader',
+    ],
+    viewport: { width: 1360, height: 860 },
+    acceptDownloads: true,
+  });
+  context.on('request', (r) => {
+    const u = new URL(r.url());
+    if (u.protocol === 'data:' || (u.protocol === 'blob:' && r.url().startsWith(`blob:${origin}/`))) return;
+    if (u.origin !== origin) foreignRequests.push(r.url());
+  });
+  page = context.pages()[0] ?? (await context.newPage());
+  const onConsole = (where) => (msg) => {
+    if (msg.type() === 'error') consoleErrors.push(`${where}: ${msg.text()}`);
+    if (process.env.E2E_VERBOSE) console.log(`[${where} ${msg.type()}] ${msg.text()}`);
+  };
+  page.on('console', onConsole('page'));
+  page.on('pageerror', (err) => consoleErrors.push(`page error: ${err.stack ?? err.message}`));
+  page.on('worker', (w) => w.on?.('console', onConsole('worker')));
+  page.on('requestfailed', (r) => consoleErrors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+});
+
+after(async () => {
+  await context?.close();
+  await server?.close();
+  if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
+});
+
+// -------------------------------------------------------------------------------------------
+// Helpers
+
+const cardsShown = () => page.evaluate(() => Number(document.body.dataset.cards ?? 0));
+
+async function waitForCard(after) {
+  await page.waitForFunction((n) => Number(document.body.dataset.cards ?? 0) > n, after, { timeout: GEN_TIMEOUT });
+  await page.waitForFunction(() => document.getElementById('busy').hidden, null, { timeout: GEN_TIMEOUT });
+}
+
+async function stats() {
+  return page.evaluate(() => {
+    const out = {};
+    for (const dd of document.querySelectorAll('#stats dd')) out[dd.id.replace('stat-', '')] = dd.textContent.trim();
+    return out;
+  });
+}
+
+/** Two animation frames, so that a render request has reached the screen. */
+const frames = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+
+async function canvasShot() {
+  await frames();
+  return (await page.locator('#view3d').screenshot()).toString('base64');
+}
+
+/** Decodes PNGs in the page and compares them: non-background share of a, and changed share a→b. */
+function analyse(a, b = null) {
+  return page.evaluate(async ([a64, b64]) => {
+    const decode = async (s) => {
+      const bytes = Uint8Array.from(atob(s), (c) => c.charCodeAt(0));
+      const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+      const c = new OffscreenCanvas(bmp.width, bmp.height);
+      const g = c.getContext('2d');
+      g.drawImage(bmp, 0, 0);
+      return g.getImageData(0, 0, bmp.width, bmp.height);
+    };
+    const A = await decode(a64);
+    const n = A.width * A.height;
+    const counts = new Map();
+    for (let i = 0; i < n; i++) {
+      const k = ((A.data[4 * i] >> 3) << 10) | ((A.data[4 * i + 1] >> 3) << 5) | (A.data[4 * i + 2] >> 3);
+      counts.set(k, (counts.get(k) ?? 0) + 1);
+    }
+    let bg = 0;
+    let best = -1;
+    for (const [k, v] of counts) if (v > best) [bg, best] = [k, v];
+    const [br, bgc, bb] = [((bg >> 10) & 31) << 3, ((bg >> 5) & 31) << 3, (bg & 31) << 3];
+    let fg = 0;
+    for (let i = 0; i < n; i++) {
+      const d = Math.abs(A.data[4 * i] - br) + Math.abs(A.data[4 * i + 1] - bgc) + Math.abs(A.data[4 * i + 2] - bb);
+      if (d > 40) fg++;
+    }
+    let changed = null;
+    if (b64) {
+      const B = await decode(b64);
+      if (B.width !== A.width || B.height !== A.height) changed = 1;
+      else {
+        let c = 0;
+        for (let i = 0; i < n; i++) {
+          const d = Math.abs(A.data[4 * i] - B.data[4 * i]) + Math.abs(A.data[4 * i + 1] - B.data[4 * i + 1]) + Math.abs(A.data[4 * i + 2] - B.data[4 * i + 2]);
+          if (d > 30) c++;
+        }
+        changed = c / n;
+      }
+    }
+    return { width: A.width, height: A.height, colours: counts.size, foreground: fg / n, changed };
+  }, [a, b]);
+}
+
+/** Parses an SVG in the page with DOMParser; returns what the checks need. */
+function inspectSvg(text) {
+  return page.evaluate((t) => {
+    const doc = new DOMParser().parseFromString(t, 'image/svg+xml');
+    const err = doc.getElementsByTagName('parsererror')[0];
+    const root = doc.documentElement;
+    const layer = (id) => {
+      const g = doc.getElementById(id);
+      return g ? { tag: g.localName, children: g.children.length } : null;
+    };
+    return {
+      error: err ? err.textContent : null,
+      root: root.localName,
+      ns: root.namespaceURI,
+      width: root.getAttribute('width'),
+      height: root.getAttribute('height'),
+      viewBox: root.getAttribute('viewBox'),
+      cut: layer('cut'),
+      mountain: layer('mountain'),
+      valley: layer('valley'),
+      lines: root.querySelectorAll('line').length,
+      strokes: [...new Set([...root.querySelectorAll('line')].map((l) => l.getAttribute('stroke')))],
+    };
+  }, text);
+}
+
+async function downloadText(click) {
+  const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 20_000 }), click()]);
+  const path = await dl.path();
+  return { name: dl.suggestedFilename(), text: readFileSync(path, 'utf8') };
+}
+
+// -------------------------------------------------------------------------------------------
+// The tests
+
+test('the sample temple is generated and shown on load', { timeout: GEN_TIMEOUT + 30_000 }, async () => {
+  await page.goto(server.url);
+  await waitForCard(0);
+  assert.match(await page.textContent('#model-name'), /temple/i);
+  const s = await stats();
+  assert.match(s.patches, /^\d+$/);
+  assert.ok(Number(s.patches) >= 3, `patches: ${s.patches}`);
+  assert.equal(s.verdict, 'passed');
+  assert.match(s.deviation, /cells/);
+  assert.equal(await page.isVisible('#error'), false, 'no error on load');
+
+  // The 2D view holds the parsed print SVG with its layers and the patch overlay.
+  const inline = await page.evaluate(() => {
+    const svg = document.querySelector('#sheet2d svg');
+    return svg && {
+      layers: ['cut', 'mountain', 'valley'].filter((id) => svg.querySelector(`g#${id}`)),
+      patches: svg.querySelectorAll('.patch-overlay path').length,
+    };
+  });
+  assert.ok(inline, 'the 2D view shows the sheet');
+  assert.deepEqual(inline.layers, ['cut', 'mountain', 'valley']);
+  assert.equal(inline.patches, Number(s.patches));
+
+  // The 3D view: a backend is named and the canvas is not blank.
+  await page.waitForFunction(() => /WebGPU|WebGL2/.test(document.getElementById('backend').textContent), null, { timeout: 30_000 });
+  const backend = (await page.textContent('#backend')).trim();
+  const shot = await canvasShot();
+  const a = await analyse(shot);
+  assert.ok(a.width > 100 && a.height > 100, `canvas size ${a.width}×${a.height}`);
+  assert.ok(a.foreground > 0.02 && a.colours > 8, `the 3D view (${backend}) is blank: ${JSON.stringify(a)}`);
+
+  mkdirSync(join(ROOT, 'docs'), { recursive: true });
+  await page.screenshot({ path: join(ROOT, 'docs/screenshot.png') });
+});
+
+test('the opening-angle slider changes the 3D picture', { timeout: 60_000 }, async () => {
+  const at90 = await canvasShot();
+  await page.locator('#angle').fill('35');
+  assert.equal(await page.inputValue('#angle'), '35');
+  const at35 = await canvasShot();
+  const cmp = await analyse(at90, at35);
+  assert.ok(cmp.changed > 0.005, `the picture did not change: ${JSON.stringify(cmp)}`);
+  // Orbiting with the mouse moves the view too.
+  const box = await page.locator('#view3d-wrap').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 80, box.y + box.height / 2 + 20, { steps: 5 });
+  await page.mouse.up();
+  const orbited = await canvasShot();
+  assert.ok((await analyse(at35, orbited)).changed > 0.005, 'orbit changed the picture');
+  await page.click('#reset-view');
+  await page.locator('#angle').fill('90');
+});
+
+test('opening building-small-b.glb makes a new card', { timeout: GEN_TIMEOUT + 30_000 }, async () => {
+  const before = await stats();
+  const n = await cardsShown();
+  await page.setInputFiles('#file-input', BUILDING);
+  await waitForCard(n);
+  assert.equal((await page.textContent('#model-name')).trim(), 'building-small-b.glb');
+  const s = await stats();
+  assert.notDeepEqual(s, before, 'the stats changed');
+  assert.ok(Number(s.triangles) > 0 && s.triangles !== before.triangles, `triangles: ${s.triangles}`);
+  assert.equal(s.verdict, 'passed');
+  assert.equal(await page.isVisible('#error'), false);
+});
+
+test('SVG and FOLD downloads are well-formed and named after the model', { timeout: 60_000 }, async () => {
+  await page.selectOption('#svg-style', 'print');
+  const print = await downloadText(() => page.click('#download-svg'));
+  assert.equal(print.name, 'building-small-b-print.svg');
+  const p = await inspectSvg(print.text);
+  assert.equal(p.error, null, `print SVG parses: ${p.error}`);
+  assert.equal(p.root, 'svg');
+  assert.equal(p.ns, 'http://www.w3.org/2000/svg');
+  assert.match(p.width, /mm$/);
+  assert.match(p.height, /mm$/);
+  assert.ok(p.viewBox);
+  for (const k of ['cut', 'mountain', 'valley']) {
+    assert.ok(p[k], `print SVG has a ${k} layer`);
+    assert.equal(p[k].tag, 'g');
+  }
+  assert.ok(p.cut.children > 0 && p.valley.children > 0, 'cuts and valleys drawn');
+
+  await page.selectOption('#svg-style', 'cutter');
+  const cutter = await downloadText(() => page.click('#download-svg'));
+  assert.equal(cutter.name, 'building-small-b-cutter.svg');
+  const c = await inspectSvg(cutter.text);
+  assert.equal(c.error, null);
+  assert.ok(c.cut && c.mountain && c.valley);
+
+  await page.selectOption('#svg-style', 'simulator');
+  const sim = await downloadText(() => page.click('#download-svg'));
+  assert.equal(sim.name, 'building-small-b-simulator.svg');
+  const m = await inspectSvg(sim.text);
+  assert.equal(m.error, null);
+  assert.ok(m.lines > 0);
+  await page.selectOption('#svg-style', 'print');
+
+  const fold = await downloadText(() => page.click('#download-fold'));
+  assert.equal(fold.name, 'building-small-b.fold');
+  const f = JSON.parse(fold.text);
+  assert.ok(Array.isArray(f.vertices_coords) && f.vertices_coords.length > 0, 'FOLD vertices');
+  assert.ok(Array.isArray(f.edges_assignment) && f.edges_assignment.includes('M') && f.edges_assignment.includes('V'));
+});
+
+test('a corrupt file shows an error and keeps the previous card', { timeout: GEN_TIMEOUT }, async () => {
+  const before = await stats();
+  const n = await cardsShown();
+  const svgBefore = await page.evaluate(() => document.querySelector('#sheet2d svg')?.outerHTML.length);
+  await page.setInputFiles('#file-input', CORRUPT);
+  await page.waitForSelector('#error:not([hidden])', { timeout: GEN_TIMEOUT });
+  const message = (await page.textContent('#error-text')).trim();
+  assert.match(message, /corrupt\.glb/);
+  assert.ok(message.length > 'corrupt.glb: '.length + 5, `a useful message: ${message}`);
+  assert.equal(await page.getAttribute('#error', 'role'), 'alert');
+  assert.equal(await cardsShown(), n, 'no new card');
+  assert.deepEqual(await stats(), before, 'the previous card is still shown');
+  assert.equal((await page.textContent('#model-name')).trim(), 'building-small-b.glb');
+  assert.equal(await page.evaluate(() => document.querySelector('#sheet2d svg')?.outerHTML.length), svgBefore);
+  await page.click('#error-close');
+  assert.equal(await page.isVisible('#error'), false);
+});
+
+test('a settings change recomputes; Cancel keeps the card and its settings', { timeout: GEN_TIMEOUT * 2 }, async () => {
+  // A changed setting makes a new card of the same model.
+  const n = await cardsShown();
+  await page.locator('#resolution').fill('48');
+  await waitForCard(n);
+  assert.equal((await page.textContent('#model-name')).trim(), 'building-small-b.glb');
+  assert.match((await stats()).grid, /×/);
+  const shown = await stats();
+  const m = await cardsShown();
+
+  // A slow run, cancelled while it runs.
+  await page.locator('#resolution').fill('512');
+  await page.waitForSelector('#busy:not([hidden])', { timeout: 10_000 });
+  await page.click('#cancel');
+  await page.waitForSelector('#busy', { state: 'hidden', timeout: 10_000 });
+  if ((await cardsShown()) === m) {
+    assert.equal(await page.inputValue('#resolution'), '48', 'the settings of the card on screen are back');
+    assert.deepEqual(await stats(), shown);
+    assert.equal(await page.isVisible('#error'), false, 'cancelling is not an error');
+  }
+  // The restarted worker still works.
+  await page.locator('#resolution').fill('40');
+  await waitForCard(await cardsShown());
+  assert.equal(await page.inputValue('#resolution'), '40');
+});
+
+test('the WebGL2 backend draws the card too', { timeout: GEN_TIMEOUT }, async () => {
+  const gl = await context.newPage();
+  gl.on('console', (msg) => {
+    if (msg.type() === 'error') consoleErrors.push(`webgl2 page: ${msg.text()}`);
+  });
+  gl.on('pageerror', (err) => consoleErrors.push(`webgl2 page error: ${err.stack ?? err.message}`));
+  try {
+    await gl.goto(`${server.url}?backend=webgl2`);
+    await gl.waitForFunction(() => Number(document.body.dataset.cards ?? 0) > 0, null, { timeout: GEN_TIMEOUT });
+    await gl.waitForFunction(() => document.getElementById('backend').textContent === 'WebGL2', null, { timeout: 30_000 });
+    await gl.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    const shot = (await gl.locator('#view3d').screenshot()).toString('base64');
+    const a = await analyse(shot);
+    assert.ok(a.foreground > 0.02 && a.colours > 8, `the WebGL2 view is blank: ${JSON.stringify(a)}`);
+  } finally {
+    await gl.close();
+  }
+});
+
+test('no console errors, and no request outside the page\'s own origin', () => {
+  assert.deepEqual(consoleErrors, []);
+  assert.deepEqual(foreignRequests, []);
+});
