@@ -76,6 +76,9 @@ pub fn plane(m: i32, q: i32) -> (Orientation, i32) {
 
 /// The edge between face q_back in row m and face q_front in row m + 1 of one column.
 pub fn row_edge(q_back: i32, q_front: i32) -> EdgeKind {
+    if q_back == HOLE || q_front == HOLE {
+        return hole_edge(q_back, q_front);
+    }
     if front_level(q_back) != back_level(q_front) {
         return EdgeKind::Cut;
     }
@@ -89,6 +92,9 @@ pub fn row_edge(q_back: i32, q_front: i32) -> EdgeKind {
 /// The edge between faces in neighbouring columns of one row.
 #[inline]
 pub fn column_edge(q_left: i32, q_right: i32) -> EdgeKind {
+    if q_left == HOLE || q_right == HOLE {
+        return hole_edge(q_left, q_right);
+    }
     if q_left == q_right {
         EdgeKind::Flat
     } else {
@@ -149,6 +155,19 @@ pub struct Depths {
 
 /// Marks a base face with no face chosen yet (during region growing).
 pub const UNSET: i32 = i32::MIN;
+
+/// Marks a base face cut out of the sheet by an edit (paper §6, Fig. 13): no paper there.
+pub const HOLE: i32 = i32::MAX;
+
+/// Paper next to a hole is cut free of it; inside a hole there is nothing to draw.
+#[inline]
+fn hole_edge(a: i32, b: i32) -> EdgeKind {
+    if a == b {
+        EdgeKind::Flat
+    } else {
+        EdgeKind::Cut
+    }
+}
 
 impl Depths {
     pub fn new(dims: GridDims, fill: i32) -> Self {

@@ -505,6 +505,9 @@ fn graph(layout: &Layout) -> Graph {
                     continue;
                 }
                 let f = fid(fi, fm);
+                if layout.faces[f].q == card::HOLE {
+                    continue;
+                }
                 let r = uf.find(4 * f + corner);
                 if vid[r] == usize::MAX {
                     vid[r] = g.coords.len();
@@ -518,13 +521,18 @@ fn graph(layout: &Layout) -> Graph {
         }
     }
     let mut v = |f: usize, c: usize| vid[uf.find(4 * f + c)];
-    for f in 0..nf {
+    // Faces cut out by an edit have no paper: no FOLD face, and their sides are boundary.
+    let present = |f: &usize| layout.faces[*f].q != card::HOLE;
+    let mut fold_face = vec![usize::MAX; nf];
+    for f in (0..nf).filter(present) {
+        fold_face[f] = g.faces.len();
         g.faces.push([v(f, BL), v(f, BR), v(f, FR), v(f, FL)]);
     }
 
     // Edges. A face runs BL → BR → FR → FL, so for each side the face lies to the left of
     // (from, to) in that order.
     let push = |g: &mut Graph, uv: [usize; 2], faces: Vec<usize>, kind: Option<EdgeKind>| {
+        let faces = faces.into_iter().map(|f| fold_face[f]).collect();
         let (a, angle) = match kind {
             None => ("B", 0.0),
             Some(EdgeKind::Flat) => ("F", 0.0),
@@ -540,8 +548,8 @@ fn graph(layout: &Layout) -> Graph {
     // Row lines s = m, between faces (i, m − 1) behind and (i, m) in front.
     for i in 0..nx {
         for m in m0..=m1 {
-            let back = (m > m0).then(|| fid(i, m - 1));
-            let front = (m < m1).then(|| fid(i, m));
+            let back = (m > m0).then(|| fid(i, m - 1)).filter(present);
+            let front = (m < m1).then(|| fid(i, m)).filter(present);
             match (back, front) {
                 (None, Some(f)) => push(&mut g, [v(f, BL), v(f, BR)], vec![f], None),
                 (Some(b), None) => push(&mut g, [v(b, FR), v(b, FL)], vec![b], None),
@@ -561,8 +569,8 @@ fn graph(layout: &Layout) -> Graph {
     // Column lines x = i, between faces (i − 1, m) on the left and (i, m) on the right.
     for m in m0..m1 {
         for i in 0..=nx {
-            let left = (i > 0).then(|| fid(i - 1, m));
-            let right = (i < nx).then(|| fid(i, m));
+            let left = (i > 0).then(|| fid(i - 1, m)).filter(present);
+            let right = (i < nx).then(|| fid(i, m)).filter(present);
             match (left, right) {
                 (None, Some(r)) => push(&mut g, [v(r, FL), v(r, BL)], vec![r], None),
                 (Some(l), None) => push(&mut g, [v(l, BR), v(l, FR)], vec![l], None),

@@ -22,6 +22,9 @@ pub fn fidelity(s: &Depths, s0: &Depths) -> Fidelity {
     let mut n = 0usize;
     for i in 0..s.cols() {
         for (a, b) in s.column(i).iter().zip(s0.column(i)) {
+            if *a == crate::card::HOLE {
+                continue; // cut out on purpose
+            }
             let d = (a - b).unsigned_abs() as u64;
             sum += d;
             same += (d == 0) as usize;

@@ -4,7 +4,7 @@
 //! (x, y + z·cos θ, z·sin θ) when the card is opened to θ (180° flat, 90° standing, 0° closed).
 //! Every patch moves rigidly and every state is free of self-intersection (Prop. 1).
 
-use crate::card::{column_edge, row_edge, EdgeKind, FoldKind, Orientation};
+use crate::card::{column_edge, row_edge, EdgeKind, FoldKind, Orientation, HOLE};
 use crate::layout::Layout;
 use serde::Serialize;
 
@@ -50,7 +50,7 @@ pub fn folded_mesh(layout: &Layout) -> FoldedMesh {
     let mut lo = [f32::INFINITY; 3];
     let mut hi = [f32::NEG_INFINITY; 3];
     let mm = |p: [f64; 3]| [(p[0] * k) as f32, (p[1] * k) as f32, (p[2] * k) as f32];
-    for face in &layout.faces {
+    for face in layout.faces.iter().filter(|f| f.q != HOLE) {
         let base = (out.positions.len() / 3) as u32;
         let o = match crate::card::orientation(face.q) {
             Orientation::Horizontal => 0,

@@ -1,7 +1,7 @@
 //! The planar layout (DESIGN §3.6): one face per base face with its refined corners, patch
 //! polygons, cut lines, mountain and valley folds, and the frame that places it on the sheet.
 
-use crate::card::{lift, patch_ids, plane, row_edge, Depths, EdgeKind, FoldKind, GridDims, Orientation};
+use crate::card::{lift, patch_ids, HOLE, plane, row_edge, Depths, EdgeKind, FoldKind, GridDims, Orientation};
 use crate::refine;
 use serde::Serialize;
 
@@ -15,7 +15,8 @@ pub struct Face {
     pub row: i32,
     /// Depth q of the chosen candidate (DESIGN §2).
     pub q: i32,
-    /// Index into [`Layout::patches`].
+    /// Index into [`Layout::patches`]; `u32::MAX` for a base face cut out by an edit
+    /// (`q == card::HOLE`: no paper, no 3D corners).
     pub patch: u32,
     /// Corners on the layout, in cells, after refinement: back-left (i, m), back-right (i+1, m),
     /// front-right (i+1, m+1), front-left (i, m+1), each moved within its safe zone.
@@ -52,6 +53,11 @@ impl SheetFrame {
     #[inline]
     pub fn to_mm(&self, p: [f64; 2]) -> [f64; 2] {
         [self.origin_mm[0] + p[0] * self.mm_per_cell, self.origin_mm[1] + p[1] * self.mm_per_cell]
+    }
+    /// The layout point (cells) at sheet position `p` (mm).
+    #[inline]
+    pub fn to_cells(&self, p: [f64; 2]) -> [f64; 2] {
+        [(p[0] - self.origin_mm[0]) / self.mm_per_cell, (p[1] - self.origin_mm[1]) / self.mm_per_cell]
     }
 }
 
@@ -130,20 +136,28 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
         for m in s.rows() {
             let q = s.get(i, m);
             let corners = [v.get(i, m), v.get(i + 1, m), v.get(i + 1, m + 1), v.get(i, m + 1)];
-            let corners3d = corners.map(|c| lift(m, q, c[0], c[1]));
+            let corners3d = if q == HOLE { [[f64::NAN; 3]; 4] } else { corners.map(|c| lift(m, q, c[0], c[1])) };
             faces.push(Face { col: i as u32, row: m, q, patch: 0, corners, corners3d });
         }
     }
     // Patches: faces joined by flat edges.
     let (ids, count) = patch_ids(s);
+    let mut renumber = vec![u32::MAX; count];
     let mut patches: Vec<Patch> = Vec::with_capacity(count);
     for (k, &id) in ids.iter().enumerate() {
-        if id as usize == patches.len() {
+        if faces[k].q == HOLE {
+            faces[k].patch = u32::MAX;
+            faces[k].corners3d = [[f64::NAN; 3]; 4];
+            continue;
+        }
+        if renumber[id as usize] == u32::MAX {
+            renumber[id as usize] = patches.len() as u32;
             let (orientation, plane) = plane(faces[k].row, faces[k].q);
             patches.push(Patch { orientation, plane, faces: Vec::new(), outline: Vec::new() });
         }
-        faces[k].patch = id;
-        patches[id as usize].faces.push(k as u32);
+        let p = renumber[id as usize];
+        faces[k].patch = p;
+        patches[p as usize].faces.push(k as u32);
     }
     let fi = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
     for p in &mut patches {
@@ -175,15 +189,20 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
             }
         }
     }
-    // Fit the layout rectangle into the sheet inside the margin, centred.
-    let (w, h) = (d.nx as f64, rows as f64);
+    let sheet = sheet_frame(d, sheet_mm, margin_mm);
+    Layout { dims: d, faces, patches, ground, backdrop, cuts, mountains, valleys, sheet }
+}
+
+/// Where a layout of these dimensions sits on the sheet: scaled to fit inside the margin,
+/// centred.
+pub fn sheet_frame(d: GridDims, sheet_mm: [f64; 2], margin_mm: f64) -> SheetFrame {
+    let (w, h) = (d.nx as f64, d.rows() as f64);
     let mm_per_cell = mm_per_cell(d, sheet_mm, margin_mm);
     let origin_mm = [
         (sheet_mm[0] - w * mm_per_cell) / 2.0,
         (sheet_mm[1] - h * mm_per_cell) / 2.0 - d.m_min() as f64 * mm_per_cell,
     ];
-    let sheet = SheetFrame { width_mm: sheet_mm[0], height_mm: sheet_mm[1], mm_per_cell, origin_mm };
-    Layout { dims: d, faces, patches, ground, backdrop, cuts, mountains, valleys, sheet }
+    SheetFrame { width_mm: sheet_mm[0], height_mm: sheet_mm[1], mm_per_cell, origin_mm }
 }
 
 /// The scale that fits a layout of these dimensions into the sheet inside the margin.

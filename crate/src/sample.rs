@@ -32,34 +32,35 @@ pub fn boxes(list: &[([f32; 3], [f32; 3])]) -> Mesh {
     m
 }
 
-/// The built-in sample: a small classical temple on a stepped plinth, with a colonnade, an
-/// entablature, a stepped pediment and a cella behind the columns.
+/// The built-in sample: a small classical temple on a stepped plinth — a cella with a
+/// stepped roof, and a free-standing colonnade with capitals in front of it. Everything
+/// stands on what is below it and nothing overhangs towards the viewer, so the card can keep
+/// it (an entablature over the gaps between columns would be an overhang, paper Fig. 8).
 pub fn temple() -> Mesh {
     let mut m = Mesh::default();
     let (w, d) = (1.6f32, 1.0f32);
     // Three steps of the plinth, each set back.
     for s in 0..3 {
-        let inset = 0.05 * s as f32;
+        let inset = 0.06 * s as f32;
         let y0 = 0.05 * s as f32;
-        push_box(&mut m, [-w / 2.0 + inset, y0, -d / 2.0 + inset], [w / 2.0 - inset, y0 + 0.05, d / 2.0 - inset]);
+        push_box(&mut m, [-w / 2.0 + inset, y0, -d / 2.0], [w / 2.0 - inset, y0 + 0.05, d / 2.0 - inset]);
     }
     let top = 0.15;
-    // The cella: a closed room behind the colonnade.
-    push_box(&mut m, [-0.5, top, -0.35], [0.5, top + 0.6, 0.1]);
-    // Six columns across the front, square in section.
-    let col_h = 0.6;
-    for c in 0..6 {
-        let x = -0.62 + c as f32 * 0.248;
-        push_box(&mut m, [x - 0.045, top, 0.22], [x + 0.045, top + col_h, 0.31]);
-    }
-    // Entablature over the columns and cella.
-    let e0 = top + col_h;
-    push_box(&mut m, [-0.7, e0, -0.38], [0.7, e0 + 0.1, 0.34]);
-    // Stepped pediment: a gable roof made of receding slabs.
+    // The cella and its entablature.
+    push_box(&mut m, [-0.6, top, -0.5], [0.6, top + 0.6, 0.0]);
+    push_box(&mut m, [-0.66, top + 0.6, -0.5], [0.66, top + 0.7, 0.04]);
+    // Stepped roof, receding towards the back.
     for s in 0..4 {
-        let inset = 0.14 * s as f32;
-        let y0 = e0 + 0.1 + 0.06 * s as f32;
-        push_box(&mut m, [-0.7 + inset, y0, -0.38], [0.7 - inset, y0 + 0.06, 0.34 - 0.02 * s as f32]);
+        let inset = 0.13 * s as f32;
+        let y0 = top + 0.7 + 0.06 * s as f32;
+        push_box(&mut m, [-0.62 + inset, y0, -0.5], [0.62 - inset, y0 + 0.06, 0.0 - 0.07 * s as f32]);
+    }
+    // Six columns in front of the cella, each with a plinth block and a capital.
+    for c in 0..6 {
+        let x = -0.575 + c as f32 * 0.23;
+        push_box(&mut m, [x - 0.06, top, 0.16], [x + 0.06, top + 0.04, 0.28]);
+        push_box(&mut m, [x - 0.04, top, 0.18], [x + 0.04, top + 0.5, 0.26]);
+        push_box(&mut m, [x - 0.06, top + 0.5, 0.16], [x + 0.06, top + 0.55, 0.28]);
     }
     m
 }
@@ -124,7 +125,7 @@ mod tests {
     #[test]
     fn temple_is_a_closed_box_soup() {
         let t = temple();
-        assert_eq!(t.triangles.len(), 12 * (3 + 1 + 6 + 1 + 4));
+        assert_eq!(t.triangles.len(), 12 * (3 + 2 + 4 + 18));
         for tri in &t.triangles {
             for v in tri {
                 assert!(v.iter().all(|c| c.is_finite()));
