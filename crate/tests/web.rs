@@ -5,8 +5,11 @@
 //! The shared model is read at compile time from the repository's sibling `shared/` directory.
 #![cfg(target_arch = "wasm32")]
 
-use js_sys::{Array, Float32Array, Function, Object, Reflect, Uint32Array, Uint8Array, JSON};
+use js_sys::{Array, Float32Array, Object, Reflect, Uint32Array, Uint8Array, JSON};
 use popup::wasm;
+use std::cell::RefCell;
+use std::rc::Rc;
+use wasm_bindgen::closure::Closure;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
 
@@ -133,25 +136,26 @@ fn check_card(card: &JsValue) {
 
 #[wasm_bindgen_test]
 fn building_makes_a_verified_card() {
-    let calls = Array::new();
-    let record = Function::new_with_args("stage, fraction", "this.push([stage, fraction])");
-    let record = record.bind(&calls);
+    let calls: Rc<RefCell<Vec<(String, f64)>>> = Rc::default();
+    let sink = calls.clone();
+    let record = Closure::<dyn FnMut(String, f64)>::new(move |stage: String, fraction: f64| {
+        sink.borrow_mut().push((stage, fraction));
+    });
     let card = wasm::generate(
         files(&[("building-small-b.glb", BUILDING)]),
         options(r#"{"resolution": 64}"#),
-        record.into(),
+        record.as_ref().clone(),
     )
     .map_err(|e| error_message(&e))
     .expect("building-small-b.glb makes a card");
     check_card(&card);
     assert_eq!(get(&card, "title").as_string().unwrap(), "building-small-b");
     assert_eq!(get(&get(&card, "stats"), "resolution").as_f64(), Some(64.0));
-    assert!(calls.length() > 0, "progress was reported");
-    for c in calls.iter() {
-        let c: Array = c.dyn_into().unwrap();
-        assert!(c.get(0).as_string().is_some());
-        let f = c.get(1).as_f64().unwrap();
-        assert!((0.0..=1.0).contains(&f));
+    let calls = calls.borrow();
+    assert!(!calls.is_empty(), "progress was reported");
+    for (stage, fraction) in calls.iter() {
+        assert!(!stage.is_empty());
+        assert!((0.0..=1.0).contains(fraction), "{stage}: {fraction}");
     }
 }
 

@@ -7,7 +7,7 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -311,6 +311,24 @@ test('a corrupt file shows an error and keeps the previous card', { timeout: GEN
   assert.equal(await page.isVisible('#error'), false);
 });
 
+test('an invalid setting is reported by name and the previous settings come back', { timeout: GEN_TIMEOUT }, async () => {
+  const before = await stats();
+  const n = await cardsShown();
+  await page.selectOption('#sheet', 'custom');
+  await waitForCard(n); // A4 as a custom size: the same sheet, a new card
+  const m = await cardsShown();
+  await page.fill('#sheet-w', '10');
+  await page.press('#sheet-w', 'Enter');
+  await page.waitForSelector('#error:not([hidden])', { timeout: GEN_TIMEOUT });
+  assert.match(await page.textContent('#error-text'), /sheet width/);
+  assert.equal(await cardsShown(), m);
+  assert.equal(await page.inputValue('#sheet-w'), '210', 'the width of the card on screen is back');
+  assert.deepEqual(await stats(), before);
+  await page.click('#error-close');
+  await page.selectOption('#sheet', 'a4');
+  await waitForCard(m);
+});
+
 test('a settings change recomputes; Cancel keeps the card and its settings', { timeout: GEN_TIMEOUT * 2 }, async () => {
   // A changed setting makes a new card of the same model.
   const n = await cardsShown();
@@ -326,15 +344,126 @@ test('a settings change recomputes; Cancel keeps the card and its settings', { t
   await page.waitForSelector('#busy:not([hidden])', { timeout: 10_000 });
   await page.click('#cancel');
   await page.waitForSelector('#busy', { state: 'hidden', timeout: 10_000 });
-  if ((await cardsShown()) === m) {
-    assert.equal(await page.inputValue('#resolution'), '48', 'the settings of the card on screen are back');
-    assert.deepEqual(await stats(), shown);
-    assert.equal(await page.isVisible('#error'), false, 'cancelling is not an error');
-  }
+  assert.equal(await cardsShown(), m, 'the cancelled run made no card');
+  assert.equal(await page.inputValue('#resolution'), '48', 'the settings of the card on screen are back');
+  assert.equal(await page.textContent('#resolution-out'), '48');
+  assert.deepEqual(await stats(), shown);
+  assert.equal(await page.isVisible('#error'), false, 'cancelling is not an error');
   // The restarted worker still works.
   await page.locator('#resolution').fill('40');
   await waitForCard(await cardsShown());
   assert.equal(await page.inputValue('#resolution'), '40');
+});
+
+test('hovering a patch in 2D highlights it in 3D, and the other way round', { timeout: 60_000 }, async () => {
+  // 2D → 3D: the patch under the pointer gets the highlight class, and the 3D picture changes.
+  const before3d = await canvasShot();
+  const target = page.locator('#sheet2d .patch-overlay path.popup').first();
+  const box = await target.boundingBox();
+  assert.ok(box, 'a pop-up patch is drawn in 2D');
+  const patch = await target.getAttribute('data-patch');
+  // Hover a point inside the patch itself (its bounding box may hold holes or other patches).
+  const inside = await page.evaluate((i) => {
+    const path = document.querySelector(`#sheet2d .patch-overlay path[data-patch="${i}"]`);
+    const svg = path.ownerSVGElement;
+    const len = path.getTotalLength();
+    const m = path.getScreenCTM();
+    const pt = svg.createSVGPoint();
+    const b = path.getBBox();
+    for (let k = 0; k < 400; k++) {
+      pt.x = b.x + b.width * ((k % 20) + 0.5) / 20;
+      pt.y = b.y + b.height * (Math.floor(k / 20) + 0.5) / 20;
+      if (path.isPointInFill(pt)) {
+        const s = pt.matrixTransform(m);
+        const hit = document.elementFromPoint(s.x, s.y);
+        if (hit === path) return { x: s.x, y: s.y, len };
+      }
+    }
+    return null;
+  }, patch);
+  assert.ok(inside, `a point inside patch ${patch}`);
+  await page.mouse.move(inside.x, inside.y);
+  await page.waitForSelector(`#sheet2d path.hl[data-patch="${patch}"]`, { timeout: 5_000 });
+  const lit = await canvasShot();
+  assert.ok((await analyse(before3d, lit)).changed > 0.0005, 'the 3D view shows the highlight');
+
+  // 3D → 2D: hovering the card in 3D highlights the patch picked there.
+  const view = await page.locator('#view3d').boundingBox();
+  let picked = null;
+  for (const [fx, fy] of [[0.5, 0.5], [0.5, 0.4], [0.4, 0.55], [0.6, 0.45], [0.5, 0.65]]) {
+    await page.mouse.move(view.x + view.width * fx, view.y + view.height * fy, { steps: 2 });
+    await frames();
+    await frames();
+    picked = await page.evaluate(() => document.querySelector('#sheet2d path.hl')?.dataset.patch ?? null);
+    if (picked !== null) break;
+  }
+  assert.ok(picked !== null, 'hovering the 3D card highlights a patch in 2D');
+  await page.mouse.move(5, 5);
+});
+
+test('Play animates the opening angle; the ghost shows the model', { timeout: 30_000 }, async () => {
+  const still = await canvasShot();
+  await page.click('#play');
+  await page.waitForFunction(() => Number(document.getElementById('angle').value) < 80, null, { timeout: 5_000 });
+  await page.click('#play');
+  assert.equal((await page.textContent('#play')).trim(), 'Play');
+  const moved = await canvasShot();
+  assert.ok((await analyse(still, moved)).changed > 0.005, 'the animation moved the card');
+  await page.locator('#angle').fill('90');
+  const at90 = await canvasShot();
+  await page.check('#ghost');
+  const ghost = await canvasShot();
+  assert.ok((await analyse(at90, ghost)).changed > 0.002, 'the ghost is drawn');
+  await page.uncheck('#ghost');
+});
+
+test('a .gltf with its .bin, opened together, makes the same card as the .glb', { timeout: GEN_TIMEOUT }, async () => {
+  // Split the shared GLB into a .gltf (JSON naming an external buffer) and its .bin.
+  const glb = readFileSync(BUILDING);
+  const jsonLen = glb.readUInt32LE(12);
+  const json = JSON.parse(glb.subarray(20, 20 + jsonLen).toString('utf8'));
+  const binStart = 20 + jsonLen;
+  const binLen = glb.readUInt32LE(binStart);
+  const bin = glb.subarray(binStart + 8, binStart + 8 + binLen);
+  json.buffers[0].uri = 'house.bin';
+  const dir = mkdtempSync(join(tmpdir(), 'popup-gltf-'));
+  try {
+    writeFileSync(join(dir, 'house.gltf'), JSON.stringify(json));
+    writeFileSync(join(dir, 'house.bin'), bin);
+    await page.locator('#resolution').fill('128');
+    await waitForCard(await cardsShown());
+    const fromGlb = await stats();
+    const n = await cardsShown();
+    await page.setInputFiles('#file-input', [join(dir, 'house.gltf'), join(dir, 'house.bin')]);
+    await waitForCard(n);
+    assert.equal((await page.textContent('#model-name')).trim(), 'house.gltf');
+    const fromGltf = await stats();
+    assert.equal(fromGltf.triangles, fromGlb.triangles);
+    assert.equal(fromGltf.patches, fromGlb.patches);
+    const fold = await downloadText(() => page.click('#download-fold'));
+    assert.equal(fold.name, 'house.fold');
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+});
+
+test('dropping a file anywhere on the page opens it', { timeout: GEN_TIMEOUT }, async () => {
+  const b64 = readFileSync(join(MODELS, 'building-garage.glb')).toString('base64');
+  const n = await cardsShown();
+  const dt = await page.evaluateHandle((data) => {
+    const t = new DataTransfer();
+    t.items.add(new File([Uint8Array.from(atob(data), (c) => c.charCodeAt(0))], 'building-garage.glb'));
+    return t;
+  }, b64);
+  await page.dispatchEvent('main', 'dragenter', { dataTransfer: dt });
+  await page.dispatchEvent('main', 'dragover', { dataTransfer: dt });
+  assert.ok(await page.evaluate(() => document.body.classList.contains('dragging')), 'the drop zone is highlighted');
+  assert.ok(await page.isVisible('#drop-overlay'));
+  await page.dispatchEvent('main', 'drop', { dataTransfer: dt });
+  await waitForCard(n);
+  assert.equal(await page.evaluate(() => document.body.classList.contains('dragging')), false);
+  assert.equal((await page.textContent('#model-name')).trim(), 'building-garage.glb');
+  assert.equal((await stats()).verdict, 'passed');
 });
 
 test('the WebGL2 backend draws the card too', { timeout: GEN_TIMEOUT }, async () => {
