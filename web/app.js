@@ -223,6 +223,8 @@ async function runGenerator(model) {
   const controls = readControls();
   const options = toOptions(controls);
   const seq = ++state.runSeq;
+  // Settings changed while this runs apply to this model, not to the one on screen.
+  state.model = model;
   showBusy(true);
   try {
     const { card, ms } = await state.generator.run(model.files, options);
