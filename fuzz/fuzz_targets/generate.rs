@@ -1,0 +1,70 @@
+//! Import plus generation on arbitrary bytes: `popup::generate`, the path the page and the
+//! command line use, with small options so that one execution stays fast.
+//!
+//! Input layout:
+//! - starts with `glTF`: the whole input is one GLB file (`model.glb`), options from defaults
+//!   below (the raw shared models are seeds as they are);
+//! - otherwise byte 0 is a tag: bit 0 set = a `.gltf` JSON plus a `.bin`, clear = one GLB;
+//!   bytes 1..5 choose the options (resolution 16–48, rotation, ground and backdrop
+//!   fractions, smoothing); for a `.gltf`, bytes 5..7 (u16 LE) are the JSON's length, the JSON
+//!   follows (`model.gltf`) and the rest is `model.bin`.
+//!
+//! Any card must pass the verifier; an error must never be `Internal` (that is the pipeline
+//! saying its own card failed verification).
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use popup::options::Limits;
+use popup::{verify, ErrorKind, InputFile, Options};
+
+fn options(b: [u8; 4]) -> Options {
+    Options {
+        resolution: 16 + u32::from(b[0]) % 33,
+        rotate_deg: f64::from(b[1]) * (360.0 / 256.0) - 180.0,
+        ground: f64::from(b[2] & 0x0f) / 20.0,
+        backdrop: f64::from(b[2] >> 4) / 20.0,
+        smoothing: u32::from(b[3] % 8),
+        up_axis: if b[3] & 0x80 != 0 { popup::options::UpAxis::Z } else { popup::options::UpAxis::Y },
+        limits: Limits {
+            max_input_bytes: 4 << 20,
+            max_triangles: 200_000,
+            max_resolution: 64,
+            max_grid_cells: 2_000_000,
+        },
+        ..Options::default()
+    }
+}
+
+fn file(name: &str, bytes: &[u8]) -> InputFile {
+    InputFile { name: name.into(), bytes: bytes.to_vec() }
+}
+
+fuzz_target!(|data: &[u8]| {
+    let (files, o) = if data.starts_with(b"glTF") {
+        (vec![file("model.glb", data)], options([16, 128, 0, 4]))
+    } else {
+        if data.len() < 5 {
+            return;
+        }
+        let o = options([data[1], data[2], data[3], data[4]]);
+        let rest = &data[5..];
+        if data[0] & 1 == 0 {
+            (vec![file("model.glb", rest)], o)
+        } else {
+            let n = rest.get(..2).map_or(0, |l| usize::from(u16::from_le_bytes([l[0], l[1]])));
+            let rest = rest.get(2..).unwrap_or(&[]);
+            let (json, bin) = rest.split_at(n.min(rest.len()));
+            (vec![file("model.gltf", json), file("model.bin", bin)], o)
+        }
+    };
+    match popup::generate(&files, &o) {
+        Ok(card) => {
+            let r = verify::verify(&card.layout);
+            assert!(r.ok, "a card that fails the verifier: {:?}", r.problems);
+        }
+        Err(e) => {
+            assert!(e.kind != ErrorKind::Internal, "internal error: {e}");
+            assert!(!e.message.is_empty(), "an error without a message ({:?})", e.kind);
+        }
+    }
+});
