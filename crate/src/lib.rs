@@ -20,6 +20,7 @@ pub mod layout;
 pub mod verify;
 pub mod fold;
 pub mod export;
+pub mod edit;
 
 pub mod sample;
 pub mod fidelity;
@@ -29,6 +30,8 @@ pub mod pipeline;
 pub mod wasm;
 #[cfg(target_arch = "wasm32")]
 pub mod render;
+#[cfg(target_arch = "wasm32")]
+pub mod bench_wasm;
 
 pub use error::{Error, ErrorKind};
 pub use options::Options;

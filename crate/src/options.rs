@@ -97,6 +97,8 @@ pub struct Options {
     /// Patches narrower than this on the sheet (mm) are merged into their neighbours.
     pub min_feature_mm: f64,
     pub limits: Limits,
+    /// Cut-outs and moved cut-line vertices (paper §6), re-verified with the card.
+    pub edits: crate::edit::Edits,
 }
 
 impl Default for Options {
@@ -113,6 +115,7 @@ impl Default for Options {
             margin_mm: 10.0,
             min_feature_mm: 1.0,
             limits: Limits::default(),
+            edits: Default::default(),
         }
     }
 }

@@ -3,7 +3,8 @@
 use crate::card::Depths;
 use crate::error::{Error, Result};
 use crate::import::{self, Mesh};
-use crate::{fidelity, layout, realize, refine, verify, visible, voxelize};
+use crate::layout::Vertices;
+use crate::{edit, fidelity, layout, realize, refine, verify, visible, voxelize};
 use crate::fidelity::Fidelity;
 use crate::layout::Layout;
 use crate::options::Options;
@@ -34,6 +35,8 @@ pub struct Card {
     pub triangles: usize,
     /// Patches narrower than the minimum feature width that were merged away.
     pub slivers_merged: usize,
+    /// The path weight of region growing that gave the least error (`realize::PATH_WEIGHTS`).
+    pub path_weight: f64,
     /// The placed input model as a triangle soup in the card frame at 90°, mm on the sheet
     /// (flattened xyz), for drawing a translucent ghost over the card.
     pub ghost: Vec<f32>,
@@ -79,14 +82,35 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
     let s0 = visible::visible(&vox);
     clock.lap("visible");
     progress("realize", 0.35);
-    let (s, _) = realize::realize(&s0);
+    let (s, _, weight) = realize::realize_best(&s0, &realize::PATH_WEIGHTS);
     clock.lap("realize");
     progress("refine", 0.7);
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
     let mpc = layout::mm_per_cell(s.dims, sheet, options.margin_mm);
     let min_cells = (options.min_feature_mm / mpc).ceil().max(0.0) as usize;
-    let (s, slivers_merged) = refine::merge_slivers(&s0, s, min_cells);
-    let v = refine::refine(&s, options.smoothing);
+    let (mut s, slivers_merged) = refine::merge_slivers(&s0, s, min_cells, weight);
+    clock.lap("refine");
+    let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
+    let edits = &options.edits;
+    for (k, poly) in edits.cutouts.iter().enumerate() {
+        progress("edit", 0.72);
+        edit::cut_out(&mut s, &frame, poly, k)?;
+        // Each cut-out is checked on its own, so a refusal names the one to blame.
+        let plain = layout::build(&s, &Vertices::lattice(s.dims), sheet, options.margin_mm);
+        let r = verify::verify(&plain);
+        if !r.ok {
+            return Err(Error::options(format!(
+                "cut-out {} would break the card, so it was not made: {}. Make it smaller, or keep it away from the folds that hold this part up",
+                k + 1,
+                r.problems.first().cloned().unwrap_or_default()
+            )));
+        }
+    }
+    if !edits.is_empty() {
+        clock.lap("edit");
+    }
+    let mut v = refine::refine(&s, options.smoothing);
+    edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;
     clock.lap("refine");
     progress("layout", 0.75);
     let layout = layout::build(&s, &v, sheet, options.margin_mm);
@@ -121,6 +145,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
         timings: std::mem::take(&mut clock.laps),
         triangles: vox.triangles,
         slivers_merged,
+        path_weight: weight,
         ghost,
     })
 }
@@ -135,9 +160,13 @@ impl Clock {
     fn new() -> Self {
         Clock { last: now_ms(), laps: Vec::new() }
     }
+    /// Ends a stage; a stage timed in several pieces adds up in one entry.
     fn lap(&mut self, stage: &'static str) {
         let t = now_ms();
-        self.laps.push(Timing { stage, ms: t - self.last });
+        match self.laps.iter_mut().find(|l| l.stage == stage) {
+            Some(l) => l.ms += t - self.last,
+            None => self.laps.push(Timing { stage, ms: t - self.last }),
+        }
         self.last = t;
     }
 }
@@ -149,7 +178,14 @@ fn now_ms() -> f64 {
     START.get_or_init(std::time::Instant::now).elapsed().as_secs_f64() * 1e3
 }
 
+/// `performance.now()` where the global has it (pages and workers), else `Date.now()`.
 #[cfg(target_arch = "wasm32")]
-fn now_ms() -> f64 {
-    js_sys::Date::now()
+pub(crate) fn now_ms() -> f64 {
+    use wasm_bindgen::JsCast;
+    let perf = js_sys::Reflect::get(&js_sys::global(), &"performance".into()).ok();
+    let now = perf.as_ref().and_then(|p| js_sys::Reflect::get(p, &"now".into()).ok());
+    match (perf, now.and_then(|f| f.dyn_into::<js_sys::Function>().ok())) {
+        (Some(p), Some(f)) => f.call0(&p).ok().and_then(|v| v.as_f64()).unwrap_or_else(js_sys::Date::now),
+        _ => js_sys::Date::now(),
+    }
 }

@@ -55,10 +55,45 @@ struct Grower<'a> {
     run_sum: Vec<u32>,
     stats: GrowStats,
     dp: PathDp,
+    /// A path's cost is this times its mean error per face.
+    path_weight: f64,
 }
 
-/// Computes S from S0.
+/// Path weights tried by [`realize_best`]. The paper leaves open how a path's cost compares
+/// with one face's (DESIGN §3.4). The mean error per face keeps walls and roofs where the sum
+/// would flatten them; weighting the mean below one favours paths a little more, which keeps
+/// more of some models (stepped roofs, colonnades) and less of others (trees). Measured on
+/// the shared models, the temple and an arch, no single weight is best for all, so each card
+/// is grown with each weight and the one closest to S0 (least E, Eq. 3) is kept.
+pub const PATH_WEIGHTS: [f64; 3] = [1.0, 0.75, 0.5];
+
+/// S from S0 with each of `weights`, keeping the result of least error E(S, S0); returns it,
+/// its stats and the weight that made it (the first of equals).
+pub fn realize_best(s0: &Depths, weights: &[f64]) -> (Depths, GrowStats, f64) {
+    let mut best: Option<(u64, Depths, GrowStats, f64)> = None;
+    for &w in weights {
+        let (s, stats) = realize_weighted(s0, w);
+        let e = (0..s.cols())
+            .map(|i| s.column(i).iter().zip(s0.column(i)).map(|(a, b)| (a - b).unsigned_abs() as u64).sum::<u64>())
+            .sum::<u64>();
+        if best.as_ref().is_none_or(|b| e < b.0) {
+            best = Some((e, s, stats, w));
+        }
+    }
+    let (_, s, stats, w) = best.unwrap_or_else(|| {
+        let (s, st) = realize(s0);
+        (0, s, st, 1.0)
+    });
+    (s, stats, w)
+}
+
+/// Computes S from S0 with a path's cost its mean error per face.
 pub fn realize(s0: &Depths) -> (Depths, GrowStats) {
+    realize_weighted(s0, 1.0)
+}
+
+/// Computes S from S0 with a path's cost `path_weight` times its mean error per face.
+pub fn realize_weighted(s0: &Depths, path_weight: f64) -> (Depths, GrowStats) {
     let dims = s0.dims;
     let n = dims.nx * dims.rows();
     let mut g = Grower {
@@ -70,6 +105,7 @@ pub fn realize(s0: &Depths) -> (Depths, GrowStats) {
         run_sum: vec![NONE; n],
         stats: GrowStats::default(),
         dp: PathDp::default(),
+        path_weight,
     };
     g.seed();
     g.grow();
@@ -194,7 +230,7 @@ impl Grower<'_> {
         let k = self.key(i, a);
         self.run_sum[k] = sum;
         if sum != NONE {
-            let cost = (sum as f64 / (b - a + 1) as f64).to_bits();
+            let cost = (self.path_weight * sum as f64 / (b - a + 1) as f64).to_bits();
             let ver = self.run_ver[k];
             self.heap.push(Reverse(Entry { cost, kind: PATH, i: i as u32, m: a, ver, q: b, lazy: lazy as u8 }));
         }

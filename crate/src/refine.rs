@@ -87,7 +87,7 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
 /// neighbouring plane, and S is grown again from that copy — so the result keeps every
 /// guarantee of region growing (Prop. 2) while the slivers are merged into their neighbours.
 /// Returns the new S and how many slivers were merged; a few rounds at most.
-pub fn merge_slivers(s0: &Depths, s: Depths, min_cells: usize) -> (Depths, usize) {
+pub fn merge_slivers(s0: &Depths, s: Depths, min_cells: usize, path_weight: f64) -> (Depths, usize) {
     if min_cells <= 1 {
         return (s, 0);
     }
@@ -115,7 +115,7 @@ pub fn merge_slivers(s0: &Depths, s: Depths, min_cells: usize) -> (Depths, usize
         if !changed {
             break;
         }
-        s = crate::realize::realize(&target).0;
+        s = crate::realize::realize_weighted(&target, path_weight).0;
     }
     (s, merged)
 }
@@ -233,14 +233,14 @@ mod tests {
         let s0 = crate::visible::visible(&vox);
         let (s, _) = crate::realize::realize(&s0);
         assert!(!slivers(&s, 3).is_empty(), "the pillar is a sliver at 3 cells");
-        let (t, merged) = merge_slivers(&s0, s.clone(), 3);
+        let (t, merged) = merge_slivers(&s0, s.clone(), 3, 1.0);
         assert!(merged > 0);
         assert!(slivers(&t, 3).len() < slivers(&s, 3).len());
         let layout = crate::layout::build(&t, &Vertices::lattice(t.dims), [210.0, 297.0], 10.0);
         let r = crate::verify::verify(&layout);
         assert!(r.ok, "{:?}", r.problems);
         // Nothing to do at one cell.
-        assert_eq!(merge_slivers(&s0, s.clone(), 1), (s, 0));
+        assert_eq!(merge_slivers(&s0, s.clone(), 1, 1.0), (s, 0));
     }
 
     #[test]

@@ -38,6 +38,8 @@ pub struct Report {
     pub faces: usize,
     /// Base faces of the sheet rectangle: nx · (ny + nz).
     pub base_faces: usize,
+    /// Base faces cut out of the sheet (edits).
+    pub holes: usize,
     /// Patches recomputed from the geometry (ground and backdrop included).
     pub patches: usize,
     pub horizontal_patches: usize,
@@ -312,6 +314,8 @@ struct Cells {
     c: Vec<i32>,
     /// Refined position of each lattice vertex (NaN if no face gives it).
     vpos: Vec<[f64; 2]>,
+    /// The cell is claimed cut out (an edit, paper §6): a face with no 3D corners at all.
+    hole: Vec<bool>,
 }
 
 impl Cells {
@@ -362,6 +366,7 @@ fn check_faces(layout: &Layout, sh: &Sheet, pr: &mut Problems) -> Cells {
         kind: vec![K_NONE; n],
         c: vec![0; n],
         vpos: vec![[f64::NAN; 2]; sh.vertices()],
+        hole: vec![false; n],
     };
     for (fi, f) in layout.faces.iter().enumerate() {
         let c2 = &f.corners;
@@ -407,6 +412,16 @@ fn check_faces(layout: &Layout, sh: &Sheet, pr: &mut Problems) -> Cells {
                     )
                 });
             }
+        }
+        // A face without any 3D corner claims a hole: no paper on this base face. It still
+        // covers its base face once and shares its vertices; its edges to paper must be cuts.
+        if f.corners3d.iter().flatten().all(|v| v.is_nan()) {
+            cells.hole[cell] = true;
+            cells.count[cell] = cells.count[cell].saturating_add(1);
+            if cells.count[cell] == 1 {
+                cells.face[cell] = fi as u32;
+            }
+            continue;
         }
         // The 3D corners: one axis-aligned plane at an integer offset, projecting onto the layout.
         let plane = match face_plane(&f.corners3d) {
@@ -542,6 +557,15 @@ struct Topology {
     patches: Vec<Patch>,
 }
 
+/// An edge at a hole: paper beside a hole is cut free of it; inside a hole nothing is drawn.
+fn hole_edge(cells: &Cells, a: usize, b: usize) -> Option<u8> {
+    match (cells.hole[a], cells.hole[b]) {
+        (false, false) => None,
+        (true, true) => Some(E_FLAT),
+        _ => Some(E_CUT),
+    }
+}
+
 fn build_topology(sh: &Sheet, cells: &Cells) -> Topology {
     let n = sh.cells();
     let mut uf: Vec<u32> = (0..n as u32).collect();
@@ -554,7 +578,7 @@ fn build_topology(sh: &Sheet, cells: &Cells) -> Topology {
             let pa = cells.plane(a);
             if r + 1 < sh.rows {
                 let b = a + 1;
-                let k = classify_row(pa, cells.plane(b), m + 1);
+                let k = hole_edge(cells, a, b).unwrap_or_else(|| classify_row(pa, cells.plane(b), m + 1));
                 h[sh.hedge(i, m + 1)] = k;
                 if k == E_FLAT {
                     union(&mut uf, a as u32, b as u32);
@@ -562,7 +586,7 @@ fn build_topology(sh: &Sheet, cells: &Cells) -> Topology {
             }
             if (i as usize) + 1 < sh.nx {
                 let b = a + sh.rows;
-                let k = classify_column(pa, cells.plane(b), m);
+                let k = hole_edge(cells, a, b).unwrap_or_else(|| classify_column(pa, cells.plane(b), m));
                 v[sh.vedge(i + 1, m)] = k;
                 if k == E_FLAT {
                     union(&mut uf, a as u32, b as u32);
@@ -606,6 +630,7 @@ pub fn verify(layout: &Layout) -> Report {
     };
     report.base_faces = sh.cells();
     let cells = check_faces(layout, &sh, &mut pr);
+    report.holes = cells.hole.iter().filter(|&&h| h).count();
     let topo = build_topology(&sh, &cells);
     report.patches = topo.patches.len();
     report.horizontal_patches = topo.patches.iter().filter(|p| p.plane.kind == K_H).count();

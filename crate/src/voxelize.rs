@@ -277,6 +277,10 @@ fn mark_triangle(vox: &mut Voxels, t: &[[f64; 3]; 3]) -> bool {
             continue;
         }
         let (y0, y1) = bounds(&slab, 1);
+        // A surface lying in the backdrop plane (or behind it) is the backdrop itself.
+        if y1 <= 0.0 {
+            continue;
+        }
         let Some((j0, j1)) = cell_range(y0, y1, d.ny) else { continue };
         for j in j0..=j1 {
             clip(&slab, 1, j as f64, j as f64 + 1.0, &mut col);
@@ -284,6 +288,10 @@ fn mark_triangle(vox: &mut Voxels, t: &[[f64; 3]; 3]) -> bool {
                 continue;
             }
             let (z0, z1) = bounds(&col, 2);
+            // Likewise a surface in the ground plane is the ground, not a slab on it.
+            if z1 <= 0.0 {
+                continue;
+            }
             if let Some((k0, k1)) = cell_range(z0, z1, d.nz) {
                 vox.set_run(i, j, k0, k1);
                 any = true;
@@ -310,6 +318,8 @@ mod tests {
         assert_eq!(v.dims, GridDims { nx: 17 + 4, ny: 18, nz: 18 });
         // The surface is marked, the inside is not (only faces are triangles).
         assert!(v.get(MARGIN_X, 0, 0));
+        assert!(v.get(MARGIN_X + 8, 15, 0), "the front wall reaches the ground");
+        assert!(!v.get(MARGIN_X + 8, 8, 0), "the bottom face lies in the ground plane: no slab");
         assert!(v.get(MARGIN_X + 8, 16, 8)); // front face (y = 16 touches cells 15 and 16)
         assert!(!v.get(MARGIN_X + 8, 8, 8));
         // Margins stay empty.
@@ -358,6 +368,16 @@ mod tests {
             let dist = (0..3).map(|a| (c[a] - t[0][a]) * n[a]).sum::<f64>().abs();
             assert!(dist <= 0.5 * 3f64.sqrt() + 1e-9, "cell {i} {j} {k} is {dist} from the plane");
         });
+    }
+
+    #[test]
+    fn a_surface_in_the_ground_or_backdrop_plane_marks_nothing() {
+        let mut v = Voxels::empty(GridDims { nx: 8, ny: 8, nz: 8 });
+        assert!(!mark_triangle(&mut v, &[[1.0, 1.0, 0.0], [5.0, 1.0, 0.0], [1.0, 5.0, 0.0]]));
+        assert!(!mark_triangle(&mut v, &[[1.0, 0.0, 1.0], [5.0, 0.0, 1.0], [1.0, 0.0, 5.0]]));
+        assert_eq!(v.count(), 0);
+        // Just above the ground it is a slab one cell high.
+        assert!(mark_triangle(&mut v, &[[1.0, 1.0, 0.01], [5.0, 1.0, 0.01], [1.0, 5.0, 0.01]]));
     }
 
     #[test]

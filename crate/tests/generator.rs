@@ -30,13 +30,14 @@ fn is_flat(d: &Depths) -> bool {
 
 #[test]
 fn a_flat_model_gives_a_flat_card() {
-    // A thin plate lying on the ground: nothing stands up.
-    let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 0.0001, 1.0])]);
+    // A plate lying in the ground plane is the ground itself: nothing stands up.
+    let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 0.0, 1.0])]);
     let c = card(&mesh, &opts(32));
     assert!(is_flat(&c.realized));
     assert_eq!(c.layout.patches.len(), 2, "ground and backdrop only");
     assert!(c.layout.cuts.is_empty());
-    assert_eq!(c.layout.mountains.len(), 0);
+    assert!(c.layout.mountains.is_empty());
+    assert_eq!(c.layout.valleys.len(), 1, "the central fold");
 }
 
 #[test]
@@ -50,54 +51,87 @@ fn a_box_against_the_backdrop_is_reproduced_exactly() {
     assert_eq!(c.layout.cuts.len(), 2, "one cut each side of the box");
 }
 
-#[test]
-fn a_box_away_from_the_backdrop_keeps_its_front_and_is_joined_to_the_backdrop() {
-    // The backdrop plane is at the model's rear: a thin post far back fixes it.
-    let mesh = sample::boxes(&[
-        ([0.0, 0.0, 0.0], [1.0, 0.3, 0.4]), // box, its back 0.6 m in front of the backdrop
-        ([0.0, 0.0, -0.6], [0.02, 0.02, -0.58]), // a small marker at the rear
-    ]);
-    let c = card(&mesh, &opts(32));
-    let mid = c.layout.dims.nx / 2;
-    // The front face of the box (at the ground) is reproduced in the middle column.
-    let front_rows: Vec<i32> =
-        c.visible.rows().filter(|&m| c.visible.get(mid, m) % 2 == 1 && m >= 0).collect();
-    assert!(!front_rows.is_empty());
-    for &m in &front_rows {
-        assert_eq!(c.realized.get(mid, m), c.visible.get(mid, m), "front face row {m}");
-    }
-    assert!(c.layout.patches.len() >= 4);
+/// Depths of the middle column of a card.
+fn middle(c: &Card) -> Vec<i32> {
+    let i = c.layout.dims.nx / 2;
+    c.realized.rows().map(|m| c.realized.get(i, m)).collect()
 }
 
 #[test]
-fn a_step_pyramid_keeps_its_steps() {
+fn a_box_away_from_the_backdrop_is_lowered_to_meet_it() {
+    // A box 0.6 high whose back stands 0.2 in front of the backdrop (a thin post at the rear
+    // fixes the backdrop plane). Levels only drop going forward in a column, so the top
+    // cannot float in front of the backdrop: the card lowers it until it meets the backdrop
+    // (by the gap, 0.2) and keeps the front on its plane below that.
+    let mesh = sample::boxes(&[
+        ([0.0, 0.0, 0.0], [1.0, 0.6, 0.4]),
+        ([0.0, 0.0, -0.2], [0.02, 0.02, -0.18]),
+    ]);
+    let c = card(&mesh, &opts(40));
+    let col = middle(&c);
+    let top = *col.iter().filter(|q| *q % 2 == 0).max().unwrap();
+    let h = (0.6f64 * 40.0 / 1.0) as i32; // cells: the largest extent is the width, 1.0
+    let gap = (0.2f64 * 40.0) as i32;
+    assert!((top / 2 - (h - gap)).abs() <= 2, "top at level {} instead of about {}", top / 2, h - gap);
+    // The front stays on its plane y = 0.6 · 40 = 24 (+1 for the cell the surface touches).
+    let fronts: Vec<i32> = c.realized.rows().filter(|&m| c.realized.get(c.layout.dims.nx / 2, m) % 2 == 1 && m >= 0)
+        .map(|m| popup::card::plane(m, c.realized.get(c.layout.dims.nx / 2, m)).1)
+        .collect();
+    assert!(!fronts.is_empty() && fronts.iter().all(|&y| (y - 24).abs() <= 1), "{fronts:?}");
+}
+
+#[test]
+fn a_short_box_far_from_the_backdrop_cannot_stand_and_lies_flat() {
+    // With ground visible behind it the box has nothing to fold up from: a patch can only
+    // pop up between the backdrop and the ground. The card is flat, and still valid.
+    let mesh = sample::boxes(&[
+        ([0.0, 0.0, 0.0], [1.0, 0.2, 0.3]),
+        ([0.0, 0.0, -0.6], [0.02, 0.02, -0.58]),
+    ]);
+    let c = card(&mesh, &opts(32));
+    let i = c.layout.dims.nx / 2;
+    assert!(c.realized.rows().all(|m| c.realized.get(i, m) == q_min(m)));
+    assert!(c.fidelity.exact_share < 1.0);
+}
+
+#[test]
+fn a_step_pyramid_keeps_its_steps_with_the_backdrop_through_its_middle() {
+    // Paper Fig. 12: the backdrop is moved to the pyramid's centre, so every terrace meets it.
     let mut list = Vec::new();
     for s in 0..4 {
         let h = 0.5 - 0.1 * s as f32;
         list.push(([-h, 0.1 * s as f32, -h], [h, 0.1 * (s + 1) as f32, h]));
     }
     let mesh = sample::boxes(&list);
-    let c = card(&mesh, &opts(48));
+    let c = card(&mesh, &Options { backdrop: 0.5, ..opts(48) });
     // Four terraces, each a top and a front, plus ground and backdrop.
-    assert!(c.layout.patches.len() >= 10, "{} patches", c.layout.patches.len());
-    assert!(c.layout.mountains.len() >= 4);
-    assert!(c.fidelity.exact_share > 0.8, "{:?}", c.fidelity);
+    assert_eq!(c.layout.patches.len(), 10, "{} patches", c.layout.patches.len());
+    assert_eq!(c.layout.mountains.len(), 4);
+    assert!(c.fidelity.exact_share > 0.95, "{:?}", c.fidelity);
+    // With the backdrop at the rear, only the bottom terrace can stand.
+    let flat = card(&mesh, &opts(48));
+    assert!(flat.layout.patches.len() < c.layout.patches.len());
 }
 
 #[test]
-fn an_arch_with_an_overhang_is_realizable() {
-    // Two pillars and a lintel that overhangs them at the front.
+fn an_arch_with_an_overhang_is_realizable_and_its_lintel_kept() {
+    // Two pillars and a lintel that overhangs them at the front. A lintel over an opening
+    // is an overhang in every column of the opening (Fig. 8 c, d): there the lintel's planes
+    // are held by the pillars' columns and the opening below is filled or cut back.
     let mesh = sample::boxes(&[
         ([-0.5, 0.0, 0.0], [-0.3, 0.6, 0.3]),
         ([0.3, 0.0, 0.0], [0.5, 0.6, 0.3]),
         ([-0.6, 0.6, 0.0], [0.6, 0.8, 0.45]),
     ]);
     let c = card(&mesh, &opts(40));
-    assert!(c.layout.patches.len() >= 6);
-    // The lintel's top is kept in the middle of the span.
-    let mid = c.layout.dims.nx / 2;
-    let top = c.visible.rows().map(|m| c.visible.get(mid, m)).max().unwrap();
-    assert!(c.visible.rows().any(|m| c.realized.get(mid, m) == top));
+    assert!(c.layout.patches.len() >= 4);
+    // The lintel's top is kept over the opening.
+    let i = c.layout.dims.nx / 2;
+    let top = c.visible.rows().map(|m| c.visible.get(i, m)).filter(|q| q % 2 == 0).max().unwrap();
+    let s_top = c.realized.rows().map(|m| c.realized.get(i, m)).filter(|q| q % 2 == 0).max().unwrap();
+    assert!((top - s_top).abs() <= 4, "the lintel's top at level {} stands near S0's {}", s_top / 2, top / 2);
+    // Under it, what S0 sees through the opening (the backdrop) cannot stay.
+    assert!(!differing_rows(&c, i).is_empty());
 }
 
 #[test]
@@ -261,12 +295,12 @@ fn fingerprint(s: &Depths) -> u64 {
 #[test]
 fn shared_model_cards_are_unchanged() {
     let pinned = [
-        ("building-garage.glb", 64, 0xe7905bf621ebfada_u64),
+        ("building-garage.glb", 64, 0xe58cac8c7db35e2a_u64),
         ("building-garage.glb", 128, 0xf6fc6faed7613053),
-        ("building-small-b.glb", 64, 0x253ec6ce921a09a8),
-        ("building-small-b.glb", 128, 0x456013025cd7c0bb),
-        ("building-small-c.glb", 64, 0x9d4ccb78f540dbda),
-        ("building-small-c.glb", 128, 0x10cfeb0a53e6264e),
+        ("building-small-b.glb", 64, 0x07a83eb046b56ecb),
+        ("building-small-b.glb", 128, 0x091b90fdd40d0a03),
+        ("building-small-c.glb", 64, 0x387b25f8347f93fe),
+        ("building-small-c.glb", 128, 0xff94e6e774b68ec0),
         ("grass-trees-tall.glb", 64, 0xe87cd925a412963f),
         ("grass-trees-tall.glb", 128, 0x5724bfd44687c149),
     ];

@@ -1,1 +1,196 @@
-fn main() {}
+//! `popup MODEL [MORE FILES...] [options]`: a pop-up card from a glTF model, on the command line.
+
+use popup::export;
+use popup::options::{SvgStyle, UpAxis};
+use popup::{generate, InputFile, Options};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+const USAGE: &str = "\
+usage: popup MODEL [MORE FILES...] [options]
+
+MODEL is a .glb, or a .gltf with its .bin files given as MORE FILES (or found beside it).
+
+options:
+  --resolution N     cells along the model's largest extent, 16 to 512 (default 128)
+  --rotate DEG       rotate the model about the vertical axis (default 0)
+  --up y|z           which axis of the file points up (default y, as glTF says)
+  --ground F         ground height as a fraction of the model's height, 0 to <1 (default 0)
+  --backdrop F       backdrop depth as a fraction of the model's depth, 0 to <1 (default 0)
+  --smoothing N      Laplacian smoothing passes over the cut lines (default 20; 0 = none)
+  --sheet WxH        sheet size in mm, or a4, a5, letter; add -landscape (default a4)
+  --margin MM        empty border around the card on the sheet (default 10)
+  --min-feature MM   merge patches narrower than this on the sheet (default 1)
+  --svg PATH         write the layout as SVG
+  --style S          SVG style: print, cutter or simulator (default print)
+  --fold PATH        write the card as FOLD 1.2 (crease pattern + folded form)
+  --max-triangles N  raise the triangle limit (default 4000000)
+  --max-bytes N      raise the input size limit in bytes (default 268435456)
+  -h, --help         this text";
+
+struct Args {
+    files: Vec<PathBuf>,
+    opts: Options,
+    svg: Option<PathBuf>,
+    style: SvgStyle,
+    fold: Option<PathBuf>,
+}
+
+fn parse_sheet(s: &str) -> Result<(f64, f64), String> {
+    let (base, landscape) = match s.strip_suffix("-landscape") {
+        Some(b) => (b, true),
+        None => (s.strip_suffix("-portrait").unwrap_or(s), false),
+    };
+    let (w, h) = match base.to_ascii_lowercase().as_str() {
+        "a4" => (210.0, 297.0),
+        "a5" => (148.0, 210.0),
+        "a3" => (297.0, 420.0),
+        "letter" => (215.9, 279.4),
+        other => {
+            let (w, h) = other
+                .split_once('x')
+                .ok_or_else(|| format!("--sheet {s}: give a4, a5, letter or WIDTHxHEIGHT in mm"))?;
+            let num = |v: &str| v.trim().parse::<f64>().map_err(|_| format!("--sheet {s}: '{v}' is not a number of mm"));
+            (num(w)?, num(h)?)
+        }
+    };
+    Ok(if landscape { (w.max(h), w.min(h)) } else { (w, h) })
+}
+
+fn parse(argv: Vec<String>) -> Result<Args, String> {
+    let mut a = Args { files: Vec::new(), opts: Options::default(), svg: None, style: SvgStyle::Print, fold: None };
+    let mut it = argv.into_iter();
+    fn val(it: &mut impl Iterator<Item = String>, flag: &str) -> Result<String, String> {
+        it.next().ok_or_else(|| format!("{flag} needs a value"))
+    }
+    fn num<T: std::str::FromStr>(v: &str, flag: &str) -> Result<T, String> {
+        v.parse().map_err(|_| format!("{flag}: '{v}' is not a valid number"))
+    }
+    while let Some(arg) = it.next() {
+        match arg.as_str() {
+            "-h" | "--help" => return Err(String::new()),
+            "--resolution" => a.opts.resolution = num(&val(&mut it, &arg)?, &arg)?,
+            "--rotate" => a.opts.rotate_deg = num(&val(&mut it, &arg)?, &arg)?,
+            "--ground" => a.opts.ground = num(&val(&mut it, &arg)?, &arg)?,
+            "--backdrop" => a.opts.backdrop = num(&val(&mut it, &arg)?, &arg)?,
+            "--smoothing" => a.opts.smoothing = num(&val(&mut it, &arg)?, &arg)?,
+            "--margin" => a.opts.margin_mm = num(&val(&mut it, &arg)?, &arg)?,
+            "--min-feature" => a.opts.min_feature_mm = num(&val(&mut it, &arg)?, &arg)?,
+            "--max-triangles" => a.opts.limits.max_triangles = num(&val(&mut it, &arg)?, &arg)?,
+            "--max-bytes" => a.opts.limits.max_input_bytes = num(&val(&mut it, &arg)?, &arg)?,
+            "--up" => {
+                a.opts.up_axis = match val(&mut it, &arg)?.as_str() {
+                    "y" | "Y" => UpAxis::Y,
+                    "z" | "Z" => UpAxis::Z,
+                    v => return Err(format!("--up {v}: use y or z")),
+                }
+            }
+            "--sheet" => {
+                let (w, h) = parse_sheet(&val(&mut it, &arg)?)?;
+                a.opts.sheet_width_mm = w;
+                a.opts.sheet_height_mm = h;
+            }
+            "--svg" => a.svg = Some(val(&mut it, &arg)?.into()),
+            "--fold" => a.fold = Some(val(&mut it, &arg)?.into()),
+            "--style" => a.style = SvgStyle::parse(&val(&mut it, &arg)?).map_err(|e| e.message)?,
+            s if s.starts_with('-') && s.len() > 1 => return Err(format!("unknown option {s}")),
+            _ => a.files.push(arg.into()),
+        }
+    }
+    if a.files.is_empty() {
+        return Err("no model given".into());
+    }
+    Ok(a)
+}
+
+/// Reads the named files, and for a lone .gltf also the .bin files its folder holds.
+fn read_inputs(paths: &[PathBuf]) -> Result<Vec<InputFile>, String> {
+    let mut files = Vec::new();
+    let read = |p: &Path, name: String| -> Result<InputFile, String> {
+        let bytes = std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+        Ok(InputFile { name, bytes })
+    };
+    for p in paths {
+        let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        files.push(read(p, name)?);
+    }
+    if paths.len() == 1 && paths[0].extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf")) {
+        let dir = paths[0].parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        if let Ok(entries) = std::fs::read_dir(dir) {
+            for e in entries.flatten() {
+                let p = e.path();
+                if p.extension().is_some_and(|x| x.eq_ignore_ascii_case("bin")) {
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    files.push(read(&p, name)?);
+                }
+            }
+        }
+    }
+    Ok(files)
+}
+
+fn run(a: Args) -> Result<(), String> {
+    let files = read_inputs(&a.files)?;
+    let t0 = std::time::Instant::now();
+    let card = generate(&files, &a.opts).map_err(|e| e.message)?;
+    let total = t0.elapsed().as_secs_f64() * 1e3;
+    let l = &card.layout;
+    let title = a.files[0].file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    println!("model       {} ({} triangles)", a.files[0].display(), card.triangles);
+    println!(
+        "grid        {} × {} × {} cells of {:.4} model units (N = {})",
+        l.dims.nx, l.dims.ny, l.dims.nz, card.cell_size, a.opts.resolution
+    );
+    println!("patches     {}", l.patches.len());
+    println!("folds       {} mountain, {} valley", l.mountains.len(), l.valleys.len());
+    println!("cuts        {}", l.cuts.len());
+    println!("slivers     {} merged (narrower than {} mm)", card.slivers_merged, a.opts.min_feature_mm);
+    println!(
+        "fidelity    E(S,S0) = {:.1} cells, mean deviation {:.3} cells per base face, S = S0 on {:.1} %",
+        card.fidelity.error,
+        card.fidelity.mean_deviation,
+        card.fidelity.exact_share * 100.0
+    );
+    println!(
+        "verifier    {} ({} patches, {} degrees of freedom)",
+        if card.report.ok { "pass" } else { "FAIL" },
+        card.report.patches,
+        card.report.degrees_of_freedom
+    );
+    println!(
+        "sheet       {:.0} × {:.0} mm, {:.3} mm per cell",
+        l.sheet.width_mm, l.sheet.height_mm, l.sheet.mm_per_cell
+    );
+    let stages: Vec<String> = card.timings.iter().map(|t| format!("{} {:.1}", t.stage, t.ms)).collect();
+    println!("time (ms)   {} | total {:.1}", stages.join(", "), total);
+    if let Some(p) = &a.svg {
+        std::fs::write(p, export::svg(l, a.style, &title)).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        println!("wrote       {} ({} style)", p.display(), a.style.name());
+    }
+    if let Some(p) = &a.fold {
+        std::fs::write(p, export::fold(l, &title)).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        println!("wrote       {}", p.display());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args = match parse(std::env::args().skip(1).collect()) {
+        Ok(a) => a,
+        Err(msg) if msg.is_empty() => {
+            println!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
+        Err(msg) => {
+            eprintln!("popup: {msg}\n\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("popup: error: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,64 @@
+//! The benchmark's wasm side (`scripts/bench.sh` runs it in headless Chromium): the same
+//! pipeline and models as the native `popup-bench`, so the wasm/native ratio is measured on
+//! one machine in one run.
+
+use crate::export;
+use crate::import::Mesh;
+use crate::options::SvgStyle;
+use crate::pipeline::{self, InputFile};
+use crate::{sample, Options};
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Runs the pipeline `runs` times at resolution `n` on a GLB (`model`) or, when `model` is
+/// null, on the procedural organic blob of `organic_triangles` triangles. Returns medians per
+/// stage and in total (ms), the wasm memory size after the runs (bytes: wasm memory never
+/// shrinks, so this is the peak so far), output sizes and the patch count.
+#[wasm_bindgen(js_name = benchmark)]
+pub fn benchmark(model: Option<Vec<u8>>, organic_triangles: u32, n: u32, runs: u32) -> Result<JsValue, JsError> {
+    let opts = Options { resolution: n, ..Options::default() };
+    let files = model.map(|bytes| vec![InputFile { name: "model.glb".into(), bytes }]);
+    let mesh: Mesh = if files.is_none() { sample::organic(organic_triangles as usize) } else { Mesh::default() };
+    let names = ["import", "voxelize", "visible", "realize", "refine", "layout", "verify"];
+    let mut stage: Vec<Vec<f64>> = vec![Vec::new(); names.len() + 1];
+    let mut sizes = (0usize, 0usize, 0usize);
+    for _ in 0..runs.max(1) {
+        let t = pipeline::now_ms();
+        let card = match &files {
+            Some(f) => pipeline::generate(f, &opts),
+            None => pipeline::generate_mesh(&mesh, &opts, &mut |_, _| {}),
+        }
+        .map_err(|e| JsError::new(&e.message))?;
+        stage[names.len()].push(pipeline::now_ms() - t);
+        for (k, name) in names.iter().enumerate() {
+            stage[k].push(card.timings.iter().find(|x| x.stage == *name).map_or(0.0, |x| x.ms));
+        }
+        sizes = (
+            export::svg(&card.layout, SvgStyle::Print, "bench").len(),
+            export::fold(&card.layout, "bench").len(),
+            card.layout.patches.len(),
+        );
+    }
+    let out = js_sys::Object::new();
+    let set = |k: &str, v: JsValue| js_sys::Reflect::set(&out, &k.into(), &v).map(|_| ());
+    let st = js_sys::Object::new();
+    for (k, name) in names.iter().enumerate() {
+        js_sys::Reflect::set(&st, &(*name).into(), &median(&mut stage[k]).into()).map_err(|_| JsError::new("reflect"))?;
+    }
+    let memory: js_sys::WebAssembly::Memory = wasm_bindgen::memory().unchecked_into();
+    let bytes = memory.buffer().unchecked_into::<js_sys::ArrayBuffer>().byte_length();
+    let ok = set("stages", st.into())
+        .and(set("total", median(&mut stage[names.len()]).into()))
+        .and(set("memoryBytes", (bytes as f64).into()))
+        .and(set("svgBytes", (sizes.0 as f64).into()))
+        .and(set("foldBytes", (sizes.1 as f64).into()))
+        .and(set("patches", (sizes.2 as f64).into()))
+        .and(set("triangles", (if files.is_some() { 0.0 } else { mesh.triangles.len() as f64 }).into()));
+    ok.map_err(|_| JsError::new("could not build the result object"))?;
+    Ok(out.into())
+}

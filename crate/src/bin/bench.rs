@@ -1,0 +1,115 @@
+//! `popup-bench`: times every stage of the pipeline on building-small-c.glb and a dense
+//! procedural organic model at N = 64, 128, 256 and 512, and prints a table of medians,
+//! peak memory and output sizes.
+//!
+//! `cargo run --release -p popup --bin popup-bench [-- --runs 5] [--sizes 64,128] [--models c,organic]`
+
+use popup::export;
+use popup::import::{self, Mesh};
+use popup::options::SvgStyle;
+use popup::{pipeline, sample, InputFile, Options};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Counts live heap bytes and their peak.
+struct Counting;
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        let p = unsafe { System.alloc(l) };
+        if !p.is_null() {
+            let now = LIVE.fetch_add(l.size(), Ordering::Relaxed) + l.size();
+            PEAK.fetch_max(now, Ordering::Relaxed);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) };
+        LIVE.fetch_sub(l.size(), Ordering::Relaxed);
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let mut runs = 5usize;
+    let mut sizes = vec![64u32, 128, 256, 512];
+    let mut models = vec!["building-small-c".to_string(), "organic".to_string()];
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let v = args.next().unwrap_or_default();
+        match a.as_str() {
+            "--runs" => runs = v.parse().expect("--runs N"),
+            "--sizes" => sizes = v.split(',').map(|s| s.parse().expect("--sizes 64,128")).collect(),
+            "--models" => models = v.split(',').map(String::from).collect(),
+            _ => {
+                eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic]");
+                std::process::exit(2);
+            }
+        }
+    }
+    let shared = format!("{}/../../shared/models", env!("CARGO_MANIFEST_DIR"));
+    println!("runs per row: {runs} (median); one thread; times in ms");
+    println!(
+        "| model | triangles | N | import | voxelize | visible | realize | refine | layout | verify | total | peak MB | SVG KB | FOLD KB | patches |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for model in &models {
+        let (files, mesh): (Option<Vec<InputFile>>, Mesh) = if model == "organic" {
+            (None, sample::organic(200_000))
+        } else {
+            let path = format!("{shared}/{model}.glb");
+            let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+            let files = vec![InputFile { name: format!("{model}.glb"), bytes }];
+            let mesh = import::load(&files, &Default::default()).expect("import");
+            (Some(files), mesh)
+        };
+        for &n in &sizes {
+            let opts = Options { resolution: n, ..Options::default() };
+            let mut stage: Vec<Vec<f64>> = vec![Vec::new(); 8];
+            let mut peak = 0usize;
+            let mut out = (0usize, 0usize, 0usize);
+            for _ in 0..runs {
+                let base = LIVE.load(Ordering::Relaxed);
+                PEAK.store(base, Ordering::Relaxed);
+                let t = std::time::Instant::now();
+                let card = match &files {
+                    Some(f) => pipeline::generate(f, &opts),
+                    None => pipeline::generate_mesh(&mesh, &opts, &mut |_, _| {}),
+                }
+                .expect("generate");
+                let total = t.elapsed().as_secs_f64() * 1e3;
+                peak = peak.max(PEAK.load(Ordering::Relaxed) - base);
+                let names = ["import", "voxelize", "visible", "realize", "refine", "layout", "verify"];
+                for (k, name) in names.iter().enumerate() {
+                    let ms = card.timings.iter().find(|x| x.stage == *name).map_or(0.0, |x| x.ms);
+                    stage[k].push(ms);
+                }
+                stage[7].push(total);
+                out = (
+                    export::svg(&card.layout, SvgStyle::Print, model).len(),
+                    export::fold(&card.layout, model).len(),
+                    card.layout.patches.len(),
+                );
+            }
+            let tris = mesh.triangles.len();
+            let m: Vec<String> = stage.iter_mut().map(|v| format!("{:.1}", median(v))).collect();
+            println!(
+                "| {model} | {tris} | {n} | {} | {:.1} | {:.0} | {:.0} | {} |",
+                m.join(" | "),
+                peak as f64 / 1048576.0,
+                out.0 as f64 / 1024.0,
+                out.1 as f64 / 1024.0,
+                out.2
+            );
+        }
+    }
+}
