@@ -59,6 +59,9 @@ pub struct Limits {
     pub max_resolution: u32,
     /// Cells of the voxel grid (nx·ny·nz).
     pub max_grid_cells: u64,
+    /// Grid columns spanned by the triangles' bounding boxes, summed: the work of
+    /// voxelization.
+    pub max_voxel_work: u64,
 }
 
 impl Default for Limits {
@@ -68,6 +71,7 @@ impl Default for Limits {
             max_triangles: 4_000_000,
             max_resolution: 512,
             max_grid_cells: 160_000_000,
+            max_voxel_work: 200_000_000,
         }
     }
 }

@@ -189,6 +189,27 @@ pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
             dims.nx, dims.ny, dims.nz, opts.limits.max_grid_cells
         )));
     }
+    // Voxelizing costs each triangle the grid columns its bounding box spans: bound the sum
+    // before the work, or a small file repeating huge triangles would run for hours.
+    let o = [lo[0] - MARGIN_X as f64 * cell, backdrop, ground];
+    let mut work: u64 = 0;
+    for t in &tris {
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for p in t {
+            x0 = x0.min(p[0]);
+            x1 = x1.max(p[0]);
+            y0 = y0.min(p[1]);
+            y1 = y1.max(p[1]);
+        }
+        let span = |a: f64, b: f64, o: f64| ((b - o) / cell).floor() - ((a - o) / cell).floor() + 2.0;
+        work += (span(x0, x1, o[0]).max(1.0) * span(y0, y1, o[1]).max(1.0)) as u64;
+    }
+    if work > opts.limits.max_voxel_work {
+        return Err(Error::limit(format!(
+            "the model's triangles span {work} grid columns in all, above the limit of {} (a file that repeats very large triangles does this): lower the resolution, or raise limits.maxVoxelWork",
+            opts.limits.max_voxel_work
+        )));
+    }
     let placement = Placement {
         origin: [lo[0] - MARGIN_X as f64 * cell, backdrop, ground],
         cell,
@@ -197,7 +218,6 @@ pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
     };
     let mut vox = Voxels::empty(dims);
     vox.placement = placement;
-    let o = placement.origin;
     let mut used = 0;
     for t in &tris {
         let g = t.map(|p| [(p[0] - o[0]) / cell, (p[1] - o[1]) / cell, (p[2] - o[2]) / cell]);

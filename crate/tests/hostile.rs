@@ -1024,13 +1024,11 @@ fn spanning_triangles_glb(copies: usize, nodes: usize) -> Vec<u8> {
     glb(&d, &b.bytes)
 }
 
-/// BUG (voxelize.rs, `voxelize` / `mark_triangle`): the work is triangles × the cells each
-/// triangle covers, and the limits bound the two factors apart, never their product. A 50 KB
-/// file of 4 000 000 triangles (the default maxTriangles; 2 000 large triangles instanced by
-/// 2 000 nodes) takes over an hour at the default N = 128 (about 1 ms a triangle; at N = 512
-/// about 18 ms): in the page's worker and on the command line it hangs. Expected: a card in
-/// seconds (e.g. identical triangles after transformation marked once) or a Limit error
-/// naming the option that raises the work budget.
+/// Voxelization costs triangles × the grid columns each one spans, and the triangle and
+/// grid limits bound the two factors apart. A 50 KB file of 4 000 000 triangles (the default
+/// maxTriangles; 2 000 large triangles instanced by 2 000 nodes) would take over an hour at
+/// N = 128; the work limit (`limits.maxVoxelWork`), checked before voxelizing, refuses it at
+/// once with an error that names the option.
 #[test]
 fn many_large_triangles_within_the_default_limits_do_not_hang() {
     let g = spanning_triangles_glb(1000, 2000);
@@ -1038,7 +1036,9 @@ fn many_large_triangles_within_the_default_limits_do_not_hang() {
     let r = within(Duration::from_secs(20), "4 000 000 large triangles from a 50 KB file at N = 128", move || {
         generate(&[file("spanning.glb", g)], &Options::default())
     });
-    let _ = card_or_clear_error("4 000 000 large triangles", r);
+    let e = r.expect_err("4 000 000 spanning triangles are over the work limit");
+    assert_eq!(e.kind, ErrorKind::Limit);
+    assert!(e.message.contains("maxVoxelWork"), "{e}");
 }
 
 /// The same shape within reach: 2 000 large triangles at N = 64 make a card quickly.

@@ -26,6 +26,9 @@ options:
   --fold PATH        write the card as FOLD 1.2 (crease pattern + folded form)
   --max-triangles N  raise the triangle limit (default 4000000)
   --max-bytes N      raise the input size limit in bytes (default 268435456)
+  --max-resolution N raise the resolution limit (default 512)
+  --max-grid-cells N raise the voxel grid limit (default 160000000)
+  --max-voxel-work N raise the voxelization work limit (default 200000000)
   -h, --help         this text";
 
 struct Args {
@@ -78,6 +81,9 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--min-feature" => a.opts.min_feature_mm = num(&val(&mut it, &arg)?, &arg)?,
             "--max-triangles" => a.opts.limits.max_triangles = num(&val(&mut it, &arg)?, &arg)?,
             "--max-bytes" => a.opts.limits.max_input_bytes = num(&val(&mut it, &arg)?, &arg)?,
+            "--max-resolution" => a.opts.limits.max_resolution = num(&val(&mut it, &arg)?, &arg)?,
+            "--max-grid-cells" => a.opts.limits.max_grid_cells = num(&val(&mut it, &arg)?, &arg)?,
+            "--max-voxel-work" => a.opts.limits.max_voxel_work = num(&val(&mut it, &arg)?, &arg)?,
             "--up" => {
                 a.opts.up_axis = match val(&mut it, &arg)?.as_str() {
                     "y" | "Y" => UpAxis::Y,
