@@ -42,6 +42,9 @@ pub struct Card {
     pub ghost: Vec<f32>,
 }
 
+/// Up to this resolution every path weight is tried at full resolution (`realize_best`).
+pub const WEIGHT_SEARCH_MAX_N: u32 = 128;
+
 /// Called between stages with the stage about to run and the share of the work done (0..1).
 pub type Progress<'a> = &'a mut dyn FnMut(&'static str, f64);
 
@@ -82,7 +85,17 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
     let s0 = visible::visible(&vox);
     clock.lap("visible");
     progress("realize", 0.35);
-    let (s, _, weight) = realize::realize_best(&s0, &realize::PATH_WEIGHTS);
+    let (s, weight) = if options.resolution <= WEIGHT_SEARCH_MAX_N {
+        let (s, _, w) = realize::realize_best(&s0, &realize::PATH_WEIGHTS);
+        (s, w)
+    } else {
+        // Above this resolution the path weight is chosen on a coarser grid of the same
+        // model (a fraction of the work), then the card is grown once at full resolution.
+        let coarse = Options { resolution: WEIGHT_SEARCH_MAX_N, ..options.clone() };
+        let c0 = visible::visible(&voxelize::voxelize(mesh, &coarse)?);
+        let w = realize::realize_best(&c0, &realize::PATH_WEIGHTS).2;
+        (realize::realize_weighted(&s0, w).0, w)
+    };
     clock.lap("realize");
     progress("refine", 0.7);
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];

@@ -390,7 +390,6 @@ struct PathDp {
 }
 
 const MAX_RUNS: usize = 4;
-const STATES: usize = 2 * MAX_RUNS;
 const INF: u32 = u32::MAX;
 const NONE: u32 = u32::MAX;
 
@@ -410,48 +409,57 @@ impl PathDp {
             return None;
         }
         let width = (la - lb + 1) as usize;
-        let n = width * STATES;
+        let n = width * MAX_RUNS;
         if n > u16::MAX as usize {
             return None;
         }
-        let st = |l: i32, o: usize, c: usize| ((l - lb) as usize * 2 + o) * MAX_RUNS + c;
+        // Runs alternate orientation, so c runs so far fix the current orientation: the state
+        // is (level, c). States are visited in the order (orientation, c).
         let (oa, ob) = (orientation(qa) as usize, orientation(qb) as usize);
+        let orient = |c: usize| oa ^ (c & 1);
+        let order: [usize; MAX_RUNS] = if oa == 0 { [0, 2, 1, 3] } else { [1, 3, 0, 2] };
+        let st = |l: i32, c: usize| (l - lb) as usize * MAX_RUNS + c;
         self.cost.clear();
         self.cost.resize(n, INF);
-        self.back.clear();
-        self.back.resize(r * n, u16::MAX);
-        self.cost[st(la, oa, 0)] = 0;
+        // Back-pointers are written before they are read (only along reached states), so the
+        // table is never cleared, only grown.
+        if self.back.len() < r * n {
+            self.back.resize(r * n, 0);
+        }
+        if self.next.len() < n {
+            self.next.resize(n, INF);
+        }
+        self.cost[st(la, 0)] = 0;
         for t in 0..r {
             let m = a + t as i32;
             let (lo, hi, base) = (q_min(m), q_max(m), q0(m));
-            self.next.clear();
-            self.next.resize(n, INF);
-            // Levels still able to reach Lb in the rows left.
             let rest = (r - t) as i32;
+            // Reset only the levels the next row can reach (those it will read).
+            let (nlo, nhi) = ((la - t as i32 - 1).max(lb), la.min(lb + rest));
+            self.next[st(nlo, 0)..st(nhi, 0) + MAX_RUNS].fill(INF);
             // Reachable levels: at most t drops so far, and at most `rest` still to come.
             for l in (la - t as i32).max(lb)..=la.min(lb + rest) {
-                for o in 0..2 {
-                    for c in 0..MAX_RUNS {
-                        let from = st(l, o, c);
-                        let cur = self.cost[from];
-                        if cur == INF {
+                for &c in &order {
+                    let from = st(l, c);
+                    let cur = self.cost[from];
+                    if cur == INF {
+                        continue;
+                    }
+                    let o = orient(c);
+                    // Horizontal face at level l, or vertical face dropping to l − 1.
+                    for (no, q, nl) in [(0usize, 2 * l, l), (1usize, 2 * l - 1, l - 1)] {
+                        if q < lo || q > hi || nl < lb || nl - lb > rest - 1 {
                             continue;
                         }
-                        // Horizontal face at level l, or vertical face dropping to l − 1.
-                        for (no, q, nl) in [(0usize, 2 * l, l), (1usize, 2 * l - 1, l - 1)] {
-                            if q < lo || q > hi || nl < lb || nl - lb > rest - 1 {
-                                continue;
-                            }
-                            let nc = c + (no != o) as usize;
-                            if nc >= MAX_RUNS {
-                                continue;
-                            }
-                            let to = st(nl, no, nc);
-                            let v = cur + (q - base).unsigned_abs();
-                            if v < self.next[to] {
-                                self.next[to] = v;
-                                self.back[t * n + to] = from as u16;
-                            }
+                        let nc = c + (no != o) as usize;
+                        if nc >= MAX_RUNS {
+                            continue;
+                        }
+                        let to = st(nl, nc);
+                        let v = cur + (q - base).unsigned_abs();
+                        if v < self.next[to] {
+                            self.next[to] = v;
+                            self.back[t * n + to] = from as u16;
                         }
                     }
                 }
@@ -460,24 +468,22 @@ impl PathDp {
         }
         // Close on the far end face: its orientation may add one more run.
         let mut best: Option<(u32, usize, usize)> = None;
-        for o in 0..2 {
-            for c in 0..MAX_RUNS {
-                let v = self.cost[st(lb, o, c)];
-                let total = c + (o != ob) as usize;
-                if v == INF || total >= MAX_RUNS {
-                    continue;
-                }
-                if best.is_none_or(|(bv, bt, _)| (v, total) < (bv, bt)) {
-                    best = Some((v, total, st(lb, o, c)));
-                }
+        for &c in &order {
+            let v = self.cost[st(lb, c)];
+            let total = c + (orient(c) != ob) as usize;
+            if v == INF || total >= MAX_RUNS {
+                continue;
+            }
+            if best.is_none_or(|(bv, bt, _)| (v, total) < (bv, bt)) {
+                best = Some((v, total, st(lb, c)));
             }
         }
         let (v, _, mut state) = best?;
         self.path.clear();
         self.path.resize(r, 0);
         for t in (0..r).rev() {
-            let l = (state / (2 * MAX_RUNS)) as i32 + lb;
-            let o = state / MAX_RUNS % 2;
+            let l = (state / MAX_RUNS) as i32 + lb;
+            let o = orient(state % MAX_RUNS);
             // The face entering this state: horizontal at l, or vertical from l + 1.
             self.path[t] = if o == 0 { 2 * l } else { 2 * l + 1 };
             state = self.back[t * n + state] as usize;

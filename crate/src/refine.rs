@@ -86,7 +86,7 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
 /// to cut and fold). Each sliver's faces are asked, in a copy of S0, to continue the widest
 /// neighbouring plane, and S is grown again from that copy — so the result keeps every
 /// guarantee of region growing (Prop. 2) while the slivers are merged into their neighbours.
-/// Returns the new S and how many slivers were merged; a few rounds at most.
+/// Returns the new S and how many slivers were merged; two rounds at most.
 pub fn merge_slivers(s0: &Depths, s: Depths, min_cells: usize, path_weight: f64) -> (Depths, usize) {
     if min_cells <= 1 {
         return (s, 0);
@@ -94,7 +94,7 @@ pub fn merge_slivers(s0: &Depths, s: Depths, min_cells: usize, path_weight: f64)
     let mut target = s0.clone();
     let mut s = s;
     let mut merged = 0;
-    for _round in 0..4 {
+    for _round in 0..2 {
         let slivers = slivers(&s, min_cells);
         if slivers.is_empty() {
             break;
