@@ -2,7 +2,7 @@
 //! procedural organic model at N = 64, 128, 256 and 512, and prints a table of medians,
 //! peak memory and output sizes.
 //!
-//! `cargo run --release -p popup --bin popup-bench [-- --runs 5] [--sizes 64,128] [--models c,organic]`
+//! `cargo run --release -p popup --bin popup-bench [-- --runs 5] [--sizes 64,128] [--models c,organic] [--json out.json]`
 
 use popup::export;
 use popup::import::{self, Mesh};
@@ -43,6 +43,8 @@ fn main() {
     let mut runs = 5usize;
     let mut sizes = vec![64u32, 128, 256, 512];
     let mut models = vec!["building-small-c".to_string(), "organic".to_string()];
+    let mut json_out: Option<String> = None;
+    let mut json_rows: Vec<String> = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let v = args.next().unwrap_or_default();
@@ -50,6 +52,7 @@ fn main() {
             "--runs" => runs = v.parse().expect("--runs N"),
             "--sizes" => sizes = v.split(',').map(|s| s.parse().expect("--sizes 64,128")).collect(),
             "--models" => models = v.split(',').map(String::from).collect(),
+            "--json" => json_out = Some(v),
             _ => {
                 eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic]");
                 std::process::exit(2);
@@ -101,6 +104,13 @@ fn main() {
                 );
             }
             let tris = mesh.triangles.len();
+            let med: Vec<f64> = stage.iter_mut().map(|v| median(v)).collect();
+            json_rows.push(format!(
+                "{{\"model\":\"{model}\",\"n\":{n},\"total\":{:.3},\"realize\":{:.3},\"peakMb\":{:.3}}}",
+                med[7],
+                med[3],
+                peak as f64 / 1048576.0
+            ));
             let m: Vec<String> = stage.iter_mut().map(|v| format!("{:.1}", median(v))).collect();
             println!(
                 "| {model} | {tris} | {n} | {} | {:.1} | {:.0} | {:.0} | {} |",
@@ -111,5 +121,8 @@ fn main() {
                 out.2
             );
         }
+    }
+    if let Some(path) = json_out {
+        std::fs::write(&path, format!("[{}]", json_rows.join(","))).expect("write --json");
     }
 }

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The benchmark: every stage of the pipeline, natively and in wasm (headless Chromium), on
+# building-small-c.glb and a 200,000-triangle procedural organic model at N = 64, 128, 256 and
+# 512; medians of RUNS runs (default 5), peak memory and output sizes, and the wasm/native
+# ratio measured in the same run on the same machine.
+#   bash scripts/bench.sh [RUNS]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+RUNS=${1:-5}
+bash scripts/setup.sh >/dev/null
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(free -g | awk '/Mem:/{print $2}') GiB"
+echo
+echo "## native (release, one thread)"
+cargo build --release -q -p popup --bin popup-bench
+json=$(mktemp)
+./target/release/popup-bench --runs "$RUNS" --json "$json"
+echo
+echo "## wasm in headless Chromium (release build of web/pkg)"
+bash scripts/build-web.sh >/dev/null
+echo "| model | N | import | voxelize | visible | realize | refine | layout | verify | wasm total | native total | wasm/native | wasm memory MB | native peak MB |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+node tests/bench/wasm-bench.mjs "$json" --runs "$RUNS"
+rm -f "$json"
