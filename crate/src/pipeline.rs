@@ -42,8 +42,9 @@ pub struct Card {
     pub ghost: Vec<f32>,
 }
 
-/// Up to this resolution every path weight is tried at full resolution (`realize_best`).
-pub const WEIGHT_SEARCH_MAX_N: u32 = 128;
+/// Up to this resolution every path weight is tried at full resolution (`realize_best`); above
+/// it the weight is chosen on a grid of this resolution.
+pub const WEIGHT_SEARCH_MAX_N: u32 = 64;
 
 /// Called between stages with the stage about to run and the share of the work done (0..1).
 pub type Progress<'a> = &'a mut dyn FnMut(&'static str, f64);

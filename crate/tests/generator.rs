@@ -296,11 +296,11 @@ fn fingerprint(s: &Depths) -> u64 {
 fn shared_model_cards_are_unchanged() {
     let pinned = [
         ("building-garage.glb", 64, 0xe58cac8c7db35e2a_u64),
-        ("building-garage.glb", 128, 0xf6fc6faed7613053),
+        ("building-garage.glb", 128, 0xe6b1a34d35b3e458),
         ("building-small-b.glb", 64, 0x07a83eb046b56ecb),
         ("building-small-b.glb", 128, 0x091b90fdd40d0a03),
         ("building-small-c.glb", 64, 0x387b25f8347f93fe),
-        ("building-small-c.glb", 128, 0xff94e6e774b68ec0),
+        ("building-small-c.glb", 128, 0x8d2b4ef6ed058348),
         ("grass-trees-tall.glb", 64, 0xe87cd925a412963f),
         ("grass-trees-tall.glb", 128, 0x5724bfd44687c149),
     ];
