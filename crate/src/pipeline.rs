@@ -102,7 +102,9 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
     let mpc = layout::mm_per_cell(s.dims, sheet, options.margin_mm);
     let min_cells = (options.min_feature_mm / mpc).ceil().max(0.0) as usize;
-    let (mut s, slivers_merged) = refine::merge_slivers(&s0, s, min_cells, weight);
+    let (mut s, slivers_merged) = refine::merge_slivers(&s0, s, min_cells, weight, |t| {
+        verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
+    });
     clock.lap("refine");
     let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
     let edits = &options.edits;

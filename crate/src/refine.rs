@@ -83,11 +83,18 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
 }
 
 /// Removes slivers: patches narrower than `min_cells` cells across X or along s (too thin
-/// to cut and fold). Each sliver's faces are asked, in a copy of S0, to continue the widest
-/// neighbouring plane, and S is grown again from that copy — so the result keeps every
-/// guarantee of region growing (Prop. 2) while the slivers are merged into their neighbours.
-/// Returns the new S and how many slivers were merged; two rounds at most.
-pub fn merge_slivers(s0: &Depths, s: Depths, min_cells: usize, path_weight: f64) -> (Depths, usize) {
+/// to cut and fold). Each sliver's faces are set to continue the widest neighbouring plane.
+/// If `accept` (the verifier, from the caller) passes the card changed that way, it is kept;
+/// otherwise S is grown again from a copy of S0 asking the same of those faces — that result
+/// keeps every guarantee of region growing (Prop. 2). Returns the new S and how many slivers
+/// were merged; two rounds at most.
+pub fn merge_slivers(
+    s0: &Depths,
+    s: Depths,
+    min_cells: usize,
+    path_weight: f64,
+    accept: impl Fn(&Depths) -> bool,
+) -> (Depths, usize) {
     if min_cells <= 1 {
         return (s, 0);
     }
@@ -99,23 +106,23 @@ pub fn merge_slivers(s0: &Depths, s: Depths, min_cells: usize, path_weight: f64)
         if slivers.is_empty() {
             break;
         }
-        let mut changed = false;
+        let mut direct = s.clone();
+        let mut count = 0;
         for faces in &slivers {
             if let Some(q_of) = widest_neighbour(&s, faces) {
+                count += 1;
                 for &(i, m) in faces {
                     let q = q_of(i, m);
-                    if target.get(i, m) != q {
-                        target.set(i, m, q);
-                        changed = true;
-                    }
+                    target.set(i, m, q);
+                    direct.set(i, m, q);
                 }
-                merged += 1;
             }
         }
-        if !changed {
+        if direct == s {
             break;
         }
-        s = crate::realize::realize_weighted(&target, path_weight).0;
+        merged += count;
+        s = if accept(&direct) { direct } else { crate::realize::realize_weighted(&target, path_weight).0 };
     }
     (s, merged)
 }
@@ -233,14 +240,19 @@ mod tests {
         let s0 = crate::visible::visible(&vox);
         let (s, _) = crate::realize::realize(&s0);
         assert!(!slivers(&s, 3).is_empty(), "the pillar is a sliver at 3 cells");
-        let (t, merged) = merge_slivers(&s0, s.clone(), 3, 1.0);
+        let ok = |t: &Depths| crate::verify::verify(&crate::layout::build(t, &Vertices::lattice(t.dims), [210.0, 297.0], 10.0)).ok;
+        let (t, merged) = merge_slivers(&s0, s.clone(), 3, 1.0, ok);
         assert!(merged > 0);
         assert!(slivers(&t, 3).len() < slivers(&s, 3).len());
         let layout = crate::layout::build(&t, &Vertices::lattice(t.dims), [210.0, 297.0], 10.0);
         let r = crate::verify::verify(&layout);
         assert!(r.ok, "{:?}", r.problems);
         // Nothing to do at one cell.
-        assert_eq!(merge_slivers(&s0, s.clone(), 1, 1.0), (s, 0));
+        assert_eq!(merge_slivers(&s0, s.clone(), 1, 1.0, ok), (s.clone(), 0));
+        // Refusing every direct merge still merges, by growing again.
+        let (u, n) = merge_slivers(&s0, s.clone(), 3, 1.0, |_| false);
+        assert!(n > 0 && ok(&u));
+        assert!(slivers(&u, 3).len() < slivers(&s, 3).len());
     }
 
     #[test]
