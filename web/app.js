@@ -4,7 +4,12 @@
 const $ = (id) => document.getElementById(id);
 const SVG_NS = 'http://www.w3.org/2000/svg';
 const DEBOUNCE_MS = 150;
-const SHEETS = { a4: [210, 297], a5: [148, 210], letter: [215.9, 279.4] };
+const SHEETS = { a4: [210, 297], a5: [148, 210], a3: [297, 420], letter: [215.9, 279.4] };
+const NO_EDITS = Object.freeze({ cutouts: Object.freeze([]), moves: Object.freeze([]) });
+const HISTORY_MAX = 100;
+// Cards kept in memory for undo and redo on each side of the current state; older states
+// are regenerated (and so re-verified) when they are visited.
+const HISTORY_CARDS = 4;
 
 // ---------------------------------------------------------------------------------------------
 // Messages
@@ -24,7 +29,7 @@ $('error-close').addEventListener('click', clearError);
 // ---------------------------------------------------------------------------------------------
 // Settings: the controls as a plain object, and the options the generator takes
 
-const CONTROL_IDS = ['resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h'];
+const CONTROL_IDS = ['resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature'];
 
 function readControls() {
   const v = {};
@@ -55,8 +60,85 @@ function toOptions(c) {
     upAxis: c['up-axis'],
     sheetWidthMm: w,
     sheetHeightMm: h,
+    marginMm: Number(c.margin),
+    minFeatureMm: Number(c['min-feature']),
   };
 }
+
+/** The options of a run: `base` (the card on screen: keeps options no control shows, such as
+ * limits), then the controls, then the edits. */
+function runOptions(controls, edits, base) {
+  const o = { ...(base ?? {}) };
+  delete o.edits;
+  Object.assign(o, toOptions(controls));
+  o.edits = { cutouts: [...edits.cutouts], moves: [...edits.moves] };
+  return o;
+}
+
+const near = (a, b) => Math.abs(a - b) < 0.05;
+
+/** The controls that show `options` (a project's): the sheet becomes a preset when it is one. */
+function controlsFromOptions(options) {
+  const d = { ...(state.popup?.defaultOptions?.() ?? {}), ...options };
+  const w = Number(d.sheetWidthMm);
+  const h = Number(d.sheetHeightMm);
+  let sheet = 'custom';
+  for (const [name, [a, b]] of Object.entries(SHEETS)) {
+    if ((near(a, w) && near(b, h)) || (near(a, h) && near(b, w))) sheet = name;
+  }
+  return {
+    resolution: String(d.resolution),
+    rotate: String(d.rotateDeg),
+    ground: String(d.ground),
+    backdrop: String(d.backdrop),
+    smoothing: String(d.smoothing),
+    'up-axis': String(d.upAxis),
+    sheet,
+    orientation: w > h ? 'landscape' : 'portrait',
+    'sheet-w': String(w),
+    'sheet-h': String(h),
+    margin: String(d.marginMm),
+    'min-feature': String(d.minFeatureMm),
+  };
+}
+
+function editsOf(options) {
+  const e = options?.edits ?? {};
+  return { cutouts: e.cutouts ?? [], moves: e.moves ?? [] };
+}
+
+const hasEdits = (e) => e.cutouts.length > 0 || e.moves.length > 0;
+
+/**
+ * Edits are in sheet millimetres. When only the sheet or its margin changes, the grid stays
+ * and the card is scaled and re-centred: the edits follow it, so they stay on the same cells.
+ */
+function followSheet(edits, controls) {
+  const shown = state.shown;
+  if (!shown || !hasEdits(edits) || !state.popup?.sheetFrame) return edits;
+  const o = toOptions(controls);
+  const was = shown.options;
+  if (near(o.sheetWidthMm, was.sheetWidthMm) && near(o.sheetHeightMm, was.sheetHeightMm) && o.marginMm === was.marginMm) return edits;
+  let to;
+  try {
+    const g = shown.card.stats.grid;
+    to = state.popup.sheetFrame(g.nx, g.ny, g.nz, o.sheetWidthMm, o.sheetHeightMm, o.marginMm);
+  } catch {
+    return edits;
+  }
+  const from = shown.card.frame;
+  if (!(to?.mmPerCell > 0) || !(from?.mmPerCell > 0)) return edits;
+  const map = ([x, y]) => [
+    round3(to.originMm[0] + ((x - from.originMm[0]) / from.mmPerCell) * to.mmPerCell),
+    round3(to.originMm[1] + ((y - from.originMm[1]) / from.mmPerCell) * to.mmPerCell),
+  ];
+  return {
+    cutouts: edits.cutouts.map((poly) => poly.map(map)),
+    moves: edits.moves.map((m) => ({ ...m, toMm: map(m.toMm) })),
+  };
+}
+
+const round3 = (v) => Math.round(v * 1000) / 1000;
 
 function syncControlLabels() {
   $('resolution-out').textContent = $('resolution').value;
@@ -191,6 +273,24 @@ const state = {
   angle: 90,
   playing: false,
   highlight: -1,
+  history: { entries: [], index: -1 },
+  planesMode: false,
+};
+
+// For tests and for the console: the card on screen and how it was made.
+window.__popup = {
+  get card() {
+    return state.shown?.card ?? null;
+  },
+  get options() {
+    return state.shown?.options ?? null;
+  },
+  get edits() {
+    return state.shown?.edits ?? null;
+  },
+  get history() {
+    return { index: state.history.index, length: state.history.entries.length };
+  },
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -217,35 +317,125 @@ function stageLabel(stage) {
   return s.charAt(0).toUpperCase() + s.slice(1);
 }
 
-async function runGenerator(model) {
-  if (!state.generator || !model) return;
+/**
+ * Runs the generator on `model` and shows the card, which the generator has verified. What the
+ * card is made with:
+ * - `how.controls`: the settings (default: the controls on the page);
+ * - `how.edits`: the edits (default: those of the card on screen for the same model, following
+ *   a new sheet; none for another model);
+ * - `how.options`: exact options (a project, or a state of the history);
+ * - `how.history`: `{index}` when going back or forth in the history; otherwise the new card
+ *   is pushed onto it. A refused or failed run pushes nothing and keeps the card on screen.
+ * Resolves to true when a card was shown.
+ */
+async function runGenerator(model, how = {}) {
+  if (!state.generator || !model) return false;
   clearTimeout(debounceTimer);
-  const controls = readControls();
-  const options = toOptions(controls);
+  const controls = how.controls ?? readControls();
+  let edits = how.edits ?? (state.shown && model === state.shown.model ? state.shown.edits : NO_EDITS);
+  if (!how.edits && !how.options) edits = followSheet(edits, controls);
+  const options = how.options ?? runOptions(controls, edits, state.shown?.options);
   const seq = ++state.runSeq;
   // Settings changed while this runs apply to this model, not to the one on screen.
   state.model = model;
   showBusy(true);
   try {
     const { card, ms } = await state.generator.run(model.files, options);
-    if (seq !== state.runSeq) return;
-    state.shown = { model, controls, card, ms };
+    if (seq !== state.runSeq) return false;
+    const shown = { model, controls, edits, options, card, ms };
+    state.shown = shown;
     state.model = model;
+    if (how.controls) writeControls(controls);
     clearError();
+    if (how.history && Number.isInteger(how.history.index)) {
+      state.history.entries[how.history.index] = shown;
+      state.history.index = how.history.index;
+      pruneHistory();
+    } else {
+      pushHistory(shown);
+    }
     showCard(card, model);
+    return true;
   } catch (err) {
-    if (seq !== state.runSeq) return; // superseded by a newer run
+    if (seq !== state.runSeq) return false; // superseded by a newer run
     // The previous card stays, and so do the settings that made it.
     restoreShown();
     if (!err.cancelled && !err.reported) {
-      showError(`${model.name}: ${err.message}`);
+      showError(`${how.label ?? model.name}: ${err.message}`);
     } else if (err.reported) {
       showError(err.message);
     }
+    return false;
   } finally {
     if (seq === state.runSeq) showBusy(false);
   }
 }
+
+// ---------------------------------------------------------------------------------------------
+// History: every card shown (settings, edits and model) is a state; undo and redo move
+// between them. Nearby states keep their card; farther ones are regenerated when visited.
+
+function pushHistory(entry) {
+  const h = state.history;
+  h.entries.splice(h.index + 1);
+  h.entries.push(entry);
+  while (h.entries.length > HISTORY_MAX) h.entries.shift();
+  h.index = h.entries.length - 1;
+  pruneHistory();
+}
+
+function pruneHistory() {
+  const h = state.history;
+  h.entries.forEach((e, k) => {
+    if (Math.abs(k - h.index) > HISTORY_CARDS) e.card = null;
+  });
+  $('undo').disabled = h.index <= 0;
+  $('redo').disabled = h.index >= h.entries.length - 1;
+}
+
+async function goHistory(k) {
+  const h = state.history;
+  if (!state.generator || k < 0 || k >= h.entries.length || k === h.index) return false;
+  const e = h.entries[k];
+  cancelToolGesture();
+  if (!e.card) {
+    return runGenerator(e.model, { controls: e.controls, edits: e.edits, options: e.options, history: { index: k } });
+  }
+  // A kept card: shown at once. A run in progress is stopped; its result would be stale.
+  clearTimeout(debounceTimer);
+  state.runSeq++;
+  if (state.generator.busy) state.generator.cancel();
+  showBusy(false);
+  h.index = k;
+  state.shown = e;
+  state.model = e.model;
+  writeControls(e.controls);
+  clearError();
+  pruneHistory();
+  showCard(e.card, e.model);
+  return true;
+}
+
+const undo = () => goHistory(state.history.index - 1);
+const redo = () => goHistory(state.history.index + 1);
+
+$('undo').addEventListener('click', undo);
+$('redo').addEventListener('click', redo);
+window.addEventListener('keydown', (e) => {
+  if (e.key === 'Escape') {
+    cancelToolGesture();
+    return;
+  }
+  if (!(e.ctrlKey || e.metaKey) || e.altKey) return;
+  const t = e.target;
+  // Text fields keep their own undo.
+  if ((t instanceof HTMLInputElement && ['number', 'text', 'search'].includes(t.type)) || t instanceof HTMLTextAreaElement) return;
+  const key = e.key.toLowerCase();
+  if (key === 'z' && !e.shiftKey) undo();
+  else if ((key === 'z' && e.shiftKey) || key === 'y') redo();
+  else return;
+  e.preventDefault();
+});
 
 function restoreShown() {
   if (state.shown) {
@@ -265,8 +455,13 @@ async function openFiles(fileList) {
   const files = [...fileList];
   if (files.length === 0) return;
   const main = files.find((f) => /\.(glb|gltf)$/i.test(f.name));
+  const project = files.find((f) => /\.json$/i.test(f.name));
+  if (!main && project) {
+    await openProject(project);
+    return;
+  }
   if (!main) {
-    showError(`No model among ${files.map((f) => f.name).join(', ')}: open a .glb, or a .gltf with its .bin files.`);
+    showError(`No model among ${files.map((f) => f.name).join(', ')}: open a .glb, a .gltf with its .bin files, or a .popup.json project.`);
     return;
   }
   let inputs;
@@ -286,7 +481,14 @@ $('file-input').addEventListener('change', async (e) => {
   await openFiles(files);
 });
 
-$('load-sample').addEventListener('click', () => runGenerator(SAMPLE));
+$('project-input').addEventListener('change', async (e) => {
+  const input = e.currentTarget;
+  const files = [...input.files];
+  input.value = '';
+  await openFiles(files);
+});
+
+$('load-sample').addEventListener('click', () => runGenerator(SAMPLE, { edits: NO_EDITS }));
 
 const SAMPLE = { name: 'Sample: temple', files: null };
 
@@ -323,7 +525,7 @@ for (const id of ['resolution', 'rotate', 'ground', 'backdrop', 'smoothing']) {
     scheduleRun();
   });
 }
-for (const id of ['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h']) {
+for (const id of ['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature']) {
   // Number fields recompute on 'change' (Enter or leaving the field), not on every keystroke.
   $(id).addEventListener('change', () => {
     syncControlLabels();
@@ -359,7 +561,11 @@ function showCard(card, model) {
   const f = card.fidelity ?? {};
   $('stat-deviation').textContent = `${fmt(f.meanDeviation, 3)} cells`;
   $('stat-exact').textContent = Number.isFinite(f.exactShare) ? `${(100 * f.exactShare).toFixed(1)} %` : '—';
+  $('stat-slivers').textContent = String(st.sliversMerged ?? 0);
+  $('stat-slivers').title = `patches narrower than ${state.shown?.options?.minFeatureMm ?? 1} mm merged into their neighbours; path weight ${st.pathWeight ?? '—'}`;
   const report = card.report ?? {};
+  $('stat-holes').textContent = `${report.holes ?? 0} cells`;
+  $('stat-holes').title = 'base faces removed by cut-outs';
   const verdict = $('stat-verdict');
   verdict.textContent = report.ok ? 'passed' : `failed (${(report.problems ?? []).length} problems)`;
   verdict.className = report.ok ? 'ok' : 'bad';
@@ -378,6 +584,8 @@ function showCard(card, model) {
 
   $('download-svg').disabled = false;
   $('download-fold').disabled = false;
+  $('save-project').disabled = false;
+  showEditsList(state.shown?.edits ?? NO_EDITS);
 
   show2d(card);
   show3d(card, model);
@@ -421,6 +629,104 @@ $('download-fold').addEventListener('click', () => {
   if (!card) return;
   download(card.fold, `${card.title}.fold`, 'application/json');
 });
+
+// ---------------------------------------------------------------------------------------------
+// Projects: one JSON file with the model, the settings and the edits
+
+function toBase64(bytes) {
+  if (typeof bytes.toBase64 === 'function') return bytes.toBase64();
+  let s = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) s += String.fromCharCode.apply(null, bytes.subarray(i, i + 0x8000));
+  return btoa(s);
+}
+
+function fromBase64(text) {
+  if (typeof Uint8Array.fromBase64 === 'function') return Uint8Array.fromBase64(text);
+  const bin = atob(text);
+  const out = new Uint8Array(bin.length);
+  for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
+  return out;
+}
+
+function projectOf(shown) {
+  const model = shown.model.files
+    ? { files: shown.model.files.map((f) => ({ name: f.name, base64: toBase64(new Uint8Array(f.bytes)) })) }
+    : { sample: true };
+  return { format: 'popup-project', version: 1, model, options: shown.options };
+}
+
+$('save-project').addEventListener('click', () => {
+  const shown = state.shown;
+  if (!shown) return;
+  download(JSON.stringify(projectOf(shown)), `${shown.card.title}.popup.json`, 'application/json');
+});
+
+const isObject = (v) => v !== null && typeof v === 'object' && !Array.isArray(v);
+
+/** Reads a project file; throws an Error saying what is wrong with it. */
+function readProject(text) {
+  let p;
+  try {
+    p = JSON.parse(text);
+  } catch (err) {
+    throw new Error(`this is not a Popup project: the file is not JSON (${err.message})`);
+  }
+  if (!isObject(p) || p.format !== 'popup-project') {
+    throw new Error('this is not a Popup project: it needs "format": "popup-project"');
+  }
+  if (p.version !== 1) {
+    throw new Error(`project version ${JSON.stringify(p.version)} is not supported: this page reads version 1`);
+  }
+  if (!isObject(p.model)) {
+    throw new Error('the project has no "model": give {"sample": true} or {"files": [{"name", "base64"}]}');
+  }
+  let model;
+  if (p.model.sample === true) {
+    model = SAMPLE;
+  } else {
+    const list = p.model.files;
+    if (!Array.isArray(list) || list.length === 0) {
+      throw new Error('the project\'s model has no files: give "files": [{"name", "base64"}] or "sample": true');
+    }
+    const files = list.map((f, i) => {
+      if (!isObject(f) || typeof f.name !== 'string' || !f.name || typeof f.base64 !== 'string') {
+        throw new Error(`model file ${i + 1} of the project needs a "name" and a "base64" string`);
+      }
+      let bytes;
+      try {
+        bytes = fromBase64(f.base64);
+      } catch {
+        throw new Error(`model file "${f.name}" of the project is not valid base64`);
+      }
+      return { name: f.name, bytes };
+    });
+    const main = files.find((f) => /\.(glb|gltf)$/i.test(f.name));
+    if (!main) throw new Error(`the project's model files (${files.map((f) => f.name).join(', ')}) hold no .glb or .gltf`);
+    model = { name: main.name, files };
+  }
+  const options = p.options ?? {};
+  if (!isObject(options)) throw new Error('the project\'s "options" must be an object');
+  const e = options.edits;
+  if (e !== undefined && (!isObject(e) || (e.cutouts !== undefined && !Array.isArray(e.cutouts)) || (e.moves !== undefined && !Array.isArray(e.moves)))) {
+    throw new Error('the project\'s "options.edits" must be {"cutouts": [...], "moves": [...]}');
+  }
+  return { model, options };
+}
+
+/** Opens a project: the model, the settings and the edits, regenerated (and so re-verified). */
+async function openProject(file) {
+  let project;
+  try {
+    project = readProject(await file.text());
+  } catch (err) {
+    showError(`${file.name}: ${err.message}`);
+    return false;
+  }
+  const { model, options } = project;
+  const controls = controlsFromOptions(options);
+  writeControls(controls);
+  return runGenerator(model, { controls, edits: editsOf(options), options, label: file.name });
+}
 
 // ---------------------------------------------------------------------------------------------
 // 2D view: the print-style SVG and an overlay of the patches
@@ -513,9 +819,14 @@ function show2d(card) {
   const paper = [...svg.children].find((c) => c.localName === 'rect');
   if (paper) paper.after(overlay);
   else svg.prepend(overlay);
+  // Edits and the tools' feedback go over the lines.
+  const edits = document.createElementNS(SVG_NS, 'g');
+  edits.setAttribute('class', 'edit-layer');
+  svg.append(edits);
   host.replaceChildren(svg);
   updateLegend(svg);
   state.highlight = -1;
+  drawEdits();
 }
 
 function highlight2d(patch) {
@@ -536,11 +847,297 @@ function setHighlight(patch) {
 }
 
 $('sheet2d').addEventListener('pointermove', (e) => {
+  if (tool.kind) return;
   const t = e.target;
   const patch = t instanceof SVGElement && t.dataset.patch !== undefined ? Number(t.dataset.patch) : -1;
   setHighlight(patch);
 });
 $('sheet2d').addEventListener('pointerleave', () => setHighlight(-1));
+
+// ---------------------------------------------------------------------------------------------
+// Editing in the 2D view: cut-outs and moved cut-line vertices. Every edit makes a new card,
+// which the generator verifies; a refused edit leaves the card on screen as it was.
+
+const tool = { kind: null, drag: null, poly: [] };
+const TOOL_HINTS = {
+  cutout: 'Drag a rectangle, or click points and double-click to close a polygon. Esc cancels.',
+  vertex: 'Drag a vertex of a cut line (dots); it stays within its safe zone.',
+};
+
+function setTool(kind) {
+  tool.kind = tool.kind === kind ? null : kind;
+  tool.drag = null;
+  tool.poly = [];
+  $('tool-cutout').setAttribute('aria-pressed', String(tool.kind === 'cutout'));
+  $('tool-vertex').setAttribute('aria-pressed', String(tool.kind === 'vertex'));
+  $('sheet2d').dataset.tool = tool.kind ?? '';
+  $('tool-hint').textContent = TOOL_HINTS[tool.kind] ?? '';
+  if (tool.kind) setHighlight(-1);
+  drawEdits();
+}
+
+function cancelToolGesture() {
+  if (!tool.drag && tool.poly.length === 0) return;
+  tool.drag = null;
+  tool.poly = [];
+  drawTool();
+}
+
+$('tool-cutout').addEventListener('click', () => setTool('cutout'));
+$('tool-vertex').addEventListener('click', () => setTool('vertex'));
+
+const sheetSvg = () => $('sheet2d').querySelector('svg.sheet-svg');
+
+/** A pointer position in sheet mm (the inline SVG's viewBox), and the size of a pixel there. */
+function sheetPoint(e) {
+  const svg = sheetSvg();
+  const m = svg?.getScreenCTM();
+  if (!m) return null;
+  const p = new DOMPoint(e.clientX, e.clientY).matrixTransform(m.inverse());
+  return { mm: [p.x, p.y], mmPerPx: 1 / Math.hypot(m.a, m.b) };
+}
+
+function svgEl(tag, attrs) {
+  const el = document.createElementNS(SVG_NS, tag);
+  for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, String(v));
+  return el;
+}
+
+const pointsAttr = (poly) => poly.map(([x, y]) => `${x.toFixed(3)},${y.toFixed(3)}`).join(' ');
+
+/** The edits of the card on screen, drawn over it, then the tool's own marks. */
+function drawEdits() {
+  const layer = sheetSvg()?.querySelector('.edit-layer');
+  if (!layer) return;
+  const shown = state.shown;
+  const edits = shown?.edits ?? NO_EDITS;
+  const kids = [];
+  edits.cutouts.forEach((poly, k) => {
+    kids.push(svgEl('polygon', { class: 'cutout', 'data-cutout': k, points: pointsAttr(poly) }));
+  });
+  const cv = shown?.card?.cutVertices;
+  if (cv && edits.moves.length) {
+    for (const mv of edits.moves) {
+      const j = cutVertexIndex(cv, mv.col, mv.row);
+      if (j < 0) continue;
+      kids.push(svgEl('circle', { class: 'moved', cx: cv.positionsMm[2 * j], cy: cv.positionsMm[2 * j + 1], r: 1 }));
+    }
+  }
+  if (tool.kind === 'vertex' && cv) {
+    // Every movable vertex as a dot, in one path.
+    const r = Math.min(0.6, 0.3 * shown.card.frame.mmPerCell);
+    let d = '';
+    for (let j = 0; j < cv.onFold.length; j++) {
+      const x = cv.positionsMm[2 * j];
+      const y = cv.positionsMm[2 * j + 1];
+      d += `M${(x - r).toFixed(2)} ${y.toFixed(2)}a${r} ${r} 0 1 0 ${2 * r} 0a${r} ${r} 0 1 0 ${-2 * r} 0`;
+    }
+    kids.push(svgEl('path', { class: 'cut-vertices', d }));
+  }
+  const toolLayer = svgEl('g', { class: 'tool-layer' });
+  kids.push(toolLayer);
+  layer.replaceChildren(...kids);
+  drawTool();
+}
+
+function cutVertexIndex(cv, col, row) {
+  for (let j = 0; j < cv.onFold.length; j++) {
+    if (cv.lattice[2 * j] === col && cv.lattice[2 * j + 1] === row) return j;
+  }
+  return -1;
+}
+
+/** The rubber band, the polygon being drawn, or the vertex being dragged. */
+function drawTool() {
+  const g = sheetSvg()?.querySelector('.tool-layer');
+  if (!g) return;
+  const kids = [];
+  const d = tool.drag;
+  if (tool.kind === 'cutout') {
+    if (d?.moved) {
+      const [x0, y0] = d.start;
+      const [x1, y1] = d.now;
+      kids.push(svgEl('rect', { class: 'rubber', x: Math.min(x0, x1), y: Math.min(y0, y1), width: Math.abs(x1 - x0), height: Math.abs(y1 - y0) }));
+    }
+    if (tool.poly.length) {
+      const pts = d && !d.moved ? tool.poly : [...tool.poly, ...(tool.hover ? [tool.hover] : [])];
+      kids.push(svgEl('polyline', { class: 'rubber', points: pointsAttr(pts) }));
+      for (const [x, y] of tool.poly) kids.push(svgEl('circle', { class: 'poly-point', cx: x, cy: y, r: 0.8 }));
+    }
+  } else if (tool.kind === 'vertex' && d?.vertex) {
+    const [x, y] = d.vertex.at;
+    kids.push(svgEl('circle', { class: `picked${d.vertex.onCut ? '' : ' off-cut'}`, cx: x, cy: y, r: 1.2 }));
+    if (d.moved) {
+      kids.push(svgEl('line', { class: 'rubber', x1: x, y1: y, x2: d.now[0], y2: d.now[1] }));
+      kids.push(svgEl('circle', { class: 'picked target', cx: d.now[0], cy: d.now[1], r: 0.8 }));
+    }
+  }
+  g.replaceChildren(...kids);
+}
+
+/**
+ * The lattice vertex a press at `p` (mm) picks: the nearest cut-line vertex when one is near,
+ * else the lattice vertex under the pointer (which the generator refuses to move, saying why).
+ */
+function pickVertex(p, mmPerPx) {
+  const card = state.shown.card;
+  const cv = card.cutVertices;
+  const k = card.frame.mmPerCell;
+  const [ox, oy] = card.frame.originMm;
+  let best = -1;
+  let bestD = Infinity;
+  for (let j = 0; j < cv.onFold.length; j++) {
+    const d = Math.hypot(cv.positionsMm[2 * j] - p[0], cv.positionsMm[2 * j + 1] - p[1]);
+    if (d < bestD) [best, bestD] = [j, d];
+  }
+  if (best >= 0 && bestD <= Math.max(0.75 * k, 10 * mmPerPx)) {
+    return { col: cv.lattice[2 * best], row: cv.lattice[2 * best + 1], at: [cv.positionsMm[2 * best], cv.positionsMm[2 * best + 1]], onCut: true };
+  }
+  const col = Math.round((p[0] - ox) / k);
+  const row = Math.round((p[1] - oy) / k);
+  const g = card.stats.grid;
+  if (col < 0 || col > g.nx || row < -g.nz || row > g.ny) return null;
+  return { col, row, at: [ox + col * k, oy + row * k], onCut: false };
+}
+
+function runEdit(edits) {
+  if (!state.shown) return Promise.resolve(false);
+  return runGenerator(state.shown.model, { edits });
+}
+
+function addCutout(poly) {
+  const e = state.shown.edits;
+  return runEdit({ cutouts: [...e.cutouts, poly.map(([x, y]) => [round3(x), round3(y)])], moves: e.moves });
+}
+
+function moveVertex(v, to) {
+  const e = state.shown.edits;
+  const moves = e.moves.filter((m) => m.col !== v.col || m.row !== v.row);
+  moves.push({ col: v.col, row: v.row, toMm: [round3(to[0]), round3(to[1])] });
+  return runEdit({ cutouts: e.cutouts, moves });
+}
+
+{
+  const host = $('sheet2d');
+  const DRAG_PX = 4;
+  host.addEventListener('pointerdown', (e) => {
+    if (!tool.kind || e.button !== 0 || !state.shown) return;
+    const at = sheetPoint(e);
+    if (!at) return;
+    e.preventDefault();
+    host.setPointerCapture(e.pointerId);
+    const drag = { id: e.pointerId, start: at.mm, now: at.mm, x: e.clientX, y: e.clientY, moved: false, mmPerPx: at.mmPerPx };
+    if (tool.kind === 'vertex') {
+      drag.vertex = pickVertex(at.mm, at.mmPerPx);
+      if (!drag.vertex) return;
+    }
+    tool.drag = drag;
+    drawTool();
+  });
+  host.addEventListener('pointermove', (e) => {
+    if (!tool.kind) return;
+    const at = sheetPoint(e);
+    if (!at) return;
+    const d = tool.drag;
+    if (d && d.id === e.pointerId) {
+      d.now = at.mm;
+      if (Math.hypot(e.clientX - d.x, e.clientY - d.y) > DRAG_PX) d.moved = true;
+    } else {
+      tool.hover = at.mm;
+    }
+    drawTool();
+  });
+  const finish = (e) => {
+    const d = tool.drag;
+    if (!d || d.id !== e.pointerId) return;
+    tool.drag = null;
+    if (tool.kind === 'cutout') {
+      if (d.moved) {
+        const [x0, y0] = d.start;
+        const [x1, y1] = d.now;
+        tool.poly = [];
+        drawTool();
+        addCutout([[Math.min(x0, x1), Math.min(y0, y1)], [Math.max(x0, x1), Math.min(y0, y1)], [Math.max(x0, x1), Math.max(y0, y1)], [Math.min(x0, x1), Math.max(y0, y1)]]);
+        return;
+      }
+      // A click: a point of a polygon; a click on its first point closes it.
+      const close = 6 * d.mmPerPx;
+      const first = tool.poly[0];
+      const last = tool.poly[tool.poly.length - 1];
+      if (tool.poly.length >= 3 && Math.hypot(d.now[0] - first[0], d.now[1] - first[1]) < close) {
+        commitPolygon();
+        return;
+      }
+      if (!last || Math.hypot(d.now[0] - last[0], d.now[1] - last[1]) > 1.5 * d.mmPerPx) tool.poly.push(d.now);
+      drawTool();
+    } else if (tool.kind === 'vertex') {
+      drawTool();
+      if (d.moved) moveVertex(d.vertex, d.now);
+    }
+  };
+  host.addEventListener('pointerup', finish);
+  host.addEventListener('pointercancel', () => {
+    tool.drag = null;
+    drawTool();
+  });
+  host.addEventListener('dblclick', (e) => {
+    if (tool.kind !== 'cutout') return;
+    e.preventDefault();
+    if (tool.poly.length >= 3) commitPolygon();
+  });
+  host.addEventListener('pointerleave', () => {
+    tool.hover = null;
+    if (!tool.drag) drawTool();
+  });
+}
+
+function commitPolygon() {
+  const poly = tool.poly;
+  tool.poly = [];
+  drawTool();
+  if (poly.length >= 3) addCutout(poly);
+}
+
+/** The list of edits under the 2D view, each with a button that removes it. */
+function showEditsList(edits) {
+  const items = [];
+  const item = (label, title, remove, attrs) => {
+    const li = document.createElement('li');
+    for (const [k, v] of Object.entries(attrs)) li.dataset[k] = String(v);
+    const span = document.createElement('span');
+    span.textContent = label;
+    span.title = title;
+    const x = document.createElement('button');
+    x.type = 'button';
+    x.className = 'remove';
+    x.textContent = '×';
+    x.setAttribute('aria-label', `Remove ${label.toLowerCase()}`);
+    x.addEventListener('click', remove);
+    li.append(span, x);
+    items.push(li);
+    return li;
+  };
+  edits.cutouts.forEach((poly, k) => {
+    const xs = poly.map((p) => p[0]);
+    const ys = poly.map((p) => p[1]);
+    const size = `${(Math.max(...xs) - Math.min(...xs)).toFixed(1)} × ${(Math.max(...ys) - Math.min(...ys)).toFixed(1)} mm`;
+    const li = item(`Cut-out ${k + 1}`, `${poly.length} points, ${size}`, () => {
+      runEdit({ cutouts: edits.cutouts.filter((_, j) => j !== k), moves: edits.moves });
+    }, { cutout: k });
+    const mark = (on) => sheetSvg()?.querySelector(`.cutout[data-cutout="${k}"]`)?.classList.toggle('hl', on);
+    li.addEventListener('pointerenter', () => mark(true));
+    li.addEventListener('pointerleave', () => mark(false));
+  });
+  edits.moves.forEach((m, k) => {
+    item(`Vertex ${m.col}, ${m.row}`, `moved to ${m.toMm[0].toFixed(1)}, ${m.toMm[1].toFixed(1)} mm`, () => {
+      runEdit({ cutouts: edits.cutouts, moves: edits.moves.filter((_, j) => j !== k) });
+    }, { move: k });
+  });
+  $('edits-list').replaceChildren(...items);
+  $('edits').hidden = items.length === 0;
+}
+
+$('clear-edits').addEventListener('click', () => runEdit({ cutouts: [], moves: [] }));
 
 // ---------------------------------------------------------------------------------------------
 // 3D view
@@ -637,6 +1234,12 @@ $('ghost').addEventListener('change', () => {
 
 $('reset-view').addEventListener('click', () => withRenderer((r) => r.resetView()));
 
+$('tool-planes').addEventListener('click', () => {
+  state.planesMode = !state.planesMode;
+  $('tool-planes').setAttribute('aria-pressed', String(state.planesMode));
+  $('view3d-wrap').classList.toggle('planes', state.planesMode);
+});
+
 // Play: close and open the card through the exact pop-up transform, at 90° a second.
 let playDir = -1;
 let playLast = 0;
@@ -684,8 +1287,26 @@ function attachViewControls(wrap) {
     return { cx: (a.x + b.x) / 2, cy: (a.y + b.y) / 2, d: Math.hypot(a.x - b.x, a.y - b.y) };
   };
 
+  // Moving the ground (lower half of the view) or the backdrop (upper half) by dragging up or
+  // down, in "Move planes" mode or with Alt: the slider follows, the card is made on release.
+  let planes = null;
+  const badge = $('plane-badge');
+  const showBadge = () => {
+    badge.hidden = !planes;
+    if (planes) badge.textContent = `${planes.which === 'ground' ? 'Ground height' : 'Backdrop depth'} ${Number($(planes.which).value).toFixed(2)}`;
+  };
+
   wrap.addEventListener('contextmenu', (e) => e.preventDefault());
   wrap.addEventListener('pointerdown', (e) => {
+    if ((state.planesMode || e.altKey) && e.button === 0 && !planes && pointers.size === 0 && state.shown) {
+      const rect = wrap.getBoundingClientRect();
+      const which = e.clientY - rect.top > rect.height / 2 ? 'ground' : 'backdrop';
+      planes = { id: e.pointerId, which, start: Number($(which).value), y: e.clientY, h: Math.max(1, rect.height) };
+      wrap.setPointerCapture(e.pointerId);
+      showBadge();
+      e.preventDefault();
+      return;
+    }
     if (!state.renderer) return;
     wrap.setPointerCapture(e.pointerId);
     pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
@@ -698,6 +1319,15 @@ function attachViewControls(wrap) {
     e.preventDefault();
   });
   wrap.addEventListener('pointermove', (e) => {
+    if (planes && e.pointerId === planes.id) {
+      const dy = e.clientY - planes.y;
+      // Up raises the ground; down brings the backdrop forwards.
+      const v = planes.start + (planes.which === 'ground' ? -dy : dy) / planes.h;
+      $(planes.which).value = String(Math.round(Math.max(0, Math.min(0.9, v)) * 100) / 100);
+      syncControlLabels();
+      showBadge();
+      return;
+    }
     if (!state.renderer) return;
     const p = pointers.get(e.pointerId);
     if (!p) {
@@ -727,6 +1357,17 @@ function attachViewControls(wrap) {
     });
   });
   const end = (e) => {
+    if (planes && e.pointerId === planes.id) {
+      const { which, start } = planes;
+      planes = null;
+      showBadge();
+      if (e.type === 'pointerup' && Number($(which).value) !== start) runGenerator(state.model);
+      else if (e.type !== 'pointerup') {
+        $(which).value = String(start);
+        syncControlLabels();
+      }
+      return;
+    }
     pointers.delete(e.pointerId);
     lastPinch = pointers.size === 2 ? pinchOf() : null;
     if (pointers.size === 0) mode = null;

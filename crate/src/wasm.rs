@@ -15,7 +15,9 @@ use crate::export;
 use crate::fold::{folded_mesh, FoldedMesh};
 use crate::options::{Limits, Options, SvgStyle};
 use crate::pipeline::{self, Card, InputFile};
-use js_sys::{Array, Float32Array, Float64Array, Function, Object, Reflect, Uint32Array, Uint8Array};
+use crate::layout::Vertices;
+use crate::refine::cut_graph;
+use js_sys::{Array, Float32Array, Float64Array, Function, Int32Array, Object, Reflect, Uint32Array, Uint8Array};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -54,9 +56,28 @@ export interface GenerateOptions {
   sheetWidthMm?: number;
   /** Sheet height in mm. */
   sheetHeightMm?: number;
-  /** Empty border around the card on the sheet, mm. */
+  /** Empty border around the card on the sheet, mm (default 10). */
   marginMm?: number;
+  /** Patches narrower than this on the sheet (mm) are merged into their neighbours (default 1). */
+  minFeatureMm?: number;
   limits?: GenerateLimits;
+  /** Hand edits, re-verified with the card; a cut-out that would break it is refused. */
+  edits?: Edits;
+}
+
+/** Hand edits of a card (paper §6). */
+export interface Edits {
+  /** Regions cut out of the sheet: polygons of [x, y] points in sheet mm (the SVG's frame). */
+  cutouts?: [number, number][][];
+  /** Cut-line vertices moved by hand, each clamped to its safe zone. */
+  moves?: VertexMove[];
+}
+
+/** Lattice vertex (col, row) of the layout moved to `toMm` on the sheet. */
+export interface VertexMove {
+  col: number;
+  row: number;
+  toMm: [number, number];
 }
 
 /** Called between stages with the stage about to run and the share of work done (0..1). */
@@ -138,6 +159,26 @@ export interface CardStats {
   grid: { nx: number; ny: number; nz: number };
   /** Triangles of the render mesh. */
   meshTriangles: number;
+  /** Patches narrower than `minFeatureMm` merged into their neighbours. */
+  sliversMerged: number;
+  /** The region-growing path weight that gave the least error. */
+  pathWeight: number;
+}
+
+/** The layout lattice on the sheet: vertex (col, row) is at originMm + (col, row) · mmPerCell. */
+export interface LatticeFrame {
+  mmPerCell: number;
+  originMm: [number, number];
+}
+
+/** The lattice vertices on cut lines (the ones a `VertexMove` may move). */
+export interface CutVertices {
+  /** (col, row) per vertex, flattened. */
+  lattice: Int32Array;
+  /** Where each one is on the sheet now (after smoothing and moves), flattened xy, mm. */
+  positionsMm: Float64Array;
+  /** Per vertex: 1 if it lies on a fold line (it then moves only along the fold). */
+  onFold: Uint8Array;
 }
 
 /** A finished, verified card. */
@@ -152,6 +193,9 @@ export interface CardResult {
   ghost: Float32Array;
   patches: PatchOutline[];
   sheet: SheetInfo;
+  /** The lattice frame, for mapping sheet mm to (col, row): col = round((x − originMm[0]) / mmPerCell). */
+  frame: LatticeFrame;
+  cutVertices: CutVertices;
   fidelity: Fidelity;
   report: VerifierReport;
   timings: StageTiming[];
@@ -404,6 +448,11 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     origin.push(&sheet.origin_mm[1].into());
     set(&s, "originMm", origin);
     set(&out, "sheet", s);
+    let frame = Object::new();
+    set(&frame, "mmPerCell", sheet.mm_per_cell);
+    set(&frame, "originMm", Array::of2(&sheet.origin_mm[0].into(), &sheet.origin_mm[1].into()));
+    set(&out, "frame", frame);
+    set(&out, "cutVertices", cut_vertices_to_js(card));
 
     set(&out, "fidelity", to_js(&card.fidelity));
     set(&out, "report", to_js(&card.report));
@@ -425,10 +474,45 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     set(&grid, "nz", layout.dims.nz as u32);
     set(&stats, "grid", grid);
     set(&stats, "meshTriangles", mesh_triangles as u32);
+    set(&stats, "sliversMerged", card.slivers_merged as u32);
+    set(&stats, "pathWeight", card.path_weight);
     set(&out, "stats", stats);
 
     set(&out, "options", to_js(options));
     Ok(out.into())
+}
+
+/// The lattice vertices on cut lines of the card, with their positions after refinement (read
+/// back from the layout's face corners), for picking a vertex to move in the page.
+fn cut_vertices_to_js(card: &Card) -> Object {
+    let layout = &card.layout;
+    let d = layout.dims;
+    let mut v = Vertices::lattice(d);
+    for f in &layout.faces {
+        let (i, m) = (f.col as usize, f.row);
+        for (k, (di, dm)) in [(0, 0), (1, 0), (1, 1), (0, 1)].into_iter().enumerate() {
+            let idx = v.index(i + di, m + dm);
+            v.pos[idx] = f.corners[k];
+        }
+    }
+    let g = cut_graph(&card.realized, &v);
+    let (mut lattice, mut mm, mut on_fold) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..=d.nx {
+        for m in d.m_min()..=d.m_end() {
+            let k = v.index(i, m);
+            if g.deg[k] == 0 {
+                continue;
+            }
+            lattice.extend_from_slice(&[i as i32, m]);
+            mm.extend_from_slice(&layout.sheet.to_mm(v.pos[k]));
+            on_fold.push(g.on_fold[k] as u8);
+        }
+    }
+    let o = Object::new();
+    set(&o, "lattice", Int32Array::from(&lattice[..]));
+    set(&o, "positionsMm", Float64Array::from(&mm[..]));
+    set(&o, "onFold", Uint8Array::from(&on_fold[..]));
+    o
 }
 
 fn progress_fn(on_progress: &Option<Function>) -> impl FnMut(&'static str, f64) + '_ {
@@ -483,6 +567,23 @@ pub fn generate_sample(
 pub fn default_options() -> JsValue {
     install_panic_hook();
     to_js(&Options::default())
+}
+
+/// Where the layout lattice of a card with grid `nx × ny × nz` lands on a sheet: the frame
+/// `generate` would use (`layout::sheet_frame`). The page uses it to keep cut-outs on the same
+/// cells when only the sheet or the margin changes.
+#[allow(non_snake_case)]
+#[wasm_bindgen(js_name = sheetFrame, unchecked_return_type = "LatticeFrame")]
+pub fn sheet_frame(nx: u32, ny: u32, nz: u32, widthMm: f64, heightMm: f64, marginMm: f64) -> Result<JsValue, JsValue> {
+    if nx == 0 || ny + nz == 0 {
+        return Err(options_err("sheetFrame needs a grid of at least one column and one row"));
+    }
+    let dims = crate::card::GridDims { nx: nx as usize, ny: ny as usize, nz: nz as usize };
+    let f = crate::layout::sheet_frame(dims, [widthMm, heightMm], marginMm);
+    let o = Object::new();
+    set(&o, "mmPerCell", f.mm_per_cell);
+    set(&o, "originMm", Array::of2(&f.origin_mm[0].into(), &f.origin_mm[1].into()));
+    Ok(o.into())
 }
 
 /// The library's version.

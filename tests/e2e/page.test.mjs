@@ -218,8 +218,11 @@ test('the sample temple is generated and shown on load', { timeout: GEN_TIMEOUT 
   assert.ok(a.width > 100 && a.height > 100, `canvas size ${a.width}×${a.height}`);
   assert.ok(a.foreground > 0.02 && a.colours > 8, `the 3D view (${backend}) is blank: ${JSON.stringify(a)}`);
 
-  mkdirSync(join(ROOT, 'docs'), { recursive: true });
-  await page.screenshot({ path: join(ROOT, 'docs/screenshot.png') });
+  // docs/screenshot.png is rewritten only on request (UPDATE_DOCS=1), so that a test run
+  // leaves the tree clean; otherwise the picture goes to tests/artifacts/ (ignored by git).
+  const shotDir = process.env.UPDATE_DOCS === '1' ? join(ROOT, 'docs') : join(ROOT, 'tests/artifacts');
+  mkdirSync(shotDir, { recursive: true });
+  await page.screenshot({ path: join(shotDir, 'screenshot.png') });
 });
 
 test('the opening-angle slider changes the 3D picture', { timeout: 60_000 }, async () => {

@@ -1,0 +1,120 @@
+// Shared by craft.test.mjs and gallery.mjs: the page's server, headless Chromium (Debian's
+// /usr/bin/chromium through playwright-core) and small helpers. Not a test file itself.
+
+import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { startServer } from '../../web/serve.mjs';
+
+export const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+export const MODELS = resolve(ROOT, '../shared/models');
+export const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+export const GEN_TIMEOUT = 90_000;
+
+/**
+ * Starts the server and a browser. Collects console errors and requests outside the page's
+ * origin. `viewport` sets the window size.
+ */
+export async function launch({ viewport = { width: 1360, height: 860 } } = {}) {
+  for (const f of ['web/pkg/popup.js', 'web/pkg/popup_bg.wasm']) {
+    if (!existsSync(join(ROOT, f))) {
+      throw new Error(`${f} is missing: build the page first with scripts/build-web.sh (scripts/test.sh does)`);
+    }
+  }
+  if (!existsSync(MODELS)) throw new Error(`${MODELS} is missing: the tests read the shared models from ../shared/models`);
+  if (!existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} is missing: run scripts/setup.sh (it installs Debian's chromium)`);
+
+  const server = await startServer({ root: ROOT, port: 0 });
+  const origin = new URL(server.url).origin;
+  const userDataDir = mkdtempSync(join(tmpdir(), 'popup-e2e-'));
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args: [
+      '--no-sandbox',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+      '--no-first-run',
+      '--enable-unsafe-webgpu',
+      '--enable-unsafe-swiftshader',
+      '--use-angle=swiftshader',
+      '--enable-features=Vulkan',
+      '--use-vulkan=swiftshader',
+    ],
+    viewport,
+    acceptDownloads: true,
+  });
+  const consoleErrors = [];
+  const foreignRequests = [];
+  context.on('request', (r) => {
+    const u = new URL(r.url());
+    if (u.protocol === 'data:' || (u.protocol === 'blob:' && r.url().startsWith(`blob:${origin}/`))) return;
+    if (u.origin !== origin) foreignRequests.push(r.url());
+  });
+  const page = context.pages()[0] ?? (await context.newPage());
+  const onConsole = (where) => (msg) => {
+    if (msg.type() === 'error') consoleErrors.push(`${where}: ${msg.text()}`);
+    if (process.env.E2E_VERBOSE) console.log(`[${where} ${msg.type()}] ${msg.text()}`);
+  };
+  page.on('console', onConsole('page'));
+  page.on('pageerror', (err) => consoleErrors.push(`page error: ${err.stack ?? err.message}`));
+  page.on('worker', (w) => w.on?.('console', onConsole('worker')));
+  page.on('requestfailed', (r) => consoleErrors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+
+  const h = {
+    url: server.url,
+    page,
+    context,
+    consoleErrors,
+    foreignRequests,
+    async close() {
+      await context.close();
+      await server.close();
+      rmSync(userDataDir, { recursive: true, force: true });
+    },
+    /** How many cards the page has shown. */
+    cardsShown: () => page.evaluate(() => Number(document.body.dataset.cards ?? 0)),
+    /** Waits for a card after the `after`-th, and for the progress bar to go. */
+    async waitForCard(after) {
+      await page.waitForFunction((n) => Number(document.body.dataset.cards ?? 0) > n, after, { timeout: GEN_TIMEOUT });
+      await page.waitForFunction(() => document.getElementById('busy').hidden, null, { timeout: GEN_TIMEOUT });
+    },
+    /** Waits until no run is in progress. */
+    idle: () => page.waitForFunction(() => document.getElementById('busy').hidden, null, { timeout: GEN_TIMEOUT }),
+    /** The stats panel as {patches, folds, …} (text). */
+    stats: () =>
+      page.evaluate(() => {
+        const out = {};
+        for (const dd of document.querySelectorAll('#stats dd')) out[dd.id.replace('stat-', '')] = dd.textContent.trim();
+        return out;
+      }),
+    /** Clicks and returns the download it starts: {name, text, path}. */
+    async download(click) {
+      const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 20_000 }), click()]);
+      const path = await dl.path();
+      return { name: dl.suggestedFilename(), text: readFileSync(path, 'utf8'), path };
+    },
+    /** Two animation frames, so that a render request has reached the screen. */
+    frames: () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)))),
+  };
+  return h;
+}
+
+/** The root of an SVG document, parsed in the page. */
+export function svgRoot(page, text) {
+  return page.evaluate((t) => {
+    const doc = new DOMParser().parseFromString(t, 'image/svg+xml');
+    const root = doc.documentElement;
+    return {
+      error: doc.getElementsByTagName('parsererror')[0]?.textContent ?? null,
+      root: root.localName,
+      width: root.getAttribute('width'),
+      height: root.getAttribute('height'),
+      viewBox: root.getAttribute('viewBox'),
+      cuts: doc.getElementById('cut')?.children.length ?? 0,
+    };
+  }, text);
+}
