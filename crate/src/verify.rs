@@ -2108,54 +2108,29 @@ mod tests {
         }
     }
 
-    /// Timing on a large synthetic card; run with
-    /// `cargo test --release -p popup --lib verify::tests::large_card -- --ignored --nocapture`.
+    /// Large synthetic cards: a refined one with many boxes passes; one with a loose two-step
+    /// staircase in many columns (Fig. 4 b) does not. (Speed is measured by popup-bench.)
     #[test]
-    #[ignore]
-    fn large_card_timing() {
-        let dims = GridDims { nx: 500, ny: 500, nz: 500 };
-        let boxes: Vec<(i32, i32)> = (0..97).map(|k| (k * 37 % 400, k * 53 % 450)).collect();
+    fn large_cards() {
+        let dims = GridDims { nx: 160, ny: 160, nz: 160 };
+        let boxes: Vec<(i32, i32)> = (0..31).map(|k| (k * 37 % 120, k * 53 % 140)).collect();
         let d = random_boxes(dims, &boxes);
         let l = refined_layout(&d, 3);
-        let t = std::time::Instant::now();
         let r = verify(&l);
-        let dt = t.elapsed();
-        println!(
-            "{} faces, {} patches, {} folds, {} cuts, {} hinges: verified in {:.1} ms",
-            r.faces,
-            r.patches,
-            r.folds,
-            r.cuts,
-            r.hinges,
-            dt.as_secs_f64() * 1e3
-        );
         assert!(r.ok, "{:?}", r.problems);
-        // Many loose patches: a two-step staircase of its own in every column (Fig. 4 b).
         let d = from_heights(dims, &|i, j| {
-            let (a, b) = (2 + (i * 7 % 200) as i32, 1 + (i * 11 % 150) as i32);
+            let (a, b) = (2 + (i * 7 % 60) as i32, 1 + (i * 11 % 45) as i32);
             if i == 0 || i + 1 >= dims.nx {
                 0
             } else if j < a {
-                b + 2 + (i % 97) as i32
+                b + 2 + (i % 29) as i32
             } else if j < a + 20 {
                 b
             } else {
                 0
             }
         });
-        let l = layout_of(&d);
-        let t = std::time::Instant::now();
-        let r = verify(&l);
-        let dt = t.elapsed();
-        println!(
-            "{} faces, {} patches, {} hinges, {} degrees of freedom, {} loose: verified in {:.1} ms",
-            r.faces,
-            r.patches,
-            r.hinges,
-            r.degrees_of_freedom,
-            r.order_failures.len(),
-            dt.as_secs_f64() * 1e3
-        );
+        let r = verify(&layout_of(&d));
         assert!(r.degrees_of_freedom > 0);
     }
 }
