@@ -123,7 +123,7 @@ fn check_card(card: &JsValue) {
             }
         }
     }
-    for key in ["folds", "cuts", "triangles", "resolution", "cellSizeMm"] {
+    for key in ["folds", "cuts", "triangles", "resolution", "cellSizeMm", "sliversMerged", "pathWeight"] {
         assert!(get(&stats, key).as_f64().is_some(), "stats.{key}");
     }
     let fidelity = get(card, "fidelity");
@@ -132,6 +132,32 @@ fn check_card(card: &JsValue) {
     assert!((0.0..=1.0).contains(&share));
     let timings: Array = get(card, "timings").dyn_into().unwrap();
     assert!(timings.length() > 0);
+
+    // The lattice frame equals the sheet's, and the cut vertices sit within their safe zones
+    // (0.4 cell) of their lattice points, inside the layout.
+    let frame = get(card, "frame");
+    let k = get(&frame, "mmPerCell").as_f64().unwrap();
+    assert_eq!(Some(k), get(&sheet, "mmPerCell").as_f64());
+    let origin: Array = get(&frame, "originMm").dyn_into().unwrap();
+    let (ox, oy) = (origin.get(0).as_f64().unwrap(), origin.get(1).as_f64().unwrap());
+    let cv = get(card, "cutVertices");
+    let lattice: js_sys::Int32Array = get(&cv, "lattice").dyn_into().expect("cutVertices.lattice is an Int32Array");
+    let at: js_sys::Float64Array = get(&cv, "positionsMm").dyn_into().expect("cutVertices.positionsMm is a Float64Array");
+    let on_fold: Uint8Array = get(&cv, "onFold").dyn_into().expect("cutVertices.onFold is a Uint8Array");
+    let n = on_fold.length() as usize;
+    assert!(n > 0, "a card has cut vertices");
+    assert_eq!(lattice.length() as usize, 2 * n);
+    assert_eq!(at.length() as usize, 2 * n);
+    let (lattice, at) = (lattice.to_vec(), at.to_vec());
+    let grid = get(&stats, "grid");
+    let [nx, ny, nz] = ["nx", "ny", "nz"].map(|c| get(&grid, c).as_f64().unwrap() as i32);
+    for j in 0..n {
+        let (col, row) = (lattice[2 * j], lattice[2 * j + 1]);
+        assert!((0..=nx).contains(&col) && (-nz..=ny).contains(&row), "vertex ({col}, {row}) in the layout");
+        let dx = (at[2 * j] - (ox + col as f64 * k)) / k;
+        let dy = (at[2 * j + 1] - (oy + row as f64 * k)) / k;
+        assert!(dx.abs() <= 0.4 + 1e-9 && dy.abs() <= 0.4 + 1e-9, "vertex ({col}, {row}) off by ({dx}, {dy}) cells");
+    }
 }
 
 #[wasm_bindgen_test]
@@ -219,10 +245,140 @@ fn invalid_options_name_the_option() {
     assert!(error_message(&err).contains("onProgress"));
 }
 
+/// The box of a sheet-mm rectangle from cells (x0, s0)–(x1, s1) of a card's frame.
+fn cell_rect(card: &JsValue, x0: f64, s0: f64, x1: f64, s1: f64) -> String {
+    let frame = get(card, "frame");
+    let k = get(&frame, "mmPerCell").as_f64().unwrap();
+    let origin: Array = get(&frame, "originMm").dyn_into().unwrap();
+    let (ox, oy) = (origin.get(0).as_f64().unwrap(), origin.get(1).as_f64().unwrap());
+    let p = |x: f64, s: f64| format!("[{}, {}]", ox + x * k, oy + s * k);
+    format!("[{}, {}, {}, {}]", p(x0, s0), p(x1, s0), p(x1, s1), p(x0, s1))
+}
+
+#[wasm_bindgen_test]
+fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
+    let input = || files(&[("building-small-b.glb", BUILDING)]);
+    let plain = wasm::generate(input(), options(r#"{"resolution": 64}"#), JsValue::UNDEFINED).expect("the plain card");
+    // A window in the middle of the widest wall: a 4 × 4 cell square two cells inside it.
+    let patches: Array = get(&plain, "patches").dyn_into().unwrap();
+    let frame = get(&plain, "frame");
+    let k = get(&frame, "mmPerCell").as_f64().unwrap();
+    let origin: Array = get(&frame, "originMm").dyn_into().unwrap();
+    let (ox, oy) = (origin.get(0).as_f64().unwrap(), origin.get(1).as_f64().unwrap());
+    let mut window = None;
+    'search: for p in patches.iter() {
+        if get(&p, "role").as_string().unwrap() != "popup" || get(&p, "orientation").as_string().unwrap() != "vertical" {
+            continue;
+        }
+        // The outline in cells (x, s), all rings (even–odd).
+        let rings: Vec<Vec<[f64; 2]>> = Array::from(&get(&p, "outline"))
+            .iter()
+            .map(|r| {
+                let r = r.dyn_into::<js_sys::Float64Array>().unwrap().to_vec();
+                r.chunks(2).map(|q| [(q[0] - ox) / k, (q[1] - oy) / k]).collect()
+            })
+            .collect();
+        let inside = |x: f64, y: f64| {
+            let mut c = false;
+            for r in &rings {
+                for i in 0..r.len() {
+                    let (a, b) = (r[i], r[(i + 1) % r.len()]);
+                    if (a[1] > y) != (b[1] > y) && x < a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]) {
+                        c = !c;
+                    }
+                }
+            }
+            c
+        };
+        let (lo, hi) = rings[0].iter().fold(([f64::MAX; 2], [f64::MIN; 2]), |(lo, hi), q| {
+            ([lo[0].min(q[0]), lo[1].min(q[1])], [hi[0].max(q[0]), hi[1].max(q[1])])
+        });
+        // A 4 × 4 cell square with two cells of wall all round it.
+        for cy in (lo[1].ceil() as i32 + 2)..(hi[1].floor() as i32 - 5) {
+            for cx in (lo[0].ceil() as i32 + 2)..(hi[0].floor() as i32 - 5) {
+                let (x, y) = (cx as f64, cy as f64);
+                let all = (0..=16).all(|a| (0..=16).all(|b| inside(x - 2.0 + a as f64 * 0.5 + 0.01, y - 2.0 + b as f64 * 0.5 + 0.01)));
+                if all {
+                    window = Some((x + 0.2, y + 0.2, x + 3.8, y + 3.8));
+                    break 'search;
+                }
+            }
+        }
+    }
+    let (x0, s0, x1, s1) = window.expect("a wall with room for a 4 × 4 cell window");
+    let win = cell_rect(&plain, x0, s0, x1, s1);
+    let card = wasm::generate(input(), options(&format!(r#"{{"resolution": 64, "edits": {{"cutouts": [{win}]}}}}"#)), JsValue::UNDEFINED)
+        .map_err(|e| error_message(&e))
+        .expect("the window is cut out");
+    check_card(&card);
+    assert_eq!(get(&get(&card, "report"), "holes").as_f64(), Some(16.0), "a 4 × 4 window");
+    assert_eq!(get(&get(&get(&card, "options"), "edits"), "cutouts").dyn_into::<Array>().unwrap().length(), 1);
+
+    // A second cut-out over the card's corner is refused and named.
+    let grid = get(&get(&plain, "stats"), "grid");
+    let nz = get(&grid, "nz").as_f64().unwrap();
+    let corner = cell_rect(&plain, -2.0, -nz - 2.0, 3.0, -nz + 3.0);
+    let err = wasm::generate(input(), options(&format!(r#"{{"resolution": 64, "edits": {{"cutouts": [{win}, {corner}]}}}}"#)), JsValue::UNDEFINED)
+        .expect_err("a cut-out on the outer edge is refused");
+    let msg = error_message(&err);
+    assert!(msg.contains("cut-out 2") && msg.contains("outer edge"), "{msg}");
+    assert_eq!(error_kind(&err), "options");
+
+    // Moving a vertex that is not on a cut: refused with the vertex named. Moving a cut vertex:
+    // a new, verified card.
+    let cv = get(&plain, "cutVertices");
+    let lattice = get(&cv, "lattice").dyn_into::<js_sys::Int32Array>().unwrap().to_vec();
+    let on_cut = |c: i32, r: i32| lattice.chunks(2).any(|p| p[0] == c && p[1] == r);
+    let (c, r) = (1..)
+        .flat_map(|c| (-(nz as i32) + 1..0).map(move |r| (c, r)))
+        .find(|&(c, r)| !on_cut(c, r))
+        .unwrap();
+    let err = wasm::generate(
+        input(),
+        options(&format!(r#"{{"resolution": 64, "edits": {{"moves": [{{"col": {c}, "row": {r}, "toMm": [50, 50]}}]}}}}"#)),
+        JsValue::UNDEFINED,
+    )
+    .expect_err("a vertex off the cuts cannot move");
+    assert!(error_message(&err).contains(&format!("vertex ({c}, {r}) is not on a cut line")), "{}", error_message(&err));
+    let (c, r) = (lattice[0], lattice[1]);
+    let moved = wasm::generate(
+        input(),
+        options(&format!(r#"{{"resolution": 64, "edits": {{"moves": [{{"col": {c}, "row": {r}, "toMm": [{}, {}]}}]}}}}"#, ox + c as f64 * k + 1.0, oy + r as f64 * k)),
+        JsValue::UNDEFINED,
+    )
+    .map_err(|e| error_message(&e))
+    .expect("a cut vertex moves");
+    check_card(&moved);
+}
+
+#[wasm_bindgen_test]
+fn sheet_frame_is_the_frame_of_generate() {
+    for json in [r#"{"resolution": 48}"#, r#"{"resolution": 48, "sheetWidthMm": 210, "sheetHeightMm": 148, "marginMm": 4}"#] {
+        let card = wasm::generate_sample(options(json), JsValue::UNDEFINED).expect(json);
+        let o = get(&card, "options");
+        let grid = get(&get(&card, "stats"), "grid");
+        let [nx, ny, nz] = ["nx", "ny", "nz"].map(|c| get(&grid, c).as_f64().unwrap() as u32);
+        let f = wasm::sheet_frame(
+            nx,
+            ny,
+            nz,
+            get(&o, "sheetWidthMm").as_f64().unwrap(),
+            get(&o, "sheetHeightMm").as_f64().unwrap(),
+            get(&o, "marginMm").as_f64().unwrap(),
+        )
+        .unwrap();
+        assert_eq!(JSON::stringify(&f).unwrap(), JSON::stringify(&get(&card, "frame")).unwrap(), "{json}");
+    }
+    assert!(wasm::sheet_frame(0, 1, 1, 210.0, 297.0, 10.0).is_err());
+}
+
 #[wasm_bindgen_test]
 fn defaults_and_version() {
     let d = wasm::default_options();
     assert_eq!(get(&d, "resolution").as_f64(), Some(128.0));
     assert!(get(&d, "sheetWidthMm").as_f64().is_some());
+    assert_eq!(get(&d, "marginMm").as_f64(), Some(10.0));
+    assert_eq!(get(&d, "minFeatureMm").as_f64(), Some(1.0));
+    assert!(get(&get(&d, "edits"), "cutouts").is_object());
     assert!(!wasm::version().is_empty());
 }
