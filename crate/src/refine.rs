@@ -83,11 +83,11 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
 }
 
 /// Removes slivers: patches narrower than `min_cells` cells across X or along s (too thin
-/// to cut and fold). Each sliver's faces are set to continue the widest neighbouring plane.
-/// If `accept` (the verifier, from the caller) passes the card changed that way, it is kept;
-/// otherwise S is grown again from a copy of S0 asking the same of those faces — that result
-/// keeps every guarantee of region growing (Prop. 2). Returns the new S and how many slivers
-/// were merged; two rounds at most.
+/// to cut and fold). Each sliver's faces are set to continue the plane of the neighbour it
+/// borders most. If `accept` (the verifier, from the caller) passes the card changed that
+/// way, it is kept; otherwise S is grown again (with `path_weight`) from a copy of S0 that
+/// asks the same of those faces, which keeps every guarantee of region growing (Prop. 2).
+/// Returns the new S and how many slivers were merged.
 pub fn merge_slivers(
     s0: &Depths,
     s: Depths,
@@ -98,33 +98,26 @@ pub fn merge_slivers(
     if min_cells <= 1 {
         return (s, 0);
     }
+    let mut direct = s.clone();
     let mut target = s0.clone();
-    let mut s = s;
     let mut merged = 0;
-    for _round in 0..2 {
-        let slivers = slivers(&s, min_cells);
-        if slivers.is_empty() {
-            break;
-        }
-        let mut direct = s.clone();
-        let mut count = 0;
-        for faces in &slivers {
-            if let Some(q_of) = widest_neighbour(&s, faces) {
-                count += 1;
-                for &(i, m) in faces {
-                    let q = q_of(i, m);
-                    target.set(i, m, q);
-                    direct.set(i, m, q);
-                }
+    for faces in &slivers(&s, min_cells) {
+        if let Some(q_of) = widest_neighbour(&s, faces) {
+            merged += 1;
+            for &(i, m) in faces {
+                let q = q_of(i, m);
+                direct.set(i, m, q);
+                target.set(i, m, q);
             }
         }
-        if direct == s {
-            break;
-        }
-        merged += count;
-        s = if accept(&direct) { direct } else { crate::realize::realize_weighted(&target, path_weight).0 };
     }
-    (s, merged)
+    if direct == s {
+        return (s, 0);
+    }
+    if accept(&direct) {
+        return (direct, merged);
+    }
+    (crate::realize::realize_weighted(&target, path_weight).0, merged)
 }
 
 /// The faces of every patch (other than ground and backdrop) whose longest run of faces in a
@@ -249,7 +242,7 @@ mod tests {
         assert!(r.ok, "{:?}", r.problems);
         // Nothing to do at one cell.
         assert_eq!(merge_slivers(&s0, s.clone(), 1, 1.0, ok), (s.clone(), 0));
-        // Refusing every direct merge still merges, by growing again.
+        // Refusing the direct merge still merges, by growing again.
         let (u, n) = merge_slivers(&s0, s.clone(), 3, 1.0, |_| false);
         assert!(n > 0 && ok(&u));
         assert!(slivers(&u, 3).len() < slivers(&s, 3).len());
