@@ -824,9 +824,88 @@ function show2d(card) {
   edits.setAttribute('class', 'edit-layer');
   svg.append(edits);
   host.replaceChildren(svg);
+  apply2dView(svg, card);
   updateLegend(svg);
   state.highlight = -1;
   drawEdits();
+}
+
+// Zoom (wheel) and pan (drag; with a tool on, the middle or right button) of the 2D view, kept
+// while the same model is edited on the same sheet, so that an edit does not move the view.
+const view2d = { box: null, key: '' };
+
+function apply2dView(svg, card) {
+  const key = `${card.sheet.widthMm}x${card.sheet.heightMm}`;
+  if (view2d.key !== key || view2d.model !== state.shown?.model) {
+    view2d.box = null;
+    view2d.key = key;
+    view2d.model = state.shown?.model;
+  }
+  set2dBox(view2d.box);
+}
+
+function set2dBox(box) {
+  const card = state.shown?.card;
+  const svg = sheetSvg();
+  if (!card || !svg) return;
+  const [W, H] = [card.sheet.widthMm, card.sheet.heightMm];
+  if (box) {
+    const w = Math.min(W, Math.max(W / 50, box[2]));
+    const h = (w * H) / W;
+    box = w >= W * 0.999 ? null : [Math.min(Math.max(0, box[0]), W - w), Math.min(Math.max(0, box[1]), H - h), w, h];
+  }
+  view2d.box = box;
+  svg.setAttribute('viewBox', (box ?? [0, 0, W, H]).map((v) => round3(v)).join(' '));
+  $('fit-2d').disabled = !box;
+}
+
+$('fit-2d').addEventListener('click', () => set2dBox(null));
+
+{
+  const host = $('sheet2d');
+  host.addEventListener('wheel', (e) => {
+    const card = state.shown?.card;
+    const at = card && sheetPoint(e);
+    if (!at) return;
+    e.preventDefault();
+    const [W, H] = [card.sheet.widthMm, card.sheet.heightMm];
+    const box = view2d.box ?? [0, 0, W, H];
+    const unit = e.deltaMode === 1 ? 16 : e.deltaMode === 2 ? 400 : 1;
+    const w = Math.min(W, Math.max(W / 50, box[2] * Math.exp(e.deltaY * unit * 0.0015)));
+    const f = w / box[2];
+    // The point under the pointer stays there.
+    set2dBox([at.mm[0] - (at.mm[0] - box[0]) * f, at.mm[1] - (at.mm[1] - box[1]) * f, w, (w * H) / W]);
+    drawTool();
+  }, { passive: false });
+  let pan = null;
+  host.addEventListener('contextmenu', (e) => {
+    if (view2d.box || tool.kind) e.preventDefault();
+  });
+  host.addEventListener('pointerdown', (e) => {
+    const byButton = e.button === 1 || e.button === 2;
+    if (!view2d.box || !(byButton || (e.button === 0 && !tool.kind))) return;
+    const at = sheetPoint(e);
+    if (!at) return;
+    e.preventDefault();
+    e.stopImmediatePropagation();
+    host.setPointerCapture(e.pointerId);
+    pan = { id: e.pointerId, x: e.clientX, y: e.clientY, box: [...view2d.box], mmPerPx: at.mmPerPx };
+    host.classList.add('panning');
+  });
+  host.addEventListener('pointermove', (e) => {
+    if (!pan || e.pointerId !== pan.id) return;
+    e.stopImmediatePropagation();
+    const [x, y, w, h] = pan.box;
+    set2dBox([x - (e.clientX - pan.x) * pan.mmPerPx, y - (e.clientY - pan.y) * pan.mmPerPx, w, h]);
+  });
+  const end = (e) => {
+    if (!pan || e.pointerId !== pan.id) return;
+    e.stopImmediatePropagation();
+    pan = null;
+    host.classList.remove('panning');
+  };
+  host.addEventListener('pointerup', end);
+  host.addEventListener('pointercancel', end);
 }
 
 function highlight2d(patch) {

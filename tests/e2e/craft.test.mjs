@@ -311,6 +311,34 @@ test('undo and redo (buttons and keys) bring back the previous cards and their s
   assert.deepEqual((await cardSummary()).history, start);
 });
 
+test('a polygon cut-out: click its corners, double-click the last; undo takes it back', { timeout: GEN_TIMEOUT }, async () => {
+  await page.click('#tool-cutout');
+  const win = await findWindow();
+  assert.ok(win, 'room for another cut-out');
+  const [[x0, y0], [x1, y1]] = win.rect;
+  const corners = [[x0, y0], [x1, y0], [x0, y1]];
+  const screen = [];
+  for (const c of corners) screen.push(await toScreen(c));
+  const n = await h.cardsShown();
+  await page.mouse.click(...screen[0]);
+  await page.mouse.click(...screen[1]);
+  assert.equal(await page.locator('#sheet2d .tool-layer polyline.rubber').count(), 1, 'the polygon being drawn is shown');
+  await page.mouse.dblclick(...screen[2]);
+  await h.waitForCard(n);
+  assert.equal(await page.isVisible('#error'), false, await page.textContent('#error-text'));
+  const c = await cardSummary();
+  assert.equal(c.ok, true);
+  assert.equal(c.edits.cutouts.length, 2);
+  assert.equal(c.edits.cutouts[1].length, 3, 'a triangle');
+  assert.ok(c.holes > windowedCard.holes, `more cells cut out: ${c.holes}`);
+  assert.equal(await page.locator('#sheet2d .edit-layer polygon.cutout').count(), 2);
+  await page.click('#tool-cutout');
+  const m = await h.cardsShown();
+  await page.click('#undo');
+  await h.waitForCard(m);
+  assert.deepEqual(await h.stats(), windowed);
+});
+
 test('the saved project opens in a fresh page to the same card, re-verified', { timeout: GEN_TIMEOUT * 2 }, async () => {
   await page.goto(h.url);
   await h.waitForCard(0);
@@ -336,6 +364,23 @@ test('the saved project opens in a fresh page to the same card, re-verified', { 
   // Saved again, the project is the same file.
   const again = await h.download(() => page.click('#save-project'));
   assert.deepEqual(JSON.parse(again.text), project);
+
+  // Dropped on the page, after undoing to the sample, it opens the same way.
+  let m = await h.cardsShown();
+  await page.click('#undo');
+  await h.waitForCard(m);
+  assert.match(await page.textContent('#model-name'), /temple/i);
+  m = await h.cardsShown();
+  const dt = await page.evaluateHandle((text) => {
+    const t = new DataTransfer();
+    t.items.add(new File([text], 'building-small-b.popup.json', { type: 'application/json' }));
+    return t;
+  }, readFileSync(projectPath, 'utf8'));
+  await page.dispatchEvent('main', 'dragenter', { dataTransfer: dt });
+  await page.dispatchEvent('main', 'drop', { dataTransfer: dt });
+  await h.waitForCard(m);
+  assert.equal((await page.textContent('#model-name')).trim(), 'building-small-b.glb');
+  assert.deepEqual(await h.stats(), windowed);
 });
 
 test('a bad project file is reported by name and the card stays', { timeout: GEN_TIMEOUT }, async () => {
@@ -404,10 +449,32 @@ test('a cut-line vertex dragged in 2D moves within its safe zone; a vertex off t
     return null;
   });
   assert.ok(pick, 'a cut vertex to move');
+  // Zoomed in on it with the wheel (the point under the pointer stays put).
+  const viewBox = () => page.getAttribute('#sheet2d svg.sheet-svg', 'viewBox');
+  assert.equal(await viewBox(), '0 0 210 297');
+  assert.equal(await page.isDisabled('#fit-2d'), true);
+  // Whole pixels: wheel events carry whole-pixel coordinates.
+  const [sx, sy] = (await toScreen(pick.at)).map(Math.round);
+  const anchor = await page.evaluate(([x, y]) => {
+    const svg = document.querySelector('#sheet2d svg.sheet-svg');
+    const p = new DOMPoint(x, y).matrixTransform(svg.getScreenCTM().inverse());
+    return [p.x, p.y];
+  }, [sx, sy]);
+  await page.mouse.move(sx, sy);
+  await page.mouse.wheel(0, -500);
+  await page.mouse.wheel(0, -500);
+  await page.waitForFunction(() => document.querySelector('#sheet2d svg.sheet-svg').getAttribute('viewBox') !== '0 0 210 297');
+  const zoomed = await viewBox();
+  const zw = Number(zoomed.split(' ')[2]);
+  assert.ok(zw < 60, `zoomed in: ${zoomed}`);
+  const [tx, ty] = await toScreen(anchor);
+  assert.ok(Math.hypot(tx - sx, ty - sy) < 1, `the point under the pointer stays: ${[sx, sy, tx, ty, zoomed]}`);
+  assert.equal(await page.isDisabled('#fit-2d'), false);
   let n = await h.cardsShown();
   // Dragged 4 cells to the right: it stops at the edge of its safe zone (0.4 cell from home).
   await dragMm(pick.at, [pick.at[0] + 4 * pick.k, pick.at[1]]);
   await h.waitForCard(n);
+  assert.equal(await viewBox(), zoomed, 'an edit keeps the zoom');
   assert.equal(await page.isVisible('#error'), false, await page.textContent('#error-text'));
   let c = await cardSummary();
   assert.equal(c.ok, true);
@@ -422,6 +489,9 @@ test('a cut-line vertex dragged in 2D moves within its safe zone; a vertex off t
   assert.ok(now, 'the vertex is still on a cut');
   assert.ok(Math.abs(now[0] - (pick.home[0] + 0.4 * pick.k)) < 0.01 * pick.k, `clamped to the safe zone: ${now[0]} vs ${pick.home[0] + 0.4 * pick.k}`);
   assert.match(await page.textContent('#edits-list'), new RegExp(`Vertex ${pick.col}, ${pick.row}`));
+
+  await page.click('#fit-2d');
+  assert.equal(await viewBox(), '0 0 210 297');
 
   // A lattice vertex far from every cut.
   const off = await page.evaluate(() => {
@@ -512,6 +582,28 @@ test('ground and backdrop dragged in the 3D view move the sliders and make a new
   await h.waitForCard(n);
   assert.equal(await page.inputValue('#backdrop'), '0');
   assert.equal(Number(await page.inputValue('#ground')), ground);
+});
+
+test('undo far back: states whose card was let go are made again, to the same stats', { timeout: GEN_TIMEOUT * 2 }, async () => {
+  // Now: the ground moved (the backdrop undone). One state back is the plain card.
+  const start = (await cardSummary()).history;
+  for (const v of ['19', '18', '17', '16', '15']) {
+    const n = await h.cardsShown();
+    await page.locator('#smoothing').fill(v);
+    await h.waitForCard(n);
+  }
+  const now = (await cardSummary()).history;
+  assert.equal(now.index, start.index + 5);
+  assert.equal(now.length, now.index + 1, 'a new change drops the redo branch');
+  for (let k = 0; k < 6; k++) {
+    const n = await h.cardsShown();
+    await page.click('#undo');
+    await h.waitForCard(n);
+  }
+  assert.equal((await cardSummary()).history.index, start.index - 1);
+  assert.equal(await page.inputValue('#ground'), '0');
+  assert.equal(await page.inputValue('#smoothing'), '20');
+  assert.deepEqual(await h.stats(), plain, 'the plain card, made again');
 });
 
 test('no console errors, and no request outside the page\'s own origin', () => {
