@@ -266,7 +266,7 @@ const state = {
   backendName: '',
   triedWebGl2: false,
   // What is on screen: the model, the controls that made the card, and the card.
-  shown: null, // { model, controls, card }
+  shown: null, // { model, controls, edits, options, card, ms }; also a state of the history
   // The model the next run uses (the shown one, or one just dropped).
   model: null, // { name, files: InputFile[] | null (the sample) }
   runSeq: 0,

@@ -36,6 +36,8 @@ export interface GenerateLimits {
   maxTriangles?: number;
   maxResolution?: number;
   maxGridCells?: number;
+  /** Grid columns spanned by the triangles' bounding boxes, summed: the work of voxelization. */
+  maxVoxelWork?: number;
 }
 
 /** Options of the generator (all optional; see `defaultOptions()`). */
