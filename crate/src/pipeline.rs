@@ -92,8 +92,8 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
     } else {
         // Above this resolution the path weight is chosen on a coarser grid of the same
         // model (a fraction of the work), then the card is grown once at full resolution.
-        let coarse = Options { resolution: WEIGHT_SEARCH_MAX_N, ..options.clone() };
-        let c0 = visible::visible(&voxelize::voxelize(mesh, &coarse)?);
+        let f = options.resolution.div_ceil(WEIGHT_SEARCH_MAX_N) as usize;
+        let c0 = visible::visible(&vox.downsample(f));
         let w = realize::realize_best(&c0, &realize::PATH_WEIGHTS).2;
         (realize::realize_weighted(&s0, w).0, w)
     };

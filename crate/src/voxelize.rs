@@ -101,6 +101,28 @@ impl Voxels {
             self.set(i, j, k);
         }
     }
+    /// The grid coarsened by `f`: a coarse cell is marked when any of its f³ fine cells is.
+    /// The margins stay empty (the outermost columns, the front row and the top layer), so the
+    /// coarse grid is a valid, cheaper stand-in for voxelizing again at N / f.
+    pub fn downsample(&self, f: usize) -> Voxels {
+        let f = f.max(1);
+        let d = self.dims;
+        let mx = MARGIN_X;
+        let dims = GridDims {
+            nx: (d.nx.saturating_sub(2 * mx)).div_ceil(f) + 2 * mx,
+            ny: (d.ny - 1).div_ceil(f) + 1,
+            nz: (d.nz - 1).div_ceil(f) + 1,
+        };
+        let mut out = Voxels::empty(dims);
+        out.placement = Placement { cell: self.placement.cell * f as f64, ..self.placement };
+        out.triangles = self.triangles;
+        self.for_each(|i, j, k| {
+            let ci = if i < mx { i } else { mx + (i - mx) / f };
+            out.set(ci.min(dims.nx - 2), (j / f).min(dims.ny - 2), (k / f).min(dims.nz - 2));
+        });
+        out
+    }
+
     /// Number of marked cells.
     pub fn count(&self) -> usize {
         self.bits.iter().map(|w| w.count_ones() as usize).sum()
@@ -388,6 +410,21 @@ mod tests {
             let dist = (0..3).map(|a| (c[a] - t[0][a]) * n[a]).sum::<f64>().abs();
             assert!(dist <= 0.5 * 3f64.sqrt() + 1e-9, "cell {i} {j} {k} is {dist} from the plane");
         });
+    }
+
+    #[test]
+    fn downsampling_keeps_the_shape_and_the_margins() {
+        let mesh = sample::temple();
+        let fine = voxelize(&mesh, &opts(128)).unwrap();
+        let coarse = fine.downsample(2);
+        let direct = voxelize(&mesh, &opts(64)).unwrap();
+        assert!((coarse.dims.nx as i64 - direct.dims.nx as i64).abs() <= 2);
+        assert!((coarse.dims.nz as i64 - direct.dims.nz as i64).abs() <= 2);
+        let d = coarse.dims;
+        coarse.for_each(|i, j, k| {
+            assert!(i > 0 && i + 1 < d.nx && j + 1 < d.ny && k + 1 < d.nz, "margin cell {i} {j} {k} marked");
+        });
+        assert!(coarse.count() * 3 > direct.count() && coarse.count() < direct.count() * 3);
     }
 
     #[test]
