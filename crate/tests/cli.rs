@@ -1,0 +1,111 @@
+//! The command line, end to end: the real binary on a shared model, its sheet option against
+//! the SVG it writes, its errors; and the minimum-feature pass measured on the output.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::process::Command;
+
+fn model(name: &str) -> String {
+    let p = format!("{}/../../shared/models/{name}", env!("CARGO_MANIFEST_DIR"));
+    assert!(std::path::Path::new(&p).exists(), "{p} is missing (tests expect ../shared beside the repository)");
+    p
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("popup-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn root_size(svg: &str) -> (String, String) {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    let root = doc.root_element();
+    (root.attribute("width").unwrap().to_string(), root.attribute("height").unwrap().to_string())
+}
+
+#[test]
+fn writes_svg_and_fold_and_reports_a_verified_card() {
+    let (svg, fold) = (tmp("c.svg"), tmp("c.fold"));
+    let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+        .args([&model("building-small-c.glb"), "--resolution", "64", "--svg"])
+        .arg(&svg)
+        .arg("--fold")
+        .arg(&fold)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    for key in ["patches", "folds", "cuts", "fidelity", "verifier    pass", "time (ms)"] {
+        assert!(text.contains(key), "missing '{key}' in:\n{text}");
+    }
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(root_size(&svg), ("210mm".into(), "297mm".into()), "A4 portrait by default");
+    let fold: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&fold).unwrap()).unwrap();
+    assert_eq!(fold["file_spec"], 1.2);
+}
+
+#[test]
+fn the_sheet_option_sets_the_svg_size() {
+    for (sheet, w, h) in [("a5-landscape", "210mm", "148mm"), ("letter", "215.9mm", "279.4mm"), ("300x200", "300mm", "200mm"), ("a4-landscape", "297mm", "210mm")] {
+        let svg = tmp(&format!("{sheet}.svg"));
+        let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+            .args([&model("building-garage.glb"), "--resolution", "32", "--sheet", sheet, "--style", "cutter", "--svg"])
+            .arg(&svg)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{sheet}: {}", String::from_utf8_lossy(&out.stderr));
+        assert_eq!(root_size(&std::fs::read_to_string(&svg).unwrap()), (w.into(), h.into()), "--sheet {sheet}");
+    }
+}
+
+#[test]
+fn errors_exit_non_zero_with_a_message() {
+    let bad = tmp("not-a-model.glb");
+    std::fs::write(&bad, b"hello").unwrap();
+    for args in [vec![bad.to_str().unwrap().to_string()], vec![model("building-garage.glb"), "--resolution".into(), "8".into()], vec!["--sheet".into(), "huge".into(), model("building-garage.glb")], vec![]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_popup")).args(&args).output().unwrap();
+        assert!(!out.status.success(), "{args:?} should fail");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.starts_with("popup: "), "{args:?}: {err}");
+    }
+}
+
+/// The minimum feature width, measured on the output: a box with a pillar 0.04 wide in front
+/// of it, about 10 mm on the sheet. With a 12 mm minimum every patch but ground and backdrop
+/// is at least 12 mm across on the sheet, both ways; with none, the pillar stays.
+#[test]
+fn no_patch_is_narrower_than_the_minimum_feature_width() {
+    use popup::{pipeline::generate_mesh, sample, verify, Options};
+    let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 0.6, 0.4]), ([0.48, 0.0, 0.4], [0.52, 0.5, 0.6])]);
+    let narrowest = |min: f64| {
+        let o = Options { resolution: 64, min_feature_mm: min, ..Options::default() };
+        let c = generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap();
+        assert!(verify::verify(&c.layout).ok);
+        let l = &c.layout;
+        // Size of a patch: its widest run of faces in one row and its longest in one column,
+        // the smaller of the two, in mm.
+        let mut worst = f64::INFINITY;
+        for (p, patch) in l.patches.iter().enumerate() {
+            if p as u32 == l.ground || p as u32 == l.backdrop {
+                continue;
+            }
+            let mut rows: std::collections::BTreeMap<i32, usize> = Default::default();
+            let mut cols: std::collections::BTreeMap<u32, usize> = Default::default();
+            for &f in &patch.faces {
+                let face = &l.faces[f as usize];
+                *rows.entry(face.row).or_default() += 1;
+                *cols.entry(face.col).or_default() += 1;
+            }
+            // Patches are convex enough here that a row's faces are one run.
+            let wide = *rows.values().max().unwrap_or(&0);
+            let deep = *cols.values().max().unwrap_or(&0);
+            worst = worst.min(wide.min(deep) as f64 * l.sheet.mm_per_cell);
+        }
+        (worst, c.slivers_merged)
+    };
+    let (plain, merged0) = narrowest(0.0);
+    assert_eq!(merged0, 0);
+    assert!(plain < 12.0, "the pillar is {plain} mm wide");
+    let (cleaned, merged) = narrowest(12.0);
+    assert!(merged > 0);
+    assert!(cleaned >= 12.0, "a patch {cleaned} mm wide remains");
+}
