@@ -455,6 +455,13 @@ impl PathDp {
                         if nc >= MAX_RUNS {
                             continue;
                         }
+                        // The last run must reach the far end face on its own plane: level Lb
+                        // held (horizontal) or dropped every row to it (vertical).
+                        if nc == MAX_RUNS - 1
+                            && (no != ob || if no == 0 { nl != lb } else { nl - lb != rest - 1 })
+                        {
+                            continue;
+                        }
                         let to = st(nl, nc);
                         let v = cur + (q - base).unsigned_abs();
                         if v < self.next[to] {
