@@ -455,11 +455,14 @@ impl PathDp {
                         if nc >= MAX_RUNS {
                             continue;
                         }
-                        // The last run must reach the far end face on its own plane: level Lb
+                        // A run that must be the last (no run of the far end's orientation
+                        // can follow it) reaches the far end face on its own plane: level Lb
                         // held (horizontal) or dropped every row to it (vertical).
-                        if nc == MAX_RUNS - 1
-                            && (no != ob || if no == 0 { nl != lb } else { nl - lb != rest - 1 })
-                        {
+                        if nc == MAX_RUNS - 1 && no != ob {
+                            continue;
+                        }
+                        let last = nc == MAX_RUNS - 1 || (nc == MAX_RUNS - 2 && no == ob);
+                        if last && (if no == 0 { nl != lb } else { nl - lb != rest - 1 }) {
                             continue;
                         }
                         let to = st(nl, nc);
