@@ -97,6 +97,11 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
         let w = realize::realize_best(&c0, &realize::PATH_WEIGHTS).2;
         (realize::realize_weighted(&s0, w).0, w)
     };
+    if (0..s.cols()).any(|i| s.column(i).contains(&crate::card::UNSET)) {
+        return Err(Error::internal(
+            "region growing left a base face without a face; this is a bug in Popup, please report it with the model and options",
+        ));
+    }
     clock.lap("realize");
     progress("refine", 0.7);
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
