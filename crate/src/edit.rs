@@ -171,7 +171,7 @@ mod tests {
         let frame = sheet_frame(s.dims, SHEET, 10.0);
         let i0 = (0..s.dims.nx).find(|&i| s.get(i, 1) % 2 == 1).unwrap();
         let i1 = (0..s.dims.nx).rev().find(|&i| s.get(i, 1) % 2 == 1).unwrap();
-        let foot = (0..s.dims.ny as i32).filter(|&m| s.get(s.dims.nx / 2, m) % 2 == 1).last().unwrap();
+        let foot = (0..s.dims.ny as i32).rev().find(|&m| s.get(s.dims.nx / 2, m) % 2 == 1).unwrap();
         let strip = [[i0 as f64, foot as f64], [i1 as f64 + 1.0, foot as f64], [i1 as f64 + 1.0, foot as f64 + 1.0], [i0 as f64, foot as f64 + 1.0]]
             .map(|p| frame.to_mm(p))
             .to_vec();

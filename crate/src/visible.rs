@@ -22,7 +22,7 @@ pub fn visible(vox: &Voxels) -> Depths {
         if s0.get(i, m) < 2 * k + 1 {
             s0.set(i, m, 2 * k + 1);
         }
-        if m - 1 >= dims.m_min() && s0.get(i, m - 1) < 2 * k + 2 {
+        if m > dims.m_min() && s0.get(i, m - 1) < 2 * k + 2 {
             s0.set(i, m - 1, 2 * k + 2);
         }
     });
