@@ -9,99 +9,37 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
-import { startServer } from '../../web/serve.mjs';
+import { join } from 'node:path';
+import { launch, ROOT, MODELS, GEN_TIMEOUT } from './harness.mjs';
 
-const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
-const MODELS = resolve(ROOT, '../shared/models');
 const BUILDING = join(MODELS, 'building-small-b.glb');
 const CORRUPT = join(ROOT, 'tests/fixtures/corrupt.glb');
-const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
-const GEN_TIMEOUT = 90_000;
 
+let h;
 let server;
 let context;
 let page;
-let userDataDir;
-const consoleErrors = [];
-const foreignRequests = [];
+let consoleErrors;
+let foreignRequests;
 
 before(async () => {
-  for (const f of ['web/pkg/popup.js', 'web/pkg/popup_bg.wasm']) {
-    if (!existsSync(join(ROOT, f))) {
-      throw new Error(`${f} is missing: build the page first with scripts/build-web.sh (scripts/test.sh does)`);
-    }
-  }
   if (!existsSync(BUILDING)) throw new Error(`${BUILDING} is missing: the tests read the shared models from ../shared/models`);
-  if (!existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} is missing: run scripts/setup.sh (it installs Debian's chromium)`);
-
-  server = await startServer({ root: ROOT, port: 0 });
-  const origin = new URL(server.url).origin;
-  userDataDir = mkdtempSync(join(tmpdir(), 'popup-e2e-'));
-  context = await chromium.launchPersistentContext(userDataDir, {
-    executablePath: CHROMIUM,
-    headless: true,
-    args: [
-      '--no-sandbox',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--disable-sync',
-      '--no-first-run',
-      '--enable-unsafe-webgpu',
-      '--enable-unsafe-swiftshader',
-      '--use-angle=swiftshader',
-      // Without these, headless Chromium hands out a WebGPU adapter whose canvas never reaches
-      // the screen (screenshots and toDataURL stay transparent); with Vulkan on SwiftShader it does.
-      '--enable-features=Vulkan',
-      '--use-vulkan=swiftshader',
-    ],
-    viewport: { width: 1360, height: 860 },
-    acceptDownloads: true,
-  });
-  context.on('request', (r) => {
-    const u = new URL(r.url());
-    if (u.protocol === 'data:' || (u.protocol === 'blob:' && r.url().startsWith(`blob:${origin}/`))) return;
-    if (u.origin !== origin) foreignRequests.push(r.url());
-  });
-  page = context.pages()[0] ?? (await context.newPage());
-  const onConsole = (where) => (msg) => {
-    if (msg.type() === 'error') consoleErrors.push(`${where}: ${msg.text()}`);
-    if (process.env.E2E_VERBOSE) console.log(`[${where} ${msg.type()}] ${msg.text()}`);
-  };
-  page.on('console', onConsole('page'));
-  page.on('pageerror', (err) => consoleErrors.push(`page error: ${err.stack ?? err.message}`));
-  page.on('worker', (w) => w.on?.('console', onConsole('worker')));
-  page.on('requestfailed', (r) => consoleErrors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+  h = await launch();
+  ({ page, context, consoleErrors, foreignRequests } = h);
+  server = { url: h.url };
 });
 
 after(async () => {
-  await context?.close();
-  await server?.close();
-  if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
+  await h?.close();
 });
 
 // -------------------------------------------------------------------------------------------
 // Helpers
 
-const cardsShown = () => page.evaluate(() => Number(document.body.dataset.cards ?? 0));
-
-async function waitForCard(after) {
-  await page.waitForFunction((n) => Number(document.body.dataset.cards ?? 0) > n, after, { timeout: GEN_TIMEOUT });
-  await page.waitForFunction(() => document.getElementById('busy').hidden, null, { timeout: GEN_TIMEOUT });
-}
-
-async function stats() {
-  return page.evaluate(() => {
-    const out = {};
-    for (const dd of document.querySelectorAll('#stats dd')) out[dd.id.replace('stat-', '')] = dd.textContent.trim();
-    return out;
-  });
-}
-
-/** Two animation frames, so that a render request has reached the screen. */
-const frames = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+const cardsShown = () => h.cardsShown();
+const waitForCard = (after) => h.waitForCard(after);
+const stats = () => h.stats();
+const frames = () => h.frames();
 
 async function canvasShot() {
   await frames();
