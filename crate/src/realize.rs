@@ -55,6 +55,7 @@ struct Grower<'a> {
     run_sum: Vec<u32>,
     stats: GrowStats,
     dp: PathDp,
+    cost: PathCost,
     /// A path's cost is this times its mean error per face.
     path_weight: f64,
 }
@@ -105,6 +106,7 @@ pub fn realize_weighted(s0: &Depths, path_weight: f64) -> (Depths, GrowStats) {
         run_sum: vec![NONE; n],
         stats: GrowStats::default(),
         dp: PathDp::default(),
+        cost: PathCost::default(),
         path_weight,
     };
     g.seed();
@@ -263,14 +265,25 @@ impl Grower<'_> {
         }
     }
 
-    /// Runs the path DP on rows a..=b of column i; returns the total error of the best path.
+    /// The total error of the best path on rows a..=b of column i (cost only).
     fn solve_run(&mut self, i: usize, a: i32, b: i32) -> Option<u32> {
         let d = self.s.dims;
         if a <= d.m_min() || b + 1 >= d.m_end() {
             return None;
         }
-        let qa = self.s.get(i, a - 1);
-        let qb = self.s.get(i, b + 1);
+        let (qa, qb) = (self.s.get(i, a - 1), self.s.get(i, b + 1));
+        let s0 = self.s0.column(i);
+        let off = d.m_min();
+        self.cost.solve(qa, qb, a, b, |m| s0[(m - off) as usize], |m| d.q_max(m))
+    }
+
+    /// Like [`Self::solve_run`], and leaves the best path itself in `self.dp.path`.
+    fn path_run(&mut self, i: usize, a: i32, b: i32) -> Option<u32> {
+        let d = self.s.dims;
+        if a <= d.m_min() || b + 1 >= d.m_end() {
+            return None;
+        }
+        let (qa, qb) = (self.s.get(i, a - 1), self.s.get(i, b + 1));
         let s0 = self.s0.column(i);
         let off = d.m_min();
         self.dp.solve(qa, qb, a, b, |m| s0[(m - off) as usize], |m| d.q_max(m))
@@ -312,13 +325,16 @@ impl Grower<'_> {
                 if self.run_ver[k] != e.ver || self.visited(i, a) {
                     continue;
                 }
-                let Some(sum) = self.solve_run(i, a, b) else {
-                    self.run_sum[k] = NONE;
-                    continue;
-                };
                 if e.lazy == 1 {
                     // Only a bound so far: queue the exact cost (often this very one again).
-                    self.queue_run(i, a, b, sum, false);
+                    match self.solve_run(i, a, b) {
+                        Some(sum) => self.queue_run(i, a, b, sum, false),
+                        None => self.run_sum[k] = NONE,
+                    }
+                    continue;
+                }
+                if self.path_run(i, a, b).is_none() {
+                    self.run_sum[k] = NONE;
                     continue;
                 }
                 let path = self.dp.path.clone();
@@ -410,7 +426,7 @@ impl PathDp {
         }
         let width = (la - lb + 1) as usize;
         let n = width * MAX_RUNS;
-        if n > u16::MAX as usize {
+        if n > MAX_STATES {
             return None;
         }
         // Runs alternate orientation, so c runs so far fix the current orientation: the state
@@ -499,6 +515,133 @@ impl PathDp {
             state = self.back[t * n + state] as usize;
         }
         Some(v)
+    }
+}
+
+/// Above this, a path's (level, runs) table would not fit the `u16` back-pointers of
+/// [`PathDp`]; both programmes refuse such a run alike.
+const MAX_STATES: usize = u16::MAX as usize;
+/// "No path" in [`PathCost`]: far above any sum of errors (rows × depths < 2^22), so adding one
+/// face's error to it never overflows and `min(BIG)` keeps it.
+const BIG: u32 = 1 << 30;
+
+/// The least total error of a path element: the programme of [`PathDp`] (same states, same
+/// moves, so the same minimum) without back-pointers, laid out as one array of levels per
+/// run count. Each row is then a few straight loops over contiguous levels that the compiler
+/// vectorizes, and each loop covers only the levels its run count can hold (one level for
+/// the end faces' own runs). Region growing prices every run with this one and asks
+/// [`PathDp`] for the path only when it commits one.
+#[derive(Default)]
+struct PathCost {
+    cur: [Vec<u32>; MAX_RUNS],
+    nxt: [Vec<u32>; MAX_RUNS],
+    /// Index ranges [lo, hi) outside which `cur[c]` / `nxt[c]` hold only `BIG`.
+    cur_rng: [(usize, usize); MAX_RUNS],
+    nxt_rng: [(usize, usize); MAX_RUNS],
+}
+
+impl PathCost {
+    fn solve(
+        &mut self,
+        qa: i32,
+        qb: i32,
+        a: i32,
+        b: i32,
+        q0: impl Fn(i32) -> i32,
+        q_max: impl Fn(i32) -> i32,
+    ) -> Option<u32> {
+        let r = (b - a + 1) as usize;
+        let (la, lb) = (front_level(qa), back_level(qb));
+        if la < lb || (la - lb) as usize > r {
+            return None;
+        }
+        let width = (la - lb + 1) as usize;
+        if width * MAX_RUNS > MAX_STATES {
+            return None;
+        }
+        let (oa, ob) = (orientation(qa) as usize, orientation(qb) as usize);
+        for c in 0..MAX_RUNS {
+            for v in [&mut self.cur[c], &mut self.nxt[c]] {
+                v.clear();
+                v.resize(width, BIG);
+            }
+            self.cur_rng[c] = (0, 0);
+            self.nxt_rng[c] = (0, 0);
+        }
+        // Index j is level lb + j; the path starts at level la with no new run.
+        self.cur[0][width - 1] = 0;
+        self.cur_rng[0] = (width - 1, width);
+        for t in 0..r {
+            let m = a + t as i32;
+            let (lo, hi, base) = (q_min(m), q_max(m), q0(m));
+            // Faces still to place after this one.
+            let after = (r - t - 1) as i32;
+            for c in 0..MAX_RUNS {
+                let (s0, s1) = self.nxt_rng[c];
+                self.nxt[c][s0..s1].fill(BIG);
+                self.nxt_rng[c] = (0, 0);
+                let o = oa ^ (c & 1);
+                // A fourth run of the wrong orientation needs a fifth to close (as in PathDp).
+                if c == MAX_RUNS - 1 && o != ob {
+                    continue;
+                }
+                // Sources: this run continued, or the previous run switching orientation.
+                let (mut j0, mut j1) = self.cur_rng[c];
+                if c > 0 {
+                    let (p0, p1) = self.cur_rng[c - 1];
+                    if p0 < p1 {
+                        (j0, j1) = if j0 < j1 { (j0.min(p0), j1.max(p1)) } else { (p0, p1) };
+                    }
+                }
+                if j0 >= j1 {
+                    continue;
+                }
+                // Source levels l whose face is inside the row's depths and whose new level
+                // can still reach lb: H keeps l (q = 2l), V drops to l − 1 (q = 2l − 1).
+                let last = c == MAX_RUNS - 1 || (c == MAX_RUNS - 2 && o == ob);
+                let (mut l0, mut l1) = if o == 0 {
+                    let (mut l0, mut l1) = ((lo + 1) / 2, (hi / 2).min(lb + after));
+                    if last {
+                        (l0, l1) = (l0.max(lb), l1.min(lb));
+                    }
+                    (l0, l1)
+                } else {
+                    let (mut l0, mut l1) = ((lo + 2) / 2, ((hi + 1) / 2).min(lb + 1 + after));
+                    if last {
+                        (l0, l1) = (l0.max(lb + 1 + after), l1.min(lb + 1 + after));
+                    }
+                    (l0, l1)
+                };
+                l0 = l0.max(lb + j0 as i32).max(lb + o as i32);
+                l1 = l1.min(lb + j1 as i32 - 1);
+                if l0 > l1 {
+                    continue;
+                }
+                let (k0, k1) = ((l0 - lb) as usize, (l1 - lb) as usize + 1);
+                let shift = o; // V writes one level lower
+                let q_off = 2 * lb - o as i32 - base;
+                let (src, prev) = if c > 0 {
+                    let (x, y) = self.cur.split_at(c);
+                    (&y[0][k0..k1], &x[c - 1][k0..k1])
+                } else {
+                    (&self.cur[0][k0..k1], &self.cur[0][k0..k1])
+                };
+                let dst = &mut self.nxt[c][k0 - shift..k1 - shift];
+                for (k, ((d, &x), &y)) in dst.iter_mut().zip(src).zip(prev).enumerate() {
+                    let e = (q_off + 2 * (k0 + k) as i32).unsigned_abs();
+                    *d = (x.min(y) + e).min(BIG);
+                }
+                self.nxt_rng[c] = (k0 - shift, k1 - shift);
+            }
+            std::mem::swap(&mut self.cur, &mut self.nxt);
+            std::mem::swap(&mut self.cur_rng, &mut self.nxt_rng);
+        }
+        // Close on the far end face (level lb, index 0): its orientation may add a run.
+        (0..MAX_RUNS)
+            .filter(|&c| c + (((oa ^ (c & 1)) != ob) as usize) < MAX_RUNS)
+            .map(|c| self.cur[c][0])
+            .min()
+            .filter(|&v| v < BIG)
     }
 }
 
@@ -609,5 +752,40 @@ mod tests {
                 assert_ne!(s.get(i, m), UNSET);
             }
         }
+    }
+    /// The vectorized cost programme finds exactly the minimum of the path programme, on
+    /// random end faces, rows and S0 (including rows whose depths cut off levels).
+    #[test]
+    fn path_cost_matches_the_path_dp() {
+        let mut dp = PathDp::default();
+        let mut pc = PathCost::default();
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = |n: u32| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % n as u64) as i32
+        };
+        let (mut found, mut none) = (0, 0);
+        for _ in 0..20_000 {
+            let a = rnd(12) - 6;
+            let r = 1 + rnd(14);
+            let b = a + r - 1;
+            let qa = q_min(a - 1) + rnd(24);
+            let qb = q_min(b + 1) + rnd(10);
+            let s0: Vec<i32> = (0..r).map(|t| q_min(a + t) + rnd(20)).collect();
+            let cap: Vec<i32> = (0..r).map(|t| q_min(a + t) + 8 + rnd(30)).collect();
+            let q0 = |m: i32| s0[(m - a) as usize];
+            let qmax = |m: i32| cap[(m - a) as usize];
+            let want = dp.solve(qa, qb, a, b, q0, qmax);
+            let got = pc.solve(qa, qb, a, b, q0, qmax);
+            assert_eq!(got, want, "qa {qa} qb {qb} rows {a}..={b} s0 {s0:?} max {cap:?}");
+            if want.is_some() {
+                found += 1;
+            } else {
+                none += 1;
+            }
+        }
+        assert!(found > 2_000 && none > 2_000, "{found} with a path, {none} without");
     }
 }

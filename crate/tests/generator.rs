@@ -297,12 +297,17 @@ fn shared_model_cards_are_unchanged() {
     let pinned = [
         ("building-garage.glb", 64, 0xe58cac8c7db35e2a_u64),
         ("building-garage.glb", 128, 0xe6b1a34d35b3e458),
+        ("building-garage.glb", 256, 0x39cfcb1979b91833),
         ("building-small-b.glb", 64, 0x07a83eb046b56ecb),
         ("building-small-b.glb", 128, 0x091b90fdd40d0a03),
+        ("building-small-b.glb", 256, 0xe035b2db2d6a3124),
         ("building-small-c.glb", 64, 0x387b25f8347f93fe),
         ("building-small-c.glb", 128, 0x8d2b4ef6ed058348),
+        ("building-small-c.glb", 256, 0x2acaad41c32591db),
+        ("building-small-c.glb", 512, 0xb2fad1554947faa1),
         ("grass-trees-tall.glb", 64, 0xe87cd925a412963f),
         ("grass-trees-tall.glb", 128, 0x5724bfd44687c149),
+        ("grass-trees-tall.glb", 256, 0xf7e25a76c4f72d43),
     ];
     let mut changed = Vec::new();
     for (name, n, want) in pinned {
@@ -312,6 +317,12 @@ fn shared_model_cards_are_unchanged() {
         if got != want {
             changed.push(format!("{name} N = {n}: {got:#018x}"));
         }
+    }
+    // A dense organic model, where the sliver pass merges over a thousand patches.
+    let c = card(&sample::organic(20_000), &opts(256));
+    let got = fingerprint(&c.realized);
+    if got != 0x3c37c4c3c5be9e2d {
+        changed.push(format!("organic(20000) N = 256: {got:#018x}"));
     }
     assert!(changed.is_empty(), "cards changed: {changed:?}");
 }
