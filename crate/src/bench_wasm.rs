@@ -4,7 +4,6 @@
 
 use crate::export;
 use crate::import::Mesh;
-use crate::options::SvgStyle;
 use crate::pipeline::{self, InputFile};
 use crate::{sample, Options};
 use wasm_bindgen::prelude::*;
@@ -25,35 +24,43 @@ pub fn benchmark(model: Option<Vec<u8>>, organic_triangles: u32, n: u32, runs: u
     let files = model.map(|bytes| vec![InputFile { name: "model.glb".into(), bytes }]);
     let mesh: Mesh = if files.is_none() { sample::organic(organic_triangles as usize) } else { Mesh::default() };
     let names = ["import", "voxelize", "visible", "realize", "refine", "layout", "verify"];
-    let mut stage: Vec<Vec<f64>> = vec![Vec::new(); names.len() + 1];
+    // Stages, then the outputs the page builds from a card, then the pipeline's total.
+    let mut stage: Vec<Vec<f64>> = vec![Vec::new(); names.len() + 2];
+    let total = names.len() + 1;
     let mut sizes = (0usize, 0usize, 0usize);
-    for _ in 0..runs.max(1) {
+    // One untimed run first: the engine compiles hot wasm functions again with its optimizing
+    // tier only after they have run for a while, and the native side is warmed the same way.
+    for run in 0..=runs.max(1) {
         let t = pipeline::now_ms();
         let card = match &files {
             Some(f) => pipeline::generate(f, &opts),
             None => pipeline::generate_mesh(&mesh, &opts, &mut |_, _| {}),
         }
         .map_err(|e| JsError::new(&e.message))?;
-        stage[names.len()].push(pipeline::now_ms() - t);
+        let ms = pipeline::now_ms() - t;
+        if run == 0 {
+            let _ = export::page_outputs(&card.layout, "bench");
+            continue;
+        }
+        stage[total].push(ms);
         for (k, name) in names.iter().enumerate() {
             stage[k].push(card.timings.iter().find(|x| x.stage == *name).map_or(0.0, |x| x.ms));
         }
-        sizes = (
-            export::svg(&card.layout, SvgStyle::Print, "bench").len(),
-            export::fold(&card.layout, "bench").len(),
-            card.layout.patches.len(),
-        );
+        let t = pipeline::now_ms();
+        let out = export::page_outputs(&card.layout, "bench");
+        stage[names.len()].push(pipeline::now_ms() - t);
+        sizes = (out.svg_print, out.fold, card.layout.patches.len());
     }
     let out = js_sys::Object::new();
     let set = |k: &str, v: JsValue| js_sys::Reflect::set(&out, &k.into(), &v).map(|_| ());
     let st = js_sys::Object::new();
-    for (k, name) in names.iter().enumerate() {
+    for (k, name) in names.iter().chain(&["outputs"]).enumerate() {
         js_sys::Reflect::set(&st, &(*name).into(), &median(&mut stage[k]).into()).map_err(|_| JsError::new("reflect"))?;
     }
     let memory: js_sys::WebAssembly::Memory = wasm_bindgen::memory().unchecked_into();
     let bytes = memory.buffer().unchecked_into::<js_sys::ArrayBuffer>().byte_length();
     let ok = set("stages", st.into())
-        .and(set("total", median(&mut stage[names.len()]).into()))
+        .and(set("total", median(&mut stage[total]).into()))
         .and(set("memoryBytes", (bytes as f64).into()))
         .and(set("svgBytes", (sizes.0 as f64).into()))
         .and(set("foldBytes", (sizes.1 as f64).into()))

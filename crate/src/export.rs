@@ -417,35 +417,40 @@ fn xml_escape(s: &str) -> String {
 
 /// The crease-pattern graph of a layout: one vertex per lattice vertex and side of the cuts
 /// around it, one edge per face edge and side, one face per layout face.
+/// Kept compact (`u32` ids, one byte per assignment): at N = 512 it has a million edges.
 #[derive(Debug, Default)]
 struct Graph {
     coords: Vec<[f64; 2]>,
     coords3d: Vec<[f64; 3]>,
-    /// (u, v): the first face of `faces` runs from u to v (it lies to the left).
-    edges: Vec<[usize; 2]>,
-    edges_faces: Vec<Vec<usize>>,
-    assignment: Vec<&'static str>,
-    fold_angle: Vec<f64>,
-    faces: Vec<[usize; 4]>,
+    /// (u, v): the first face of `edges_faces` runs from u to v (it lies to the left).
+    edges: Vec<[u32; 2]>,
+    /// The faces of each edge, the second `NO_FACE` for an edge with one face.
+    edges_faces: Vec<[u32; 2]>,
+    /// FOLD's assignment letter of each edge: B, F, M, V or C.
+    assignment: Vec<u8>,
+    faces: Vec<[u32; 4]>,
 }
 
-struct UnionFind(Vec<usize>);
+const NO_FACE: u32 = u32::MAX;
+
+struct UnionFind(Vec<u32>);
 
 impl UnionFind {
     fn new(n: usize) -> Self {
-        UnionFind((0..n).collect())
+        UnionFind((0..n as u32).collect())
     }
-    fn find(&mut self, mut a: usize) -> usize {
-        while self.0[a] != a {
-            self.0[a] = self.0[self.0[a]];
-            a = self.0[a];
+    fn find(&mut self, a: usize) -> usize {
+        let mut a = a as u32;
+        while self.0[a as usize] != a {
+            self.0[a as usize] = self.0[self.0[a as usize] as usize];
+            a = self.0[a as usize];
         }
-        a
+        a as usize
     }
     fn union(&mut self, a: usize, b: usize) {
         let (ra, rb) = (self.find(a), self.find(b));
         if ra != rb {
-            self.0[ra.max(rb)] = ra.min(rb);
+            self.0[ra.max(rb)] = ra.min(rb) as u32;
         }
     }
 }
@@ -490,7 +495,7 @@ fn graph(layout: &Layout) -> Graph {
 
     // One FOLD vertex per class, numbered lattice vertex by lattice vertex.
     let sheet = &layout.sheet;
-    let mut vid = vec![usize::MAX; 4 * nf];
+    let mut vid = vec![u32::MAX; 4 * nf];
     for i in 0..=nx {
         for m in m0..=m1 {
             let around = [
@@ -509,8 +514,8 @@ fn graph(layout: &Layout) -> Graph {
                     continue;
                 }
                 let r = uf.find(4 * f + corner);
-                if vid[r] == usize::MAX {
-                    vid[r] = g.coords.len();
+                if vid[r] == u32::MAX {
+                    vid[r] = g.coords.len() as u32;
                     let face = &layout.faces[f];
                     let p = sheet.to_mm(face.corners[corner]);
                     g.coords.push([round3(p[0]), round3(p[1])]);
@@ -523,27 +528,29 @@ fn graph(layout: &Layout) -> Graph {
     let mut v = |f: usize, c: usize| vid[uf.find(4 * f + c)];
     // Faces cut out by an edit have no paper: no FOLD face, and their sides are boundary.
     let present = |f: &usize| layout.faces[*f].q != card::HOLE;
-    let mut fold_face = vec![usize::MAX; nf];
+    let mut fold_face = vec![NO_FACE; nf];
     for f in (0..nf).filter(present) {
-        fold_face[f] = g.faces.len();
+        fold_face[f] = g.faces.len() as u32;
         g.faces.push([v(f, BL), v(f, BR), v(f, FR), v(f, FL)]);
     }
 
     // Edges. A face runs BL → BR → FR → FL, so for each side the face lies to the left of
     // (from, to) in that order.
-    let push = |g: &mut Graph, uv: [usize; 2], faces: Vec<usize>, kind: Option<EdgeKind>| {
-        let faces = faces.into_iter().map(|f| fold_face[f]).collect();
-        let (a, angle) = match kind {
-            None => ("B", 0.0),
-            Some(EdgeKind::Flat) => ("F", 0.0),
-            Some(EdgeKind::Fold(FoldKind::Mountain)) => ("M", -90.0),
-            Some(EdgeKind::Fold(FoldKind::Valley)) => ("V", 90.0),
-            Some(EdgeKind::Cut) => ("C", 0.0),
-        };
+    let n_edges = 2 * nf + nx + rows;
+    g.edges.reserve(n_edges);
+    g.edges_faces.reserve(n_edges);
+    g.assignment.reserve(n_edges);
+    let push = |g: &mut Graph, uv: [u32; 2], faces: &[usize], kind: Option<EdgeKind>| {
+        let second = faces.get(1).map_or(NO_FACE, |&f| fold_face[f]);
         g.edges.push(uv);
-        g.edges_faces.push(faces);
-        g.assignment.push(a);
-        g.fold_angle.push(angle);
+        g.edges_faces.push([fold_face[faces[0]], second]);
+        g.assignment.push(match kind {
+            None => b'B',
+            Some(EdgeKind::Flat) => b'F',
+            Some(EdgeKind::Fold(FoldKind::Mountain)) => b'M',
+            Some(EdgeKind::Fold(FoldKind::Valley)) => b'V',
+            Some(EdgeKind::Cut) => b'C',
+        });
     };
     // Row lines s = m, between faces (i, m − 1) behind and (i, m) in front.
     for i in 0..nx {
@@ -551,15 +558,15 @@ fn graph(layout: &Layout) -> Graph {
             let back = (m > m0).then(|| fid(i, m - 1)).filter(present);
             let front = (m < m1).then(|| fid(i, m)).filter(present);
             match (back, front) {
-                (None, Some(f)) => push(&mut g, [v(f, BL), v(f, BR)], vec![f], None),
-                (Some(b), None) => push(&mut g, [v(b, FR), v(b, FL)], vec![b], None),
+                (None, Some(f)) => push(&mut g, [v(f, BL), v(f, BR)], &[f], None),
+                (Some(b), None) => push(&mut g, [v(b, FR), v(b, FL)], &[b], None),
                 (Some(b), Some(f)) => {
                     let kind = card::row_edge(layout.faces[b].q, layout.faces[f].q);
                     if kind == EdgeKind::Cut {
-                        push(&mut g, [v(b, FR), v(b, FL)], vec![b], Some(kind));
-                        push(&mut g, [v(f, BL), v(f, BR)], vec![f], Some(kind));
+                        push(&mut g, [v(b, FR), v(b, FL)], &[b], Some(kind));
+                        push(&mut g, [v(f, BL), v(f, BR)], &[f], Some(kind));
                     } else {
-                        push(&mut g, [v(b, FR), v(b, FL)], vec![b, f], Some(kind));
+                        push(&mut g, [v(b, FR), v(b, FL)], &[b, f], Some(kind));
                     }
                 }
                 (None, None) => {}
@@ -572,15 +579,15 @@ fn graph(layout: &Layout) -> Graph {
             let left = (i > 0).then(|| fid(i - 1, m)).filter(present);
             let right = (i < nx).then(|| fid(i, m)).filter(present);
             match (left, right) {
-                (None, Some(r)) => push(&mut g, [v(r, FL), v(r, BL)], vec![r], None),
-                (Some(l), None) => push(&mut g, [v(l, BR), v(l, FR)], vec![l], None),
+                (None, Some(r)) => push(&mut g, [v(r, FL), v(r, BL)], &[r], None),
+                (Some(l), None) => push(&mut g, [v(l, BR), v(l, FR)], &[l], None),
                 (Some(l), Some(r)) => {
                     let kind = card::column_edge(layout.faces[l].q, layout.faces[r].q);
                     if kind == EdgeKind::Cut {
-                        push(&mut g, [v(l, BR), v(l, FR)], vec![l], Some(kind));
-                        push(&mut g, [v(r, FL), v(r, BL)], vec![r], Some(kind));
+                        push(&mut g, [v(l, BR), v(l, FR)], &[l], Some(kind));
+                        push(&mut g, [v(r, FL), v(r, BL)], &[r], Some(kind));
                     } else {
-                        push(&mut g, [v(l, BR), v(l, FR)], vec![l, r], Some(kind));
+                        push(&mut g, [v(l, BR), v(l, FR)], &[l, r], Some(kind));
                     }
                 }
                 (None, None) => {}
@@ -600,13 +607,13 @@ struct FoldFile<'a> {
     frame_classes: [&'a str; 1],
     frame_attributes: [&'a str; 4],
     frame_unit: &'a str,
-    vertices_coords: Vec<[f64; 2]>,
-    edges_vertices: Vec<[usize; 2]>,
-    edges_faces: Vec<Vec<usize>>,
-    edges_assignment: Vec<&'static str>,
+    vertices_coords: &'a [[f64; 2]],
+    edges_vertices: &'a [[u32; 2]],
+    edges_faces: EdgesFaces<'a>,
+    edges_assignment: Assignments<'a>,
     #[serde(rename = "edges_foldAngle")]
-    edges_fold_angle: Vec<f64>,
-    faces_vertices: Vec<[usize; 4]>,
+    edges_fold_angle: FoldAngles<'a>,
+    faces_vertices: &'a [[u32; 4]],
     file_frames: [FoldedFrame<'a>; 1],
 }
 
@@ -617,7 +624,123 @@ struct FoldedFrame<'a> {
     frame_attributes: [&'a str; 4],
     frame_parent: u32,
     frame_inherit: bool,
-    vertices_coords: Vec<[f64; 3]>,
+    vertices_coords: &'a [[f64; 3]],
+}
+
+/// `edges_faces` written from the compact pairs: `[f]` or `[f, g]`.
+struct EdgesFaces<'a>(&'a [[u32; 2]]);
+/// `edges_assignment` written from the letters.
+struct Assignments<'a>(&'a [u8]);
+/// `edges_foldAngle` from the letters: FOLD counts valleys positive.
+struct FoldAngles<'a>(&'a [u8]);
+
+impl Serialize for EdgesFaces<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for f in self.0 {
+            if f[1] == NO_FACE {
+                seq.serialize_element(&f[..1])?;
+            } else {
+                seq.serialize_element(f)?;
+            }
+        }
+        seq.end()
+    }
+}
+
+impl Serialize for Assignments<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(|&a| match a {
+            b'B' => "B",
+            b'F' => "F",
+            b'M' => "M",
+            b'V' => "V",
+            _ => "C",
+        }))
+    }
+}
+
+impl Serialize for FoldAngles<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(|&a| match a {
+            b'M' => -90.0,
+            b'V' => 90.0,
+            _ => 0.0f64,
+        }))
+    }
+}
+
+/// Length of a coordinate as serde_json writes it: coordinates are rounded to three
+/// decimals, so `-123.4` or `7.0` (digits, a point, one to three decimals).
+fn json_coord_len(v: f64) -> usize {
+    let k = (v.abs() * 1000.0).round() as u64;
+    let (int, frac) = (k / 1000, k % 1000);
+    let decimals = match frac {
+        0 => 1,
+        f if f % 100 == 0 => 1,
+        f if f % 10 == 0 => 2,
+        _ => 3,
+    };
+    (v < 0.0) as usize + digits(int) + 1 + decimals
+}
+
+fn digits(mut n: u64) -> usize {
+    let mut d = 1;
+    while n >= 10 {
+        n /= 10;
+        d += 1;
+    }
+    d
+}
+
+/// The size of the FOLD text of `g` (exact up to the few header fields, which get slack),
+/// so that it is written into one allocation instead of a buffer that doubles: at N = 512
+/// the text is tens of MB.
+fn fold_len(g: &Graph, title: &str) -> usize {
+    let list = |n: usize| n.saturating_sub(1) + 2;
+    let ids = |v: &[u32]| v.iter().map(|&x| digits(x as u64)).sum::<usize>();
+    let v2: usize = g.coords.iter().map(|p| json_coord_len(p[0]) + json_coord_len(p[1]) + 3).sum();
+    let v3: usize = g.coords3d.iter().map(|p| p.iter().map(|&c| json_coord_len(c)).sum::<usize>() + 4).sum();
+    let ev: usize = g.edges.iter().map(|e| ids(e) + 3).sum();
+    let ef: usize = g.edges_faces.iter().map(|f| if f[1] == NO_FACE { ids(&f[..1]) + 2 } else { ids(f) + 3 }).sum();
+    let ea = 3 * g.assignment.len();
+    let angles: usize = g.assignment.iter().map(|a| match a {
+        b'M' => 5,
+        b'V' => 4,
+        _ => 3,
+    }).sum();
+    let fv: usize = g.faces.iter().map(|f| ids(f) + 5).sum();
+    let n = g.edges.len();
+    1024 + 6 * title.len()
+        + list(g.coords.len()) + v2
+        + list(g.coords3d.len()) + v3
+        + 4 * list(n) + ev + ef + ea + angles
+        + list(g.faces.len()) + fv
+}
+
+/// Sizes of what the page builds from every card, in bytes.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OutputSizes {
+    pub svg_print: usize,
+    pub fold: usize,
+    pub mesh: usize,
+}
+
+/// Builds everything the page builds from a card — the SVG in all three styles, the FOLD
+/// file and the folded 3D mesh — and drops it again, returning the sizes (for the benchmarks).
+pub fn page_outputs(layout: &Layout, title: &str) -> OutputSizes {
+    let mut out = OutputSizes::default();
+    for style in SvgStyle::ALL {
+        let svg = svg(layout, style, title);
+        if style == SvgStyle::Print {
+            out.svg_print = svg.len();
+        }
+    }
+    out.fold = fold(layout, title).len();
+    let m = crate::fold::folded_mesh(layout);
+    out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len()) + m.orientation.len() + 4 * m.patch.len() + m.line_kind.len();
+    out
 }
 
 /// The layout as FOLD 1.2 JSON.
@@ -636,7 +759,7 @@ struct FoldedFrame<'a> {
 /// a right-handed frame, consistently, so the assignments and fold angles hold in both.
 pub fn fold(layout: &Layout, title: &str) -> String {
     let g = graph(layout);
-    let cuts = if g.assignment.contains(&"C") {
+    let cuts = if g.assignment.contains(&b'C') {
         "cuts"
     } else {
         "noCuts"
@@ -650,24 +773,28 @@ pub fn fold(layout: &Layout, title: &str) -> String {
         frame_classes: ["creasePattern"],
         frame_attributes: ["2D", "manifold", "orientable", cuts],
         frame_unit: "mm",
-        vertices_coords: g.coords,
-        edges_vertices: g.edges,
-        edges_faces: g.edges_faces,
-        edges_assignment: g.assignment,
-        edges_fold_angle: g.fold_angle,
-        faces_vertices: g.faces,
+        vertices_coords: &g.coords,
+        edges_vertices: &g.edges,
+        edges_faces: EdgesFaces(&g.edges_faces),
+        edges_assignment: Assignments(&g.assignment),
+        edges_fold_angle: FoldAngles(&g.assignment),
+        faces_vertices: &g.faces,
         file_frames: [FoldedFrame {
             frame_title: "folded at 90°",
             frame_classes: ["foldedForm"],
             frame_attributes: ["3D", "manifold", "orientable", cuts],
             frame_parent: 0,
             frame_inherit: true,
-            vertices_coords: g.coords3d,
+            vertices_coords: &g.coords3d,
         }],
     };
-    let mut s = serde_json::to_string(&file).unwrap_or_else(|_| String::from("{}"));
-    s.push('\n');
-    s
+    let mut out = Vec::with_capacity(fold_len(&g, title) + 1);
+    if serde_json::to_writer(&mut out, &file).is_err() {
+        return String::from("{}\n");
+    }
+    out.push(b'\n');
+    // serde_json writes UTF-8 only.
+    String::from_utf8(out).unwrap_or_else(|_| String::from("{}\n"))
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
@@ -1633,6 +1760,15 @@ mod tests {
         for seed in 0..8 {
             let l = built(&random_depths(seed));
             check_fold(&l, &fold(&l, "random"));
+        }
+    }
+
+    #[test]
+    fn fold_text_is_written_into_one_allocation_of_about_its_size() {
+        for (k, l) in [built(&box_against()), built(&box_away()), built(&random_depths(3))].iter().enumerate() {
+            let title = "a \"quoted\" title";
+            let (text, want) = (fold(l, title), fold_len(&graph(l), title));
+            assert!(want >= text.len() && want - text.len() < 1200, "layout {k}: {} bytes, {want} reserved", text.len());
         }
     }
 

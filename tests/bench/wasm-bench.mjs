@@ -49,7 +49,8 @@ try {
       const nat = native.find((x) => x.model === name && x.n === n);
       rows.push({ name, n, r, nat });
       const ratio = nat ? (r.total / nat.total).toFixed(2) : '-';
-      console.log(`| ${name} | ${n} | ${Object.values(r.stages).map((v) => v.toFixed(1)).join(' | ')} | ${r.total.toFixed(1)} | ${nat ? nat.total.toFixed(1) : '-'} | ${ratio} | ${(r.memoryBytes / 1048576).toFixed(0)} | ${nat ? nat.peakMb.toFixed(1) : '-'} |`);
+      const outRatio = nat ? (r.stages.outputs / nat.outputs).toFixed(2) : '-';
+      console.log(`| ${name} | ${n} | ${Object.values(r.stages).map((v) => v.toFixed(1)).join(' | ')} | ${r.total.toFixed(1)} | ${nat ? nat.total.toFixed(1) : '-'} | ${ratio} | ${outRatio} | ${(r.memoryBytes / 1048576).toFixed(0)} | ${nat ? nat.peakMb.toFixed(1) : '-'} |`);
     }
   }
 } finally {

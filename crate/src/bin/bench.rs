@@ -6,7 +6,6 @@
 
 use popup::export;
 use popup::import::{self, Mesh};
-use popup::options::SvgStyle;
 use popup::{pipeline, sample, InputFile, Options};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -62,9 +61,9 @@ fn main() {
     let shared = format!("{}/../../shared/models", env!("CARGO_MANIFEST_DIR"));
     println!("runs per row: {runs} (median); one thread; times in ms");
     println!(
-        "| model | triangles | N | import | voxelize | visible | realize | refine | layout | verify | total | peak MB | SVG KB | FOLD KB | patches |"
+        "| model | triangles | N | import | voxelize | visible | realize | refine | layout | verify | total | outputs | peak MB | SVG KB | FOLD KB | patches |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for model in &models {
         let (files, mesh): (Option<Vec<InputFile>>, Mesh) = if model == "organic" {
             (None, sample::organic(200_000))
@@ -77,10 +76,12 @@ fn main() {
         };
         for &n in &sizes {
             let opts = Options { resolution: n, ..Options::default() };
-            let mut stage: Vec<Vec<f64>> = vec![Vec::new(); 8];
+            let mut stage: Vec<Vec<f64>> = vec![Vec::new(); 9];
             let mut peak = 0usize;
             let mut out = (0usize, 0usize, 0usize);
-            for _ in 0..runs {
+            // One untimed run first (as in the wasm benchmark, where it lets the engine's
+            // optimizing tier compile the hot functions).
+            for run in 0..=runs {
                 let base = LIVE.load(Ordering::Relaxed);
                 PEAK.store(base, Ordering::Relaxed);
                 let t = std::time::Instant::now();
@@ -90,6 +91,14 @@ fn main() {
                 }
                 .expect("generate");
                 let total = t.elapsed().as_secs_f64() * 1e3;
+                if run == 0 {
+                    let _ = export::page_outputs(&card.layout, model);
+                    continue;
+                }
+                // What the page builds from the card: three SVGs, the FOLD file, the 3D mesh.
+                let t = std::time::Instant::now();
+                let sizes = export::page_outputs(&card.layout, model);
+                stage[8].push(t.elapsed().as_secs_f64() * 1e3);
                 peak = peak.max(PEAK.load(Ordering::Relaxed) - base);
                 let names = ["import", "voxelize", "visible", "realize", "refine", "layout", "verify"];
                 for (k, name) in names.iter().enumerate() {
@@ -97,18 +106,15 @@ fn main() {
                     stage[k].push(ms);
                 }
                 stage[7].push(total);
-                out = (
-                    export::svg(&card.layout, SvgStyle::Print, model).len(),
-                    export::fold(&card.layout, model).len(),
-                    card.layout.patches.len(),
-                );
+                out = (sizes.svg_print, sizes.fold, card.layout.patches.len());
             }
             let tris = mesh.triangles.len();
             let med: Vec<f64> = stage.iter_mut().map(|v| median(v)).collect();
             json_rows.push(format!(
-                "{{\"model\":\"{model}\",\"n\":{n},\"total\":{:.3},\"realize\":{:.3},\"peakMb\":{:.3}}}",
+                "{{\"model\":\"{model}\",\"n\":{n},\"total\":{:.3},\"realize\":{:.3},\"outputs\":{:.3},\"peakMb\":{:.3}}}",
                 med[7],
                 med[3],
+                med[8],
                 peak as f64 / 1048576.0
             ));
             let m: Vec<String> = stage.iter_mut().map(|v| format!("{:.1}", median(v))).collect();
