@@ -56,6 +56,10 @@ struct Grower<'a> {
     stats: GrowStats,
     dp: PathDp,
     cost: PathCost,
+    /// One bit per face, set once it is visited: `words` u64s per column, bit t for row
+    /// m_min + t. Finding the ends of the run around a face is then a few word scans.
+    visited_bits: Vec<u64>,
+    words: usize,
     /// A path's cost is this times its mean error per face.
     path_weight: f64,
 }
@@ -97,6 +101,7 @@ pub fn realize(s0: &Depths) -> (Depths, GrowStats) {
 pub fn realize_weighted(s0: &Depths, path_weight: f64) -> (Depths, GrowStats) {
     let dims = s0.dims;
     let n = dims.nx * dims.rows();
+    let words = dims.rows().div_ceil(64);
     let mut g = Grower {
         s0,
         s: Depths::new(dims, UNSET),
@@ -108,6 +113,8 @@ pub fn realize_weighted(s0: &Depths, path_weight: f64) -> (Depths, GrowStats) {
         dp: PathDp::default(),
         cost: PathCost::default(),
         path_weight,
+        visited_bits: vec![0; dims.nx * words],
+        words,
     };
     g.seed();
     g.grow();
@@ -123,6 +130,22 @@ impl Grower<'_> {
     fn visited(&self, i: usize, m: i32) -> bool {
         self.s.get(i, m) != UNSET
     }
+    /// Visits face (i, m) with depth q.
+    #[inline]
+    fn commit(&mut self, i: usize, m: i32, q: i32) {
+        self.s.set(i, m, q);
+        let t = (m - self.s.dims.m_min()) as usize;
+        self.visited_bits[i * self.words + t / 64] |= 1 << (t % 64);
+    }
+
+    /// The unvisited run of column i around unvisited row m: its first and last rows.
+    fn run_around(&self, i: usize, m: i32) -> (i32, i32) {
+        let d = self.s.dims;
+        let col = &self.visited_bits[i * self.words..(i + 1) * self.words];
+        let (a, b) = unset_run(col, d.rows(), (m - d.m_min()) as usize);
+        (a as i32 + d.m_min(), b as i32 + d.m_min())
+    }
+
     #[inline]
     fn err(&self, i: usize, m: i32, q: i32) -> u32 {
         (q - self.s0.get(i, m)).unsigned_abs()
@@ -135,7 +158,7 @@ impl Grower<'_> {
         let mut queue = VecDeque::new();
         let start = |g: &mut Self, i: usize, m: i32, queue: &mut VecDeque<(usize, i32)>| {
             if !g.visited(i, m) && g.s0.get(i, m) == q_min(m) {
-                g.s.set(i, m, q_min(m));
+                g.commit(i, m, q_min(m));
                 queue.push_back((i, m));
             }
         };
@@ -290,7 +313,6 @@ impl Grower<'_> {
     }
 
     fn grow(&mut self) {
-        let d = self.s.dims;
         while let Some(Reverse(e)) = self.heap.pop() {
             let i = e.i as usize;
             if e.kind == FACE {
@@ -298,19 +320,12 @@ impl Grower<'_> {
                 if self.face_ver[k] != e.ver || self.visited(i, e.m) {
                     continue;
                 }
-                self.s.set(i, e.m, e.q);
+                // The run that held row m splits in two.
+                let (a, b) = self.run_around(i, e.m);
+                self.commit(i, e.m, e.q);
                 self.face_ver[k] += 1;
                 self.stats.faces += 1;
                 self.after_commit(i, e.m, e.m);
-                // The run that held row m splits in two.
-                let mut a = e.m;
-                while a > d.m_min() && !self.visited(i, a - 1) {
-                    a -= 1;
-                }
-                let mut b = e.m;
-                while b + 1 < d.m_end() && !self.visited(i, b + 1) {
-                    b += 1;
-                }
                 if a < e.m && e.m < b {
                     let ka = self.key(i, a);
                     self.run_ver[ka] += 1;
@@ -340,7 +355,7 @@ impl Grower<'_> {
                 let path = self.dp.path.clone();
                 for (t, &q) in path.iter().enumerate() {
                     let m = a + t as i32;
-                    self.s.set(i, m, q);
+                    self.commit(i, m, q);
                     let k = self.key(i, m);
                     self.face_ver[k] += 1;
                 }
@@ -369,6 +384,27 @@ impl Grower<'_> {
             self.push_face(i, b + 1);
         }
     }
+}
+
+/// In a bit set of `len` bits, the maximal run of clear bits around clear bit t: its first and
+/// last bit.
+fn unset_run(bits: &[u64], len: usize, t: usize) -> (usize, usize) {
+    // The last set bit before t.
+    let (mut w, mut below) = (t / 64, bits[t / 64] & ((1u64 << (t % 64)) - 1));
+    while below == 0 && w > 0 {
+        w -= 1;
+        below = bits[w];
+    }
+    let first = if below == 0 { 0 } else { w * 64 + 64 - below.leading_zeros() as usize };
+    // The first set bit after t.
+    let above_t = u64::MAX.checked_shl(t as u32 % 64 + 1).unwrap_or(0);
+    let (mut w, mut above) = (t / 64, bits[t / 64] & above_t);
+    while above == 0 && w + 1 < bits.len() {
+        w += 1;
+        above = bits[w];
+    }
+    let end = if above == 0 { len } else { (w * 64 + above.trailing_zeros() as usize).min(len) };
+    (first, end - 1)
 }
 
 /// The 4-neighbours of base face (i, m) inside the sheet.
@@ -675,6 +711,32 @@ mod tests {
 
     fn joined_column(s: &Depths, i: usize) -> bool {
         s.rows().skip(1).all(|m| row_edge(s.get(i, m - 1), s.get(i, m)) != EdgeKind::Cut)
+    }
+
+    #[test]
+    fn unset_runs_are_found_across_words() {
+        let mut seed = 7u64;
+        for len in [1usize, 5, 63, 64, 65, 130, 200] {
+            for _ in 0..200 {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                let set: Vec<bool> = (0..len).map(|k| (seed >> (k % 61)) & 7 == 0).collect();
+                let mut bits = vec![0u64; len.div_ceil(64)];
+                for (k, _) in set.iter().enumerate().filter(|(_, &b)| b) {
+                    bits[k / 64] |= 1 << (k % 64);
+                }
+                for t in (0..len).filter(|&t| !set[t]) {
+                    let mut a = t;
+                    while a > 0 && !set[a - 1] {
+                        a -= 1;
+                    }
+                    let mut b = t;
+                    while b + 1 < len && !set[b + 1] {
+                        b += 1;
+                    }
+                    assert_eq!(unset_run(&bits, len, t), (a, b), "len {len} t {t}");
+                }
+            }
+        }
     }
 
     #[test]
