@@ -28,21 +28,28 @@ pub fn benchmark(model: Option<Vec<u8>>, organic_triangles: u32, n: u32, runs: u
     let mut stage: Vec<Vec<f64>> = vec![Vec::new(); names.len() + 2];
     let total = names.len() + 1;
     let mut sizes = (0usize, 0usize, 0usize);
-    // One untimed run first: the engine compiles hot wasm functions again with its optimizing
-    // tier only after they have run for a while, and the native side is warmed the same way.
-    for run in 0..=runs.max(1) {
+    // Untimed runs first, for at least a second (one run at least, 20 at most): the engine
+    // compiles hot wasm functions with its optimizing tier only after they have run for a
+    // while. popup-bench warms up the same way.
+    let warm = pipeline::now_ms();
+    let mut warmups = 0;
+    while warmups == 0 || (warmups < 20 && pipeline::now_ms() - warm < 1000.0) {
+        let card = match &files {
+            Some(f) => pipeline::generate(f, &opts),
+            None => pipeline::generate_mesh(&mesh, &opts, &mut |_, _| {}),
+        }
+        .map_err(|e| JsError::new(&e.message))?;
+        let _ = export::page_outputs(&card.layout, "bench");
+        warmups += 1;
+    }
+    for _ in 0..runs.max(1) {
         let t = pipeline::now_ms();
         let card = match &files {
             Some(f) => pipeline::generate(f, &opts),
             None => pipeline::generate_mesh(&mesh, &opts, &mut |_, _| {}),
         }
         .map_err(|e| JsError::new(&e.message))?;
-        let ms = pipeline::now_ms() - t;
-        if run == 0 {
-            let _ = export::page_outputs(&card.layout, "bench");
-            continue;
-        }
-        stage[total].push(ms);
+        stage[total].push(pipeline::now_ms() - t);
         for (k, name) in names.iter().enumerate() {
             stage[k].push(card.timings.iter().find(|x| x.stage == *name).map_or(0.0, |x| x.ms));
         }

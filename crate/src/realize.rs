@@ -613,48 +613,58 @@ impl PathCost {
             // Faces still to place after this one.
             let after = (r - t - 1) as i32;
             for c in 0..MAX_RUNS {
-                let (s0, s1) = self.nxt_rng[c];
-                self.nxt[c][s0..s1].fill(BIG);
-                self.nxt_rng[c] = (0, 0);
                 let o = oa ^ (c & 1);
-                // A fourth run of the wrong orientation needs a fifth to close (as in PathDp).
-                if c == MAX_RUNS - 1 && o != ob {
-                    continue;
-                }
-                // Sources: this run continued, or the previous run switching orientation.
-                let (mut j0, mut j1) = self.cur_rng[c];
-                if c > 0 {
-                    let (p0, p1) = self.cur_rng[c - 1];
-                    if p0 < p1 {
-                        (j0, j1) = if j0 < j1 { (j0.min(p0), j1.max(p1)) } else { (p0, p1) };
+                // The source levels this run count writes from, if any.
+                let span = 'span: {
+                    // A fourth run of the wrong orientation needs a fifth to close (as in PathDp).
+                    if c == MAX_RUNS - 1 && o != ob {
+                        break 'span None;
                     }
-                }
-                if j0 >= j1 {
-                    continue;
-                }
-                // Source levels l whose face is inside the row's depths and whose new level
-                // can still reach lb: H keeps l (q = 2l), V drops to l − 1 (q = 2l − 1).
-                let last = c == MAX_RUNS - 1 || (c == MAX_RUNS - 2 && o == ob);
-                let (mut l0, mut l1) = if o == 0 {
-                    let (mut l0, mut l1) = ((lo + 1) / 2, (hi / 2).min(lb + after));
-                    if last {
-                        (l0, l1) = (l0.max(lb), l1.min(lb));
+                    // Sources: this run continued, or the previous run switching orientation.
+                    let (mut j0, mut j1) = self.cur_rng[c];
+                    if c > 0 {
+                        let (p0, p1) = self.cur_rng[c - 1];
+                        if p0 < p1 {
+                            (j0, j1) = if j0 < j1 { (j0.min(p0), j1.max(p1)) } else { (p0, p1) };
+                        }
                     }
-                    (l0, l1)
-                } else {
-                    let (mut l0, mut l1) = ((lo + 2) / 2, ((hi + 1) / 2).min(lb + 1 + after));
-                    if last {
-                        (l0, l1) = (l0.max(lb + 1 + after), l1.min(lb + 1 + after));
+                    if j0 >= j1 {
+                        break 'span None;
                     }
-                    (l0, l1)
+                    // Source levels l whose face is inside the row's depths and whose new level
+                    // can still reach lb: H keeps l (q = 2l), V drops to l − 1 (q = 2l − 1).
+                    let last = c == MAX_RUNS - 1 || (c == MAX_RUNS - 2 && o == ob);
+                    let (mut l0, mut l1) = if o == 0 {
+                        let (mut l0, mut l1) = ((lo + 1) / 2, (hi / 2).min(lb + after));
+                        if last {
+                            (l0, l1) = (l0.max(lb), l1.min(lb));
+                        }
+                        (l0, l1)
+                    } else {
+                        let (mut l0, mut l1) = ((lo + 2) / 2, ((hi + 1) / 2).min(lb + 1 + after));
+                        if last {
+                            (l0, l1) = (l0.max(lb + 1 + after), l1.min(lb + 1 + after));
+                        }
+                        (l0, l1)
                 };
                 l0 = l0.max(lb + j0 as i32).max(lb + o as i32);
                 l1 = l1.min(lb + j1 as i32 - 1);
                 if l0 > l1 {
-                    continue;
+                    break 'span None;
                 }
-                let (k0, k1) = ((l0 - lb) as usize, (l1 - lb) as usize + 1);
+                Some(((l0 - lb) as usize, (l1 - lb) as usize + 1))
+                };
+                // Clear what row t − 1 left in this buffer, except what is written now.
+                let (s0, s1) = self.nxt_rng[c];
+                let Some((k0, k1)) = span else {
+                    self.nxt[c][s0..s1].fill(BIG);
+                    self.nxt_rng[c] = (0, 0);
+                    continue;
+                };
                 let shift = o; // V writes one level lower
+                let (n0, n1) = (k0 - shift, k1 - shift);
+                self.nxt[c][s0..s1.min(n0).max(s0)].fill(BIG);
+                self.nxt[c][s0.max(n1).min(s1)..s1].fill(BIG);
                 let q_off = 2 * lb - o as i32 - base;
                 let (src, prev) = if c > 0 {
                     let (x, y) = self.cur.split_at(c);
@@ -662,12 +672,12 @@ impl PathCost {
                 } else {
                     (&self.cur[0][k0..k1], &self.cur[0][k0..k1])
                 };
-                let dst = &mut self.nxt[c][k0 - shift..k1 - shift];
+                let dst = &mut self.nxt[c][n0..n1];
                 for (k, ((d, &x), &y)) in dst.iter_mut().zip(src).zip(prev).enumerate() {
                     let e = (q_off + 2 * (k0 + k) as i32).unsigned_abs();
                     *d = (x.min(y) + e).min(BIG);
                 }
-                self.nxt_rng[c] = (k0 - shift, k1 - shift);
+                self.nxt_rng[c] = (n0, n1);
             }
             std::mem::swap(&mut self.cur, &mut self.nxt);
             std::mem::swap(&mut self.cur_rng, &mut self.nxt_rng);

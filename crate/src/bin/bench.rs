@@ -79,9 +79,20 @@ fn main() {
             let mut stage: Vec<Vec<f64>> = vec![Vec::new(); 9];
             let mut peak = 0usize;
             let mut out = (0usize, 0usize, 0usize);
-            // One untimed run first (as in the wasm benchmark, where it lets the engine's
-            // optimizing tier compile the hot functions).
-            for run in 0..=runs {
+            // Untimed runs first, for at least a second (one at least, 20 at most), as in the
+            // wasm benchmark, where they let the engine's optimizing tier compile the hot code.
+            let warm = std::time::Instant::now();
+            let mut warmups = 0;
+            while warmups == 0 || (warmups < 20 && warm.elapsed().as_secs_f64() < 1.0) {
+                let card = match &files {
+                    Some(f) => pipeline::generate(f, &opts),
+                    None => pipeline::generate_mesh(&mesh, &opts, &mut |_, _| {}),
+                }
+                .expect("generate");
+                let _ = export::page_outputs(&card.layout, model);
+                warmups += 1;
+            }
+            for _ in 0..runs {
                 let base = LIVE.load(Ordering::Relaxed);
                 PEAK.store(base, Ordering::Relaxed);
                 let t = std::time::Instant::now();
@@ -91,10 +102,6 @@ fn main() {
                 }
                 .expect("generate");
                 let total = t.elapsed().as_secs_f64() * 1e3;
-                if run == 0 {
-                    let _ = export::page_outputs(&card.layout, model);
-                    continue;
-                }
                 // What the page builds from the card: three SVGs, the FOLD file, the 3D mesh.
                 let t = std::time::Instant::now();
                 let sizes = export::page_outputs(&card.layout, model);
