@@ -2,7 +2,8 @@
 # The benchmark: every stage of the pipeline, natively and in wasm (headless Chromium), on
 # building-small-c.glb and a 200,000-triangle procedural organic model at N = 64, 128, 256 and
 # 512; medians of RUNS runs (default 5), peak memory and output sizes, and the wasm/native
-# ratio measured in the same run on the same machine.
+# ratio measured in the same run on the same machine; then the time after voxelization at
+# eleven sizes against N² log N, as a table and a chart (target/growth.svg).
 #   bash scripts/bench.sh [RUNS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,3 +23,6 @@ echo "| model | N | import | voxelize | visible | realize | refine | layout | ve
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 node tests/bench/wasm-bench.mjs "$json" --runs "$RUNS"
 rm -f "$json"
+echo
+echo "## growth after voxelization, native (chart: target/growth.svg; the README shows docs/growth.svg)"
+./target/release/popup-bench --runs "$RUNS" --growth target/growth.svg

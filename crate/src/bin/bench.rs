@@ -3,6 +3,9 @@
 //! peak memory and output sizes.
 //!
 //! `cargo run --release -p popup --bin popup-bench [-- --runs 5] [--sizes 64,128] [--models c,organic] [--json out.json]`
+//!
+//! With `--growth FILE.svg` it instead times everything after voxelization at eleven sizes
+//! from 64 to 512, prints the table against N² log N and draws it as a log-log chart.
 
 use popup::export;
 use popup::import::{self, Mesh};
@@ -43,6 +46,7 @@ fn main() {
     let mut sizes = vec![64u32, 128, 256, 512];
     let mut models = vec!["building-small-c".to_string(), "organic".to_string()];
     let mut json_out: Option<String> = None;
+    let mut growth_svg: Option<String> = None;
     let mut json_rows: Vec<String> = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -52,28 +56,25 @@ fn main() {
             "--sizes" => sizes = v.split(',').map(|s| s.parse().expect("--sizes 64,128")).collect(),
             "--models" => models = v.split(',').map(String::from).collect(),
             "--json" => json_out = Some(v),
+            "--growth" => growth_svg = Some(v),
             _ => {
-                eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic]");
+                eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic] [--json FILE] [--growth FILE.svg]");
                 std::process::exit(2);
             }
         }
     }
     let shared = format!("{}/../../shared/models", env!("CARGO_MANIFEST_DIR"));
+    if let Some(path) = growth_svg {
+        growth(&shared, runs, &path);
+        return;
+    }
     println!("runs per row: {runs} (median); one thread; times in ms");
     println!(
         "| model | triangles | N | import | voxelize | visible | realize | refine | layout | verify | total | outputs | peak MB | SVG KB | FOLD KB | patches |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for model in &models {
-        let (files, mesh): (Option<Vec<InputFile>>, Mesh) = if model == "organic" {
-            (None, sample::organic(200_000))
-        } else {
-            let path = format!("{shared}/{model}.glb");
-            let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-            let files = vec![InputFile { name: format!("{model}.glb"), bytes }];
-            let mesh = import::load(&files, &Default::default()).expect("import");
-            (Some(files), mesh)
-        };
+        let (files, mesh) = load(&shared, model);
         for &n in &sizes {
             let opts = Options { resolution: n, ..Options::default() };
             let mut stage: Vec<Vec<f64>> = vec![Vec::new(); 9];
@@ -138,4 +139,116 @@ fn main() {
     if let Some(path) = json_out {
         std::fs::write(&path, format!("[{}]", json_rows.join(","))).expect("write --json");
     }
+}
+
+/// The model of a benchmark row: a shared GLB by name, or the 200,000-triangle organic blob.
+fn load(shared: &str, model: &str) -> (Option<Vec<InputFile>>, Mesh) {
+    if model == "organic" {
+        return (None, sample::organic(200_000));
+    }
+    let path = format!("{shared}/{model}.glb");
+    let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
+    let files = vec![InputFile { name: format!("{model}.glb"), bytes }];
+    let mesh = import::load(&files, &Default::default()).expect("import");
+    (Some(files), mesh)
+}
+
+/// Median time after voxelization (visible to verify) at each size, per series; prints the
+/// table with the ratio to N² log N (1 at N = 128) and writes a log-log chart.
+fn growth(shared: &str, runs: usize, svg_path: &str) {
+    let sizes = [64u32, 80, 96, 128, 160, 192, 256, 320, 384, 448, 512];
+    let series: [(&str, &str, f64); 3] = [
+        ("building-small-c", "building-small-c", Options::default().min_feature_mm),
+        ("building-small-c, no minimum feature", "building-small-c", 0.0),
+        ("organic (200,704 triangles)", "organic", Options::default().min_feature_mm),
+    ];
+    let after_vox = ["visible", "realize", "refine", "layout", "verify"];
+    let nlogn = |n: u32| (n as f64).powi(2) * (n as f64).log2();
+    let mut table: Vec<Vec<f64>> = Vec::new();
+    println!("time after voxelization (visible + realize + refine + layout + verify), median of {runs}, ms");
+    println!("| N | {} |", series.iter().map(|s| s.0).collect::<Vec<_>>().join(" | "));
+    println!("|---|{}", "---|".repeat(series.len()));
+    for &n in &sizes {
+        let mut row = Vec::new();
+        for (_, model, min_feature) in &series {
+            let (files, mesh) = load(shared, model);
+            let opts = Options { resolution: n, min_feature_mm: *min_feature, ..Options::default() };
+            let mut times = Vec::new();
+            for run in 0..=runs {
+                let card = match &files {
+                    Some(f) => pipeline::generate(f, &opts),
+                    None => pipeline::generate_mesh(&mesh, &opts, &mut |_, _| {}),
+                }
+                .expect("generate");
+                if run > 0 {
+                    times.push(card.timings.iter().filter(|t| after_vox.contains(&t.stage)).map(|t| t.ms).sum::<f64>());
+                }
+            }
+            row.push(median(&mut times));
+        }
+        table.push(row);
+    }
+    let at128 = sizes.iter().position(|&n| n == 128).unwrap_or(0);
+    for (k, &n) in sizes.iter().enumerate() {
+        let cells: Vec<String> = (0..series.len())
+            .map(|j| {
+                let rel = (table[k][j] / table[at128][j]) / (nlogn(n) / nlogn(sizes[at128]));
+                format!("{:.1} ({rel:.2})", table[k][j])
+            })
+            .collect();
+        println!("| {n} | {} |", cells.join(" | "));
+    }
+    println!("(in brackets: time ÷ N² log N, 1 at N = 128)");
+    std::fs::write(svg_path, growth_chart(&sizes, &series.map(|s| s.0), &table, at128)).expect("write the chart");
+    println!("chart: {svg_path}");
+}
+
+/// A log-log chart of `table` (ms per size and series), with N² log N through each series'
+/// point at `anchor` drawn dashed.
+fn growth_chart(sizes: &[u32], names: &[&str], table: &[Vec<f64>], anchor: usize) -> String {
+    use std::fmt::Write as _;
+    let (w, h, left, right, top, bottom) = (640.0, 400.0, 64.0, 16.0, 16.0, 48.0);
+    let colours = ["#1f77b4", "#2ca02c", "#d62728"];
+    let nlogn = |n: f64| n * n * n.log2();
+    let (x0, x1) = ((sizes[0] as f64).log10(), (*sizes.last().unwrap_or(&512) as f64).log10());
+    let all: Vec<f64> = table.iter().flatten().copied().filter(|v| *v > 0.0).collect();
+    let y0 = all.iter().copied().fold(f64::MAX, f64::min).log10().floor();
+    let y1 = all.iter().copied().fold(f64::MIN, f64::max).log10().ceil();
+    let px = |n: f64| left + (n.log10() - x0) / (x1 - x0) * (w - left - right);
+    let py = |ms: f64| top + (y1 - ms.log10()) / (y1 - y0) * (h - top - bottom);
+    let mut s = String::new();
+    let _ = write!(s, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/>"#);
+    for e in (y0 as i32)..=(y1 as i32) {
+        for m in [1.0, 2.0, 5.0] {
+            let v = m * 10f64.powi(e);
+            if v.log10() > y1 + 1e-9 {
+                continue;
+            }
+            let y = py(v);
+            let _ = write!(s, r##"<line x1="{left}" x2="{}" y1="{y:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{}" y="{:.1}" text-anchor="end">{v} ms</text>"##, w - right, left - 4.0, y + 4.0);
+        }
+    }
+    for &n in sizes {
+        let x = px(n as f64);
+        let _ = write!(s, r##"<line x1="{x:.1}" x2="{x:.1}" y1="{top}" y2="{}" stroke="#eee"/><text x="{x:.1}" y="{}" text-anchor="middle">{n}</text>"##, h - bottom, h - bottom + 16.0);
+    }
+    let _ = write!(s, r#"<text x="{}" y="{}" text-anchor="middle">N (grid resolution), log scale</text>"#, (left + w - right) / 2.0, h - 8.0);
+    for (j, name) in names.iter().enumerate() {
+        let c = colours[j % colours.len()];
+        let pts: Vec<String> = sizes.iter().zip(table).map(|(&n, r)| format!("{:.1},{:.1}", px(n as f64), py(r[j]))).collect();
+        let _ = write!(s, r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="2"/>"#, pts.join(" "));
+        for p in &pts {
+            let (x, y) = p.split_once(',').unwrap_or(("0", "0"));
+            let _ = write!(s, r#"<circle cx="{x}" cy="{y}" r="3" fill="{c}"/>"#);
+        }
+        let k = table[anchor][j] / nlogn(sizes[anchor] as f64);
+        let reference: Vec<String> = sizes.iter().map(|&n| format!("{:.1},{:.1}", px(n as f64), py(k * nlogn(n as f64)))).collect();
+        let _ = write!(s, r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="1" stroke-dasharray="4 3"/>"#, reference.join(" "));
+        let ly = top + 14.0 + 16.0 * j as f64;
+        let _ = write!(s, r#"<line x1="{}" x2="{}" y1="{ly}" y2="{ly}" stroke="{c}" stroke-width="2"/><text x="{}" y="{}">{name}</text>"#, left + 12.0, left + 32.0, left + 38.0, ly + 4.0);
+    }
+    let ly = top + 14.0 + 16.0 * names.len() as f64;
+    let _ = write!(s, r##"<line x1="{}" x2="{}" y1="{ly}" y2="{ly}" stroke="#555" stroke-dasharray="4 3"/><text x="{}" y="{}">N² log N through each series at N = {}</text></svg>"##, left + 12.0, left + 32.0, left + 38.0, ly + 4.0, sizes[anchor]);
+    s.push('\n');
+    s
 }
