@@ -407,6 +407,38 @@ test('dropping a file anywhere on the page opens it', { timeout: GEN_TIMEOUT }, 
   assert.equal((await stats()).verdict, 'passed');
 });
 
+test('the page answers while an N = 512 card is made: generation is off the main thread', { timeout: GEN_TIMEOUT }, async () => {
+  // A zero-delay timer loop on the main thread records its longest wait. Generating on the
+  // main thread would block it for the whole run; in the worker only taking the result in
+  // (structured clone, the 2D view, the mesh upload) blocks it, for a small part of the run.
+  await page.evaluate(() => {
+    window.__gap = { max: 0, ticks: 0, on: true };
+    let last = performance.now();
+    const tick = () => {
+      const t = performance.now();
+      window.__gap.max = Math.max(window.__gap.max, t - last);
+      window.__gap.ticks++;
+      last = t;
+      if (window.__gap.on) setTimeout(tick, 0);
+    };
+    setTimeout(tick, 0);
+  });
+  const n = await cardsShown();
+  const t0 = Date.now();
+  await page.locator('#resolution').fill('512');
+  await waitForCard(n);
+  const wall = Date.now() - t0;
+  const gap = await page.evaluate(() => {
+    window.__gap.on = false;
+    return window.__gap;
+  });
+  assert.equal((await stats()).verdict, 'passed');
+  assert.ok(gap.ticks > 20, `the timer loop ran ${gap.ticks} times`);
+  assert.ok(gap.max < Math.max(150, wall / 3), `the main thread was blocked for ${gap.max.toFixed(0)} ms of a ${wall} ms run`);
+  await page.locator('#resolution').fill('64');
+  await waitForCard(n + 1);
+});
+
 test('the WebGL2 backend draws the card too', { timeout: GEN_TIMEOUT }, async () => {
   const gl = await context.newPage();
   gl.on('console', (msg) => {
