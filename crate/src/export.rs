@@ -416,7 +416,8 @@ fn xml_escape(s: &str) -> String {
 // FOLD
 
 /// The crease-pattern graph of a layout: one vertex per lattice vertex and side of the cuts
-/// around it, one edge per face edge and side, one face per layout face.
+/// around it (those on a face's outline), one edge per outline segment and side, one face
+/// per patch (or per layout face of a patch with holes).
 /// Kept compact (`u32` ids, one byte per assignment): at N = 512 it has a million edges.
 #[derive(Debug, Default)]
 struct Graph {
@@ -428,7 +429,8 @@ struct Graph {
     edges_faces: Vec<[u32; 2]>,
     /// FOLD's assignment letter of each edge: B, F, M, V or C.
     assignment: Vec<u8>,
-    faces: Vec<[u32; 4]>,
+    /// Vertices of each face, counter-clockwise: a patch's outline, or a layout face's corners.
+    faces: Vec<Vec<u32>>,
 }
 
 const NO_FACE: u32 = u32::MAX;
@@ -493,7 +495,115 @@ fn graph(layout: &Layout) -> Graph {
         }
     }
 
-    // One FOLD vertex per class, numbered lattice vertex by lattice vertex.
+    // Faces cut out by an edit have no paper: no FOLD face, and their sides are boundary.
+    let present = |f: usize| layout.faces[f].q != card::HOLE;
+    // The face across side k of face f (sides in corner order: back, right, front, left).
+    let across = |f: usize, k: usize| -> Option<usize> {
+        let (i, m) = (f / rows, (f % rows) as i32 + m0);
+        let (ni, nm) = match k {
+            0 => (i, m - 1),
+            1 => (i + 1, m),
+            2 => (i, m + 1),
+            _ => (i.wrapping_sub(1), m),
+        };
+        (ni < nx && nm >= m0 && nm < m1).then(|| fid(ni, nm)).filter(|&g| present(g))
+    };
+    // A side is on its patch's boundary unless a flat join (same plane) continues the patch.
+    let boundary = |f: usize, k: usize| -> bool {
+        let Some(g) = across(f, k) else { return true };
+        let (a, b) = (layout.faces[f].q, layout.faces[g].q);
+        let kind = match k {
+            0 => card::row_edge(b, a),
+            1 => card::column_edge(a, b),
+            2 => card::row_edge(a, b),
+            _ => card::column_edge(b, a),
+        };
+        kind != EdgeKind::Flat
+    };
+    // Each patch becomes one polygon, traced along its boundary sides (face on the left),
+    // when that boundary is one loop through distinct vertices; a patch with holes (or one
+    // touching itself at a corner) keeps one quadrilateral per layout face. Interior lattice
+    // vertices and the flat joins between them are then not written: at N = 512 that is most
+    // of the file.
+    let np = layout.patches.len();
+    let mut loops = vec![0u32; np];
+    let mut seen = vec![false; 4 * nf];
+    let mut traced: Vec<Vec<(u32, u8)>> = vec![Vec::new(); np];
+    for f in (0..nf).filter(|&f| present(f)) {
+        let p = layout.faces[f].patch as usize;
+        for k in 0..4 {
+            if !boundary(f, k) || seen[4 * f + k] || p >= np {
+                continue;
+            }
+            loops[p] = loops[p].saturating_add(1);
+            let mut side = (f, k);
+            let mut cycle = Vec::new();
+            let closed = loop {
+                seen[4 * side.0 + side.1] = true;
+                cycle.push((side.0 as u32, side.1 as u8));
+                // The next boundary side: turn around the end corner through the patch.
+                let (mut h, mut c) = (side.0, (side.1 + 1) % 4);
+                let mut turns = 0;
+                while !boundary(h, c) && turns < 4 {
+                    let Some(g) = across(h, c) else { break };
+                    (h, c) = (g, (c + 3) % 4);
+                    turns += 1;
+                }
+                if turns == 4 || cycle.len() > 4 * nf {
+                    break false;
+                }
+                side = (h, c);
+                if side == (f, k) {
+                    break true;
+                }
+                if seen[4 * side.0 + side.1] {
+                    break false;
+                }
+            };
+            if !closed {
+                loops[p] = u32::MAX;
+            }
+            if loops[p] == 1 {
+                traced[p] = cycle;
+            }
+        }
+    }
+    let class = |uf: &mut UnionFind, f: usize, c: usize| uf.find(4 * f + c) as u32;
+    let mut polygon = vec![false; np];
+    for p in 0..np {
+        if loops[p] == 1 {
+            let mut classes: Vec<u32> = traced[p].iter().map(|&(f, k)| class(&mut uf, f as usize, k as usize)).collect();
+            let n = classes.len();
+            classes.sort_unstable();
+            classes.dedup();
+            polygon[p] = classes.len() == n && n >= 3;
+        }
+    }
+    let merged = |f: usize| polygon.get(layout.faces[f].patch as usize).copied().unwrap_or(false);
+
+    // FOLD faces (as corner-slot classes for now), in the order of their first layout face.
+    let mut fold_face = vec![NO_FACE; nf];
+    let mut poly_id = vec![NO_FACE; np];
+    let mut faces: Vec<Vec<u32>> = Vec::new();
+    for f in (0..nf).filter(|&f| present(f)) {
+        let p = layout.faces[f].patch as usize;
+        if merged(f) {
+            if poly_id[p] == NO_FACE {
+                poly_id[p] = faces.len() as u32;
+                faces.push(traced[p].iter().map(|&(h, k)| class(&mut uf, h as usize, k as usize)).collect());
+            }
+            fold_face[f] = poly_id[p];
+        } else {
+            fold_face[f] = faces.len() as u32;
+            faces.push((0..4).map(|c| class(&mut uf, f, c)).collect());
+        }
+    }
+    let mut used = vec![false; 4 * nf];
+    for &c in faces.iter().flatten() {
+        used[c as usize] = true;
+    }
+
+    // One FOLD vertex per class that a face uses, numbered lattice vertex by lattice vertex.
     let sheet = &layout.sheet;
     let mut vid = vec![u32::MAX; 4 * nf];
     for i in 0..=nx {
@@ -510,11 +620,11 @@ fn graph(layout: &Layout) -> Graph {
                     continue;
                 }
                 let f = fid(fi, fm);
-                if layout.faces[f].q == card::HOLE {
+                if !present(f) {
                     continue;
                 }
                 let r = uf.find(4 * f + corner);
-                if vid[r] == u32::MAX {
+                if used[r] && vid[r] == u32::MAX {
                     vid[r] = g.coords.len() as u32;
                     let face = &layout.faces[f];
                     let p = sheet.to_mm(face.corners[corner]);
@@ -525,14 +635,9 @@ fn graph(layout: &Layout) -> Graph {
             }
         }
     }
+    g.faces = faces.into_iter().map(|f| f.into_iter().map(|c| vid[c as usize]).collect()).collect();
     let mut v = |f: usize, c: usize| vid[uf.find(4 * f + c)];
-    // Faces cut out by an edit have no paper: no FOLD face, and their sides are boundary.
-    let present = |f: &usize| layout.faces[*f].q != card::HOLE;
-    let mut fold_face = vec![NO_FACE; nf];
-    for f in (0..nf).filter(present) {
-        fold_face[f] = g.faces.len() as u32;
-        g.faces.push([v(f, BL), v(f, BR), v(f, FR), v(f, FL)]);
-    }
+    let present = |f: &usize| present(*f);
 
     // Edges. A face runs BL → BR → FR → FL, so for each side the face lies to the left of
     // (from, to) in that order.
@@ -562,6 +667,9 @@ fn graph(layout: &Layout) -> Graph {
                 (Some(b), None) => push(&mut g, [v(b, FR), v(b, FL)], &[b], None),
                 (Some(b), Some(f)) => {
                     let kind = card::row_edge(layout.faces[b].q, layout.faces[f].q);
+                    if kind == EdgeKind::Flat && merged(b) {
+                        continue;
+                    }
                     if kind == EdgeKind::Cut {
                         push(&mut g, [v(b, FR), v(b, FL)], &[b], Some(kind));
                         push(&mut g, [v(f, BL), v(f, BR)], &[f], Some(kind));
@@ -583,6 +691,9 @@ fn graph(layout: &Layout) -> Graph {
                 (Some(l), None) => push(&mut g, [v(l, BR), v(l, FR)], &[l], None),
                 (Some(l), Some(r)) => {
                     let kind = card::column_edge(layout.faces[l].q, layout.faces[r].q);
+                    if kind == EdgeKind::Flat && merged(l) {
+                        continue;
+                    }
                     if kind == EdgeKind::Cut {
                         push(&mut g, [v(l, BR), v(l, FR)], &[l], Some(kind));
                         push(&mut g, [v(r, FL), v(r, BL)], &[r], Some(kind));
@@ -613,7 +724,7 @@ struct FoldFile<'a> {
     edges_assignment: Assignments<'a>,
     #[serde(rename = "edges_foldAngle")]
     edges_fold_angle: FoldAngles<'a>,
-    faces_vertices: &'a [[u32; 4]],
+    faces_vertices: &'a [Vec<u32>],
     file_frames: [FoldedFrame<'a>; 1],
 }
 
@@ -710,7 +821,7 @@ fn fold_len(g: &Graph, title: &str) -> usize {
         b'V' => 4,
         _ => 3,
     }).sum();
-    let fv: usize = g.faces.iter().map(|f| ids(f) + 5).sum();
+    let fv: usize = g.faces.iter().map(|f| ids(f) + f.len() + 1).sum();
     let n = g.edges.len();
     1024 + 6 * title.len()
         + list(g.coords.len()) + v2
@@ -747,13 +858,17 @@ pub fn page_outputs(layout: &Layout, title: &str) -> OutputSizes {
 ///
 /// Frame 0 is the crease pattern in sheet millimetres (the coordinates of the SVG, y down).
 /// Vertices are split along cuts: around each lattice vertex, the faces joined through
-/// non-cut edges share one vertex, so the sides of a cut can separate. Every layout face
-/// (`faces_vertices[k]` is `layout.faces[k]`) lists back-left, back-right, front-right,
-/// front-left: counter-clockwise (positive signed area) in these coordinates read as FOLD
-/// reads them, x right and y up, with the face normals on the pop-up side. Edges: `B` the
-/// card's outer edge, `M`/`V` folds (`edges_foldAngle` −90/+90: FOLD counts valleys
-/// positive), `F` joins between coplanar faces of one patch, `C` each side of a cut (two
-/// edges, one per side); `edges_faces` lists the face on the left of `edges_vertices` first.
+/// non-cut edges share one vertex, so the sides of a cut can separate. Each patch is one
+/// face, the polygon of its outline through every lattice vertex on it (so neighbouring
+/// faces share their vertices and edges); a patch with a hole, or touching itself at a
+/// corner, is written as one quadrilateral per layout face instead (back-left, back-right,
+/// front-right, front-left). Faces run counter-clockwise (positive signed area) in these
+/// coordinates read as FOLD reads them, x right and y up, with the normals on the pop-up
+/// side. Lattice vertices inside a polygon are not written. Edges: `B` the paper's edge (the
+/// card's outline and cut-outs), `M`/`V` folds (`edges_foldAngle` −90/+90: FOLD counts
+/// valleys positive), `F` joins between the quadrilaterals of one patch, `C` each side of a
+/// cut (two edges, one per side); `edges_faces` lists the face on the left of
+/// `edges_vertices` first.
 /// Frame 1 (`foldedForm`, inheriting the rest) has the 3D vertices of the card opened to 90°,
 /// in mm, in the card frame (DESIGN §1). Both frames are the card's mirror image when read in
 /// a right-handed frame, consistently, so the assignments and fold angles hold in both.
@@ -1329,15 +1444,12 @@ mod tests {
     fn sub(a: &[f64], b: &[f64]) -> [f64; 3] {
         [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
     }
-    fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
-    }
     fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
         a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    }
+
+    fn a_is_border(a: &str) -> bool {
+        a == "B"
     }
 
     /// Parses the FOLD text of `l` back and checks every invariant of the export.
@@ -1371,40 +1483,109 @@ mod tests {
         assert_eq!(p3.len(), nv);
         assert!(p2.iter().all(|p| p.len() == 2) && p3.iter().all(|p| p.len() == 3));
         assert!(ef.len() == ne && ea.len() == ne && fa.len() == ne);
-        assert_eq!(nf, l.faces.len());
         let mpc = l.sheet.mm_per_cell;
         let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1.1e-3);
-
-        // Faces: their corners, in 2D and (one class, one 3D point) in 3D; counter-clockwise.
-        let mut used = vec![false; nv];
-        for (k, face) in l.faces.iter().enumerate() {
-            let vs = &fv[k];
-            assert_eq!(vs.len(), 4);
-            assert_eq!(vs.iter().collect::<HashSet<_>>().len(), 4);
-            for (c, &v) in vs.iter().enumerate() {
-                assert!(v < nv);
-                used[v] = true;
-                assert!(
-                    close(&p2[v], &l.sheet.to_mm(face.corners[c])),
-                    "face {k} corner {c}"
-                );
-                let want = face.corners3d[c].map(|x| x * mpc);
-                assert!(
-                    close(&p3[v], &want),
-                    "face {k} corner {c}: {:?} vs {want:?}",
-                    p3[v]
-                );
-            }
-            let area: f64 = (0..4)
+        let key = |p: &[f64]| ((p[0] * 1000.0).round() as i64, (p[1] * 1000.0).round() as i64);
+        let shoelace = |ring: &[[f64; 2]]| -> f64 {
+            (0..ring.len())
                 .map(|c| {
-                    let (a, b) = (&p2[vs[c]], &p2[vs[(c + 1) % 4]]);
+                    let (a, b) = (ring[c], ring[(c + 1) % ring.len()]);
                     a[0] * b[1] - b[0] * a[1]
                 })
-                .sum();
+                .sum::<f64>()
+                / 2.0
+        };
+        // The layout's paper: each face's corners (patch and 3D point) by 2D position, each
+        // face side by its 2D segment, and each patch's area.
+        let present: Vec<usize> = (0..l.faces.len()).filter(|&k| l.faces[k].q != card::HOLE).collect();
+        type Corners = Vec<(u32, [f64; 3])>;
+        let mut corners_at: HashMap<(i64, i64), Corners> = HashMap::new();
+        let mut sides_at: HashMap<[(i64, i64); 2], Vec<usize>> = HashMap::new();
+        let mut patch_area = vec![0.0; l.patches.len()];
+        for &k in &present {
+            let face = &l.faces[k];
+            let c2: Vec<[f64; 2]> = face.corners.iter().map(|&c| l.sheet.to_mm(c)).collect();
+            for c in 0..4 {
+                corners_at.entry(key(&c2[c])).or_default().push((face.patch, face.corners3d[c].map(|x| x * mpc)));
+                let mut seg = [key(&c2[c]), key(&c2[(c + 1) % 4])];
+                seg.sort();
+                sides_at.entry(seg).or_default().push(k);
+            }
+            patch_area[face.patch as usize] += shoelace(&c2);
+        }
+        // The sides of faces cut out by an edit: the paper's edge there too.
+        let mut hole_sides: HashSet<[(i64, i64); 2]> = HashSet::new();
+        for face in l.faces.iter().filter(|f| f.q == card::HOLE) {
+            for c in 0..4 {
+                let mut seg = [key(&l.sheet.to_mm(face.corners[c])), key(&l.sheet.to_mm(face.corners[(c + 1) % 4]))];
+                seg.sort();
+                hole_sides.insert(seg);
+            }
+        }
+        let layout_faces_of = |e: usize| -> Vec<usize> {
+            let mut seg = [key(&p2[ev[e][0]]), key(&p2[ev[e][1]])];
+            seg.sort();
+            sides_at.get(&seg).cloned().unwrap_or_default()
+        };
+
+        // Faces: each the paper of one patch, as a polygon whose vertices are corners of that
+        // patch's layout faces (in 2D and in 3D), counter-clockwise (positive signed area)
+        // in these coordinates read as FOLD reads them, x right and y up; together they cover
+        // each patch's area exactly; folded normals on the pop-up side.
+        let mut used = vec![false; nv];
+        let mut face_patch = vec![0u32; nf];
+        let mut fold_area = vec![0.0; l.patches.len()];
+        let mut fold_perimeter = vec![0.0; l.patches.len()];
+        let mut normals = vec![[0.0; 3]; nf];
+        for (k, vs) in fv.iter().enumerate() {
+            assert!(vs.len() >= 3, "face {k} has {} vertices", vs.len());
+            assert_eq!(vs.iter().collect::<HashSet<_>>().len(), vs.len(), "face {k} repeats a vertex");
+            let mut patches: Option<HashSet<u32>> = None;
+            for &v in vs {
+                assert!(v < nv);
+                used[v] = true;
+                let here: HashSet<u32> = corners_at
+                    .get(&key(&p2[v]))
+                    .into_iter()
+                    .flatten()
+                    .filter(|(_, q3)| close(&p3[v], q3))
+                    .map(|(p, _)| *p)
+                    .collect();
+                assert!(!here.is_empty(), "face {k}: vertex {v} is no corner of the layout");
+                patches = Some(match patches {
+                    None => here,
+                    Some(s) => s.intersection(&here).copied().collect(),
+                });
+            }
+            let patches = patches.unwrap_or_default();
+            assert_eq!(patches.len(), 1, "face {k}: vertices of patches {patches:?}");
+            let p = *patches.iter().next().unwrap();
+            face_patch[k] = p;
+            let ring: Vec<[f64; 2]> = vs.iter().map(|&v| [p2[v][0], p2[v][1]]).collect();
+            let area = shoelace(&ring);
             assert!(area > 0.0, "face {k} clockwise");
-            // Folded normal on the pop-up side (toward the viewer, along (0, 1, 1)).
-            let n = cross(sub(&p3[vs[1]], &p3[vs[0]]), sub(&p3[vs[3]], &p3[vs[0]]));
+            fold_area[p as usize] += area;
+            fold_perimeter[p as usize] += (0..ring.len())
+                .map(|c| {
+                    let (a, b) = (ring[c], ring[(c + 1) % ring.len()]);
+                    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+                })
+                .sum::<f64>();
+            // Newell's normal of the folded face, toward the viewer along (0, 1, 1).
+            let mut n = [0.0; 3];
+            for c in 0..vs.len() {
+                let (a, b) = (&p3[vs[c]], &p3[vs[(c + 1) % vs.len()]]);
+                n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+                n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+                n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+            }
             assert!(dot(n, [0.0, 1.0, 1.0]) > 0.0, "face {k} normal {n:?}");
+            normals[k] = n;
+        }
+        // Coordinates are rounded to 0.001 mm, which moves an area by at most that much times
+        // the perimeter.
+        for (p, (a, b)) in patch_area.iter().zip(&fold_area).enumerate() {
+            assert!((a - b).abs() <= 1e-3 * fold_perimeter[p] + 1e-9 * a, "patch {p}: {a} mm² of paper, {b} in FOLD faces");
         }
         assert!(used.iter().all(|&u| u), "a vertex without faces");
 
@@ -1419,8 +1600,8 @@ mod tests {
         }
         let mut uses = vec![Vec::new(); ne];
         for (k, vs) in fv.iter().enumerate() {
-            for c in 0..4 {
-                let (a, b) = (vs[c], vs[(c + 1) % 4]);
+            for c in 0..vs.len() {
+                let (a, b) = (vs[c], vs[(c + 1) % vs.len()]);
                 let e = by_pair[&(a.min(b), a.max(b))];
                 uses[e].push((k, ev[e][0] == a));
             }
@@ -1430,8 +1611,10 @@ mod tests {
             faces: nf,
             ..Counts::default()
         };
-        let face_at = |k: usize| &l.faces[k];
         for e in 0..ne {
+            // The layout faces along this edge: one on the border, two elsewhere.
+            let beside = layout_faces_of(e);
+            assert_eq!(beside.len(), if a_is_border(ea[e]) { 1 } else { 2 }, "edge {e} {}: layout faces {beside:?}", ea[e]);
             let (a, angle) = (ea[e], fa[e]);
             let mut want: Vec<usize> = uses[e].iter().map(|u| u.0).collect();
             // The face to the left of (u, v) comes first.
@@ -1459,9 +1642,11 @@ mod tests {
                             .iter()
                             .any(|d| d.abs() < 1e-3)
                     };
+                    let mut seg = [key(&p2[ev[e][0]]), key(&p2[ev[e][1]])];
+                    seg.sort();
                     assert!(
-                        on(&p2[ev[e][0]]) && on(&p2[ev[e][1]]),
-                        "border edge {e} inside"
+                        (on(&p2[ev[e][0]]) && on(&p2[ev[e][1]])) || hole_sides.contains(&seg),
+                        "border edge {e} inside the card and not around a cut-out"
                     );
                 }
                 "C" => {
@@ -1475,7 +1660,8 @@ mod tests {
                         }
                     });
                     let o = twin.unwrap_or_else(|| panic!("cut edge {e} has no other side"));
-                    let (fa_, fb) = (face_at(uses[e][0].0), face_at(uses[o][0].0));
+                    assert_ne!(face_patch[uses[e][0].0], face_patch[uses[o][0].0], "cut {e} inside a patch");
+                    let (fa_, fb) = (&l.faces[beside[0]], &l.faces[beside[1]]);
                     let kind = if fa_.col == fb.col {
                         let (b, f) = if fa_.row < fb.row {
                             (fa_, fb)
@@ -1498,7 +1684,15 @@ mod tests {
                         uses[e].iter().find(|u| u.1).unwrap().0,
                         uses[e].iter().find(|u| !u.1).unwrap().0,
                     );
-                    let (fl, fr) = (face_at(left), face_at(right));
+                    // The layout face of the left FOLD face's patch is the one on the left.
+                    let (kl, kr) = if l.faces[beside[0]].patch == face_patch[left] {
+                        (beside[0], beside[1])
+                    } else {
+                        (beside[1], beside[0])
+                    };
+                    let (fl, fr) = (&l.faces[kl], &l.faces[kr]);
+                    assert_eq!(fl.patch, face_patch[left], "edge {e}: left face");
+                    assert_eq!(fr.patch, face_patch[right], "edge {e}: right face");
                     let (pl, pr) = (card::plane(fl.row, fl.q), card::plane(fr.row, fr.q));
                     if a == "F" {
                         counts.f += 1;
@@ -1519,13 +1713,13 @@ mod tests {
                             counts.v += 1
                         }
                         // FOLD's meaning: at a valley the normals point into each other.
-                        let vs = &fv[left];
-                        let n = cross(sub(&p3[vs[1]], &p3[vs[0]]), sub(&p3[vs[3]], &p3[vs[0]]));
+                        let n = normals[left];
                         let mid: Vec<f64> = (0..3)
                             .map(|c| (p3[ev[e][0]][c] + p3[ev[e][1]][c]) / 2.0)
                             .collect();
+                        // The middle of the layout face on the right, next to the fold.
                         let centre: Vec<f64> = (0..3)
-                            .map(|c| fv[right].iter().map(|&v| p3[v][c]).sum::<f64>() / 4.0)
+                            .map(|c| fr.corners3d.iter().map(|p| p[c] * mpc).sum::<f64>() / 4.0)
                             .collect();
                         let side = dot(n, sub(&centre, &mid));
                         assert!(
@@ -1557,45 +1751,58 @@ mod tests {
         // vertex with four faces that is max(1, cuts); on the border 1 + cuts; at a corner 1.
         let dims = l.dims;
         let (nx, m0, m1) = (dims.nx, dims.m_min(), dims.m_end());
-        let mut at: HashMap<(usize, i32), HashSet<usize>> = HashMap::new();
-        for (k, face) in l.faces.iter().enumerate() {
+        // FOLD vertices are found at their lattice vertex by position (vertices move within
+        // disjoint safe zones, so positions tell lattice vertices apart).
+        let mut lattice_of: HashMap<(i64, i64), (usize, i32)> = HashMap::new();
+        for &k in &present {
+            let face = &l.faces[k];
             let (i, m) = (face.col as usize, face.row);
-            for (c, key) in [(i, m), (i + 1, m), (i + 1, m + 1), (i, m + 1)]
-                .into_iter()
-                .enumerate()
-            {
-                at.entry(key).or_default().insert(fv[k][c]);
+            for (c, at) in [(i, m), (i + 1, m), (i + 1, m + 1), (i, m + 1)].into_iter().enumerate() {
+                lattice_of.insert(key(&l.sheet.to_mm(face.corners[c])), at);
             }
+        }
+        let mut at: HashMap<(usize, i32), HashSet<usize>> = HashMap::new();
+        for (v, p) in p2.iter().enumerate() {
+            let lv = lattice_of.get(&key(p)).unwrap_or_else(|| panic!("vertex {v} at no lattice vertex"));
+            at.entry(*lv).or_default().insert(v);
         }
         let q = |i: usize, m: i32| l.face(i, m).q;
         for i in 0..=nx {
             for m in m0..=m1 {
-                let mut inner = 0;
-                let mut cut = 0;
-                if i > 0 && i < nx {
-                    for mm in [m - 1, m] {
-                        if mm >= m0 && mm < m1 {
-                            inner += 1;
-                            cut += (card::column_edge(q(i - 1, mm), q(i, mm)) == EdgeKind::Cut)
-                                as usize;
+                // The faces around the vertex with paper, joined across the edges through it
+                // that are not cuts: one FOLD vertex per class.
+                let around: Vec<Option<(usize, i32)>> = [(i.wrapping_sub(1), m - 1), (i, m - 1), (i.wrapping_sub(1), m), (i, m)]
+                    .into_iter()
+                    .map(|(ii, mm)| (ii < nx && mm >= m0 && mm < m1 && q(ii, mm) != card::HOLE).then_some((ii, mm)))
+                    .collect();
+                let mut class = [0usize, 1, 2, 3];
+                // Pairs around the vertex: left–right behind and in front, back–front on each side.
+                for (x, y, row) in [(0, 1, false), (2, 3, false), (0, 2, true), (1, 3, true)] {
+                    let (Some(fa), Some(fb)) = (around[x], around[y]) else { continue };
+                    let kind = if row { card::row_edge(q(fa.0, fa.1), q(fb.0, fb.1)) } else { card::column_edge(q(fa.0, fa.1), q(fb.0, fb.1)) };
+                    if kind != EdgeKind::Cut {
+                        let (cx, cy) = (class[x], class[y]);
+                        for c in class.iter_mut() {
+                            if *c == cy {
+                                *c = cx;
+                            }
                         }
                     }
                 }
-                if m > m0 && m < m1 {
-                    for ii in [i.wrapping_sub(1), i] {
-                        if ii < nx {
-                            inner += 1;
-                            cut +=
-                                (card::row_edge(q(ii, m - 1), q(ii, m)) == EdgeKind::Cut) as usize;
-                        }
-                    }
-                }
-                let classes = match inner {
-                    4 => cut.max(1),
-                    1 => 1 + cut,
-                    _ => 1,
+                let classes = (0..4).filter(|&k| around[k].is_some()).map(|k| class[k]).collect::<HashSet<_>>().len();
+                let inner = around.iter().flatten().count();
+                // Inside a patch (four faces, four flat joins) a vertex may be left out, when
+                // its patch is written as one polygon.
+                let flat = |k: EdgeKind| k == EdgeKind::Flat;
+                let interior = inner == 4
+                    && i > 0
+                    && [m - 1, m].iter().all(|&mm| flat(card::column_edge(q(i - 1, mm), q(i, mm))))
+                    && [i - 1, i].iter().all(|&ii| flat(card::row_edge(q(ii, m - 1), q(ii, m))));
+                let Some(copies) = at.get(&(i, m)) else {
+                    // (inside a cut-out there is no paper at all)
+                    assert!(interior || classes == 0, "lattice vertex ({i}, {m}) has no FOLD vertex");
+                    continue;
                 };
-                let copies = &at[&(i, m)];
                 assert_eq!(copies.len(), classes, "lattice vertex ({i}, {m})");
                 counts.most_copies = counts.most_copies.max(classes);
                 let first = &p2[*copies.iter().next().unwrap()];
@@ -1647,10 +1854,10 @@ mod tests {
                 b: 20,
                 m: 0,
                 v: 4,
-                f: 34,
+                f: 0,
                 c: 0,
-                vertices: 35,
-                faces: 24,
+                vertices: 23,
+                faces: 2,
                 most_copies: 1,
                 pieces: 1
             }
@@ -1659,10 +1866,11 @@ mod tests {
 
     #[test]
     fn fold_of_a_box_against_the_backdrop() {
-        // 4 × 6 faces on 5 × 7 lattice vertices. Side cuts at x = 1 and x = 3 in rows −2..0
-        // (3 each, 12 C edges); 4 split vertices (s = −1, 0 on each side). Mountains: the
-        // box's top front (2); valleys: the central fold beside the box (2), the top's back
-        // and the front's foot (4). 58 lattice edges + 6 doubled = 64.
+        // 4 × 6 faces on 5 × 7 lattice vertices, in four patches (backdrop, ground, the box's
+        // top and front), each one polygon. Side cuts at x = 1 and x = 3 in rows −2..0 (3
+        // each, 12 C edges); 4 split vertices (s = −1, 0 on each side). Mountains: the box's
+        // top front (2); valleys: the central fold beside the box (2), the top's back and the
+        // front's foot (4). The 4 lattice vertices inside the backdrop and ground are left out.
         let l = layout_of(&box_against(), false);
         let text = fold(&l, "box");
         let c = check_fold(&l, &text);
@@ -1672,10 +1880,10 @@ mod tests {
                 b: 20,
                 m: 2,
                 v: 6,
-                f: 24,
+                f: 0,
                 c: 12,
-                vertices: 39,
-                faces: 24,
+                vertices: 35,
+                faces: 4,
                 most_copies: 2,
                 pieces: 1
             }
@@ -1686,16 +1894,14 @@ mod tests {
         );
         // The sides of a cut separate in 3D: at (1, −1) the backdrop and the box's top.
         let j: Value = serde_json::from_str(&text).unwrap();
-        let fv = &j["faces_vertices"];
-        let p3 = &j["file_frames"][0]["vertices_coords"];
-        let rows = l.dims.rows();
-        let fid = |i: usize, m: i32| i * rows + (m - l.dims.m_min()) as usize;
-        let (backdrop, top) = (&fv[fid(0, -2)][FR], &fv[fid(1, -2)][FL]);
-        assert_ne!(backdrop, top);
-        let at = |v: &Value| nums(&p3[v.as_u64().unwrap() as usize]);
+        let p2: Vec<Vec<f64>> = arr(&j["vertices_coords"]).iter().map(nums).collect();
+        let p3: Vec<Vec<f64>> = arr(&j["file_frames"][0]["vertices_coords"]).iter().map(nums).collect();
+        let here = l.sheet.to_mm(l.face(0, -2).corners[FR]);
+        let copies: Vec<&Vec<f64>> = (0..p2.len()).filter(|&v| close3(&p2[v], &here)).map(|v| &p3[v]).collect();
         let mpc = l.sheet.mm_per_cell;
-        assert!(close3(&at(backdrop), &[mpc, 0.0, mpc]));
-        assert!(close3(&at(top), &[mpc, mpc, 2.0 * mpc]));
+        assert_eq!(copies.len(), 2, "two vertices at (1, −1)");
+        let (backdrop, top) = ([mpc, 0.0, mpc], [mpc, mpc, 2.0 * mpc]);
+        assert!(copies.iter().any(|p| close3(p, &backdrop)) && copies.iter().any(|p| close3(p, &top)), "{copies:?}");
     }
 
     fn close3(a: &[f64], b: &[f64]) -> bool {
@@ -1704,8 +1910,8 @@ mod tests {
 
     #[test]
     fn fold_of_a_box_away_from_the_backdrop() {
-        // 5 × 7 faces on 6 × 8 lattice vertices (82 lattice edges, 24 on the border). Side cuts
-        // at x = 1 and x = 4 in rows −1..1 (6 cuts, 12 C edges), splitting (x, 0) and (x, 1) on
+        // 5 × 7 faces on 6 × 8 lattice vertices (24 border edges), four patches. Side cuts at
+        // x = 1 and x = 4 in rows −1..1 (6 cuts, 12 C edges), splitting (x, 0) and (x, 1) on
         // each side. Mountains: the top's front (3); valleys: the top's back (3), the front's
         // foot (3) and the central fold beside the box (2). Refined (jittered) vertices.
         let l = layout_of(&box_away(), true);
@@ -1716,10 +1922,10 @@ mod tests {
                 b: 24,
                 m: 3,
                 v: 8,
-                f: 41,
+                f: 0,
                 c: 12,
-                vertices: 52,
-                faces: 35,
+                vertices: 42,
+                faces: 4,
                 most_copies: 2,
                 pieces: 1
             }
@@ -1735,10 +1941,10 @@ mod tests {
             b: 20,
             m: 2,
             v: 6,
-            f: 24,
+            f: 0,
             c: 12,
-            vertices: 39,
-            faces: 24,
+            vertices: 35,
+            faces: 4,
             most_copies: 2,
             pieces: 1,
         };
@@ -1749,10 +1955,10 @@ mod tests {
             b: 24,
             m: 3,
             v: 8,
-            f: 41,
+            f: 0,
             c: 12,
-            vertices: 52,
-            faces: 35,
+            vertices: 42,
+            faces: 4,
             most_copies: 2,
             pieces: 1,
         };
@@ -1761,6 +1967,15 @@ mod tests {
             let l = built(&random_depths(seed));
             check_fold(&l, &fold(&l, "random"));
         }
+        // A whole card: the sample temple, with smoothed cuts and a cut-out window.
+        let mut opts = crate::Options { resolution: 48, ..Default::default() };
+        let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {}).unwrap();
+        let c = check_fold(&card.layout, &fold(&card.layout, "temple"));
+        assert!(c.faces < card.layout.faces.len() / 10 && c.m > 0 && c.c > 0, "{c:?}");
+        opts.edits.cutouts.push(vec![[95.0, 60.0], [115.0, 60.0], [115.0, 75.0], [95.0, 75.0]]);
+        let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {}).expect("the window is accepted");
+        assert!(card.layout.faces.iter().any(|f| f.q == card::HOLE));
+        check_fold(&card.layout, &fold(&card.layout, "temple with a window"));
     }
 
     #[test]
@@ -1774,12 +1989,45 @@ mod tests {
 
     #[test]
     fn fold_invariants_hold_for_any_depths() {
-        let mut most = 0;
+        let (mut most, mut polygons, mut quads) = (0, 0, 0);
         for seed in 0..24 {
             let l = layout_of(&random_depths(seed), seed % 2 == 1);
-            most = most.max(check_fold(&l, &fold(&l, "random")).most_copies);
+            let c = check_fold(&l, &fold(&l, "random"));
+            most = most.max(c.most_copies);
+            // Patches with holes (or touching themselves) are written face by face.
+            if c.faces > l.patches.len() {
+                quads += 1;
+            }
+            if c.faces < l.faces.len() {
+                polygons += 1;
+            }
         }
         assert_eq!(most, 4, "some vertex where four cuts meet");
+        assert!(polygons == 24, "{polygons} layouts with merged patches, {quads} with a patch face by face");
+    }
+
+    #[test]
+    fn fold_of_a_card_with_a_cut_out_window() {
+        // A hole in the backdrop: its patch has an inner boundary, so it is written face by
+        // face (with flat joins), and the window's sides are border edges.
+        let mut d = flat_depths(6, 4, 4);
+        d.set(2, -2, card::HOLE);
+        let l = built(&d);
+        let c = check_fold(&l, &fold(&l, "window"));
+        assert!(c.faces > l.patches.len() && c.f > 0, "{c:?}");
+        assert_eq!(c.b, 2 * (6 + 8) + 4, "{c:?}");
+    }
+
+    #[test]
+    fn fold_of_a_patch_inside_another() {
+        // One backdrop face raised into a patch of its own, cut free on all four sides: the
+        // backdrop around it has a hole and is written face by face; the island is a polygon.
+        let mut d = flat_depths(6, 4, 4);
+        d.set(2, -2, 5);
+        let l = layout_of(&d, true);
+        let c = check_fold(&l, &fold(&l, "island"));
+        assert_eq!(l.patches.len(), 3);
+        assert!(c.faces > l.patches.len() && c.faces < l.faces.len() && c.f > 0, "{c:?}");
     }
 
     #[test]
