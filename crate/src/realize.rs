@@ -445,6 +445,34 @@ const MAX_RUNS: usize = 4;
 const INF: u32 = u32::MAX;
 const NONE: u32 = u32::MAX;
 
+/// What both path programmes need of a run a..=b between end faces qa and qb: its length,
+/// the levels it runs between (width of them), and the end faces' orientations (0 for H).
+/// None when no staircase fits: the far end above the near one, more drops than rows, or
+/// more (level, runs) states than [`PathDp`]'s back-pointers can name.
+struct Shape {
+    r: usize,
+    la: i32,
+    lb: i32,
+    width: usize,
+    oa: usize,
+    ob: usize,
+}
+
+impl Shape {
+    fn of(qa: i32, qb: i32, a: i32, b: i32) -> Option<Shape> {
+        let r = (b - a + 1) as usize;
+        let (la, lb) = (front_level(qa), back_level(qb));
+        if la < lb || (la - lb) as usize > r {
+            return None;
+        }
+        let width = (la - lb + 1) as usize;
+        if width * MAX_RUNS > MAX_STATES {
+            return None;
+        }
+        Some(Shape { r, la, lb, width, oa: orientation(qa) as usize, ob: orientation(qb) as usize })
+    }
+}
+
 impl PathDp {
     fn solve(
         &mut self,
@@ -455,19 +483,10 @@ impl PathDp {
         q0: impl Fn(i32) -> i32,
         q_max: impl Fn(i32) -> i32,
     ) -> Option<u32> {
-        let r = (b - a + 1) as usize;
-        let (la, lb) = (front_level(qa), back_level(qb));
-        if la < lb || (la - lb) as usize > r {
-            return None;
-        }
-        let width = (la - lb + 1) as usize;
+        let Shape { r, la, lb, width, oa, ob } = Shape::of(qa, qb, a, b)?;
         let n = width * MAX_RUNS;
-        if n > MAX_STATES {
-            return None;
-        }
         // Runs alternate orientation, so c runs so far fix the current orientation: the state
         // is (level, c). States are visited in the order (orientation, c).
-        let (oa, ob) = (orientation(qa) as usize, orientation(qb) as usize);
         let orient = |c: usize| oa ^ (c & 1);
         let order: [usize; MAX_RUNS] = if oa == 0 { [0, 2, 1, 3] } else { [1, 3, 0, 2] };
         let st = |l: i32, c: usize| (l - lb) as usize * MAX_RUNS + c;
@@ -586,16 +605,7 @@ impl PathCost {
         q0: impl Fn(i32) -> i32,
         q_max: impl Fn(i32) -> i32,
     ) -> Option<u32> {
-        let r = (b - a + 1) as usize;
-        let (la, lb) = (front_level(qa), back_level(qb));
-        if la < lb || (la - lb) as usize > r {
-            return None;
-        }
-        let width = (la - lb + 1) as usize;
-        if width * MAX_RUNS > MAX_STATES {
-            return None;
-        }
-        let (oa, ob) = (orientation(qa) as usize, orientation(qb) as usize);
+        let Shape { r, lb, width, oa, ob, .. } = Shape::of(qa, qb, a, b)?;
         for c in 0..MAX_RUNS {
             for v in [&mut self.cur[c], &mut self.nxt[c]] {
                 v.clear();
