@@ -596,6 +596,41 @@ struct PathCost {
 }
 
 impl PathCost {
+    /// The indices of the source levels that run count `c` (orientation `o`) writes from in
+    /// a row whose depths are lo..=hi, with `after` faces still to come; None if none.
+    #[allow(clippy::too_many_arguments)]
+    fn span(&self, c: usize, o: usize, ob: usize, lb: i32, after: i32, lo: i32, hi: i32) -> Option<(usize, usize)> {
+        // A fourth run of the wrong orientation needs a fifth to close (as in PathDp).
+        if c == MAX_RUNS - 1 && o != ob {
+            return None;
+        }
+        // Sources: this run continued, or the previous run switching orientation.
+        let (mut j0, mut j1) = self.cur_rng[c];
+        if c > 0 {
+            let (p0, p1) = self.cur_rng[c - 1];
+            if p0 < p1 {
+                (j0, j1) = if j0 < j1 { (j0.min(p0), j1.max(p1)) } else { (p0, p1) };
+            }
+        }
+        if j0 >= j1 {
+            return None;
+        }
+        // Source levels l whose face is inside the row's depths and whose new level can still
+        // reach lb: H keeps l (q = 2l), V drops to l − 1 (q = 2l − 1). A run that must be the
+        // last reaches the far end face on its own plane (as in PathDp).
+        let last = c == MAX_RUNS - 1 || (c == MAX_RUNS - 2 && o == ob);
+        let (mut l0, mut l1) = if o == 0 {
+            let (l0, l1) = ((lo + 1) / 2, (hi / 2).min(lb + after));
+            if last { (l0.max(lb), l1.min(lb)) } else { (l0, l1) }
+        } else {
+            let (l0, l1) = ((lo + 2) / 2, ((hi + 1) / 2).min(lb + 1 + after));
+            if last { (l0.max(lb + 1 + after), l1.min(lb + 1 + after)) } else { (l0, l1) }
+        };
+        l0 = l0.max(lb + j0 as i32).max(lb + o as i32);
+        l1 = l1.min(lb + j1 as i32 - 1);
+        (l0 <= l1).then(|| ((l0 - lb) as usize, (l1 - lb) as usize + 1))
+    }
+
     fn solve(
         &mut self,
         qa: i32,
@@ -624,46 +659,7 @@ impl PathCost {
             let after = (r - t - 1) as i32;
             for c in 0..MAX_RUNS {
                 let o = oa ^ (c & 1);
-                // The source levels this run count writes from, if any.
-                let span = 'span: {
-                    // A fourth run of the wrong orientation needs a fifth to close (as in PathDp).
-                    if c == MAX_RUNS - 1 && o != ob {
-                        break 'span None;
-                    }
-                    // Sources: this run continued, or the previous run switching orientation.
-                    let (mut j0, mut j1) = self.cur_rng[c];
-                    if c > 0 {
-                        let (p0, p1) = self.cur_rng[c - 1];
-                        if p0 < p1 {
-                            (j0, j1) = if j0 < j1 { (j0.min(p0), j1.max(p1)) } else { (p0, p1) };
-                        }
-                    }
-                    if j0 >= j1 {
-                        break 'span None;
-                    }
-                    // Source levels l whose face is inside the row's depths and whose new level
-                    // can still reach lb: H keeps l (q = 2l), V drops to l − 1 (q = 2l − 1).
-                    let last = c == MAX_RUNS - 1 || (c == MAX_RUNS - 2 && o == ob);
-                    let (mut l0, mut l1) = if o == 0 {
-                        let (mut l0, mut l1) = ((lo + 1) / 2, (hi / 2).min(lb + after));
-                        if last {
-                            (l0, l1) = (l0.max(lb), l1.min(lb));
-                        }
-                        (l0, l1)
-                    } else {
-                        let (mut l0, mut l1) = ((lo + 2) / 2, ((hi + 1) / 2).min(lb + 1 + after));
-                        if last {
-                            (l0, l1) = (l0.max(lb + 1 + after), l1.min(lb + 1 + after));
-                        }
-                        (l0, l1)
-                };
-                l0 = l0.max(lb + j0 as i32).max(lb + o as i32);
-                l1 = l1.min(lb + j1 as i32 - 1);
-                if l0 > l1 {
-                    break 'span None;
-                }
-                Some(((l0 - lb) as usize, (l1 - lb) as usize + 1))
-                };
+                let span = self.span(c, o, ob, lb, after, lo, hi);
                 // Clear what row t − 1 left in this buffer, except what is written now.
                 let (s0, s1) = self.nxt_rng[c];
                 let Some((k0, k1)) = span else {
