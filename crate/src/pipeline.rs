@@ -86,8 +86,10 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
     let s0 = visible::visible(&vox);
     clock.lap("visible");
     progress("realize", 0.35);
+    // Path prices are kept for the growing that follows: other weights, and the sliver pass.
+    let mut memo = realize::PathMemo::default();
     let (s, weight) = if options.resolution <= WEIGHT_SEARCH_MAX_N {
-        let (s, _, w) = realize::realize_best(&s0, &realize::PATH_WEIGHTS);
+        let (s, _, w) = realize::realize_best_memo(&s0, &realize::PATH_WEIGHTS, &mut memo);
         (s, w)
     } else {
         // Above this resolution the path weight is chosen on a coarser grid of the same
@@ -95,7 +97,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
         let f = options.resolution.div_ceil(WEIGHT_SEARCH_MAX_N) as usize;
         let c0 = visible::visible(&vox.downsample(f));
         let w = realize::realize_best(&c0, &realize::PATH_WEIGHTS).2;
-        (realize::realize_weighted(&s0, w).0, w)
+        (realize::realize_memo(&s0, w, &mut memo).0, w)
     };
     if (0..s.cols()).any(|i| s.column(i).contains(&crate::card::UNSET)) {
         return Err(Error::internal(
@@ -107,7 +109,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
     let mpc = layout::mm_per_cell(s.dims, sheet, options.margin_mm);
     let min_cells = (options.min_feature_mm / mpc).ceil().max(0.0) as usize;
-    let (mut s, slivers_merged) = refine::merge_slivers(&s0, s, min_cells, weight, |t| {
+    let (mut s, slivers_merged) = refine::merge_slivers(&s0, s, min_cells, weight, &mut memo, |t| {
         verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
     });
     clock.lap("refine");

@@ -13,7 +13,7 @@
 
 use crate::card::{back_level, front_level, orientation, q_min, row_edge, Depths, EdgeKind, Orientation, UNSET};
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, VecDeque};
+use std::collections::{BinaryHeap, HashMap, VecDeque};
 
 /// What the growing did, for reports and tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -56,6 +56,7 @@ struct Grower<'a> {
     stats: GrowStats,
     dp: PathDp,
     cost: PathCost,
+    memo: &'a mut PathMemo,
     /// One bit per face, set once it is visited: `words` u64s per column, bit t for row
     /// m_min + t. Finding the ends of the run around a face is then a few word scans.
     visited_bits: Vec<u64>,
@@ -72,12 +73,62 @@ struct Grower<'a> {
 /// is grown with each weight and the one closest to S0 (least E, Eq. 3) is kept.
 pub const PATH_WEIGHTS: [f64; 3] = [1.0, 0.75, 0.5];
 
+/// The total errors of path elements already priced, by column, rows and end faces. A path's
+/// total error depends on nothing else but S0 in its rows (not on the path weight), so growing
+/// the same S0 again with another weight, or an S0 changed only in other rows, reuses them:
+/// the results are exactly those of pricing again.
+#[derive(Debug, Default)]
+pub struct PathMemo {
+    /// (column, first row, last row, end face before, end face after) → total error, or `NONE`.
+    costs: HashMap<(u32, i32, i32, i32, i32), u32>,
+}
+
+impl PathMemo {
+    /// Keeps the prices of runs where `a` and `b` (the same grid) have the same S0, for
+    /// growing `b` after `a`.
+    pub fn keep_where_equal(&mut self, a: &Depths, b: &Depths) {
+        if a.dims != b.dims {
+            self.costs.clear();
+            return;
+        }
+        // Per column, the number of rows up to each row where the two differ.
+        let rows = a.dims.rows();
+        let mut changed = vec![0u32; a.cols() * (rows + 1)];
+        for i in 0..a.cols() {
+            let (x, y) = (a.column(i), b.column(i));
+            for t in 0..rows {
+                changed[i * (rows + 1) + t + 1] = changed[i * (rows + 1) + t] + (x[t] != y[t]) as u32;
+            }
+        }
+        let m0 = a.dims.m_min();
+        self.costs.retain(|&(i, first, last, _, _), _| {
+            let (t0, t1) = ((first - m0) as usize, (last - m0) as usize + 1);
+            let col = i as usize * (rows + 1);
+            changed[col + t1] == changed[col + t0]
+        });
+    }
+
+    /// How many prices it holds.
+    pub fn len(&self) -> usize {
+        self.costs.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.costs.is_empty()
+    }
+}
+
 /// S from S0 with each of `weights`, keeping the result of least error E(S, S0); returns it,
 /// its stats and the weight that made it (the first of equals).
 pub fn realize_best(s0: &Depths, weights: &[f64]) -> (Depths, GrowStats, f64) {
+    realize_best_memo(s0, weights, &mut PathMemo::default())
+}
+
+/// [`realize_best`], pricing paths through `memo` (every weight shares the prices).
+pub fn realize_best_memo(s0: &Depths, weights: &[f64], memo: &mut PathMemo) -> (Depths, GrowStats, f64) {
     let mut best: Option<(u64, Depths, GrowStats, f64)> = None;
     for &w in weights {
-        let (s, stats) = realize_weighted(s0, w);
+        let (s, stats) = realize_memo(s0, w, memo);
         let e = (0..s.cols())
             .map(|i| s.column(i).iter().zip(s0.column(i)).map(|(a, b)| (a - b).unsigned_abs() as u64).sum::<u64>())
             .sum::<u64>();
@@ -99,6 +150,11 @@ pub fn realize(s0: &Depths) -> (Depths, GrowStats) {
 
 /// Computes S from S0 with a path's cost `path_weight` times its mean error per face.
 pub fn realize_weighted(s0: &Depths, path_weight: f64) -> (Depths, GrowStats) {
+    realize_memo(s0, path_weight, &mut PathMemo::default())
+}
+
+/// [`realize_weighted`], pricing paths through `memo` (and adding the new prices to it).
+pub fn realize_memo(s0: &Depths, path_weight: f64, memo: &mut PathMemo) -> (Depths, GrowStats) {
     let dims = s0.dims;
     let n = dims.nx * dims.rows();
     let words = dims.rows().div_ceil(64);
@@ -112,6 +168,7 @@ pub fn realize_weighted(s0: &Depths, path_weight: f64) -> (Depths, GrowStats) {
         stats: GrowStats::default(),
         dp: PathDp::default(),
         cost: PathCost::default(),
+        memo,
         path_weight,
         visited_bits: vec![0; dims.nx * words],
         words,
@@ -295,9 +352,15 @@ impl Grower<'_> {
             return None;
         }
         let (qa, qb) = (self.s.get(i, a - 1), self.s.get(i, b + 1));
+        let key = (i as u32, a, b, qa, qb);
+        if let Some(&v) = self.memo.costs.get(&key) {
+            return (v != NONE).then_some(v);
+        }
         let s0 = self.s0.column(i);
         let off = d.m_min();
-        self.cost.solve(qa, qb, a, b, |m| s0[(m - off) as usize], |m| d.q_max(m))
+        let v = self.cost.solve(qa, qb, a, b, |m| s0[(m - off) as usize], |m| d.q_max(m));
+        self.memo.costs.insert(key, v.unwrap_or(NONE));
+        v
     }
 
     /// Like [`Self::solve_run`], and leaves the best path itself in `self.dp.path`.

@@ -87,12 +87,14 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
 /// borders most. If `accept` (the verifier, from the caller) passes the card changed that
 /// way, it is kept; otherwise S is grown again (with `path_weight`) from a copy of S0 that
 /// asks the same of those faces, which keeps every guarantee of region growing (Prop. 2).
-/// Returns the new S and how many slivers were merged.
+/// That growing reuses the path prices in `memo` (from growing `s0`) of the runs the
+/// change leaves alone. Returns the new S and how many slivers were merged.
 pub fn merge_slivers(
     s0: &Depths,
     s: Depths,
     min_cells: usize,
     path_weight: f64,
+    memo: &mut crate::realize::PathMemo,
     accept: impl Fn(&Depths) -> bool,
 ) -> (Depths, usize) {
     if min_cells <= 1 {
@@ -117,7 +119,8 @@ pub fn merge_slivers(
     if accept(&direct) {
         return (direct, merged);
     }
-    (crate::realize::realize_weighted(&target, path_weight).0, merged)
+    memo.keep_where_equal(s0, &target);
+    (crate::realize::realize_memo(&target, path_weight, memo).0, merged)
 }
 
 /// The faces of every patch (other than ground and backdrop) whose longest run of faces in a
@@ -234,16 +237,17 @@ mod tests {
         let (s, _) = crate::realize::realize(&s0);
         assert!(!slivers(&s, 3).is_empty(), "the pillar is a sliver at 3 cells");
         let ok = |t: &Depths| crate::verify::verify(&crate::layout::build(t, &Vertices::lattice(t.dims), [210.0, 297.0], 10.0)).ok;
-        let (t, merged) = merge_slivers(&s0, s.clone(), 3, 1.0, ok);
+        let memo = &mut crate::realize::PathMemo::default();
+        let (t, merged) = merge_slivers(&s0, s.clone(), 3, 1.0, memo, ok);
         assert!(merged > 0);
         assert!(slivers(&t, 3).len() < slivers(&s, 3).len());
         let layout = crate::layout::build(&t, &Vertices::lattice(t.dims), [210.0, 297.0], 10.0);
         let r = crate::verify::verify(&layout);
         assert!(r.ok, "{:?}", r.problems);
         // Nothing to do at one cell.
-        assert_eq!(merge_slivers(&s0, s.clone(), 1, 1.0, ok), (s.clone(), 0));
+        assert_eq!(merge_slivers(&s0, s.clone(), 1, 1.0, memo, ok), (s.clone(), 0));
         // Refusing the direct merge still merges, by growing again.
-        let (u, n) = merge_slivers(&s0, s.clone(), 3, 1.0, |_| false);
+        let (u, n) = merge_slivers(&s0, s.clone(), 3, 1.0, memo, |_| false);
         assert!(n > 0 && ok(&u));
         assert!(slivers(&u, 3).len() < slivers(&s, 3).len());
     }
