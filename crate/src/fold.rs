@@ -22,7 +22,8 @@ pub const LINE_MOUNTAIN: u8 = 1;
 pub const LINE_VALLEY: u8 = 2;
 
 /// The folded card at 90°, in millimetres of the sheet, ready for a renderer that applies
-/// [`pose`] per vertex (e.g. in a vertex shader). Each layout face is two triangles.
+/// [`pose`] per vertex (e.g. in a vertex shader). Each layout face is two triangles; the
+/// faces of one patch share their vertices at each lattice vertex.
 #[derive(Debug, Clone, Default, Serialize)]
 #[serde(rename_all = "camelCase")]
 pub struct FoldedMesh {
@@ -50,24 +51,43 @@ pub fn folded_mesh(layout: &Layout) -> FoldedMesh {
     let mut lo = [f32::INFINITY; 3];
     let mut hi = [f32::NEG_INFINITY; 3];
     let mm = |p: [f64; 3]| [(p[0] * k) as f32, (p[1] * k) as f32, (p[2] * k) as f32];
+    // A patch is one plane, so its faces meet at a lattice vertex in one 3D point: one render
+    // vertex per (lattice vertex, patch). The first patch at each lattice vertex is kept in
+    // a table, the rare others (where patches meet) in a map.
+    let lrows = d.rows() + 1;
+    let mut first = vec![(u32::MAX, 0u32); (d.nx + 1) * lrows];
+    let mut others: std::collections::HashMap<(usize, u32), u32> = std::collections::HashMap::new();
     for face in layout.faces.iter().filter(|f| f.q != HOLE) {
-        let base = (out.positions.len() / 3) as u32;
         let o = match crate::card::orientation(face.q) {
             Orientation::Horizontal => 0,
             Orientation::Vertical => 1,
         };
-        for c in face.corners3d {
-            let p = mm(c);
-            for a in 0..3 {
-                lo[a] = lo[a].min(p[a]);
-                hi[a] = hi[a].max(p[a]);
-            }
-            out.positions.extend_from_slice(&p);
-            out.orientation.push(o);
-            out.patch.push(face.patch);
-        }
-        out.indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
         let (i, m) = (face.col as usize, face.row);
+        let mut ids = [0u32; 4];
+        for (c, (di, dm)) in [(0, 0), (1, 0), (1, 1), (0, 1)].into_iter().enumerate() {
+            let lv = (i + di) * lrows + (m + dm - d.m_min()) as usize;
+            let next = (out.positions.len() / 3) as u32;
+            let id = match first[lv] {
+                (p, id) if p == face.patch => id,
+                (u32::MAX, _) => {
+                    first[lv] = (face.patch, next);
+                    next
+                }
+                _ => *others.entry((lv, face.patch)).or_insert(next),
+            };
+            if id == next {
+                let p = mm(face.corners3d[c]);
+                for a in 0..3 {
+                    lo[a] = lo[a].min(p[a]);
+                    hi[a] = hi[a].max(p[a]);
+                }
+                out.positions.extend_from_slice(&p);
+                out.orientation.push(o);
+                out.patch.push(face.patch);
+            }
+            ids[c] = id;
+        }
+        out.indices.extend_from_slice(&[ids[0], ids[1], ids[2], ids[0], ids[2], ids[3]]);
         let mut line = |a: usize, b: usize, kind: u8| {
             out.lines.extend_from_slice(&mm(face.corners3d[a]));
             out.lines.extend_from_slice(&mm(face.corners3d[b]));
@@ -100,6 +120,34 @@ pub fn folded_mesh(layout: &Layout) -> FoldedMesh {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_face_is_two_triangles_on_its_corners_and_patches_share_vertices() {
+        let opts = crate::Options { resolution: 40, ..Default::default() };
+        let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {}).unwrap();
+        let l = &card.layout;
+        let m = folded_mesh(l);
+        let k = l.sheet.mm_per_cell;
+        let faces: Vec<_> = l.faces.iter().filter(|f| f.q != HOLE).collect();
+        assert_eq!(m.indices.len(), 6 * faces.len());
+        let at = |v: u32| [m.positions[3 * v as usize], m.positions[3 * v as usize + 1], m.positions[3 * v as usize + 2]];
+        for (f, tri) in faces.iter().zip(m.indices.chunks(6)) {
+            let want: Vec<[f32; 3]> = f.corners3d.iter().map(|p| [(p[0] * k) as f32, (p[1] * k) as f32, (p[2] * k) as f32]).collect();
+            for (&v, c) in tri.iter().zip([0, 1, 2, 0, 2, 3]) {
+                assert_eq!(at(v), want[c]);
+                assert_eq!(m.patch[v as usize], f.patch);
+                assert_eq!(m.orientation[v as usize], (crate::card::orientation(f.q) == Orientation::Vertical) as u8);
+            }
+        }
+        // Shared: far fewer vertices than four per face, and none twice in one patch.
+        let n = m.positions.len() / 3;
+        assert!(n < 2 * faces.len(), "{n} vertices for {} faces", faces.len());
+        let mut seen = std::collections::HashSet::new();
+        for v in 0..n as u32 {
+            let p = at(v);
+            assert!(seen.insert((m.patch[v as usize], p.map(f32::to_bits))), "vertex {v} repeated in its patch");
+        }
+    }
 
     #[test]
     fn pose_is_eq2() {
