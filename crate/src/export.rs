@@ -657,28 +657,33 @@ fn graph(layout: &Layout) -> Graph {
             Some(EdgeKind::Cut) => b'C',
         });
     };
+    // One lattice segment between face `a` (its side a0 → a1) and face `z` (side z0 → z1),
+    // either of them missing at the paper's edge; `kind` classifies the edge from a to z.
+    let mut segment = |g: &mut Graph,
+                       a: Option<usize>,
+                       z: Option<usize>,
+                       kind: fn(i32, i32) -> EdgeKind,
+                       (a0, a1): (usize, usize),
+                       (z0, z1): (usize, usize)| match (a, z) {
+        (None, Some(z)) => push(g, [v(z, z0), v(z, z1)], &[z], None),
+        (Some(a), None) => push(g, [v(a, a0), v(a, a1)], &[a], None),
+        (Some(a), Some(z)) => match kind(layout.faces[a].q, layout.faces[z].q) {
+            // Inside a patch written as one polygon there is no edge.
+            EdgeKind::Flat if merged(a) => {}
+            EdgeKind::Cut => {
+                push(g, [v(a, a0), v(a, a1)], &[a], Some(EdgeKind::Cut));
+                push(g, [v(z, z0), v(z, z1)], &[z], Some(EdgeKind::Cut));
+            }
+            k => push(g, [v(a, a0), v(a, a1)], &[a, z], Some(k)),
+        },
+        (None, None) => {}
+    };
     // Row lines s = m, between faces (i, m − 1) behind and (i, m) in front.
     for i in 0..nx {
         for m in m0..=m1 {
             let back = (m > m0).then(|| fid(i, m - 1)).filter(present);
             let front = (m < m1).then(|| fid(i, m)).filter(present);
-            match (back, front) {
-                (None, Some(f)) => push(&mut g, [v(f, BL), v(f, BR)], &[f], None),
-                (Some(b), None) => push(&mut g, [v(b, FR), v(b, FL)], &[b], None),
-                (Some(b), Some(f)) => {
-                    let kind = card::row_edge(layout.faces[b].q, layout.faces[f].q);
-                    if kind == EdgeKind::Flat && merged(b) {
-                        continue;
-                    }
-                    if kind == EdgeKind::Cut {
-                        push(&mut g, [v(b, FR), v(b, FL)], &[b], Some(kind));
-                        push(&mut g, [v(f, BL), v(f, BR)], &[f], Some(kind));
-                    } else {
-                        push(&mut g, [v(b, FR), v(b, FL)], &[b, f], Some(kind));
-                    }
-                }
-                (None, None) => {}
-            }
+            segment(&mut g, back, front, card::row_edge, (FR, FL), (BL, BR));
         }
     }
     // Column lines x = i, between faces (i − 1, m) on the left and (i, m) on the right.
@@ -686,23 +691,7 @@ fn graph(layout: &Layout) -> Graph {
         for i in 0..=nx {
             let left = (i > 0).then(|| fid(i - 1, m)).filter(present);
             let right = (i < nx).then(|| fid(i, m)).filter(present);
-            match (left, right) {
-                (None, Some(r)) => push(&mut g, [v(r, FL), v(r, BL)], &[r], None),
-                (Some(l), None) => push(&mut g, [v(l, BR), v(l, FR)], &[l], None),
-                (Some(l), Some(r)) => {
-                    let kind = card::column_edge(layout.faces[l].q, layout.faces[r].q);
-                    if kind == EdgeKind::Flat && merged(l) {
-                        continue;
-                    }
-                    if kind == EdgeKind::Cut {
-                        push(&mut g, [v(l, BR), v(l, FR)], &[l], Some(kind));
-                        push(&mut g, [v(r, FL), v(r, BL)], &[r], Some(kind));
-                    } else {
-                        push(&mut g, [v(l, BR), v(l, FR)], &[l, r], Some(kind));
-                    }
-                }
-                (None, None) => {}
-            }
+            segment(&mut g, left, right, card::column_edge, (BR, FR), (FL, BL));
         }
     }
     g
