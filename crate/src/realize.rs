@@ -819,6 +819,34 @@ mod tests {
     }
 
     #[test]
+    fn the_memo_gives_the_cards_of_pricing_again() {
+        let dims = GridDims { nx: 12, ny: 10, nz: 9 };
+        let mut s0 = box_s0(dims, 2..6, 3, 4, 1);
+        for i in 7..10 {
+            for m in -3..=0 {
+                s0.set(i, m, 2 * (3 - m.abs()).max(0) + (i as i32 % 2));
+            }
+        }
+        let memo = &mut PathMemo::default();
+        let (first, _) = realize_memo(&s0, 1.0, memo);
+        assert_eq!(first, realize_weighted(&s0, 1.0).0);
+        let priced = memo.len();
+        assert!(priced > 0);
+        // The same S0 again: the same card, and nothing new to price.
+        assert_eq!(realize_memo(&s0, 1.0, memo).0, first);
+        assert_eq!(memo.len(), priced);
+        // Another weight shares the prices and still matches growing from scratch.
+        assert_eq!(realize_memo(&s0, 0.5, memo).0, realize_weighted(&s0, 0.5).0);
+        // An S0 changed in one column keeps only the prices of runs that avoid the change.
+        let mut t0 = s0.clone();
+        t0.set(3, -1, q_min(-1));
+        let before = memo.len();
+        memo.keep_where_equal(&s0, &t0);
+        assert!(memo.len() < before && !memo.is_empty());
+        assert_eq!(realize_memo(&t0, 1.0, memo).0, realize_weighted(&t0, 1.0).0);
+    }
+
+    #[test]
     fn a_flat_card_stays_flat() {
         let dims = GridDims { nx: 6, ny: 5, nz: 4 };
         let s0 = box_s0(dims, 0..0, 0, 0, 0);
