@@ -1418,6 +1418,11 @@ mod tests {
         pieces: usize,
     }
 
+    /// The FOLD graph of the box against the backdrop, by hand and from the builder alike.
+    const BOX_AGAINST: Counts = Counts { b: 20, m: 2, v: 6, f: 0, c: 12, vertices: 35, faces: 4, most_copies: 2, pieces: 1 };
+    /// The same for the box away from the backdrop.
+    const BOX_AWAY: Counts = Counts { b: 24, m: 3, v: 8, f: 0, c: 12, vertices: 42, faces: 4, most_copies: 2, pieces: 1 };
+
     fn arr(v: &Value) -> &Vec<Value> {
         v.as_array().expect("array")
     }
@@ -1865,17 +1870,7 @@ mod tests {
         let c = check_fold(&l, &text);
         assert_eq!(
             c,
-            Counts {
-                b: 20,
-                m: 2,
-                v: 6,
-                f: 0,
-                c: 12,
-                vertices: 35,
-                faces: 4,
-                most_copies: 2,
-                pieces: 1
-            }
+            BOX_AGAINST
         );
         assert_eq!(
             (c.m, c.v, c.c),
@@ -1907,17 +1902,7 @@ mod tests {
         let c = check_fold(&l, &fold(&l, "box away"));
         assert_eq!(
             c,
-            Counts {
-                b: 24,
-                m: 3,
-                v: 8,
-                f: 0,
-                c: 12,
-                vertices: 42,
-                faces: 4,
-                most_copies: 2,
-                pieces: 1
-            }
+            BOX_AWAY
         );
     }
 
@@ -1926,32 +1911,10 @@ mod tests {
         // Merged folds and chained, smoothed cuts: the graph is the same as by hand.
         let l = built(&box_against());
         let c = check_fold(&l, &fold(&l, "box"));
-        let want = Counts {
-            b: 20,
-            m: 2,
-            v: 6,
-            f: 0,
-            c: 12,
-            vertices: 35,
-            faces: 4,
-            most_copies: 2,
-            pieces: 1,
-        };
-        assert_eq!(c, want);
+        assert_eq!(c, BOX_AGAINST);
         let l = built(&box_away());
         let c = check_fold(&l, &fold(&l, "box away"));
-        let want = Counts {
-            b: 24,
-            m: 3,
-            v: 8,
-            f: 0,
-            c: 12,
-            vertices: 42,
-            faces: 4,
-            most_copies: 2,
-            pieces: 1,
-        };
-        assert_eq!(c, want);
+        assert_eq!(c, BOX_AWAY);
         for seed in 0..8 {
             let l = built(&random_depths(seed));
             check_fold(&l, &fold(&l, "random"));
