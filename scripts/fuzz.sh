@@ -5,7 +5,7 @@
 #
 # What it does, each step idempotent:
 #   1. installs cargo-fuzz with `cargo install cargo-fuzz --locked` if it is missing;
-#   2. seeds fuzz/corpus/generate/ from ../shared/models/*.glb (copied at run time, never
+#   2. seeds fuzz/corpus/generate/ from tests/models/*.glb (copied at run time, never
 #      committed), as they are and as .gltf + .bin pairs in the target's tagged layout;
 #   3. runs the target for SECONDS (-max_total_time) and prints the executions.
 #
@@ -26,7 +26,7 @@ seconds="${1:-600}"
 shift || true
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 fuzz="$root/fuzz"
-models="$root/../shared/models"
+models="$root/tests/models"
 corpus="$fuzz/corpus/generate"
 log="$fuzz/artifacts/generate.log"
 sanitizer="${FUZZ_SANITIZER:-none}"

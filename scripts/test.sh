@@ -4,7 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
-[ -d ../shared/models ] || { echo "test: ../shared/models is missing: the tests read the shared models from ../shared beside this checkout" >&2; exit 1; }
 
 T0=$(date +%s)
 SUMMARY=()

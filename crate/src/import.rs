@@ -1772,7 +1772,7 @@ mod tests {
 
     #[test]
     fn real_models() {
-        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/models");
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/models");
         let models = [
             ("building-garage.glb", 196, [1.00, 0.55, 1.00]),
             ("building-small-b.glb", 600, [1.00, 1.63, 1.00]),
@@ -1782,7 +1782,7 @@ mod tests {
         for (name, count, size) in models {
             let path = format!("{dir}/{name}");
             let bytes = std::fs::read(&path).unwrap_or_else(|e| {
-                panic!("cannot read the shared test model {path}: {e} (the models live in ../shared/models beside the repository)")
+                panic!("cannot read the shared test model {path}: {e} (the test models live in tests/models of the repository)")
             });
             let t = load_ok(vec![file(name, bytes)]);
             assert_eq!(t.len(), count, "{name}");

@@ -5,8 +5,8 @@
 use std::process::Command;
 
 fn model(name: &str) -> String {
-    let p = format!("{}/../../shared/models/{name}", env!("CARGO_MANIFEST_DIR"));
-    assert!(std::path::Path::new(&p).exists(), "{p} is missing (tests expect ../shared beside the repository)");
+    let p = format!("{}/../tests/models/{name}", env!("CARGO_MANIFEST_DIR"));
+    assert!(std::path::Path::new(&p).exists(), "{p} is missing (the test models live in tests/models of the repository)");
     p
 }
 

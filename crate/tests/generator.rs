@@ -165,9 +165,9 @@ fn the_sample_temple_makes_a_card() {
 }
 
 fn shared(name: &str) -> InputFile {
-    let path = format!("{}/../../shared/models/{name}", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/../tests/models/{name}", env!("CARGO_MANIFEST_DIR"));
     let bytes = std::fs::read(&path)
-        .unwrap_or_else(|e| panic!("cannot read {path}: {e} (tests expect ../shared beside the repository)"));
+        .unwrap_or_else(|e| panic!("cannot read {path}: {e} (the test models live in tests/models of the repository)"));
     InputFile { name: name.into(), bytes }
 }
 

@@ -1,7 +1,7 @@
 //! Hostile input, end to end through `popup::generate` (the path the page and the command line
 //! use): every case ends in a clear error (the right kind, a message that names the problem,
 //! never `Internal`) or in a card the verifier accepts. No panic, no hang, no huge allocation.
-//! The files are built here, procedurally; the shared models are read from ../shared/models.
+//! The files are built here, procedurally; the shared models are read from tests/models.
 #![cfg(not(target_arch = "wasm32"))]
 
 use popup::import::Mesh;
@@ -67,9 +67,9 @@ fn opts(n: u32) -> Options {
 }
 
 fn shared(name: &str) -> InputFile {
-    let path = format!("{}/../../shared/models/{name}", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/../tests/models/{name}", env!("CARGO_MANIFEST_DIR"));
     let bytes = std::fs::read(&path)
-        .unwrap_or_else(|e| panic!("cannot read {path}: {e} (tests expect ../shared beside the repository)"));
+        .unwrap_or_else(|e| panic!("cannot read {path}: {e} (the test models live in tests/models of the repository)"));
     InputFile { name: name.into(), bytes }
 }
 

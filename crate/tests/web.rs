@@ -2,7 +2,7 @@
 //!
 //!     CHROMEDRIVER=/usr/bin/chromedriver cargo test -p popup --target wasm32-unknown-unknown --test web
 //!
-//! The shared model is read at compile time from the repository's sibling `shared/` directory.
+//! The shared model is read at compile time from the repository's `tests/models/`.
 #![cfg(target_arch = "wasm32")]
 
 use js_sys::{Array, Float32Array, Object, Reflect, Uint32Array, Uint8Array, JSON};
@@ -15,7 +15,7 @@ use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
-static BUILDING: &[u8] = include_bytes!("../../../shared/models/building-small-b.glb");
+static BUILDING: &[u8] = include_bytes!("../../tests/models/building-small-b.glb");
 
 fn get(v: &JsValue, key: &str) -> JsValue {
     Reflect::get(v, &JsValue::from_str(key)).unwrap_or_else(|_| panic!("no property {key}"))

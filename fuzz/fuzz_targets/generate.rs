@@ -30,6 +30,7 @@ fn options(b: [u8; 4]) -> Options {
             max_triangles: 200_000,
             max_resolution: 64,
             max_grid_cells: 2_000_000,
+            ..Limits::default()
         },
         ..Options::default()
     }

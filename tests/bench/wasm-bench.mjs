@@ -24,7 +24,7 @@ if (!existsSync(join(REPO_ROOT, 'web/pkg/popup_bg.wasm'))) {
   console.error('web/pkg is missing: run scripts/build-web.sh first');
   process.exit(1);
 }
-const model = readFileSync(join(REPO_ROOT, '../shared/models/building-small-c.glb'));
+const model = readFileSync(join(REPO_ROOT, 'tests/models/building-small-c.glb'));
 
 const server = await startServer({ port: 0 });
 const userDataDir = mkdtempSync(join(tmpdir(), 'popup-bench-'));

@@ -1,4 +1,4 @@
-// The gallery of docs/gallery/: for the sample temple and every model in ../shared/models/*.glb
+// The gallery of docs/gallery/: for the sample temple and every model in tests/models/*.glb
 // (resolution 128, A4), the 3D view at 90° in its default view (NAME-3d.png) and the 2D layout
 // (NAME-layout.png), each about 600 px wide, taken from the page with the WebGL2 backend.
 //

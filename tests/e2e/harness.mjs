@@ -9,7 +9,7 @@ import { chromium } from 'playwright-core';
 import { startServer } from '../../web/serve.mjs';
 
 export const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
-export const MODELS = resolve(ROOT, '../shared/models');
+export const MODELS = resolve(ROOT, 'tests/models');
 export const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 export const GEN_TIMEOUT = 90_000;
 
@@ -23,7 +23,7 @@ export async function launch({ viewport = { width: 1360, height: 860 } } = {}) {
       throw new Error(`${f} is missing: build the page first with scripts/build-web.sh (scripts/test.sh does)`);
     }
   }
-  if (!existsSync(MODELS)) throw new Error(`${MODELS} is missing: the tests read the shared models from ../shared/models`);
+  if (!existsSync(MODELS)) throw new Error(`${MODELS} is missing: the test models live in tests/models of this repository`);
   if (!existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} is missing: run scripts/setup.sh (it installs Debian's chromium)`);
 
   const server = await startServer({ root: ROOT, port: 0 });

@@ -23,7 +23,7 @@ let consoleErrors;
 let foreignRequests;
 
 before(async () => {
-  if (!existsSync(BUILDING)) throw new Error(`${BUILDING} is missing: the tests read the shared models from ../shared/models`);
+  if (!existsSync(BUILDING)) throw new Error(`${BUILDING} is missing: the test models live in tests/models of this repository`);
   h = await launch();
   ({ page, context, consoleErrors, foreignRequests } = h);
   server = { url: h.url };

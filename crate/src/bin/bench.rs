@@ -63,7 +63,7 @@ fn main() {
             }
         }
     }
-    let shared = format!("{}/../../shared/models", env!("CARGO_MANIFEST_DIR"));
+    let shared = format!("{}/../tests/models", env!("CARGO_MANIFEST_DIR"));
     if let Some(path) = growth_svg {
         growth(&shared, runs, &path);
         return;
