@@ -19,10 +19,16 @@ fn median(v: &mut [f64]) -> f64 {
 /// stage and in total (ms), the wasm memory size after the runs (bytes: wasm memory never
 /// shrinks, so this is the peak so far), output sizes and the patch count.
 #[wasm_bindgen(js_name = benchmark)]
-pub fn benchmark(model: Option<Vec<u8>>, organic_triangles: u32, n: u32, runs: u32) -> Result<JsValue, JsError> {
+pub fn benchmark(
+    model: Option<Vec<u8>>,
+    organic_triangles: u32,
+    n: u32,
+    runs: u32,
+) -> Result<JsValue, JsError> {
     let opts = Options { resolution: n, ..Options::default() };
     let files = model.map(|bytes| vec![InputFile { name: "model.glb".into(), bytes }]);
-    let mesh: Mesh = if files.is_none() { sample::organic(organic_triangles as usize) } else { Mesh::default() };
+    let mesh: Mesh =
+        if files.is_none() { sample::organic(organic_triangles as usize) } else { Mesh::default() };
     let names = ["import", "voxelize", "visible", "realize", "refine", "layout", "verify"];
     // Stages, then the outputs the page builds from a card, then the pipeline's total.
     let mut stage: Vec<Vec<f64>> = vec![Vec::new(); names.len() + 2];
@@ -62,7 +68,8 @@ pub fn benchmark(model: Option<Vec<u8>>, organic_triangles: u32, n: u32, runs: u
     let set = |k: &str, v: JsValue| js_sys::Reflect::set(&out, &k.into(), &v).map(|_| ());
     let st = js_sys::Object::new();
     for (k, name) in names.iter().chain(&["outputs"]).enumerate() {
-        js_sys::Reflect::set(&st, &(*name).into(), &median(&mut stage[k]).into()).map_err(|_| JsError::new("reflect"))?;
+        js_sys::Reflect::set(&st, &(*name).into(), &median(&mut stage[k]).into())
+            .map_err(|_| JsError::new("reflect"))?;
     }
     let memory: js_sys::WebAssembly::Memory = wasm_bindgen::memory().unchecked_into();
     let bytes = memory.buffer().unchecked_into::<js_sys::ArrayBuffer>().byte_length();
@@ -72,7 +79,10 @@ pub fn benchmark(model: Option<Vec<u8>>, organic_triangles: u32, n: u32, runs: u
         .and(set("svgBytes", (sizes.0 as f64).into()))
         .and(set("foldBytes", (sizes.1 as f64).into()))
         .and(set("patches", (sizes.2 as f64).into()))
-        .and(set("triangles", (if files.is_some() { 0.0 } else { mesh.triangles.len() as f64 }).into()));
+        .and(set(
+            "triangles",
+            (if files.is_some() { 0.0 } else { mesh.triangles.len() as f64 }).into(),
+        ));
     ok.map_err(|_| JsError::new("could not build the result object"))?;
     Ok(out.into())
 }

@@ -44,7 +44,9 @@ fn inside(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
     let n = poly.len();
     for k in 0..n {
         let (a, b) = (poly[k], poly[(k + 1) % n]);
-        if (a[1] > p[1]) != (b[1] > p[1]) && p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]) {
+        if (a[1] > p[1]) != (b[1] > p[1])
+            && p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
+        {
             c = !c;
         }
     }
@@ -90,7 +92,12 @@ pub fn cut_out(s: &mut Depths, frame: &SheetFrame, poly: &[[f64; 2]], k: usize) 
 }
 
 /// Applies hand moves to the smoothed vertices of card `s`, each clamped to its safe zone.
-pub fn move_vertices(s: &Depths, v: &mut Vertices, frame: &SheetFrame, moves: &[VertexMove]) -> Result<()> {
+pub fn move_vertices(
+    s: &Depths,
+    v: &mut Vertices,
+    frame: &SheetFrame,
+    moves: &[VertexMove],
+) -> Result<()> {
     if moves.is_empty() {
         return Ok(());
     }
@@ -142,9 +149,12 @@ mod tests {
     fn front_window(s: &Depths, frame: &SheetFrame) -> Vec<[f64; 2]> {
         // A window in the middle of the box's front face (vertical faces just above the ground).
         let mid = s.dims.nx as f64 / 2.0;
-        let rows: Vec<i32> = s.rows().filter(|&m| m >= 0 && s.get(s.dims.nx / 2, m) % 2 == 1).collect();
+        let rows: Vec<i32> =
+            s.rows().filter(|&m| m >= 0 && s.get(s.dims.nx / 2, m) % 2 == 1).collect();
         let (r0, r1) = (rows[0] as f64 + 2.0, *rows.last().unwrap() as f64 - 1.0);
-        [[mid - 3.0, r0], [mid + 3.0, r0], [mid + 3.0, r1], [mid - 3.0, r1]].map(|p| frame.to_mm(p)).to_vec()
+        [[mid - 3.0, r0], [mid + 3.0, r0], [mid + 3.0, r1], [mid - 3.0, r1]]
+            .map(|p| frame.to_mm(p))
+            .to_vec()
     }
 
     #[test]
@@ -172,9 +182,14 @@ mod tests {
         let i0 = (0..s.dims.nx).find(|&i| s.get(i, 1) % 2 == 1).unwrap();
         let i1 = (0..s.dims.nx).rev().find(|&i| s.get(i, 1) % 2 == 1).unwrap();
         let foot = (0..s.dims.ny as i32).rev().find(|&m| s.get(s.dims.nx / 2, m) % 2 == 1).unwrap();
-        let strip = [[i0 as f64, foot as f64], [i1 as f64 + 1.0, foot as f64], [i1 as f64 + 1.0, foot as f64 + 1.0], [i0 as f64, foot as f64 + 1.0]]
-            .map(|p| frame.to_mm(p))
-            .to_vec();
+        let strip = [
+            [i0 as f64, foot as f64],
+            [i1 as f64 + 1.0, foot as f64],
+            [i1 as f64 + 1.0, foot as f64 + 1.0],
+            [i0 as f64, foot as f64 + 1.0],
+        ]
+        .map(|p| frame.to_mm(p))
+        .to_vec();
         cut_out(&mut s, &frame, &strip, 0).unwrap();
         let l = build(&s, &crate::layout::Vertices::lattice(s.dims), SHEET, 10.0);
         let r = verify(&l);
@@ -186,7 +201,8 @@ mod tests {
     fn cut_outs_must_stay_off_the_outer_ring_and_cover_something() {
         let mut s = card();
         let frame = sheet_frame(s.dims, SHEET, 10.0);
-        let edge = [[-1.0, -1.0], [3.0, -1.0], [3.0, 3.0], [-1.0, 3.0]].map(|p| frame.to_mm(p)).to_vec();
+        let edge =
+            [[-1.0, -1.0], [3.0, -1.0], [3.0, 3.0], [-1.0, 3.0]].map(|p| frame.to_mm(p)).to_vec();
         let e = cut_out(&mut s.clone(), &frame, &edge, 0).unwrap_err();
         assert!(e.message.contains("outer edge"), "{e}");
         let tiny = [[5.1, 5.1], [5.2, 5.1], [5.2, 5.2]].map(|p| frame.to_mm(p)).to_vec();
@@ -205,14 +221,24 @@ mod tests {
         let (i, m) = (home[0] as u32, home[1] as i32);
         let far = frame.to_mm([home[0] + 3.0, home[1] + 0.2]);
         move_vertices(&s, &mut v, &frame, &[VertexMove { col: i, row: m, to_mm: far }]).unwrap();
-        assert!((v.pos[k][0] - (home[0] + SAFE)).abs() < 1e-9 && (v.pos[k][1] - (home[1] + 0.2)).abs() < 1e-9);
+        assert!(
+            (v.pos[k][0] - (home[0] + SAFE)).abs() < 1e-9
+                && (v.pos[k][1] - (home[1] + 0.2)).abs() < 1e-9
+        );
         let l = build(&s, &v, SHEET, 10.0);
         assert!(verify(&l).ok);
         // A vertex inside a patch cannot move.
         let inner = (0..v.pos.len()).find(|&k| g.deg[k] == 0).unwrap();
-        let (ci, cm) = (inner / (s.dims.rows() + 1), (inner % (s.dims.rows() + 1)) as i32 + s.dims.m_min());
+        let (ci, cm) =
+            (inner / (s.dims.rows() + 1), (inner % (s.dims.rows() + 1)) as i32 + s.dims.m_min());
         assert_eq!(v.index(ci, cm), inner);
-        let e = move_vertices(&s, &mut v, &frame, &[VertexMove { col: ci as u32, row: cm, to_mm: far }]).unwrap_err();
+        let e = move_vertices(
+            &s,
+            &mut v,
+            &frame,
+            &[VertexMove { col: ci as u32, row: cm, to_mm: far }],
+        )
+        .unwrap_err();
         assert!(e.message.contains("not on a cut line"));
     }
 }

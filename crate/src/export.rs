@@ -40,11 +40,7 @@ struct Stroke {
 
 impl Stroke {
     fn attrs(&self) -> String {
-        let mut s = format!(
-            r#"stroke="{}" stroke-width="{}""#,
-            self.colour,
-            num(self.width)
-        );
+        let mut s = format!(r#"stroke="{}" stroke-width="{}""#, self.colour, num(self.width));
         if let Some(d) = self.dash {
             let _ = write!(s, r#" stroke-dasharray="{d}""#);
         }
@@ -58,51 +54,19 @@ fn strokes(style: SvgStyle) -> [Stroke; 4] {
         SvgStyle::Cutter => {
             let w = CUTTER_WIDTH_MM;
             [
-                Stroke {
-                    colour: CUTTER_CUT,
-                    width: w,
-                    dash: None,
-                },
-                Stroke {
-                    colour: CUTTER_CUT,
-                    width: w,
-                    dash: None,
-                },
-                Stroke {
-                    colour: CUTTER_MOUNTAIN,
-                    width: w,
-                    dash: None,
-                },
-                Stroke {
-                    colour: CUTTER_VALLEY,
-                    width: w,
-                    dash: None,
-                },
+                Stroke { colour: CUTTER_CUT, width: w, dash: None },
+                Stroke { colour: CUTTER_CUT, width: w, dash: None },
+                Stroke { colour: CUTTER_MOUNTAIN, width: w, dash: None },
+                Stroke { colour: CUTTER_VALLEY, width: w, dash: None },
             ]
         }
         _ => {
             let w = PRINT_WIDTH_MM;
             [
-                Stroke {
-                    colour: "#000000",
-                    width: w,
-                    dash: None,
-                },
-                Stroke {
-                    colour: "#000000",
-                    width: w,
-                    dash: None,
-                },
-                Stroke {
-                    colour: "#000000",
-                    width: w,
-                    dash: Some(PRINT_MOUNTAIN_DASH),
-                },
-                Stroke {
-                    colour: "#000000",
-                    width: w,
-                    dash: Some(PRINT_VALLEY_DASH),
-                },
+                Stroke { colour: "#000000", width: w, dash: None },
+                Stroke { colour: "#000000", width: w, dash: None },
+                Stroke { colour: "#000000", width: w, dash: Some(PRINT_MOUNTAIN_DASH) },
+                Stroke { colour: "#000000", width: w, dash: Some(PRINT_VALLEY_DASH) },
             ]
         }
     }
@@ -158,21 +122,14 @@ pub fn svg(layout: &Layout, style: SvgStyle, title: &str) -> String {
             out.push_str(r#"<polyline points=""#);
             for (k, p) in c.iter().enumerate() {
                 let p = sheet.to_mm(*p);
-                let _ = write!(
-                    out,
-                    "{}{},{}",
-                    if k > 0 { " " } else { "" },
-                    num(p[0]),
-                    num(p[1])
-                );
+                let _ = write!(out, "{}{},{}", if k > 0 { " " } else { "" }, num(p[0]), num(p[1]));
             }
             out.push_str("\"/>\n");
         }
         out.push_str("</g>\n");
-        for (id, stroke, segs) in [
-            ("mountain", &mountain, &layout.mountains),
-            ("valley", &valley, &layout.valleys),
-        ] {
+        for (id, stroke, segs) in
+            [("mountain", &mountain, &layout.mountains), ("valley", &valley, &layout.valleys)]
+        {
             open_layer(&mut out, id, stroke);
             for s in segs {
                 line(&mut out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), "");
@@ -197,12 +154,9 @@ fn simulator_body(out: &mut String, layout: &Layout) {
     let sheet = &layout.sheet;
     let (x0, y0, x1, y1) = card_rect_mm(layout);
     let border = r##" stroke="#000" stroke-width="0.2""##;
-    for (a, b) in [
-        ([x0, y0], [x1, y0]),
-        ([x1, y0], [x1, y1]),
-        ([x1, y1], [x0, y1]),
-        ([x0, y1], [x0, y0]),
-    ] {
+    for (a, b) in
+        [([x0, y0], [x1, y0]), ([x1, y0], [x1, y1]), ([x1, y1], [x0, y1]), ([x0, y1], [x0, y0])]
+    {
         line(out, a, b, border);
     }
     let mountain = r##" stroke="#f00" stroke-opacity="0.5" stroke-width="0.2""##;
@@ -244,12 +198,7 @@ fn line(out: &mut String, a: [f64; 2], b: [f64; 2], attrs: &str) {
 fn card_rect_mm(layout: &Layout) -> (f64, f64, f64, f64) {
     let (lo, hi) = layout.bounds();
     let (a, b) = (layout.sheet.to_mm(lo), layout.sheet.to_mm(hi));
-    (
-        a[0].min(b[0]),
-        a[1].min(b[1]),
-        a[0].max(b[0]),
-        a[1].max(b[1]),
-    )
+    (a[0].min(b[0]), a[1].min(b[1]), a[0].max(b[0]), a[1].max(b[1]))
 }
 
 /// Title, line samples and a 10 mm scale bar, below the card (above it if there is no room
@@ -268,10 +217,7 @@ fn legend(out: &mut String, layout: &Layout, title: &str, kinds: [(&str, Stroke)
     let (x0, y0, _, y1) = card_rect_mm(layout);
     let text_w = |s: &str, f: f64| s.chars().count() as f64 * CHAR * f;
     // Row width at scale k is BAR + a·k.
-    let a = kinds
-        .iter()
-        .map(|(l, _)| SAMPLE + PAD + text_w(l, FONT) + GAP)
-        .sum::<f64>()
+    let a = kinds.iter().map(|(l, _)| SAMPLE + PAD + text_w(l, FONT) + GAP).sum::<f64>()
         + PAD
         + text_w(SCALE_LABEL, FONT);
     let mut k = ((w - 2.0 - BAR) / a).clamp(0.2, 1.0);
@@ -298,15 +244,9 @@ fn legend(out: &mut String, layout: &Layout, title: &str, kinds: [(&str, Stroke)
         r##"<g id="legend" inkscape:groupmode="layer" inkscape:label="legend" font-family="sans-serif" fill="#000000">"##
     );
     // Title, cut short to stay on the sheet.
-    let room = ((w - left - 1.0) / (CHAR * TITLE_FONT * k))
-        .floor()
-        .max(1.0) as usize;
+    let room = ((w - left - 1.0) / (CHAR * TITLE_FONT * k)).floor().max(1.0) as usize;
     let shown: String = if title.chars().count() > room {
-        title
-            .chars()
-            .take(room.saturating_sub(1))
-            .chain(std::iter::once('…'))
-            .collect()
+        title.chars().take(room.saturating_sub(1)).chain(std::iter::once('…')).collect()
     } else {
         title.to_string()
     };
@@ -343,10 +283,7 @@ fn legend(out: &mut String, layout: &Layout, title: &str, kinds: [(&str, Stroke)
         );
         x += (text_w(label, FONT) + GAP) * k;
     }
-    let bar = format!(
-        r##"stroke="#000000" stroke-width="{}""##,
-        num(PRINT_WIDTH_MM)
-    );
+    let bar = format!(r##"stroke="#000000" stroke-width="{}""##, num(PRINT_WIDTH_MM));
     let tick = 0.8 * k;
     let _ = writeln!(
         out,
@@ -572,7 +509,8 @@ fn graph(layout: &Layout) -> Graph {
     let mut polygon = vec![false; np];
     for p in 0..np {
         if loops[p] == 1 {
-            let mut classes: Vec<u32> = traced[p].iter().map(|&(f, k)| class(&mut uf, f as usize, k as usize)).collect();
+            let mut classes: Vec<u32> =
+                traced[p].iter().map(|&(f, k)| class(&mut uf, f as usize, k as usize)).collect();
             let n = classes.len();
             classes.sort_unstable();
             classes.dedup();
@@ -590,7 +528,12 @@ fn graph(layout: &Layout) -> Graph {
         if merged(f) {
             if poly_id[p] == NO_FACE {
                 poly_id[p] = faces.len() as u32;
-                faces.push(traced[p].iter().map(|&(h, k)| class(&mut uf, h as usize, k as usize)).collect());
+                faces.push(
+                    traced[p]
+                        .iter()
+                        .map(|&(h, k)| class(&mut uf, h as usize, k as usize))
+                        .collect(),
+                );
             }
             fold_face[f] = poly_id[p];
         } else {
@@ -801,22 +744,38 @@ fn fold_len(g: &Graph, title: &str) -> usize {
     let list = |n: usize| n.saturating_sub(1) + 2;
     let ids = |v: &[u32]| v.iter().map(|&x| digits(x as u64)).sum::<usize>();
     let v2: usize = g.coords.iter().map(|p| json_coord_len(p[0]) + json_coord_len(p[1]) + 3).sum();
-    let v3: usize = g.coords3d.iter().map(|p| p.iter().map(|&c| json_coord_len(c)).sum::<usize>() + 4).sum();
+    let v3: usize =
+        g.coords3d.iter().map(|p| p.iter().map(|&c| json_coord_len(c)).sum::<usize>() + 4).sum();
     let ev: usize = g.edges.iter().map(|e| ids(e) + 3).sum();
-    let ef: usize = g.edges_faces.iter().map(|f| if f[1] == NO_FACE { ids(&f[..1]) + 2 } else { ids(f) + 3 }).sum();
+    let ef: usize = g
+        .edges_faces
+        .iter()
+        .map(|f| if f[1] == NO_FACE { ids(&f[..1]) + 2 } else { ids(f) + 3 })
+        .sum();
     let ea = 3 * g.assignment.len();
-    let angles: usize = g.assignment.iter().map(|a| match a {
-        b'M' => 5,
-        b'V' => 4,
-        _ => 3,
-    }).sum();
+    let angles: usize = g
+        .assignment
+        .iter()
+        .map(|a| match a {
+            b'M' => 5,
+            b'V' => 4,
+            _ => 3,
+        })
+        .sum();
     let fv: usize = g.faces.iter().map(|f| ids(f) + f.len() + 1).sum();
     let n = g.edges.len();
     1024 + 6 * title.len()
-        + list(g.coords.len()) + v2
-        + list(g.coords3d.len()) + v3
-        + 4 * list(n) + ev + ef + ea + angles
-        + list(g.faces.len()) + fv
+        + list(g.coords.len())
+        + v2
+        + list(g.coords3d.len())
+        + v3
+        + 4 * list(n)
+        + ev
+        + ef
+        + ea
+        + angles
+        + list(g.faces.len())
+        + fv
 }
 
 /// Sizes of what the page builds from every card, in bytes.
@@ -839,7 +798,10 @@ pub fn page_outputs(layout: &Layout, title: &str) -> OutputSizes {
     }
     out.fold = fold(layout, title).len();
     let m = crate::fold::folded_mesh(layout);
-    out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len()) + m.orientation.len() + 4 * m.patch.len() + m.line_kind.len();
+    out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len())
+        + m.orientation.len()
+        + 4 * m.patch.len()
+        + m.line_kind.len();
     out
 }
 
@@ -863,11 +825,7 @@ pub fn page_outputs(layout: &Layout, title: &str) -> OutputSizes {
 /// a right-handed frame, consistently, so the assignments and fold angles hold in both.
 pub fn fold(layout: &Layout, title: &str) -> String {
     let g = graph(layout);
-    let cuts = if g.assignment.contains(&b'C') {
-        "cuts"
-    } else {
-        "noCuts"
-    };
+    let cuts = if g.assignment.contains(&b'C') { "cuts" } else { "noCuts" };
     let file = FoldFile {
         file_spec: 1.2,
         file_creator: "popup",
@@ -927,11 +885,7 @@ mod tests {
                         || is_fold(card::row_edge(d.get(i, m - 1), d.get(i, m)));
                     let h = (i as i64 * 7919 + m as i64 * 104_729).rem_euclid(1000) as f64;
                     let dx = (h / 1000.0 - 0.5) * 0.4;
-                    let ds = if on_fold {
-                        0.0
-                    } else {
-                        ((h * 7.0) % 1000.0 / 1000.0 - 0.5) * 0.4
-                    };
+                    let ds = if on_fold { 0.0 } else { ((h * 7.0) % 1000.0 / 1000.0 - 0.5) * 0.4 };
                     let k = v.index(i, m);
                     v.pos[k] = [i as f64 + dx, m as f64 + ds];
                 }
@@ -958,30 +912,13 @@ mod tests {
                 let root = uf.find(fid(i, m));
                 let patch = *patch_of_root.entry(root).or_insert_with(|| {
                     let (orientation, plane) = card::plane(m, q);
-                    patches.push(Patch {
-                        orientation,
-                        plane,
-                        faces: vec![],
-                        outline: vec![],
-                    });
+                    patches.push(Patch { orientation, plane, faces: vec![], outline: vec![] });
                     patches.len() as u32 - 1
                 });
                 patches[patch as usize].faces.push(faces.len() as u32);
-                let corners = [
-                    v.get(i, m),
-                    v.get(i + 1, m),
-                    v.get(i + 1, m + 1),
-                    v.get(i, m + 1),
-                ];
+                let corners = [v.get(i, m), v.get(i + 1, m), v.get(i + 1, m + 1), v.get(i, m + 1)];
                 let corners3d = corners.map(|p| card::lift(m, q, p[0], p[1]));
-                faces.push(Face {
-                    col: i as u32,
-                    row: m,
-                    q,
-                    patch,
-                    corners,
-                    corners3d,
-                });
+                faces.push(Face { col: i as u32, row: m, q, patch, corners, corners3d });
             }
         }
         let (mut cuts, mut mountains, mut valleys) = (vec![], vec![], vec![]);
@@ -1022,17 +959,7 @@ mod tests {
         };
         let ground = faces[fid(0, m1 - 1)].patch;
         let backdrop = faces[fid(0, m0)].patch;
-        Layout {
-            dims,
-            faces,
-            patches,
-            ground,
-            backdrop,
-            cuts,
-            mountains,
-            valleys,
-            sheet,
-        }
+        Layout { dims, faces, patches, ground, backdrop, cuts, mountains, valleys, sheet }
     }
 
     /// Ground and backdrop only.
@@ -1071,15 +998,10 @@ mod tests {
 
     /// Any depths within the candidates of each row (not necessarily realizable).
     fn random_depths(seed: u64) -> Depths {
-        let dims = GridDims {
-            nx: 6,
-            ny: 5,
-            nz: 4,
-        };
+        let dims = GridDims { nx: 6, ny: 5, nz: 4 };
         let mut d = Depths::new(dims, 0);
-        let mut s = seed
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
+        let mut s =
+            seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
         for i in 0..dims.nx {
             for m in d.rows() {
                 s = s
@@ -1114,19 +1036,14 @@ mod tests {
     }
 
     fn f(n: roxmltree::Node, a: &str) -> f64 {
-        n.attribute(a)
-            .unwrap_or_else(|| panic!("no {a}"))
-            .parse()
-            .unwrap()
+        n.attribute(a).unwrap_or_else(|| panic!("no {a}")).parse().unwrap()
     }
 
     fn check_numbers(text: &str) {
         let doc = parse(text);
         for n in doc.descendants().filter(|n| n.is_element()) {
             for a in n.attributes() {
-                for tok in a
-                    .value()
-                    .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+                for tok in a.value().split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
                 {
                     if let Some((_, frac)) = tok.split_once('.') {
                         assert!(frac.len() <= 3, "{} = {}", a.name(), a.value());
@@ -1163,10 +1080,7 @@ mod tests {
                     Some(format!("{}mm", num(l.sheet.height_mm)).as_str())
                 );
                 assert_eq!(root.attribute("viewBox"), Some("0 0 210 297"));
-                assert!(
-                    !text.contains("<style") && !text.contains("style="),
-                    "{name}: no CSS"
-                );
+                assert!(!text.contains("<style") && !text.contains("style="), "{name}: no CSS");
                 check_numbers(&text);
             }
         }
@@ -1223,11 +1137,7 @@ mod tests {
                     l.valleys.len(),
                     "{name}"
                 );
-                for (seg, ln) in l
-                    .valleys
-                    .iter()
-                    .zip(children(group(&doc, "valley"), "line"))
-                {
+                for (seg, ln) in l.valleys.iter().zip(children(group(&doc, "valley"), "line")) {
                     let (a, b) = (l.sheet.to_mm(seg[0]), l.sheet.to_mm(seg[1]));
                     assert_eq!(
                         [f(ln, "x1"), f(ln, "y1"), f(ln, "x2"), f(ln, "y2")],
@@ -1260,9 +1170,7 @@ mod tests {
             let text = svg(&l, SvgStyle::Print, title);
             let doc = parse(&text);
             assert_eq!(
-                doc.descendants()
-                    .find(|n| n.has_tag_name("title"))
-                    .and_then(|n| n.text()),
+                doc.descendants().find(|n| n.has_tag_name("title")).and_then(|n| n.text()),
                 Some(title)
             );
             let g = group(&doc, "legend");
@@ -1313,11 +1221,7 @@ mod tests {
             mm_per_cell: 28.0 / 6.0,
             origin_mm: [1.0, 15.0],
         };
-        let text = svg(
-            &l,
-            SvgStyle::Print,
-            "a rather long title that cannot fit on this sheet",
-        );
+        let text = svg(&l, SvgStyle::Print, "a rather long title that cannot fit on this sheet");
         let doc = parse(&text);
         for n in group(&doc, "legend").children().filter(|n| n.is_element()) {
             for a in ["x", "x1", "x2"] {
@@ -1357,10 +1261,7 @@ mod tests {
                 root.children().filter(|n| n.is_element()).count() + 1
             );
             let get = |s: &str, o: Option<&str>| {
-                count
-                    .get(&(s.to_string(), o.map(String::from)))
-                    .copied()
-                    .unwrap_or(0)
+                count.get(&(s.to_string(), o.map(String::from))).copied().unwrap_or(0)
             };
             let half = Some("0.5");
             let cut_segments: usize = l.cuts.iter().map(|c| c.len().saturating_sub(1)).sum();
@@ -1374,16 +1275,9 @@ mod tests {
             );
             // The border is the card's outer edge.
             let (x0, y0, x1, y1) = card_rect_mm(&l);
-            for n in root
-                .children()
-                .filter(|n| n.attribute("stroke") == Some("#000"))
-            {
-                for (a, lo, hi) in [
-                    ("x1", x0, x1),
-                    ("x2", x0, x1),
-                    ("y1", y0, y1),
-                    ("y2", y0, y1),
-                ] {
+            for n in root.children().filter(|n| n.attribute("stroke") == Some("#000")) {
+                for (a, lo, hi) in [("x1", x0, x1), ("x2", x0, x1), ("y1", y0, y1), ("y2", y0, y1)]
+                {
                     let v = f(n, a);
                     assert!((v - round3(lo)).abs() < 1e-9 || (v - round3(hi)).abs() < 1e-9);
                 }
@@ -1419,9 +1313,29 @@ mod tests {
     }
 
     /// The FOLD graph of the box against the backdrop, by hand and from the builder alike.
-    const BOX_AGAINST: Counts = Counts { b: 20, m: 2, v: 6, f: 0, c: 12, vertices: 35, faces: 4, most_copies: 2, pieces: 1 };
+    const BOX_AGAINST: Counts = Counts {
+        b: 20,
+        m: 2,
+        v: 6,
+        f: 0,
+        c: 12,
+        vertices: 35,
+        faces: 4,
+        most_copies: 2,
+        pieces: 1,
+    };
     /// The same for the box away from the backdrop.
-    const BOX_AWAY: Counts = Counts { b: 24, m: 3, v: 8, f: 0, c: 12, vertices: 42, faces: 4, most_copies: 2, pieces: 1 };
+    const BOX_AWAY: Counts = Counts {
+        b: 24,
+        m: 3,
+        v: 8,
+        f: 0,
+        c: 12,
+        vertices: 42,
+        faces: 4,
+        most_copies: 2,
+        pieces: 1,
+    };
 
     fn arr(v: &Value) -> &Vec<Value> {
         v.as_array().expect("array")
@@ -1430,10 +1344,7 @@ mod tests {
         arr(v).iter().map(|x| x.as_f64().unwrap()).collect()
     }
     fn idx(v: &Value) -> Vec<usize> {
-        arr(v)
-            .iter()
-            .map(|x| x.as_u64().unwrap() as usize)
-            .collect()
+        arr(v).iter().map(|x| x.as_u64().unwrap() as usize).collect()
     }
     fn sub(a: &[f64], b: &[f64]) -> [f64; 3] {
         [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
@@ -1467,10 +1378,8 @@ mod tests {
         let p3: Vec<Vec<f64>> = arr(&folded["vertices_coords"]).iter().map(nums).collect();
         let ev: Vec<Vec<usize>> = arr(&j["edges_vertices"]).iter().map(idx).collect();
         let ef: Vec<Vec<usize>> = arr(&j["edges_faces"]).iter().map(idx).collect();
-        let ea: Vec<&str> = arr(&j["edges_assignment"])
-            .iter()
-            .map(|a| a.as_str().unwrap())
-            .collect();
+        let ea: Vec<&str> =
+            arr(&j["edges_assignment"]).iter().map(|a| a.as_str().unwrap()).collect();
         let fa = nums(&j["edges_foldAngle"]);
         let fv: Vec<Vec<usize>> = arr(&j["faces_vertices"]).iter().map(idx).collect();
         let (nv, ne, nf) = (p2.len(), ev.len(), fv.len());
@@ -1491,7 +1400,8 @@ mod tests {
         };
         // The layout's paper: each face's corners (patch and 3D point) by 2D position, each
         // face side by its 2D segment, and each patch's area.
-        let present: Vec<usize> = (0..l.faces.len()).filter(|&k| l.faces[k].q != card::HOLE).collect();
+        let present: Vec<usize> =
+            (0..l.faces.len()).filter(|&k| l.faces[k].q != card::HOLE).collect();
         type Corners = Vec<(u32, [f64; 3])>;
         let mut corners_at: HashMap<(i64, i64), Corners> = HashMap::new();
         let mut sides_at: HashMap<[(i64, i64); 2], Vec<usize>> = HashMap::new();
@@ -1500,7 +1410,10 @@ mod tests {
             let face = &l.faces[k];
             let c2: Vec<[f64; 2]> = face.corners.iter().map(|&c| l.sheet.to_mm(c)).collect();
             for c in 0..4 {
-                corners_at.entry(key(&c2[c])).or_default().push((face.patch, face.corners3d[c].map(|x| x * mpc)));
+                corners_at
+                    .entry(key(&c2[c]))
+                    .or_default()
+                    .push((face.patch, face.corners3d[c].map(|x| x * mpc)));
                 let mut seg = [key(&c2[c]), key(&c2[(c + 1) % 4])];
                 seg.sort();
                 sides_at.entry(seg).or_default().push(k);
@@ -1511,7 +1424,10 @@ mod tests {
         let mut hole_sides: HashSet<[(i64, i64); 2]> = HashSet::new();
         for face in l.faces.iter().filter(|f| f.q == card::HOLE) {
             for c in 0..4 {
-                let mut seg = [key(&l.sheet.to_mm(face.corners[c])), key(&l.sheet.to_mm(face.corners[(c + 1) % 4]))];
+                let mut seg = [
+                    key(&l.sheet.to_mm(face.corners[c])),
+                    key(&l.sheet.to_mm(face.corners[(c + 1) % 4])),
+                ];
                 seg.sort();
                 hole_sides.insert(seg);
             }
@@ -1533,7 +1449,11 @@ mod tests {
         let mut normals = vec![[0.0; 3]; nf];
         for (k, vs) in fv.iter().enumerate() {
             assert!(vs.len() >= 3, "face {k} has {} vertices", vs.len());
-            assert_eq!(vs.iter().collect::<HashSet<_>>().len(), vs.len(), "face {k} repeats a vertex");
+            assert_eq!(
+                vs.iter().collect::<HashSet<_>>().len(),
+                vs.len(),
+                "face {k} repeats a vertex"
+            );
             let mut patches: Option<HashSet<u32>> = None;
             for &v in vs {
                 assert!(v < nv);
@@ -1579,7 +1499,10 @@ mod tests {
         // Coordinates are rounded to 0.001 mm, which moves an area by at most that much times
         // the perimeter.
         for (p, (a, b)) in patch_area.iter().zip(&fold_area).enumerate() {
-            assert!((a - b).abs() <= 1e-3 * fold_perimeter[p] + 1e-9 * a, "patch {p}: {a} mm² of paper, {b} in FOLD faces");
+            assert!(
+                (a - b).abs() <= 1e-3 * fold_perimeter[p] + 1e-9 * a,
+                "patch {p}: {a} mm² of paper, {b} in FOLD faces"
+            );
         }
         assert!(used.iter().all(|&u| u), "a vertex without faces");
 
@@ -1600,15 +1523,16 @@ mod tests {
                 uses[e].push((k, ev[e][0] == a));
             }
         }
-        let mut counts = Counts {
-            vertices: nv,
-            faces: nf,
-            ..Counts::default()
-        };
+        let mut counts = Counts { vertices: nv, faces: nf, ..Counts::default() };
         for e in 0..ne {
             // The layout faces along this edge: one on the border, two elsewhere.
             let beside = layout_faces_of(e);
-            assert_eq!(beside.len(), if a_is_border(ea[e]) { 1 } else { 2 }, "edge {e} {}: layout faces {beside:?}", ea[e]);
+            assert_eq!(
+                beside.len(),
+                if a_is_border(ea[e]) { 1 } else { 2 },
+                "edge {e} {}: layout faces {beside:?}",
+                ea[e]
+            );
             let (a, angle) = (ea[e], fa[e]);
             let mut want: Vec<usize> = uses[e].iter().map(|u| u.0).collect();
             // The face to the left of (u, v) comes first.
@@ -1632,9 +1556,7 @@ mod tests {
                     counts.b += 1;
                     let (x0, y0, x1, y1) = card_rect_mm(l);
                     let on = |p: &[f64]| {
-                        [p[0] - x0, p[0] - x1, p[1] - y0, p[1] - y1]
-                            .iter()
-                            .any(|d| d.abs() < 1e-3)
+                        [p[0] - x0, p[0] - x1, p[1] - y0, p[1] - y1].iter().any(|d| d.abs() < 1e-3)
                     };
                     let mut seg = [key(&p2[ev[e][0]]), key(&p2[ev[e][1]])];
                     seg.sort();
@@ -1654,21 +1576,16 @@ mod tests {
                         }
                     });
                     let o = twin.unwrap_or_else(|| panic!("cut edge {e} has no other side"));
-                    assert_ne!(face_patch[uses[e][0].0], face_patch[uses[o][0].0], "cut {e} inside a patch");
+                    assert_ne!(
+                        face_patch[uses[e][0].0], face_patch[uses[o][0].0],
+                        "cut {e} inside a patch"
+                    );
                     let (fa_, fb) = (&l.faces[beside[0]], &l.faces[beside[1]]);
                     let kind = if fa_.col == fb.col {
-                        let (b, f) = if fa_.row < fb.row {
-                            (fa_, fb)
-                        } else {
-                            (fb, fa_)
-                        };
+                        let (b, f) = if fa_.row < fb.row { (fa_, fb) } else { (fb, fa_) };
                         card::row_edge(b.q, f.q)
                     } else {
-                        let (lf, r) = if fa_.col < fb.col {
-                            (fa_, fb)
-                        } else {
-                            (fb, fa_)
-                        };
+                        let (lf, r) = if fa_.col < fb.col { (fa_, fb) } else { (fb, fa_) };
                         card::column_edge(lf.q, r.q)
                     };
                     assert_eq!(kind, EdgeKind::Cut);
@@ -1695,11 +1612,7 @@ mod tests {
                     } else {
                         assert_ne!(pl.0, pr.0, "fold {e} between parallel faces");
                         let (b, f) = if fl.row < fr.row { (fl, fr) } else { (fr, fl) };
-                        let kind = if a == "M" {
-                            FoldKind::Mountain
-                        } else {
-                            FoldKind::Valley
-                        };
+                        let kind = if a == "M" { FoldKind::Mountain } else { FoldKind::Valley };
                         assert_eq!(card::row_edge(b.q, f.q), EdgeKind::Fold(kind));
                         if a == "M" {
                             counts.m += 1
@@ -1708,9 +1621,8 @@ mod tests {
                         }
                         // FOLD's meaning: at a valley the normals point into each other.
                         let n = normals[left];
-                        let mid: Vec<f64> = (0..3)
-                            .map(|c| (p3[ev[e][0]][c] + p3[ev[e][1]][c]) / 2.0)
-                            .collect();
+                        let mid: Vec<f64> =
+                            (0..3).map(|c| (p3[ev[e][0]][c] + p3[ev[e][1]][c]) / 2.0).collect();
                         // The middle of the layout face on the right, next to the fold.
                         let centre: Vec<f64> = (0..3)
                             .map(|c| fr.corners3d.iter().map(|p| p[c] * mpc).sum::<f64>() / 4.0)
@@ -1751,13 +1663,16 @@ mod tests {
         for &k in &present {
             let face = &l.faces[k];
             let (i, m) = (face.col as usize, face.row);
-            for (c, at) in [(i, m), (i + 1, m), (i + 1, m + 1), (i, m + 1)].into_iter().enumerate() {
+            for (c, at) in [(i, m), (i + 1, m), (i + 1, m + 1), (i, m + 1)].into_iter().enumerate()
+            {
                 lattice_of.insert(key(&l.sheet.to_mm(face.corners[c])), at);
             }
         }
         let mut at: HashMap<(usize, i32), HashSet<usize>> = HashMap::new();
         for (v, p) in p2.iter().enumerate() {
-            let lv = lattice_of.get(&key(p)).unwrap_or_else(|| panic!("vertex {v} at no lattice vertex"));
+            let lv = lattice_of
+                .get(&key(p))
+                .unwrap_or_else(|| panic!("vertex {v} at no lattice vertex"));
             at.entry(*lv).or_default().insert(v);
         }
         let q = |i: usize, m: i32| l.face(i, m).q;
@@ -1765,15 +1680,23 @@ mod tests {
             for m in m0..=m1 {
                 // The faces around the vertex with paper, joined across the edges through it
                 // that are not cuts: one FOLD vertex per class.
-                let around: Vec<Option<(usize, i32)>> = [(i.wrapping_sub(1), m - 1), (i, m - 1), (i.wrapping_sub(1), m), (i, m)]
-                    .into_iter()
-                    .map(|(ii, mm)| (ii < nx && mm >= m0 && mm < m1 && q(ii, mm) != card::HOLE).then_some((ii, mm)))
-                    .collect();
+                let around: Vec<Option<(usize, i32)>> =
+                    [(i.wrapping_sub(1), m - 1), (i, m - 1), (i.wrapping_sub(1), m), (i, m)]
+                        .into_iter()
+                        .map(|(ii, mm)| {
+                            (ii < nx && mm >= m0 && mm < m1 && q(ii, mm) != card::HOLE)
+                                .then_some((ii, mm))
+                        })
+                        .collect();
                 let mut class = [0usize, 1, 2, 3];
                 // Pairs around the vertex: left–right behind and in front, back–front on each side.
                 for (x, y, row) in [(0, 1, false), (2, 3, false), (0, 2, true), (1, 3, true)] {
                     let (Some(fa), Some(fb)) = (around[x], around[y]) else { continue };
-                    let kind = if row { card::row_edge(q(fa.0, fa.1), q(fb.0, fb.1)) } else { card::column_edge(q(fa.0, fa.1), q(fb.0, fb.1)) };
+                    let kind = if row {
+                        card::row_edge(q(fa.0, fa.1), q(fb.0, fb.1))
+                    } else {
+                        card::column_edge(q(fa.0, fa.1), q(fb.0, fb.1))
+                    };
                     if kind != EdgeKind::Cut {
                         let (cx, cy) = (class[x], class[y]);
                         for c in class.iter_mut() {
@@ -1783,7 +1706,11 @@ mod tests {
                         }
                     }
                 }
-                let classes = (0..4).filter(|&k| around[k].is_some()).map(|k| class[k]).collect::<HashSet<_>>().len();
+                let classes = (0..4)
+                    .filter(|&k| around[k].is_some())
+                    .map(|k| class[k])
+                    .collect::<HashSet<_>>()
+                    .len();
                 let inner = around.iter().flatten().count();
                 // Inside a patch (four faces, four flat joins) a vertex may be left out, when
                 // its patch is written as one polygon.
@@ -1794,16 +1721,16 @@ mod tests {
                     && [i - 1, i].iter().all(|&ii| flat(card::row_edge(q(ii, m - 1), q(ii, m))));
                 let Some(copies) = at.get(&(i, m)) else {
                     // (inside a cut-out there is no paper at all)
-                    assert!(interior || classes == 0, "lattice vertex ({i}, {m}) has no FOLD vertex");
+                    assert!(
+                        interior || classes == 0,
+                        "lattice vertex ({i}, {m}) has no FOLD vertex"
+                    );
                     continue;
                 };
                 assert_eq!(copies.len(), classes, "lattice vertex ({i}, {m})");
                 counts.most_copies = counts.most_copies.max(classes);
                 let first = &p2[*copies.iter().next().unwrap()];
-                assert!(
-                    copies.iter().all(|&v| close(&p2[v], first)),
-                    "copies of ({i}, {m}) apart"
-                );
+                assert!(copies.iter().all(|&v| close(&p2[v], first)), "copies of ({i}, {m}) apart");
             }
         }
         assert_eq!(at.values().map(HashSet::len).sum::<usize>(), nv);
@@ -1821,17 +1748,9 @@ mod tests {
             degree[ev[e][1]] += 1;
             loops_uf.union(ev[e][0], ev[e][1]);
         }
-        assert!(
-            degree.iter().all(|&d| d == 0 || d == 2),
-            "boundary not a set of loops"
-        );
-        let loops = (0..nv)
-            .filter(|&v| degree[v] > 0 && loops_uf.find(v) == v)
-            .count();
-        assert_eq!(
-            nv as i64 - ne as i64 + nf as i64,
-            2 * components as i64 - loops as i64
-        );
+        assert!(degree.iter().all(|&d| d == 0 || d == 2), "boundary not a set of loops");
+        let loops = (0..nv).filter(|&v| degree[v] > 0 && loops_uf.find(v) == v).count();
+        assert_eq!(nv as i64 - ne as i64 + nf as i64, 2 * components as i64 - loops as i64);
         counts.pieces = components;
         let cuts = j["frame_attributes"][3].as_str().unwrap();
         assert_eq!(cuts, if counts.c > 0 { "cuts" } else { "noCuts" });
@@ -1868,24 +1787,23 @@ mod tests {
         let l = layout_of(&box_against(), false);
         let text = fold(&l, "box");
         let c = check_fold(&l, &text);
-        assert_eq!(
-            c,
-            BOX_AGAINST
-        );
-        assert_eq!(
-            (c.m, c.v, c.c),
-            (l.mountains.len(), l.valleys.len(), 2 * l.cuts.len())
-        );
+        assert_eq!(c, BOX_AGAINST);
+        assert_eq!((c.m, c.v, c.c), (l.mountains.len(), l.valleys.len(), 2 * l.cuts.len()));
         // The sides of a cut separate in 3D: at (1, −1) the backdrop and the box's top.
         let j: Value = serde_json::from_str(&text).unwrap();
         let p2: Vec<Vec<f64>> = arr(&j["vertices_coords"]).iter().map(nums).collect();
-        let p3: Vec<Vec<f64>> = arr(&j["file_frames"][0]["vertices_coords"]).iter().map(nums).collect();
+        let p3: Vec<Vec<f64>> =
+            arr(&j["file_frames"][0]["vertices_coords"]).iter().map(nums).collect();
         let here = l.sheet.to_mm(l.face(0, -2).corners[FR]);
-        let copies: Vec<&Vec<f64>> = (0..p2.len()).filter(|&v| close3(&p2[v], &here)).map(|v| &p3[v]).collect();
+        let copies: Vec<&Vec<f64>> =
+            (0..p2.len()).filter(|&v| close3(&p2[v], &here)).map(|v| &p3[v]).collect();
         let mpc = l.sheet.mm_per_cell;
         assert_eq!(copies.len(), 2, "two vertices at (1, −1)");
         let (backdrop, top) = ([mpc, 0.0, mpc], [mpc, mpc, 2.0 * mpc]);
-        assert!(copies.iter().any(|p| close3(p, &backdrop)) && copies.iter().any(|p| close3(p, &top)), "{copies:?}");
+        assert!(
+            copies.iter().any(|p| close3(p, &backdrop)) && copies.iter().any(|p| close3(p, &top)),
+            "{copies:?}"
+        );
     }
 
     fn close3(a: &[f64], b: &[f64]) -> bool {
@@ -1900,10 +1818,7 @@ mod tests {
         // foot (3) and the central fold beside the box (2). Refined (jittered) vertices.
         let l = layout_of(&box_away(), true);
         let c = check_fold(&l, &fold(&l, "box away"));
-        assert_eq!(
-            c,
-            BOX_AWAY
-        );
+        assert_eq!(c, BOX_AWAY);
     }
 
     #[test]
@@ -1921,21 +1836,29 @@ mod tests {
         }
         // A whole card: the sample temple, with smoothed cuts and a cut-out window.
         let mut opts = crate::Options { resolution: 48, ..Default::default() };
-        let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {}).unwrap();
+        let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {})
+            .unwrap();
         let c = check_fold(&card.layout, &fold(&card.layout, "temple"));
         assert!(c.faces < card.layout.faces.len() / 10 && c.m > 0 && c.c > 0, "{c:?}");
         opts.edits.cutouts.push(vec![[95.0, 60.0], [115.0, 60.0], [115.0, 75.0], [95.0, 75.0]]);
-        let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {}).expect("the window is accepted");
+        let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {})
+            .expect("the window is accepted");
         assert!(card.layout.faces.iter().any(|f| f.q == card::HOLE));
         check_fold(&card.layout, &fold(&card.layout, "temple with a window"));
     }
 
     #[test]
     fn fold_text_is_written_into_one_allocation_of_about_its_size() {
-        for (k, l) in [built(&box_against()), built(&box_away()), built(&random_depths(3))].iter().enumerate() {
+        for (k, l) in
+            [built(&box_against()), built(&box_away()), built(&random_depths(3))].iter().enumerate()
+        {
             let title = "a \"quoted\" title";
             let (text, want) = (fold(l, title), fold_len(&graph(l), title));
-            assert!(want >= text.len() && want - text.len() < 1200, "layout {k}: {} bytes, {want} reserved", text.len());
+            assert!(
+                want >= text.len() && want - text.len() < 1200,
+                "layout {k}: {} bytes, {want} reserved",
+                text.len()
+            );
         }
     }
 
@@ -1955,7 +1878,10 @@ mod tests {
             }
         }
         assert_eq!(most, 4, "some vertex where four cuts meet");
-        assert!(polygons == 24, "{polygons} layouts with merged patches, {quads} with a patch face by face");
+        assert!(
+            polygons == 24,
+            "{polygons} layouts with merged patches, {quads} with a patch face by face"
+        );
     }
 
     #[test]

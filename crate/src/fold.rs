@@ -124,19 +124,33 @@ mod tests {
     #[test]
     fn each_face_is_two_triangles_on_its_corners_and_patches_share_vertices() {
         let opts = crate::Options { resolution: 40, ..Default::default() };
-        let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {}).unwrap();
+        let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {})
+            .unwrap();
         let l = &card.layout;
         let m = folded_mesh(l);
         let k = l.sheet.mm_per_cell;
         let faces: Vec<_> = l.faces.iter().filter(|f| f.q != HOLE).collect();
         assert_eq!(m.indices.len(), 6 * faces.len());
-        let at = |v: u32| [m.positions[3 * v as usize], m.positions[3 * v as usize + 1], m.positions[3 * v as usize + 2]];
+        let at = |v: u32| {
+            [
+                m.positions[3 * v as usize],
+                m.positions[3 * v as usize + 1],
+                m.positions[3 * v as usize + 2],
+            ]
+        };
         for (f, tri) in faces.iter().zip(m.indices.chunks(6)) {
-            let want: Vec<[f32; 3]> = f.corners3d.iter().map(|p| [(p[0] * k) as f32, (p[1] * k) as f32, (p[2] * k) as f32]).collect();
+            let want: Vec<[f32; 3]> = f
+                .corners3d
+                .iter()
+                .map(|p| [(p[0] * k) as f32, (p[1] * k) as f32, (p[2] * k) as f32])
+                .collect();
             for (&v, c) in tri.iter().zip([0, 1, 2, 0, 2, 3]) {
                 assert_eq!(at(v), want[c]);
                 assert_eq!(m.patch[v as usize], f.patch);
-                assert_eq!(m.orientation[v as usize], (crate::card::orientation(f.q) == Orientation::Vertical) as u8);
+                assert_eq!(
+                    m.orientation[v as usize],
+                    (crate::card::orientation(f.q) == Orientation::Vertical) as u8
+                );
             }
         }
         // Shared: far fewer vertices than four per face, and none twice in one patch.
@@ -145,7 +159,10 @@ mod tests {
         let mut seen = std::collections::HashSet::new();
         for v in 0..n as u32 {
             let p = at(v);
-            assert!(seen.insert((m.patch[v as usize], p.map(f32::to_bits))), "vertex {v} repeated in its patch");
+            assert!(
+                seen.insert((m.patch[v as usize], p.map(f32::to_bits))),
+                "vertex {v} repeated in its patch"
+            );
         }
     }
 
@@ -165,7 +182,9 @@ mod tests {
     fn pose_keeps_patches_rigid() {
         // Two points of one vertical patch (y = 4) keep their distance at every angle.
         let (a, b) = ([0.0, 4.0, 1.0], [2.0, 4.0, 3.5]);
-        let d = |p: [f64; 3], q: [f64; 3]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+        let d = |p: [f64; 3], q: [f64; 3]| {
+            ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+        };
         for t in [180.0, 135.0, 90.0, 45.0, 1.0] {
             assert!((d(pose(a, t), pose(b, t)) - d(a, b)).abs() < 1e-9);
         }

@@ -28,10 +28,7 @@ pub struct Mesh {
 /// Loads the model among `files`: one `.glb`, or one `.gltf` with its external `.bin` files
 /// matched by name. Never touches the file system or the network.
 pub fn load(files: &[InputFile], limits: &Limits) -> Result<Mesh> {
-    let total: u64 = files
-        .iter()
-        .map(|f| f.bytes.len() as u64)
-        .fold(0, u64::saturating_add);
+    let total: u64 = files.iter().map(|f| f.bytes.len() as u64).fold(0, u64::saturating_add);
     if total > limits.max_input_bytes {
         return Err(Error::limit(format!(
             "the input is {total} bytes, above the limit of {} bytes: raise limits.maxInputBytes to load it",
@@ -43,10 +40,7 @@ pub fn load(files: &[InputFile], limits: &Limits) -> Result<Mesh> {
     let doc = Doc::parse(json, &model.name)?;
     doc.check_required_extensions()?;
     let draws = doc.plan_draws()?;
-    let count = draws
-        .iter()
-        .map(|d| d.triangles)
-        .fold(0, u64::saturating_add);
+    let count = draws.iter().map(|d| d.triangles).fold(0, u64::saturating_add);
     if count > limits.max_triangles {
         return Err(Error::limit(format!(
             "the model has {count} triangles, above the limit of {}: raise limits.maxTriangles \
@@ -55,9 +49,7 @@ pub fn load(files: &[InputFile], limits: &Limits) -> Result<Mesh> {
         )));
     }
     if count == 0 {
-        return Err(Error::input(
-            "the model has no triangles: its scene holds no triangle mesh",
-        ));
+        return Err(Error::input("the model has no triangles: its scene holds no triangle mesh"));
     }
     let buffers = Buffers::new(&doc, bin, files, &model.name);
     let mut triangles = Vec::new();
@@ -93,11 +85,7 @@ fn is_json_bytes(b: &[u8]) -> bool {
 }
 
 fn name_list(files: &[&InputFile]) -> String {
-    let mut s: Vec<String> = files
-        .iter()
-        .take(5)
-        .map(|f| format!("'{}'", f.name))
-        .collect();
+    let mut s: Vec<String> = files.iter().take(5).map(|f| format!("'{}'", f.name)).collect();
     if files.len() > 5 {
         s.push(format!("and {} more", files.len() - 5));
     }
@@ -110,10 +98,7 @@ fn choose_model(files: &[InputFile]) -> Result<&InputFile> {
         return Err(Error::input(format!("no file was given: {HINT}")));
     }
     let by_ext = |ext: &str| -> Vec<&InputFile> {
-        files
-            .iter()
-            .filter(|f| lower_name(f).ends_with(ext))
-            .collect()
+        files.iter().filter(|f| lower_name(f).ends_with(ext)).collect()
     };
     let (glb, gltf) = (by_ext(".glb"), by_ext(".gltf"));
     let named: Vec<&InputFile> = glb.iter().chain(gltf.iter()).copied().collect();
@@ -127,20 +112,14 @@ fn choose_model(files: &[InputFile]) -> Result<&InputFile> {
             )))
         }
     }
-    let by_content: Vec<&InputFile> = files
-        .iter()
-        .filter(|f| is_glb_bytes(&f.bytes) || is_json_bytes(&f.bytes))
-        .collect();
+    let by_content: Vec<&InputFile> =
+        files.iter().filter(|f| is_glb_bytes(&f.bytes) || is_json_bytes(&f.bytes)).collect();
     match by_content.len() {
         1 => Ok(by_content[0]),
         0 => {
             let all: Vec<&InputFile> = files.iter().collect();
             let what = if files.iter().all(|f| f.bytes.is_empty()) {
-                format!(
-                    "{} {} empty",
-                    name_list(&all),
-                    if all.len() == 1 { "is" } else { "are" }
-                )
+                format!("{} {} empty", name_list(&all), if all.len() == 1 { "is" } else { "are" })
             } else {
                 format!("{} holds neither GLB nor glTF JSON", name_list(&all))
             };
@@ -162,9 +141,7 @@ fn u32_at(b: &[u8], at: usize) -> Option<u32> {
 fn split_container(model: &InputFile) -> Result<(&[u8], Option<&[u8]>)> {
     let (name, bytes) = (&model.name, &model.bytes[..]);
     if bytes.is_empty() {
-        return Err(Error::input(format!(
-            "not a glTF model: '{name}' is empty (0 bytes): {HINT}"
-        )));
+        return Err(Error::input(format!("not a glTF model: '{name}' is empty (0 bytes): {HINT}")));
     }
     if is_glb_bytes(bytes) {
         return split_glb(bytes, name);
@@ -193,11 +170,7 @@ fn split_glb<'a>(bytes: &'a [u8], name: &str) -> Result<(&'a [u8], Option<&'a [u
     if version != 2 {
         let msg =
             format!("'{name}' is GLB version {version}: only glTF 2.0 (GLB version 2) is read");
-        return Err(if version == 1 {
-            Error::unsupported(msg)
-        } else {
-            Error::input(msg)
-        });
+        return Err(if version == 1 { Error::unsupported(msg) } else { Error::input(msg) });
     }
     let declared = declared as usize;
     if declared > len {
@@ -241,9 +214,7 @@ fn split_glb<'a>(bytes: &'a [u8], name: &str) -> Result<(&'a [u8], Option<&'a [u
     }
     match json {
         Some(j) => Ok((j, bin)),
-        None => Err(Error::input(format!(
-            "'{name}' is damaged: the GLB has no JSON chunk"
-        ))),
+        None => Err(Error::input(format!("'{name}' is damaged: the GLB has no JSON chunk"))),
     }
 }
 
@@ -271,11 +242,7 @@ fn is_compression(ext: &str) -> bool {
 }
 
 fn compressed_error(ext: &str) -> Error {
-    let kind = if ext.contains("draco") {
-        "Draco"
-    } else {
-        "meshopt"
-    };
+    let kind = if ext.contains("draco") { "Draco" } else { "meshopt" };
     Error::unsupported(format!(
         "the mesh is {kind}-compressed ({ext}), which Popup cannot read: export the model again \
          uncompressed (turn off {kind} compression in the exporter)"
@@ -324,11 +291,7 @@ impl Doc {
             .iter()
             .chain(&root.extensions_required)
             .any(|e| e == "KHR_mesh_quantization");
-        Ok(Doc {
-            root,
-            value,
-            quantized,
-        })
+        Ok(Doc { root, value, quantized })
     }
 
     /// §3.12: a client must refuse a model that requires an extension it does not implement.
@@ -468,19 +431,11 @@ impl Doc {
             |what: &str| Error::input(format!("{} has a {what} transform", self.node_label(n)));
         if let Some(m) = node.matrix {
             let m = DMat4::from_cols_array(&m.map(f64::from));
-            return if m.is_finite() {
-                Ok(m)
-            } else {
-                Err(bad("non-finite"))
-            };
+            return if m.is_finite() { Ok(m) } else { Err(bad("non-finite")) };
         }
         let t = DVec3::from_array(node.translation.unwrap_or([0.0; 3]).map(f64::from));
         let s = DVec3::from_array(node.scale.unwrap_or([1.0; 3]).map(f64::from));
-        let q = node
-            .rotation
-            .map(|q| q.0)
-            .unwrap_or([0.0, 0.0, 0.0, 1.0])
-            .map(f64::from);
+        let q = node.rotation.map(|q| q.0).unwrap_or([0.0, 0.0, 0.0, 1.0]).map(f64::from);
         let q = DQuat::from_array(q);
         if !(t.is_finite() && s.is_finite() && q.is_finite()) {
             return Err(bad("non-finite"));
@@ -509,10 +464,7 @@ impl Doc {
                     return Err(Error::input(format!("{} has an unknown mode", label())))
                 }
             };
-            if !matches!(
-                mode,
-                Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
-            ) {
+            if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
                 continue; // Points and lines have no area.
             }
             // §3.7.2.1: a primitive without positions is not rendered.
@@ -548,13 +500,7 @@ impl Doc {
                 Mode::Triangles => count / 3,
                 _ => count.saturating_sub(2),
             };
-            draws.push(Draw {
-                node: n,
-                mesh: m,
-                prim: p,
-                world,
-                triangles,
-            });
+            draws.push(Draw { node: n, mesh: m, prim: p, world, triangles });
         }
         Ok(())
     }
@@ -575,13 +521,7 @@ impl Doc {
         };
         let pos = Elements::new(self, buffers, pos.value(), Role::Position, &label)?;
         let indices = match prim.indices {
-            Some(i) => Some(Elements::new(
-                self,
-                buffers,
-                i.value(),
-                Role::Indices,
-                &label,
-            )?),
+            Some(i) => Some(Elements::new(self, buffers, i.value(), Role::Indices, &label)?),
             None => None,
         };
         let n = indices.as_ref().map_or(pos.count, |e| e.count);
@@ -698,9 +638,7 @@ fn has_scheme(uri: &str) -> bool {
 }
 
 fn file_components(name: &str) -> Vec<&str> {
-    name.split(['/', '\\'])
-        .filter(|c| !c.is_empty() && *c != ".")
-        .collect()
+    name.split(['/', '\\']).filter(|c| !c.is_empty() && *c != ".").collect()
 }
 
 impl<'a> Buffers<'a> {
@@ -711,13 +649,7 @@ impl<'a> Buffers<'a> {
         model_name: &'a str,
     ) -> Self {
         let cells = doc.root.buffers.iter().map(|_| OnceCell::new()).collect();
-        Buffers {
-            doc,
-            bin,
-            files,
-            model_name,
-            cells,
-        }
+        Buffers { doc, bin, files, model_name, cells }
     }
 
     fn get(&self, b: usize) -> Result<&[u8]> {
@@ -749,10 +681,12 @@ impl<'a> Buffers<'a> {
                 _ if doc.ext(format!("/buffers/{b}/extensions/EXT_meshopt_compression")) => {
                     return Err(compressed_error("EXT_meshopt_compression"))
                 }
-                _ => return Err(Error::input(format!(
+                _ => {
+                    return Err(Error::input(format!(
                     "buffer {b} has no data: it has no uri and '{}' has no GLB BIN chunk for it",
                     self.model_name
-                ))),
+                )))
+                }
             },
             Some(uri) => self.resolve_uri(b, uri)?,
         };
@@ -774,11 +708,7 @@ impl<'a> Buffers<'a> {
     /// §2.8: a data URI, or a relative path matched against the dropped files by name.
     fn resolve_uri(&self, b: usize, uri: &str) -> Result<(Cow<'a, [u8]>, String)> {
         let shown: String = uri.chars().take(80).collect();
-        let shown = if shown.len() < uri.len() {
-            format!("{shown}…")
-        } else {
-            shown
-        };
+        let shown = if shown.len() < uri.len() { format!("{shown}…") } else { shown };
         if uri.len() >= 5 && uri[..5].eq_ignore_ascii_case("data:") {
             let rest = &uri[5..];
             let Some((header, payload)) = rest.split_once(',') else {
@@ -793,10 +723,7 @@ impl<'a> Buffers<'a> {
             } else {
                 percent_decode(payload)
             };
-            return Ok((
-                Cow::Owned(data),
-                format!("a data URI of {} characters", uri.len()),
-            ));
+            return Ok((Cow::Owned(data), format!("a data URI of {} characters", uri.len())));
         }
         let never =
             "Popup never fetches or reads files by itself: drop the file together with the .gltf";
@@ -820,16 +747,10 @@ impl<'a> Buffers<'a> {
         let matches = |f: &&InputFile| file_components(&f.name).last() == Some(&base);
         let exact = |f: &&InputFile| file_components(&f.name).ends_with(&parts);
         let candidates: Vec<&InputFile> = self.files.iter().filter(matches).collect();
-        let found = candidates
-            .iter()
-            .copied()
-            .find(exact)
-            .or(candidates.first().copied())
-            .or_else(|| {
+        let found =
+            candidates.iter().copied().find(exact).or(candidates.first().copied()).or_else(|| {
                 self.files.iter().find(|f| {
-                    file_components(&f.name)
-                        .last()
-                        .is_some_and(|n| n.eq_ignore_ascii_case(base))
+                    file_components(&f.name).last().is_some_and(|n| n.eq_ignore_ascii_case(base))
                 })
             });
         match found {
@@ -924,9 +845,8 @@ impl<'a> Elements<'a> {
                     comp_name(comp)
                 )));
             }
-            let offset = to_usize(acc.byte_offset.map_or(0, |o| o.0), || {
-                format!("{what}'s byteOffset")
-            })?;
+            let offset =
+                to_usize(acc.byte_offset.map_or(0, |o| o.0), || format!("{what}'s byteOffset"))?;
             let needed = match count.checked_sub(1) {
                 None => Some(offset),
                 Some(last) => last
@@ -936,12 +856,14 @@ impl<'a> Elements<'a> {
             };
             match needed {
                 Some(end) if end <= view.len() => base = Some(&view[offset.min(view.len())..end]),
-                _ => return Err(Error::input(format!(
+                _ => {
+                    return Err(Error::input(format!(
                     "{what} runs past the end of its buffer view {}: {count} elements of {elem} \
                          bytes, stride {stride}, from byte {offset}, but the view has {} bytes",
                     v.value(),
                     view.len()
-                ))),
+                )))
+                }
             }
         }
         let mut e = Elements {
@@ -982,10 +904,7 @@ impl<'a> Elements<'a> {
             )));
         };
         let icomp = icomp.0;
-        if !matches!(
-            icomp,
-            ComponentType::U8 | ComponentType::U16 | ComponentType::U32
-        ) {
+        if !matches!(icomp, ComponentType::U8 | ComponentType::U16 | ComponentType::U32) {
             return Err(Error::input(format!(
                 "{what}'s sparse indices are {}: they must be unsigned integers",
                 comp_name(icomp)
@@ -1010,12 +929,8 @@ impl<'a> Elements<'a> {
             icomp.size(),
             "indices",
         )?;
-        self.sparse_values = slice(
-            sp.values.buffer_view.value(),
-            sp.values.byte_offset.0,
-            elem,
-            "values",
-        )?;
+        self.sparse_values =
+            slice(sp.values.buffer_view.value(), sp.values.byte_offset.0, elem, "values")?;
         let mut sparse = Vec::with_capacity(n);
         for k in 0..n {
             let i = read_uint(ibytes, k * icomp.size(), icomp).unwrap_or(u32::MAX) as usize;
@@ -1043,20 +958,14 @@ impl<'a> Elements<'a> {
         if !self.sparse.is_empty() {
             if let Ok(k) = self.sparse.binary_search_by_key(&i, |&(j, _)| j) {
                 let at = self.sparse[k].1;
-                return self
-                    .sparse_values
-                    .get(at..at + elem)
-                    .map(Some)
-                    .ok_or_else(oob);
+                return self.sparse_values.get(at..at + elem).map(Some).ok_or_else(oob);
             }
         }
         match self.base {
             None => Ok(None),
             Some(b) => {
                 let at = i.checked_mul(self.stride).ok_or_else(oob)?;
-                b.get(at..at.checked_add(elem).ok_or_else(oob)?)
-                    .map(Some)
-                    .ok_or_else(oob)
+                b.get(at..at.checked_add(elem).ok_or_else(oob)?).map(Some).ok_or_else(oob)
             }
         }
     }
@@ -1150,10 +1059,7 @@ fn check_index_type(what: &str, ty: Type, comp: ComponentType) -> Result<()> {
             type_name(ty)
         )));
     }
-    if !matches!(
-        comp,
-        ComponentType::U8 | ComponentType::U16 | ComponentType::U32
-    ) {
+    if !matches!(comp, ComponentType::U8 | ComponentType::U16 | ComponentType::U32) {
         return Err(Error::input(format!(
             "{what} has component type {}: indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT",
             comp_name(comp)
@@ -1165,9 +1071,9 @@ fn check_index_type(what: &str, ty: Type, comp: ComponentType) -> Result<()> {
 fn read_uint(b: &[u8], at: usize, comp: ComponentType) -> Option<u32> {
     match comp {
         ComponentType::U8 => b.get(at).map(|&v| v as u32),
-        ComponentType::U16 => b
-            .get(at..at.checked_add(2)?)
-            .map(|x| u16::from_le_bytes([x[0], x[1]]) as u32),
+        ComponentType::U16 => {
+            b.get(at..at.checked_add(2)?).map(|x| u16::from_le_bytes([x[0], x[1]]) as u32)
+        }
         ComponentType::U32 => u32_at(b, at),
         _ => None,
     }
@@ -1188,12 +1094,9 @@ fn view_bytes<'a>(
     })?;
     let b = view.buffer.value();
     let data = buffers.get(b)?;
-    let offset = to_usize(view.byte_offset.map_or(0, |o| o.0), || {
-        format!("buffer view {v}'s byteOffset")
-    })?;
-    let len = to_usize(view.byte_length.0, || {
-        format!("buffer view {v}'s byteLength")
-    })?;
+    let offset =
+        to_usize(view.byte_offset.map_or(0, |o| o.0), || format!("buffer view {v}'s byteOffset"))?;
+    let len = to_usize(view.byte_length.0, || format!("buffer view {v}'s byteLength"))?;
     match offset.checked_add(len) {
         Some(end) if end <= data.len() => Ok((&data[offset..end], view.byte_stride.map(|s| s.0))),
         _ => Err(Error::input(format!(
@@ -1213,10 +1116,7 @@ mod tests {
     type Tri = [[f32; 3]; 3];
 
     fn file(name: &str, bytes: Vec<u8>) -> InputFile {
-        InputFile {
-            name: name.into(),
-            bytes,
-        }
+        InputFile { name: name.into(), bytes }
     }
 
     /// A binary buffer with its buffer views and accessors, written as a test builds them.
@@ -1336,11 +1236,7 @@ mod tests {
     fn assert_err(e: &Error, kind: ErrorKind, words: &[&str]) {
         assert_eq!(e.kind, kind, "wrong kind for: {}", e.message);
         for w in words {
-            assert!(
-                e.message.contains(w),
-                "message {:?} should mention {w:?}",
-                e.message
-            );
+            assert!(e.message.contains(w), "message {:?} should mention {w:?}", e.message);
         }
     }
 
@@ -1348,11 +1244,7 @@ mod tests {
         [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
     }
     fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-        [
-            a[1] * b[2] - a[2] * b[1],
-            a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0],
-        ]
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
     }
     fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
         a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
@@ -1364,8 +1256,7 @@ mod tests {
         [0, 1, 2].map(|c| (t[0][c] + t[1][c] + t[2][c]) / 3.0)
     }
     fn all_outward(tris: &[Tri], center: [f32; 3]) -> bool {
-        tris.iter()
-            .all(|t| dot(normal(t), sub(centroid(t), center)) > 0.0)
+        tris.iter().all(|t| dot(normal(t), sub(centroid(t), center)) > 0.0)
     }
     fn bbox(tris: &[Tri]) -> ([f32; 3], [f32; 3]) {
         let (mut lo, mut hi) = ([f32::MAX; 3], [f32::MIN; 3]);
@@ -1386,14 +1277,8 @@ mod tests {
         let verts: Vec<[f32; 3]> = (0..8)
             .map(|v| [(v & 1) as f32, ((v >> 1) & 1) as f32, ((v >> 2) & 1) as f32])
             .collect();
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
+        let quads =
+            [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
         let mut idx = Vec::new();
         for [a, b, c, d] in quads {
             for mut t in [[a, b, c], [a, c, d]] {
@@ -1442,10 +1327,7 @@ mod tests {
     #[test]
     fn cube_gltf_data_uri() {
         let (doc, bin) = cube_doc();
-        check_cube(&load_ok(vec![file(
-            "cube.gltf",
-            with_uri(&doc, &data_uri(&bin)),
-        )]));
+        check_cube(&load_ok(vec![file("cube.gltf", with_uri(&doc, &data_uri(&bin)))]));
     }
 
     #[test]
@@ -1469,10 +1351,7 @@ mod tests {
     fn detects_format_by_content() {
         let (doc, bin) = cube_doc();
         check_cube(&load_ok(vec![file("upload", glb(&doc, &bin))]));
-        check_cube(&load_ok(vec![file(
-            "blob",
-            with_uri(&doc, &data_uri(&bin)),
-        )]));
+        check_cube(&load_ok(vec![file("blob", with_uri(&doc, &data_uri(&bin)))]));
     }
 
     #[test]
@@ -1522,11 +1401,7 @@ mod tests {
     fn triangle_scene(nodes: Value, roots: Value) -> Vec<Tri> {
         let mut b = Bin::default();
         let pos = b.positions(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
-        let doc = b.doc(
-            json!([{"primitives": [{"attributes": {"POSITION": pos}}]}]),
-            nodes,
-            roots,
-        );
+        let doc = b.doc(json!([{"primitives": [{"attributes": {"POSITION": pos}}]}]), nodes, roots);
         load_ok(vec![file("tri.glb", glb(&doc, &b.bytes))])
     }
 
@@ -1548,20 +1423,12 @@ mod tests {
             "{t:?}"
         );
         let t = one_triangle(json!({"scale": [2.0, 3.0, 4.0]}));
-        assert!(
-            close(t[1], [2.0, 0.0, 0.0]) && close(t[2], [0.0, 3.0, 0.0]),
-            "{t:?}"
-        );
+        assert!(close(t[1], [2.0, 0.0, 0.0]) && close(t[2], [0.0, 3.0, 0.0]), "{t:?}");
         let s = std::f32::consts::FRAC_1_SQRT_2;
         let t = one_triangle(json!({"rotation": [0.0, 0.0, s, s]}));
-        assert!(
-            close(t[1], [0.0, 1.0, 0.0]) && close(t[2], [-1.0, 0.0, 0.0]),
-            "{t:?}"
-        );
+        assert!(close(t[1], [0.0, 1.0, 0.0]) && close(t[2], [-1.0, 0.0, 0.0]), "{t:?}");
         // Column-major: uniform scale 2, then translation (5, 6, 7).
-        let m = [
-            2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 5.0, 6.0, 7.0, 1.0,
-        ];
+        let m = [2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 5.0, 6.0, 7.0, 1.0];
         let t = one_triangle(json!({"matrix": m}));
         assert!(
             close(t[0], [5.0, 6.0, 7.0])
@@ -1573,10 +1440,7 @@ mod tests {
         let t = one_triangle(
             json!({"translation": [1.0, 0.0, 0.0], "rotation": [0.0, 0.0, s, s], "scale": [2.0, 2.0, 2.0]}),
         );
-        assert!(
-            close(t[1], [1.0, 2.0, 0.0]) && close(t[2], [-1.0, 0.0, 0.0]),
-            "{t:?}"
-        );
+        assert!(close(t[1], [1.0, 2.0, 0.0]) && close(t[2], [-1.0, 0.0, 0.0]), "{t:?}");
     }
 
     #[test]
@@ -1631,10 +1495,7 @@ mod tests {
         let t = triangle_scene(nodes, json!([0]));
         assert!(normal(&t[0])[2] > 0.0);
         let t = one_triangle(json!({"scale": [-1.0, 1.0, 1.0]}));
-        assert!(
-            normal(&t)[2] > 0.0,
-            "a mirrored triangle keeps facing +z: {t:?}"
-        );
+        assert!(normal(&t)[2] > 0.0, "a mirrored triangle keeps facing +z: {t:?}");
     }
 
     fn mode_result(points: &[[f32; 3]], mode: u32, indexed: bool) -> Result<Mesh> {
@@ -1654,9 +1515,7 @@ mod tests {
     }
 
     fn mode_test(points: &[[f32; 3]], mode: u32, indexed: bool) -> Vec<Tri> {
-        mode_result(points, mode, indexed)
-            .unwrap_or_else(|e| panic!("{e}"))
-            .triangles
+        mode_result(points, mode, indexed).unwrap_or_else(|e| panic!("{e}")).triangles
     }
 
     #[test]
@@ -1669,13 +1528,8 @@ mod tests {
             [0.0, 2.0, 0.0],
             [1.0, 2.0, 0.0],
         ];
-        let fan = [
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [-1.0, 1.0, 0.0],
-        ];
+        let fan =
+            [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [-1.0, 1.0, 0.0]];
         for indexed in [false, true] {
             let t = mode_test(&strip, 5, indexed);
             assert_eq!(t.len(), 4);
@@ -1684,11 +1538,7 @@ mod tests {
             assert!((area - 2.0).abs() < 1e-6);
             let t = mode_test(&fan, 6, indexed);
             assert_eq!(t.len(), 3);
-            assert!(
-                t.iter()
-                    .all(|t| normal(t)[2] > 0.0 && t.contains(&[0.0; 3])),
-                "{t:?}"
-            );
+            assert!(t.iter().all(|t| normal(t)[2] > 0.0 && t.contains(&[0.0; 3])), "{t:?}");
             let area: f32 = t.iter().map(|t| normal(t)[2] / 2.0).sum();
             assert!((area - 1.5).abs() < 1e-6);
             // Lines (the second primitive, mode 1) were skipped; points and line loops too.
@@ -1802,11 +1652,7 @@ mod tests {
     #[test]
     fn not_gltf_and_empty() {
         let e = load_err(vec![file("model.obj", b"v 0 0 0\nf 1 1 1\n".to_vec())]);
-        assert_err(
-            &e,
-            ErrorKind::Input,
-            &["not a glTF model", "model.obj", ".glb"],
-        );
+        assert_err(&e, ErrorKind::Input, &["not a glTF model", "model.obj", ".glb"]);
         let e = load_err(vec![file("cube.glb", vec![])]);
         assert_err(&e, ErrorKind::Input, &["empty", "cube.glb"]);
         let e = load_err(vec![file("x", vec![])]);
@@ -1814,10 +1660,7 @@ mod tests {
         let e = load_err(vec![]);
         assert_err(&e, ErrorKind::Input, &["no file"]);
         let (doc, bin) = cube_doc();
-        let e = load_err(vec![
-            file("a.glb", glb(&doc, &bin)),
-            file("b.glb", glb(&doc, &bin)),
-        ]);
+        let e = load_err(vec![file("a.glb", glb(&doc, &bin)), file("b.glb", glb(&doc, &bin))]);
         assert_err(&e, ErrorKind::Input, &["a.glb", "b.glb"]);
     }
 
@@ -1829,11 +1672,7 @@ mod tests {
         assert_err(
             &e,
             ErrorKind::Input,
-            &[
-                "truncated",
-                &good.len().to_string(),
-                &(good.len() / 2).to_string(),
-            ],
+            &["truncated", &good.len().to_string(), &(good.len() / 2).to_string()],
         );
         let e = load_err(vec![file("cube.glb", good[..7].to_vec())]);
         assert_err(&e, ErrorKind::Input, &["truncated", "12"]);
@@ -1844,26 +1683,14 @@ mod tests {
         let mut bad = good.clone();
         bad[12..16].copy_from_slice(&0x7fff_fff0u32.to_le_bytes());
         let e = load_err(vec![file("cube.glb", bad)]);
-        assert_err(
-            &e,
-            ErrorKind::Input,
-            &["chunk 0", &0x7fff_fff0u32.to_string()],
-        );
+        assert_err(&e, ErrorKind::Input, &["chunk 0", &0x7fff_fff0u32.to_string()]);
         let mut bad = good.clone();
         bad[8..12].copy_from_slice(&u32::MAX.to_le_bytes());
         let e = load_err(vec![file("cube.glb", bad)]);
-        assert_err(
-            &e,
-            ErrorKind::Input,
-            &[&u32::MAX.to_string(), &good.len().to_string()],
-        );
+        assert_err(&e, ErrorKind::Input, &[&u32::MAX.to_string(), &good.len().to_string()]);
         let mut bad = good.clone();
         bad[4..8].copy_from_slice(&1u32.to_le_bytes());
-        assert_err(
-            &load_err(vec![file("cube.glb", bad)]),
-            ErrorKind::Unsupported,
-            &["version 1"],
-        );
+        assert_err(&load_err(vec![file("cube.glb", bad)]), ErrorKind::Unsupported, &["version 1"]);
     }
 
     #[test]
@@ -1875,10 +1702,7 @@ mod tests {
         assert_err(&e, ErrorKind::Input, &["malformed", "cube.gltf"]);
         let e = load_err(vec![file("cube.gltf", b"{\"meshes\": 3}".to_vec())]);
         assert_err(&e, ErrorKind::Input, &["not valid glTF 2.0"]);
-        let e = load_err(vec![file(
-            "old.gltf",
-            b"{\"asset\": {\"version\": \"1.0\"}}".to_vec(),
-        )]);
+        let e = load_err(vec![file("old.gltf", b"{\"asset\": {\"version\": \"1.0\"}}".to_vec())]);
         assert_err(&e, ErrorKind::Unsupported, &["1.0"]);
     }
 
@@ -1891,35 +1715,19 @@ mod tests {
     #[test]
     fn accessor_errors() {
         let e = cube_err(|d| d["accessors"][0]["type"] = json!("VEC2"));
-        assert_err(
-            &e,
-            ErrorKind::Input,
-            &["POSITION", "accessor 0", "VEC2", "mesh 0 ('Cube')"],
-        );
+        assert_err(&e, ErrorKind::Input, &["POSITION", "accessor 0", "VEC2", "mesh 0 ('Cube')"]);
         let e = cube_err(|d| d["accessors"][0]["componentType"] = json!(5125));
-        assert_err(
-            &e,
-            ErrorKind::Input,
-            &["POSITION", "accessor 0", "UNSIGNED_INT"],
-        );
+        assert_err(&e, ErrorKind::Input, &["POSITION", "accessor 0", "UNSIGNED_INT"]);
         let e = cube_err(|d| d["accessors"][0]["componentType"] = json!(1234));
         assert_err(&e, ErrorKind::Input, &["accessor 0", "componentType"]);
         let e = cube_err(|d| d["accessors"][1]["componentType"] = json!(5126));
         assert_err(&e, ErrorKind::Input, &["indices", "accessor 1", "FLOAT"]);
         let e = cube_err(|d| d["bufferViews"][0]["byteLength"] = json!(100_000));
-        assert_err(
-            &e,
-            ErrorKind::Input,
-            &["buffer view 0", "runs past", "100000"],
-        );
+        assert_err(&e, ErrorKind::Input, &["buffer view 0", "runs past", "100000"]);
         let e = cube_err(|d| d["bufferViews"][0]["byteOffset"] = json!(u64::MAX));
         assert_err(&e, ErrorKind::Input, &["buffer view 0"]);
         let e = cube_err(|d| d["accessors"][0]["count"] = json!(9));
-        assert_err(
-            &e,
-            ErrorKind::Input,
-            &["accessor 0", "runs past", "buffer view 0"],
-        );
+        assert_err(&e, ErrorKind::Input, &["accessor 0", "runs past", "buffer view 0"]);
         let e = cube_err(|d| d["accessors"][0]["byteOffset"] = json!(u64::MAX / 2));
         assert_err(&e, ErrorKind::Input, &["accessor 0"]);
         let e = cube_err(|d| d["bufferViews"][0]["byteStride"] = json!(4));
@@ -1956,11 +1764,7 @@ mod tests {
             json!([0]),
         );
         let e = load_err(vec![file("n.glb", glb(&doc, &b.bytes))]);
-        assert_err(
-            &e,
-            ErrorKind::Input,
-            &["POSITION accessor 0", "non-finite", "NaN"],
-        );
+        assert_err(&e, ErrorKind::Input, &["POSITION accessor 0", "non-finite", "NaN"]);
         let mut b = Bin::default();
         let pos = b.positions(&[[0.0; 3], [f32::INFINITY, 0.0, 0.0], [0.0, 1.0, 0.0]]);
         let doc = b.doc(
@@ -2006,18 +1810,10 @@ mod tests {
     #[test]
     fn uri_errors() {
         let (doc, bin) = cube_doc();
-        let gltf = |uri: &str| {
-            vec![
-                file("cube.gltf", with_uri(&doc, uri)),
-                file("cube.bin", bin.clone()),
-            ]
-        };
+        let gltf =
+            |uri: &str| vec![file("cube.gltf", with_uri(&doc, uri)), file("cube.bin", bin.clone())];
         let e = load_err(vec![file("cube.gltf", with_uri(&doc, "cube.bin"))]);
-        assert_err(
-            &e,
-            ErrorKind::Input,
-            &["cube.bin", "buffer 0", "never fetched"],
-        );
+        assert_err(&e, ErrorKind::Input, &["cube.bin", "buffer 0", "never fetched"]);
         for uri in [
             "http://example.com/cube.bin",
             "https://example.com/cube.bin",
@@ -2028,22 +1824,11 @@ mod tests {
             let e = load_err(gltf(uri));
             assert_err(&e, ErrorKind::Input, &[uri, "never fetched"]);
         }
-        for uri in [
-            "../cube.bin",
-            "sub/../../cube.bin",
-            "%2E%2E/cube.bin",
-            "/tmp/cube.bin",
-        ] {
+        for uri in ["../cube.bin", "sub/../../cube.bin", "%2E%2E/cube.bin", "/tmp/cube.bin"] {
             let e = load_err(gltf(uri));
-            assert_err(
-                &e,
-                ErrorKind::Input,
-                &[uri, "outside the model's folder", "never fetched"],
-            );
+            assert_err(&e, ErrorKind::Input, &[uri, "outside the model's folder", "never fetched"]);
         }
-        let e = load_err(gltf(
-            "data:application/octet-stream;base64,@@@not base64@@@",
-        ));
+        let e = load_err(gltf("data:application/octet-stream;base64,@@@not base64@@@"));
         assert_err(&e, ErrorKind::Input, &["base64", "buffer 0"]);
         // A GLB whose buffer names a file that was not given.
         let mut d = doc.clone();
@@ -2071,10 +1856,7 @@ mod tests {
         // Draco used but not required, with positions only in the compressed stream.
         let e = cube_err(|d| {
             d["extensionsUsed"] = json!(["KHR_draco_mesh_compression"]);
-            d["accessors"][0]
-                .as_object_mut()
-                .unwrap()
-                .remove("bufferView");
+            d["accessors"][0].as_object_mut().unwrap().remove("bufferView");
             d["meshes"][0]["primitives"][0]["extensions"] = json!({"KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": 0}}});
         });
         assert_err(&e, ErrorKind::Unsupported, &["Draco"]);
@@ -2089,20 +1871,10 @@ mod tests {
         let (doc, bin) = cube_doc();
         let bytes = glb(&doc, &bin);
         let n = bytes.len();
-        let limits = Limits {
-            max_input_bytes: 100,
-            ..Limits::default()
-        };
+        let limits = Limits { max_input_bytes: 100, ..Limits::default() };
         let e = load_err_with(vec![file("cube.glb", bytes.clone())], &limits);
-        assert_err(
-            &e,
-            ErrorKind::Limit,
-            &["limits.maxInputBytes", &n.to_string(), "100"],
-        );
-        let limits = Limits {
-            max_triangles: 11,
-            ..Limits::default()
-        };
+        assert_err(&e, ErrorKind::Limit, &["limits.maxInputBytes", &n.to_string(), "100"]);
+        let limits = Limits { max_triangles: 11, ..Limits::default() };
         let e = load_err_with(vec![file("cube.glb", bytes.clone())], &limits);
         assert_err(&e, ErrorKind::Limit, &["limits.maxTriangles", "12", "11"]);
         // Counted before anything is read: a huge zero-filled accessor is refused by the limit.
@@ -2114,10 +1886,7 @@ mod tests {
         d["meshes"][0]["primitives"] = json!([{"attributes": {"POSITION": 2}}]);
         let e = load_err(vec![file("cube.glb", glb(&d, &bin))]);
         assert_err(&e, ErrorKind::Limit, &["limits.maxTriangles", "1000000000"]);
-        let limits = Limits {
-            max_triangles: 12,
-            ..Limits::default()
-        };
+        let limits = Limits { max_triangles: 12, ..Limits::default() };
         assert!(load(&[file("cube.glb", bytes)], &limits).is_ok());
     }
 
@@ -2125,10 +1894,7 @@ mod tests {
     fn no_mesh() {
         let e = cube_err(|d| d["nodes"] = json!([{"name": "empty"}]));
         assert_err(&e, ErrorKind::Input, &["no triangles"]);
-        let e = load_err(vec![file(
-            "e.gltf",
-            b"{\"asset\": {\"version\": \"2.0\"}}".to_vec(),
-        )]);
+        let e = load_err(vec![file("e.gltf", b"{\"asset\": {\"version\": \"2.0\"}}".to_vec())]);
         assert_err(&e, ErrorKind::Input, &["no triangles"]);
         let e = cube_err(|d| d["meshes"][0]["primitives"][0]["mode"] = json!(0));
         assert_err(&e, ErrorKind::Input, &["no triangles"]);

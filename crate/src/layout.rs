@@ -1,7 +1,9 @@
 //! The planar layout (DESIGN §3.6): one face per base face with its refined corners, patch
 //! polygons, cut lines, mountain and valley folds, and the frame that places it on the sheet.
 
-use crate::card::{lift, patch_ids, HOLE, plane, row_edge, Depths, EdgeKind, FoldKind, GridDims, Orientation};
+use crate::card::{
+    lift, patch_ids, plane, row_edge, Depths, EdgeKind, FoldKind, GridDims, Orientation, HOLE,
+};
 use crate::refine;
 use serde::Serialize;
 
@@ -57,7 +59,10 @@ impl SheetFrame {
     /// The layout point (cells) at sheet position `p` (mm).
     #[inline]
     pub fn to_cells(&self, p: [f64; 2]) -> [f64; 2] {
-        [(p[0] - self.origin_mm[0]) / self.mm_per_cell, (p[1] - self.origin_mm[1]) / self.mm_per_cell]
+        [
+            (p[0] - self.origin_mm[0]) / self.mm_per_cell,
+            (p[1] - self.origin_mm[1]) / self.mm_per_cell,
+        ]
     }
 }
 
@@ -89,10 +94,7 @@ impl Layout {
     }
     /// The layout rectangle, in cells: x ∈ [0, nx], s ∈ [m_min, m_end].
     pub fn bounds(&self) -> ([f64; 2], [f64; 2]) {
-        (
-            [0.0, self.dims.m_min() as f64],
-            [self.dims.nx as f64, self.dims.m_end() as f64],
-        )
+        ([0.0, self.dims.m_min() as f64], [self.dims.nx as f64, self.dims.m_end() as f64])
     }
 }
 
@@ -136,7 +138,11 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
         for m in s.rows() {
             let q = s.get(i, m);
             let corners = [v.get(i, m), v.get(i + 1, m), v.get(i + 1, m + 1), v.get(i, m + 1)];
-            let corners3d = if q == HOLE { [[f64::NAN; 3]; 4] } else { corners.map(|c| lift(m, q, c[0], c[1])) };
+            let corners3d = if q == HOLE {
+                [[f64::NAN; 3]; 4]
+            } else {
+                corners.map(|c| lift(m, q, c[0], c[1]))
+            };
             faces.push(Face { col: i as u32, row: m, q, patch: 0, corners, corners3d });
         }
     }
@@ -207,7 +213,8 @@ pub fn sheet_frame(d: GridDims, sheet_mm: [f64; 2], margin_mm: f64) -> SheetFram
 
 /// The scale that fits a layout of these dimensions into the sheet inside the margin.
 pub fn mm_per_cell(d: GridDims, sheet_mm: [f64; 2], margin_mm: f64) -> f64 {
-    ((sheet_mm[0] - 2.0 * margin_mm) / d.nx as f64).min((sheet_mm[1] - 2.0 * margin_mm) / d.rows() as f64)
+    ((sheet_mm[0] - 2.0 * margin_mm) / d.nx as f64)
+        .min((sheet_mm[1] - 2.0 * margin_mm) / d.rows() as f64)
 }
 
 /// Boundary loops of a patch, outer first, as refined positions with straight runs merged.
@@ -381,6 +388,11 @@ mod tests {
         // The card fits the sheet inside the margin.
         let (lo, hi) = l.bounds();
         let (a, b) = (l.sheet.to_mm(lo), l.sheet.to_mm(hi));
-        assert!(a[0] >= 10.0 - 1e-9 && a[1] >= 10.0 - 1e-9 && b[0] <= 200.0 + 1e-9 && b[1] <= 287.0 + 1e-9);
+        assert!(
+            a[0] >= 10.0 - 1e-9
+                && a[1] >= 10.0 - 1e-9
+                && b[0] <= 200.0 + 1e-9
+                && b[1] <= 287.0 + 1e-9
+        );
     }
 }

@@ -7,31 +7,31 @@
 //! The algorithm is plain Rust. The wasm boundary ([`wasm`]) and the wgpu renderer
 //! ([`render`]) are thin outer layers compiled for the browser only.
 
+pub mod card;
 pub mod error;
 pub mod options;
-pub mod card;
 
+pub mod edit;
+pub mod export;
+pub mod fold;
 pub mod import;
-pub mod voxelize;
-pub mod visible;
+pub mod layout;
 pub mod realize;
 pub mod refine;
-pub mod layout;
 pub mod verify;
-pub mod fold;
-pub mod export;
-pub mod edit;
+pub mod visible;
+pub mod voxelize;
 
-pub mod sample;
 pub mod fidelity;
 pub mod pipeline;
+pub mod sample;
 
 #[cfg(target_arch = "wasm32")]
-pub mod wasm;
+pub mod bench_wasm;
 #[cfg(target_arch = "wasm32")]
 pub mod render;
 #[cfg(target_arch = "wasm32")]
-pub mod bench_wasm;
+pub mod wasm;
 
 pub use error::{Error, ErrorKind};
 pub use options::Options;

@@ -153,20 +153,29 @@ impl Options {
         if self.smoothing > 1000 {
             return Err(Error::options("smoothing passes must be at most 1000"));
         }
-        for (name, v) in [("sheet width", self.sheet_width_mm), ("sheet height", self.sheet_height_mm)] {
+        for (name, v) in
+            [("sheet width", self.sheet_width_mm), ("sheet height", self.sheet_height_mm)]
+        {
             if !(v.is_finite() && (20.0..=5000.0).contains(&v)) {
-                return Err(Error::options(format!("{name} {v} mm is out of range: use 20 to 5000 mm")));
+                return Err(Error::options(format!(
+                    "{name} {v} mm is out of range: use 20 to 5000 mm"
+                )));
             }
         }
         let m = self.margin_mm;
-        if !(m.is_finite() && m >= 0.0 && 2.0 * m < self.sheet_width_mm.min(self.sheet_height_mm) - 10.0) {
+        if !(m.is_finite()
+            && m >= 0.0
+            && 2.0 * m < self.sheet_width_mm.min(self.sheet_height_mm) - 10.0)
+        {
             return Err(Error::options(format!(
                 "margin {m} mm leaves no room on the sheet: use 0 mm or more, under half the sheet's shorter side"
             )));
         }
         let f = self.min_feature_mm;
         if !(f.is_finite() && (0.0..=50.0).contains(&f)) {
-            return Err(Error::options(format!("minimum feature width {f} mm is out of range: use 0 to 50 mm")));
+            return Err(Error::options(format!(
+                "minimum feature width {f} mm is out of range: use 0 to 50 mm"
+            )));
         }
         Ok(())
     }

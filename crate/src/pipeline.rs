@@ -2,13 +2,13 @@
 
 use crate::card::Depths;
 use crate::error::{Error, Result};
-use crate::import::{self, Mesh};
-use crate::layout::Vertices;
-use crate::{edit, fidelity, layout, realize, refine, verify, visible, voxelize};
 use crate::fidelity::Fidelity;
+use crate::import::{self, Mesh};
 use crate::layout::Layout;
+use crate::layout::Vertices;
 use crate::options::Options;
 use crate::verify::Report;
+use crate::{edit, fidelity, layout, realize, refine, verify, visible, voxelize};
 use serde::Serialize;
 
 /// One input file: its name (used to match external buffers of a `.gltf`) and its bytes.
@@ -109,9 +109,11 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
     let mpc = layout::mm_per_cell(s.dims, sheet, options.margin_mm);
     let min_cells = (options.min_feature_mm / mpc).ceil().max(0.0) as usize;
-    let (mut s, slivers_merged) = refine::merge_slivers(&s0, s, min_cells, weight, &mut memo, |t| {
-        verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
-    });
+    let (mut s, slivers_merged) =
+        refine::merge_slivers(&s0, s, min_cells, weight, &mut memo, |t| {
+            verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm))
+                .ok
+        });
     clock.lap("refine");
     let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
     let edits = &options.edits;
@@ -208,7 +210,9 @@ pub(crate) fn now_ms() -> f64 {
     let perf = js_sys::Reflect::get(&js_sys::global(), &"performance".into()).ok();
     let now = perf.as_ref().and_then(|p| js_sys::Reflect::get(p, &"now".into()).ok());
     match (perf, now.and_then(|f| f.dyn_into::<js_sys::Function>().ok())) {
-        (Some(p), Some(f)) => f.call0(&p).ok().and_then(|v| v.as_f64()).unwrap_or_else(js_sys::Date::now),
+        (Some(p), Some(f)) => {
+            f.call0(&p).ok().and_then(|v| v.as_f64()).unwrap_or_else(js_sys::Date::now)
+        }
         _ => js_sys::Date::now(),
     }
 }

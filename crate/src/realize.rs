@@ -11,7 +11,9 @@
 //!   cost is the mean error per face of the path (a measured choice, DESIGN §3.4). Levels only
 //!   drop going forward, which is exactly the overhang rule of Fig. 8 (c, d).
 
-use crate::card::{back_level, front_level, orientation, q_min, row_edge, Depths, EdgeKind, Orientation, UNSET};
+use crate::card::{
+    back_level, front_level, orientation, q_min, row_edge, Depths, EdgeKind, Orientation, UNSET,
+};
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, VecDeque};
 
@@ -97,7 +99,8 @@ impl PathMemo {
         for i in 0..a.cols() {
             let (x, y) = (a.column(i), b.column(i));
             for t in 0..rows {
-                changed[i * (rows + 1) + t + 1] = changed[i * (rows + 1) + t] + (x[t] != y[t]) as u32;
+                changed[i * (rows + 1) + t + 1] =
+                    changed[i * (rows + 1) + t] + (x[t] != y[t]) as u32;
             }
         }
         let m0 = a.dims.m_min();
@@ -125,12 +128,22 @@ pub fn realize_best(s0: &Depths, weights: &[f64]) -> (Depths, GrowStats, f64) {
 }
 
 /// [`realize_best`], pricing paths through `memo` (every weight shares the prices).
-pub fn realize_best_memo(s0: &Depths, weights: &[f64], memo: &mut PathMemo) -> (Depths, GrowStats, f64) {
+pub fn realize_best_memo(
+    s0: &Depths,
+    weights: &[f64],
+    memo: &mut PathMemo,
+) -> (Depths, GrowStats, f64) {
     let mut best: Option<(u64, Depths, GrowStats, f64)> = None;
     for &w in weights {
         let (s, stats) = realize_memo(s0, w, memo);
         let e = (0..s.cols())
-            .map(|i| s.column(i).iter().zip(s0.column(i)).map(|(a, b)| (a - b).unsigned_abs() as u64).sum::<u64>())
+            .map(|i| {
+                s.column(i)
+                    .iter()
+                    .zip(s0.column(i))
+                    .map(|(a, b)| (a - b).unsigned_abs() as u64)
+                    .sum::<u64>()
+            })
             .sum::<u64>();
         if best.as_ref().is_none_or(|b| e < b.0) {
             best = Some((e, s, stats, w));
@@ -314,7 +327,15 @@ impl Grower<'_> {
         if sum != NONE {
             let cost = (self.path_weight * sum as f64 / (b - a + 1) as f64).to_bits();
             let ver = self.run_ver[k];
-            self.heap.push(Reverse(Entry { cost, kind: PATH, i: i as u32, m: a, ver, q: b, lazy: lazy as u8 }));
+            self.heap.push(Reverse(Entry {
+                cost,
+                kind: PATH,
+                i: i as u32,
+                m: a,
+                ver,
+                q: b,
+                lazy: lazy as u8,
+            }));
         }
     }
 
@@ -662,7 +683,16 @@ impl PathCost {
     /// The indices of the source levels that run count `c` (orientation `o`) writes from in
     /// a row whose depths are lo..=hi, with `after` faces still to come; None if none.
     #[allow(clippy::too_many_arguments)]
-    fn span(&self, c: usize, o: usize, ob: usize, lb: i32, after: i32, lo: i32, hi: i32) -> Option<(usize, usize)> {
+    fn span(
+        &self,
+        c: usize,
+        o: usize,
+        ob: usize,
+        lb: i32,
+        after: i32,
+        lo: i32,
+        hi: i32,
+    ) -> Option<(usize, usize)> {
         // A fourth run of the wrong orientation needs a fifth to close (as in PathDp).
         if c == MAX_RUNS - 1 && o != ob {
             return None;
@@ -684,10 +714,18 @@ impl PathCost {
         let last = c == MAX_RUNS - 1 || (c == MAX_RUNS - 2 && o == ob);
         let (mut l0, mut l1) = if o == 0 {
             let (l0, l1) = ((lo + 1) / 2, (hi / 2).min(lb + after));
-            if last { (l0.max(lb), l1.min(lb)) } else { (l0, l1) }
+            if last {
+                (l0.max(lb), l1.min(lb))
+            } else {
+                (l0, l1)
+            }
         } else {
             let (l0, l1) = ((lo + 2) / 2, ((hi + 1) / 2).min(lb + 1 + after));
-            if last { (l0.max(lb + 1 + after), l1.min(lb + 1 + after)) } else { (l0, l1) }
+            if last {
+                (l0.max(lb + 1 + after), l1.min(lb + 1 + after))
+            } else {
+                (l0, l1)
+            }
         };
         l0 = l0.max(lb + j0 as i32).max(lb + o as i32);
         l1 = l1.min(lb + j1 as i32 - 1);
@@ -767,7 +805,13 @@ mod tests {
 
     /// S0 of a box standing on the ground against the backdrop: columns 2..5, 3 cells deep,
     /// 4 cells high.
-    fn box_s0(dims: GridDims, cols: std::ops::Range<usize>, depth: i32, height: i32, gap: i32) -> Depths {
+    fn box_s0(
+        dims: GridDims,
+        cols: std::ops::Range<usize>,
+        depth: i32,
+        height: i32,
+        gap: i32,
+    ) -> Depths {
         let mut s0 = Depths::new(dims, 0);
         for i in 0..dims.nx {
             for m in s0.rows() {

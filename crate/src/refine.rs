@@ -180,7 +180,9 @@ fn widest_neighbour(s: &Depths, faces: &[(usize, i32)]) -> Option<impl Fn(usize,
         vote(i, m - 1);
         vote(i, m + 1);
     }
-    let (&(o, c), _) = votes.iter().max_by_key(|(&k, &v)| (v, std::cmp::Reverse(k.1), k.0 == Orientation::Horizontal))?;
+    let (&(o, c), _) = votes
+        .iter()
+        .max_by_key(|(&k, &v)| (v, std::cmp::Reverse(k.1), k.0 == Orientation::Horizontal))?;
     Some(move |_i: usize, m: i32| -> i32 {
         let q = match o {
             Orientation::Horizontal => 2 * c,
@@ -236,7 +238,15 @@ mod tests {
         let s0 = crate::visible::visible(&vox);
         let (s, _) = crate::realize::realize(&s0);
         assert!(!slivers(&s, 3).is_empty(), "the pillar is a sliver at 3 cells");
-        let ok = |t: &Depths| crate::verify::verify(&crate::layout::build(t, &Vertices::lattice(t.dims), [210.0, 297.0], 10.0)).ok;
+        let ok = |t: &Depths| {
+            crate::verify::verify(&crate::layout::build(
+                t,
+                &Vertices::lattice(t.dims),
+                [210.0, 297.0],
+                10.0,
+            ))
+            .ok
+        };
         let memo = &mut crate::realize::PathMemo::default();
         let (t, merged) = merge_slivers(&s0, s.clone(), 3, 1.0, memo, ok);
         assert!(merged > 0);

@@ -88,7 +88,10 @@ impl Api {
 /// an adapter (Chromium on Linux may expose `navigator.gpu` without one).
 async fn new_instance(api: Api) -> Result<wgpu::Instance, String> {
     if api == Api::WebGpu && !wgpu::util::is_browser_webgpu_supported().await {
-        return Err("WebGPU is not available: navigator.gpu is missing or requestAdapter() gave no adapter".into());
+        return Err(
+            "WebGPU is not available: navigator.gpu is missing or requestAdapter() gave no adapter"
+                .into(),
+        );
     }
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = api.backends();
@@ -108,7 +111,11 @@ struct Gpu {
 }
 
 impl Gpu {
-    async fn open(instance: wgpu::Instance, api: Api, surface: Option<&wgpu::Surface<'_>>) -> Result<Gpu, String> {
+    async fn open(
+        instance: wgpu::Instance,
+        api: Api,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Gpu, String> {
         let adapter = instance
             .request_adapter(&wgpu::RequestAdapterOptions {
                 power_preference: wgpu::PowerPreference::HighPerformance,
@@ -151,7 +158,9 @@ impl Gpu {
             if reason == wgpu::DeviceLostReason::Destroyed {
                 return;
             }
-            web_sys::console::warn_1(&format!("popup renderer: device lost ({reason:?}): {msg}").into());
+            web_sys::console::warn_1(
+                &format!("popup renderer: device lost ({reason:?}): {msg}").into(),
+            );
         });
         Ok(Gpu { _instance: instance, adapter, device, queue, api, errors })
     }
@@ -339,7 +348,13 @@ impl Camera {
     }
 
     /// Pixel coordinates of a card point given at 90°, posed at `angle_deg`.
-    pub fn project_card(&self, p: [f32; 3], angle_deg: f32, width: u32, height: u32) -> Option<[f32; 2]> {
+    pub fn project_card(
+        &self,
+        p: [f32; 3],
+        angle_deg: f32,
+        width: u32,
+        height: u32,
+    ) -> Option<[f32; 2]> {
         self.project_world(card_to_world(pose_f32(p, angle_deg)), width, height)
     }
 
@@ -658,7 +673,11 @@ impl Pipelines {
                     module: &module,
                     entry_point: Some(fs),
                     compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState { format, blend, write_mask: wgpu::ColorWrites::ALL })],
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
                 }),
                 multiview_mask: None,
                 cache: None,
@@ -668,7 +687,11 @@ impl Pipelines {
             "popup faces",
             "vs_face",
             "fs_face",
-            wgpu::VertexBufferLayout { array_stride: 20, step_mode: wgpu::VertexStepMode::Vertex, attributes: &face_attrs },
+            wgpu::VertexBufferLayout {
+                array_stride: 20,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &face_attrs,
+            },
             depth(true, wgpu::CompareFunction::Less),
             None,
         );
@@ -676,7 +699,11 @@ impl Pipelines {
             "popup lines",
             "vs_line",
             "fs_line",
-            wgpu::VertexBufferLayout { array_stride: 28, step_mode: wgpu::VertexStepMode::Instance, attributes: &line_attrs },
+            wgpu::VertexBufferLayout {
+                array_stride: 28,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &line_attrs,
+            },
             depth(true, wgpu::CompareFunction::LessEqual),
             None,
         );
@@ -697,7 +724,11 @@ impl Pipelines {
             "popup ghost",
             "vs_ghost",
             "fs_ghost",
-            wgpu::VertexBufferLayout { array_stride: 24, step_mode: wgpu::VertexStepMode::Vertex, attributes: &ghost_attrs },
+            wgpu::VertexBufferLayout {
+                array_stride: 24,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &ghost_attrs,
+            },
             depth(false, wgpu::CompareFunction::Less),
             Some(ghost_blend),
         );
@@ -772,7 +803,11 @@ pub fn validate_mesh(m: &FoldedMesh) -> Result<(), String> {
         return Err(format!("indices: {bad} out of range for {n} vertices"));
     }
     if m.lines.len() != 6 * m.line_kind.len() {
-        return Err(format!("lines: {} floats for {} line kinds (expected 6 per segment)", m.lines.len(), m.line_kind.len()));
+        return Err(format!(
+            "lines: {} floats for {} line kinds (expected 6 per segment)",
+            m.lines.len(),
+            m.line_kind.len()
+        ));
     }
     Ok(())
 }
@@ -860,7 +895,8 @@ impl Scene {
         self.check_size(verts.len() * 4)?;
         self.check_size(mesh.indices.len() * 4)?;
         self.check_size(segs.len() * 4)?;
-        let index_count = u32::try_from(mesh.indices.len()).map_err(|_| "too many indices".to_string())?;
+        let index_count =
+            u32::try_from(mesh.indices.len()).map_err(|_| "too many indices".to_string())?;
         self.mesh_buffers = if index_count == 0 && segs.is_empty() {
             None
         } else {
@@ -980,11 +1016,17 @@ impl Scene {
                 view: target,
                 depth_slice: None,
                 resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(self.clear_color()), store: wgpu::StoreOp::Store },
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(self.clear_color()),
+                    store: wgpu::StoreOp::Store,
+                },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &self.depth,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
                 stencil_ops: None,
             }),
             timestamp_writes: None,
@@ -1024,7 +1066,10 @@ impl Scene {
         let m = &self.mesh;
         let vertex = |i: u32| {
             let i = i as usize * 3;
-            card_to_world(pose_f32([m.positions[i], m.positions[i + 1], m.positions[i + 2]], self.angle))
+            card_to_world(pose_f32(
+                [m.positions[i], m.positions[i + 1], m.positions[i + 2]],
+                self.angle,
+            ))
         };
         let mut best = (f32::INFINITY, -1i32);
         for t in m.indices.chunks_exact(3) {
@@ -1140,17 +1185,19 @@ async fn attempt(api: Api, canvas: &HtmlCanvasElement) -> Result<Attempt, Attemp
         .map_err(|e| touched(format!("{}: cannot use the canvas: {e}", api.name())))?;
     let gpu = Gpu::open(instance, api, Some(&surface)).await.map_err(touched)?;
     let caps = surface.get_capabilities(&gpu.adapter);
-    let format = pick_format(&caps).ok_or_else(|| touched(format!("{}: the canvas offers no format", api.name())))?;
+    let format = pick_format(&caps)
+        .ok_or_else(|| touched(format!("{}: the canvas offers no format", api.name())))?;
     let alpha_mode = if caps.alpha_modes.contains(&wgpu::CompositeAlphaMode::Opaque) {
         wgpu::CompositeAlphaMode::Opaque
     } else {
         caps.alpha_modes.first().copied().unwrap_or(wgpu::CompositeAlphaMode::Auto)
     };
-    let present_mode = if caps.present_modes.contains(&wgpu::PresentMode::Fifo) || caps.present_modes.is_empty() {
-        wgpu::PresentMode::Fifo
-    } else {
-        caps.present_modes[0]
-    };
+    let present_mode =
+        if caps.present_modes.contains(&wgpu::PresentMode::Fifo) || caps.present_modes.is_empty() {
+            wgpu::PresentMode::Fifo
+        } else {
+            caps.present_modes[0]
+        };
     let max = gpu.device.limits().max_texture_dimension_2d.max(1);
     let config = wgpu::SurfaceConfiguration {
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -1164,7 +1211,8 @@ async fn attempt(api: Api, canvas: &HtmlCanvasElement) -> Result<Attempt, Attemp
         view_formats: vec![],
     };
     surface.configure(&gpu.device, &config);
-    gpu.take_errors().map_err(|e| touched(format!("{}: configuring the canvas failed: {e}", api.name())))?;
+    gpu.take_errors()
+        .map_err(|e| touched(format!("{}: configuring the canvas failed: {e}", api.name())))?;
     Ok(Attempt { gpu, surface, config })
 }
 
@@ -1172,7 +1220,8 @@ async fn attempt(api: Api, canvas: &HtmlCanvasElement) -> Result<Attempt, Attemp
 // JS input
 
 fn field(obj: &JsValue, name: &str) -> Result<Option<JsValue>, String> {
-    let v = js_sys::Reflect::get(obj, &JsValue::from_str(name)).map_err(|e| format!("{name}: {e:?}"))?;
+    let v = js_sys::Reflect::get(obj, &JsValue::from_str(name))
+        .map_err(|e| format!("{name}: {e:?}"))?;
     Ok((!v.is_undefined() && !v.is_null()).then_some(v))
 }
 
@@ -1246,13 +1295,20 @@ impl Renderer {
     /// replaced in the DOM by a fresh one (same id, class, style, width, height); `canvas()`
     /// gives the one in use.
     #[wasm_bindgen(js_name = create)]
-    pub async fn create(canvas: HtmlCanvasElement, prefer: Option<String>) -> Result<Renderer, JsError> {
+    pub async fn create(
+        canvas: HtmlCanvasElement,
+        prefer: Option<String>,
+    ) -> Result<Renderer, JsError> {
         let order: &[Api] = match prefer.as_deref().map(str::trim) {
             None | Some("") | Some("auto") => &[Api::WebGpu, Api::WebGl2],
             Some(s) => match Api::parse(s) {
                 Some(Api::WebGpu) => &[Api::WebGpu],
                 Some(Api::WebGl2) => &[Api::WebGl2],
-                None => return Err(js_err(format!("unknown backend {s:?}: use \"webgpu\", \"webgl2\" or nothing"))),
+                None => {
+                    return Err(js_err(format!(
+                        "unknown backend {s:?}: use \"webgpu\", \"webgl2\" or nothing"
+                    )))
+                }
             },
         };
         let mut canvas = canvas;
@@ -1275,7 +1331,12 @@ impl Renderer {
                             dirty = true;
                             break;
                         }
-                        return Ok(Renderer { scene, surface: a.surface, config: a.config, canvas });
+                        return Ok(Renderer {
+                            scene,
+                            surface: a.surface,
+                            config: a.config,
+                            canvas,
+                        });
                     }
                     Err(e) => {
                         errors.push(e.msg);
@@ -1377,12 +1438,16 @@ impl Renderer {
     /// Draws one frame. Returns the GPU errors raised since the last frame, if any.
     pub fn render(&mut self) -> Result<(), JsError> {
         let frame = match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return Ok(()),
+            wgpu::CurrentSurfaceTexture::Success(t)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                return Ok(())
+            }
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
                 self.surface.configure(&self.scene.gpu.device, &self.config);
                 match self.surface.get_current_texture() {
-                    wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+                    wgpu::CurrentSurfaceTexture::Success(t)
+                    | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
                     _ => return self.scene.gpu.take_errors().map_err(js_err),
                 }
             }
@@ -1396,7 +1461,11 @@ impl Renderer {
             self.scene.resize(tex.width().max(1), tex.height().max(1));
         }
         let view = tex.create_view(&wgpu::TextureViewDescriptor::default());
-        let mut encoder = self.scene.gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("popup") });
+        let mut encoder = self
+            .scene
+            .gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("popup") });
         self.scene.encode(&mut encoder, &view);
         self.scene.gpu.queue.submit([encoder.finish()]);
         self.scene.gpu.queue.present(frame);
@@ -1457,10 +1526,15 @@ impl Offscreen {
                     wgpu::SurfaceTarget::Canvas(c)
                 }
                 None => wgpu::SurfaceTarget::OffscreenCanvas(
-                    web_sys::OffscreenCanvas::new(width.max(1), height.max(1)).map_err(|e| format!("OffscreenCanvas: {e:?}"))?,
+                    web_sys::OffscreenCanvas::new(width.max(1), height.max(1))
+                        .map_err(|e| format!("OffscreenCanvas: {e:?}"))?,
                 ),
             };
-            Some(instance.create_surface(target).map_err(|e| format!("WebGL2: cannot create a context: {e}"))?)
+            Some(
+                instance
+                    .create_surface(target)
+                    .map_err(|e| format!("WebGL2: cannot create a context: {e}"))?,
+            )
         } else {
             None
         };
@@ -1554,7 +1628,9 @@ impl Offscreen {
             mapped_at_creation: false,
         });
         let view = self.target.create_view(&wgpu::TextureViewDescriptor::default());
-        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("popup offscreen") });
+        let mut encoder = gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("popup offscreen"),
+        });
         self.scene.encode(&mut encoder, &view);
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
@@ -1565,7 +1641,11 @@ impl Offscreen {
             },
             wgpu::TexelCopyBufferInfo {
                 buffer: &readback,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(bpr), rows_per_image: Some(h) },
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(bpr),
+                    rows_per_image: Some(h),
+                },
             },
             wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
         );
@@ -1592,7 +1672,10 @@ impl Offscreen {
         }
         let mut pixels = Vec::with_capacity((unpadded * h) as usize);
         {
-            let data = readback.slice(..).get_mapped_range().map_err(|e| format!("reading the readback buffer: {e}"))?;
+            let data = readback
+                .slice(..)
+                .get_mapped_range()
+                .map_err(|e| format!("reading the readback buffer: {e}"))?;
             for row in data.chunks_exact(bpr as usize).take(h as usize) {
                 pixels.extend_from_slice(&row[..unpadded as usize]);
             }

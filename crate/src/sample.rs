@@ -6,16 +6,35 @@ use crate::import::Mesh;
 /// Appends an axis-aligned box [lo, hi] (12 triangles, outward-facing, counter-clockwise).
 pub fn push_box(mesh: &mut Mesh, lo: [f32; 3], hi: [f32; 3]) {
     let c = |x: bool, y: bool, z: bool| {
-        [if x { hi[0] } else { lo[0] }, if y { hi[1] } else { lo[1] }, if z { hi[2] } else { lo[2] }]
+        [
+            if x { hi[0] } else { lo[0] },
+            if y { hi[1] } else { lo[1] },
+            if z { hi[2] } else { lo[2] },
+        ]
     };
     // Each face as four corners counter-clockwise seen from outside.
     let quads = [
         [c(false, false, true), c(true, false, true), c(true, true, true), c(false, true, true)], // +Z
-        [c(true, false, false), c(false, false, false), c(false, true, false), c(true, true, false)], // −Z
+        [
+            c(true, false, false),
+            c(false, false, false),
+            c(false, true, false),
+            c(true, true, false),
+        ], // −Z
         [c(true, false, true), c(true, false, false), c(true, true, false), c(true, true, true)], // +X
-        [c(false, false, false), c(false, false, true), c(false, true, true), c(false, true, false)], // −X
+        [
+            c(false, false, false),
+            c(false, false, true),
+            c(false, true, true),
+            c(false, true, false),
+        ], // −X
         [c(false, true, true), c(true, true, true), c(true, true, false), c(false, true, false)], // +Y
-        [c(false, false, false), c(true, false, false), c(true, false, true), c(false, false, true)], // −Y
+        [
+            c(false, false, false),
+            c(true, false, false),
+            c(true, false, true),
+            c(false, false, true),
+        ], // −Y
     ];
     for q in quads {
         mesh.triangles.push([q[0], q[1], q[2]]);
@@ -43,7 +62,11 @@ pub fn temple() -> Mesh {
     for s in 0..3 {
         let inset = 0.06 * s as f32;
         let y0 = 0.05 * s as f32;
-        push_box(&mut m, [-w / 2.0 + inset, y0, -d / 2.0], [w / 2.0 - inset, y0 + 0.05, d / 2.0 - inset]);
+        push_box(
+            &mut m,
+            [-w / 2.0 + inset, y0, -d / 2.0],
+            [w / 2.0 - inset, y0 + 0.05, d / 2.0 - inset],
+        );
     }
     let top = 0.15;
     // The cella and its entablature.
@@ -53,7 +76,11 @@ pub fn temple() -> Mesh {
     for s in 0..4 {
         let inset = 0.13 * s as f32;
         let y0 = top + 0.7 + 0.06 * s as f32;
-        push_box(&mut m, [-0.62 + inset, y0, -0.5], [0.62 - inset, y0 + 0.06, 0.0 - 0.07 * s as f32]);
+        push_box(
+            &mut m,
+            [-0.62 + inset, y0, -0.5],
+            [0.62 - inset, y0 + 0.06, 0.0 - 0.07 * s as f32],
+        );
     }
     // Six columns in front of the cella, each with a plinth block and a capital.
     for c in 0..6 {

@@ -578,7 +578,8 @@ fn build_topology(sh: &Sheet, cells: &Cells) -> Topology {
             let pa = cells.plane(a);
             if r + 1 < sh.rows {
                 let b = a + 1;
-                let k = hole_edge(cells, a, b).unwrap_or_else(|| classify_row(pa, cells.plane(b), m + 1));
+                let k = hole_edge(cells, a, b)
+                    .unwrap_or_else(|| classify_row(pa, cells.plane(b), m + 1));
                 h[sh.hedge(i, m + 1)] = k;
                 if k == E_FLAT {
                     union(&mut uf, a as u32, b as u32);
@@ -586,7 +587,8 @@ fn build_topology(sh: &Sheet, cells: &Cells) -> Topology {
             }
             if (i as usize) + 1 < sh.nx {
                 let b = a + sh.rows;
-                let k = hole_edge(cells, a, b).unwrap_or_else(|| classify_column(pa, cells.plane(b), m));
+                let k = hole_edge(cells, a, b)
+                    .unwrap_or_else(|| classify_column(pa, cells.plane(b), m));
                 v[sh.vedge(i + 1, m)] = k;
                 if k == E_FLAT {
                     union(&mut uf, a as u32, b as u32);

@@ -154,7 +154,9 @@ pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
     for t in &mesh.triangles {
         let p = t.map(|v| to_card(v, opts.up_axis, rot));
         if p.iter().flatten().any(|c| !c.is_finite()) {
-            return Err(Error::input("the model has a vertex position that is not a finite number"));
+            return Err(Error::input(
+                "the model has a vertex position that is not a finite number",
+            ));
         }
         tris.push(p);
         for v in &p {
@@ -216,14 +218,16 @@ pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
     let o = [lo[0] - MARGIN_X as f64 * cell, backdrop, ground];
     let mut work: u64 = 0;
     for t in &tris {
-        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        let (mut x0, mut x1, mut y0, mut y1) =
+            (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
         for p in t {
             x0 = x0.min(p[0]);
             x1 = x1.max(p[0]);
             y0 = y0.min(p[1]);
             y1 = y1.max(p[1]);
         }
-        let span = |a: f64, b: f64, o: f64| ((b - o) / cell).floor() - ((a - o) / cell).floor() + 2.0;
+        let span =
+            |a: f64, b: f64, o: f64| ((b - o) / cell).floor() - ((a - o) / cell).floor() + 2.0;
         work += (span(x0, x1, o[0]).max(1.0) * span(y0, y1, o[1]).max(1.0)) as u64;
     }
     if work > opts.limits.max_voxel_work {
@@ -281,7 +285,8 @@ fn clip_half(poly: &[[f64; 3]], axis: usize, at: f64, sign: f64, out: &mut Vec<[
         }
         if (da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0) {
             let t = da / (da - db);
-            let mut p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])];
+            let mut p =
+                [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])];
             p[axis] = at;
             out.push(p);
         }
@@ -301,7 +306,8 @@ fn cell_range(a: f64, b: f64, n: usize) -> Option<(usize, usize)> {
 }
 
 fn bounds(poly: &[[f64; 3]], axis: usize) -> (f64, f64) {
-    poly.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p[axis]), h.max(p[axis])))
+    poly.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p[axis]), h.max(p[axis])))
 }
 
 /// Marks every cell the triangle touches; exact for closed cells: the triangle's part inside
@@ -392,8 +398,11 @@ mod tests {
         for a in 0..=steps {
             for b in 0..=(steps - a) {
                 let (u, w) = (a as f64 / steps as f64, b as f64 / steps as f64);
-                let p: Vec<f64> = (0..3).map(|c| t[0][c] + u * (t[1][c] - t[0][c]) + w * (t[2][c] - t[0][c])).collect();
-                let (i, j, k) = (p[0].floor() as usize, p[1].floor() as usize, p[2].floor() as usize);
+                let p: Vec<f64> = (0..3)
+                    .map(|c| t[0][c] + u * (t[1][c] - t[0][c]) + w * (t[2][c] - t[0][c]))
+                    .collect();
+                let (i, j, k) =
+                    (p[0].floor() as usize, p[1].floor() as usize, p[2].floor() as usize);
                 assert!(v.get(i, j, k), "sampled point in unmarked cell {i} {j} {k}");
             }
         }
@@ -401,7 +410,8 @@ mod tests {
         let n = {
             let u = sub(t[1], t[0]);
             let w = sub(t[2], t[0]);
-            let c = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+            let c =
+                [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
             let l = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
             c.map(|x| x / l)
         };
@@ -422,7 +432,10 @@ mod tests {
         assert!((coarse.dims.nz as i64 - direct.dims.nz as i64).abs() <= 2);
         let d = coarse.dims;
         coarse.for_each(|i, j, k| {
-            assert!(i > 0 && i + 1 < d.nx && j + 1 < d.ny && k + 1 < d.nz, "margin cell {i} {j} {k} marked");
+            assert!(
+                i > 0 && i + 1 < d.nx && j + 1 < d.ny && k + 1 < d.nz,
+                "margin cell {i} {j} {k} marked"
+            );
         });
         assert!(coarse.count() * 3 > direct.count() && coarse.count() < direct.count() * 3);
     }

@@ -13,11 +13,14 @@
 use crate::error::{Error, ErrorKind};
 use crate::export;
 use crate::fold::{folded_mesh, FoldedMesh};
+use crate::layout::Vertices;
 use crate::options::{Limits, Options, SvgStyle};
 use crate::pipeline::{self, Card, InputFile};
-use crate::layout::Vertices;
 use crate::refine::cut_graph;
-use js_sys::{Array, Float32Array, Float64Array, Function, Int32Array, Object, Reflect, Uint32Array, Uint8Array};
+use js_sys::{
+    Array, Float32Array, Float64Array, Function, Int32Array, Object, Reflect, Uint32Array,
+    Uint8Array,
+};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -237,7 +240,8 @@ fn install_panic_hook() {
     ONCE.call_once(|| {
         std::panic::set_hook(Box::new(|info| {
             let msg = info.to_string();
-            let _ = Reflect::set(&js_sys::global(), &"__popupPanic".into(), &JsValue::from_str(&msg));
+            let _ =
+                Reflect::set(&js_sys::global(), &"__popupPanic".into(), &JsValue::from_str(&msg));
             web_sys::console::error_1(&JsValue::from_str(&format!("popup panicked: {msg}")));
         }));
     });
@@ -271,10 +275,9 @@ fn read_files(files: &JsValue) -> Result<Vec<InputFile>, JsValue> {
         if !item.is_object() {
             return Err(input_err(format!("file {i} is not an object with name and bytes")));
         }
-        let name = Reflect::get(item, &"name".into())
-            .ok()
-            .and_then(|v| v.as_string())
-            .ok_or_else(|| input_err(format!("file {i} has no name: give each file a string `name`")))?;
+        let name = Reflect::get(item, &"name".into()).ok().and_then(|v| v.as_string()).ok_or_else(
+            || input_err(format!("file {i} has no name: give each file a string `name`")),
+        )?;
         let bytes = Reflect::get(item, &"bytes".into()).unwrap_or(JsValue::UNDEFINED);
         let bytes = if let Some(a) = bytes.dyn_ref::<Uint8Array>() {
             a.to_vec()
@@ -324,7 +327,9 @@ fn read_options(options: &JsValue) -> Result<Options, JsValue> {
     let limits = Reflect::get(options, &"limits".into()).unwrap_or(JsValue::UNDEFINED);
     if !(limits.is_undefined() || limits.is_null()) {
         if !limits.is_object() || Array::is_array(&limits) {
-            return Err(options_err("option 'limits' must be an object such as {maxResolution: 512}"));
+            return Err(options_err(
+                "option 'limits' must be an object such as {maxResolution: 512}",
+            ));
         }
         check_known_keys(&limits, &field_names(&Limits::default()), "limits.")?;
     }
@@ -521,7 +526,8 @@ fn progress_fn(on_progress: &Option<Function>) -> impl FnMut(&'static str, f64) 
     move |stage, fraction| {
         if let Some(f) = on_progress {
             // A throwing callback must not stop the run.
-            let _ = f.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
+            let _ =
+                f.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
         }
     }
 }
@@ -544,7 +550,8 @@ pub fn generate(
     let on_progress = callback(onProgress)?;
     let title = title_of(&files);
     let mut progress = progress_fn(&on_progress);
-    let card = pipeline::generate_with(&files, &options, &mut progress).map_err(|e| js_error(&e))?;
+    let card =
+        pipeline::generate_with(&files, &options, &mut progress).map_err(|e| js_error(&e))?;
     card_to_js(&card, &options, &title)
 }
 
@@ -576,7 +583,14 @@ pub fn default_options() -> JsValue {
 /// cells when only the sheet or the margin changes.
 #[allow(non_snake_case)]
 #[wasm_bindgen(js_name = sheetFrame, unchecked_return_type = "LatticeFrame")]
-pub fn sheet_frame(nx: u32, ny: u32, nz: u32, widthMm: f64, heightMm: f64, marginMm: f64) -> Result<JsValue, JsValue> {
+pub fn sheet_frame(
+    nx: u32,
+    ny: u32,
+    nz: u32,
+    widthMm: f64,
+    heightMm: f64,
+    marginMm: f64,
+) -> Result<JsValue, JsValue> {
     if nx == 0 || ny + nz == 0 {
         return Err(options_err("sheetFrame needs a grid of at least one column and one row"));
     }

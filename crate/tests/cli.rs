@@ -6,7 +6,10 @@ use std::process::Command;
 
 fn model(name: &str) -> String {
     let p = format!("{}/../tests/models/{name}", env!("CARGO_MANIFEST_DIR"));
-    assert!(std::path::Path::new(&p).exists(), "{p} is missing (the test models live in tests/models of the repository)");
+    assert!(
+        std::path::Path::new(&p).exists(),
+        "{p} is missing (the test models live in tests/models of the repository)"
+    );
     p
 }
 
@@ -39,21 +42,40 @@ fn writes_svg_and_fold_and_reports_a_verified_card() {
     }
     let svg = std::fs::read_to_string(&svg).unwrap();
     assert_eq!(root_size(&svg), ("210mm".into(), "297mm".into()), "A4 portrait by default");
-    let fold: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&fold).unwrap()).unwrap();
+    let fold: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&fold).unwrap()).unwrap();
     assert_eq!(fold["file_spec"], 1.2);
 }
 
 #[test]
 fn the_sheet_option_sets_the_svg_size() {
-    for (sheet, w, h) in [("a5-landscape", "210mm", "148mm"), ("letter", "215.9mm", "279.4mm"), ("300x200", "300mm", "200mm"), ("a4-landscape", "297mm", "210mm")] {
+    for (sheet, w, h) in [
+        ("a5-landscape", "210mm", "148mm"),
+        ("letter", "215.9mm", "279.4mm"),
+        ("300x200", "300mm", "200mm"),
+        ("a4-landscape", "297mm", "210mm"),
+    ] {
         let svg = tmp(&format!("{sheet}.svg"));
         let out = Command::new(env!("CARGO_BIN_EXE_popup"))
-            .args([&model("building-garage.glb"), "--resolution", "32", "--sheet", sheet, "--style", "cutter", "--svg"])
+            .args([
+                &model("building-garage.glb"),
+                "--resolution",
+                "32",
+                "--sheet",
+                sheet,
+                "--style",
+                "cutter",
+                "--svg",
+            ])
             .arg(&svg)
             .output()
             .unwrap();
         assert!(out.status.success(), "{sheet}: {}", String::from_utf8_lossy(&out.stderr));
-        assert_eq!(root_size(&std::fs::read_to_string(&svg).unwrap()), (w.into(), h.into()), "--sheet {sheet}");
+        assert_eq!(
+            root_size(&std::fs::read_to_string(&svg).unwrap()),
+            (w.into(), h.into()),
+            "--sheet {sheet}"
+        );
     }
 }
 
@@ -61,7 +83,12 @@ fn the_sheet_option_sets_the_svg_size() {
 fn errors_exit_non_zero_with_a_message() {
     let bad = tmp("not-a-model.glb");
     std::fs::write(&bad, b"hello").unwrap();
-    for args in [vec![bad.to_str().unwrap().to_string()], vec![model("building-garage.glb"), "--resolution".into(), "8".into()], vec!["--sheet".into(), "huge".into(), model("building-garage.glb")], vec![]] {
+    for args in [
+        vec![bad.to_str().unwrap().to_string()],
+        vec![model("building-garage.glb"), "--resolution".into(), "8".into()],
+        vec!["--sheet".into(), "huge".into(), model("building-garage.glb")],
+        vec![],
+    ] {
         let out = Command::new(env!("CARGO_BIN_EXE_popup")).args(&args).output().unwrap();
         assert!(!out.status.success(), "{args:?} should fail");
         let err = String::from_utf8_lossy(&out.stderr);
@@ -75,7 +102,8 @@ fn errors_exit_non_zero_with_a_message() {
 #[test]
 fn no_patch_is_narrower_than_the_minimum_feature_width() {
     use popup::{pipeline::generate_mesh, sample, verify, Options};
-    let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 0.6, 0.4]), ([0.48, 0.0, 0.4], [0.52, 0.5, 0.6])]);
+    let mesh =
+        sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 0.6, 0.4]), ([0.48, 0.0, 0.4], [0.52, 0.5, 0.6])]);
     let narrowest = |min: f64| {
         let o = Options { resolution: 64, min_feature_mm: min, ..Options::default() };
         let c = generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap();

@@ -13,7 +13,8 @@ fn opts(n: u32) -> Options {
 }
 
 fn card(mesh: &Mesh, o: &Options) -> Card {
-    let c = generate_mesh(mesh, o, &mut |_, _| {}).unwrap_or_else(|e| panic!("generation failed: {e}"));
+    let c =
+        generate_mesh(mesh, o, &mut |_, _| {}).unwrap_or_else(|e| panic!("generation failed: {e}"));
     let r = verify::verify(&c.layout);
     assert!(r.ok, "verifier: {:?}", r.problems);
     c
@@ -72,9 +73,17 @@ fn a_box_away_from_the_backdrop_is_lowered_to_meet_it() {
     let top = *col.iter().filter(|q| *q % 2 == 0).max().unwrap();
     let h = (0.6f64 * 40.0 / 1.0) as i32; // cells: the largest extent is the width, 1.0
     let gap = (0.2f64 * 40.0) as i32;
-    assert!((top / 2 - (h - gap)).abs() <= 2, "top at level {} instead of about {}", top / 2, h - gap);
+    assert!(
+        (top / 2 - (h - gap)).abs() <= 2,
+        "top at level {} instead of about {}",
+        top / 2,
+        h - gap
+    );
     // The front stays on its plane y = 0.6 · 40 = 24 (+1 for the cell the surface touches).
-    let fronts: Vec<i32> = c.realized.rows().filter(|&m| c.realized.get(c.layout.dims.nx / 2, m) % 2 == 1 && m >= 0)
+    let fronts: Vec<i32> = c
+        .realized
+        .rows()
+        .filter(|&m| c.realized.get(c.layout.dims.nx / 2, m) % 2 == 1 && m >= 0)
         .map(|m| popup::card::plane(m, c.realized.get(c.layout.dims.nx / 2, m)).1)
         .collect();
     assert!(!fronts.is_empty() && fronts.iter().all(|&y| (y - 24).abs() <= 1), "{fronts:?}");
@@ -128,8 +137,14 @@ fn an_arch_with_an_overhang_is_realizable_and_its_lintel_kept() {
     // The lintel's top is kept over the opening.
     let i = c.layout.dims.nx / 2;
     let top = c.visible.rows().map(|m| c.visible.get(i, m)).filter(|q| q % 2 == 0).max().unwrap();
-    let s_top = c.realized.rows().map(|m| c.realized.get(i, m)).filter(|q| q % 2 == 0).max().unwrap();
-    assert!((top - s_top).abs() <= 4, "the lintel's top at level {} stands near S0's {}", s_top / 2, top / 2);
+    let s_top =
+        c.realized.rows().map(|m| c.realized.get(i, m)).filter(|q| q % 2 == 0).max().unwrap();
+    assert!(
+        (top - s_top).abs() <= 4,
+        "the lintel's top at level {} stands near S0's {}",
+        s_top / 2,
+        top / 2
+    );
     // Under it, what S0 sees through the opening (the backdrop) cannot stay.
     assert!(!differing_rows(&c, i).is_empty());
 }
@@ -166,18 +181,21 @@ fn the_sample_temple_makes_a_card() {
 
 fn shared(name: &str) -> InputFile {
     let path = format!("{}/../tests/models/{name}", env!("CARGO_MANIFEST_DIR"));
-    let bytes = std::fs::read(&path)
-        .unwrap_or_else(|e| panic!("cannot read {path}: {e} (the test models live in tests/models of the repository)"));
+    let bytes = std::fs::read(&path).unwrap_or_else(|e| {
+        panic!("cannot read {path}: {e} (the test models live in tests/models of the repository)")
+    });
     InputFile { name: name.into(), bytes }
 }
 
-const MODELS: [&str; 4] = ["building-garage.glb", "building-small-b.glb", "building-small-c.glb", "grass-trees-tall.glb"];
+const MODELS: [&str; 4] =
+    ["building-garage.glb", "building-small-b.glb", "building-small-c.glb", "grass-trees-tall.glb"];
 
 #[test]
 fn every_shared_model_at_32_64_and_128() {
     for name in MODELS {
         for n in [32, 64, 128] {
-            let c = generate(&[shared(name)], &opts(n)).unwrap_or_else(|e| panic!("{name} at N = {n}: {e}"));
+            let c = generate(&[shared(name)], &opts(n))
+                .unwrap_or_else(|e| panic!("{name} at N = {n}: {e}"));
             let r = verify::verify(&c.layout);
             assert!(r.ok, "{name} at N = {n}: {:?}", r.problems);
             assert!(c.layout.patches.len() > 2, "{name} at N = {n} came out flat");
@@ -194,7 +212,12 @@ fn every_shared_model_at_32_64_and_128() {
 /// DESIGN §7: an independent prototype's figures at N = 64, a floor to beat.
 #[test]
 fn fidelity_beats_the_baseline_at_64() {
-    let baseline = [("building-garage.glb", 1.30, 0.53), ("building-small-b.glb", 0.82, 0.57), ("building-small-c.glb", 0.85, 0.55), ("grass-trees-tall.glb", 5.35, 0.65)];
+    let baseline = [
+        ("building-garage.glb", 1.30, 0.53),
+        ("building-small-b.glb", 0.82, 0.57),
+        ("building-small-c.glb", 0.85, 0.55),
+        ("grass-trees-tall.glb", 5.35, 0.65),
+    ];
     for (name, dev, share) in baseline {
         let c = generate(&[shared(name)], &opts(64)).unwrap();
         assert!(verify::verify(&c.layout).ok);

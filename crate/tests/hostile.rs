@@ -68,18 +68,23 @@ fn opts(n: u32) -> Options {
 
 fn shared(name: &str) -> InputFile {
     let path = format!("{}/../tests/models/{name}", env!("CARGO_MANIFEST_DIR"));
-    let bytes = std::fs::read(&path)
-        .unwrap_or_else(|e| panic!("cannot read {path}: {e} (the test models live in tests/models of the repository)"));
+    let bytes = std::fs::read(&path).unwrap_or_else(|e| {
+        panic!("cannot read {path}: {e} (the test models live in tests/models of the repository)")
+    });
     InputFile { name: name.into(), bytes }
 }
 
-const MODELS: [&str; 4] = ["building-garage.glb", "building-small-b.glb", "building-small-c.glb", "grass-trees-tall.glb"];
+const MODELS: [&str; 4] =
+    ["building-garage.glb", "building-small-b.glb", "building-small-c.glb", "grass-trees-tall.glb"];
 
 /// The error of a generation that must fail, checked: its kind, never Internal, and every
 /// word of `words` in its message (case-insensitive).
 fn assert_error(r: popup::error::Result<Card>, kind: ErrorKind, words: &[&str]) -> Error {
     let e = match r {
-        Ok(c) => panic!("expected a {kind:?} error naming {words:?}, got a card ({} patches)", c.layout.patches.len()),
+        Ok(c) => panic!(
+            "expected a {kind:?} error naming {words:?}, got a card ({} patches)",
+            c.layout.patches.len()
+        ),
         Err(e) => e,
     };
     assert_ne!(e.kind, ErrorKind::Internal, "internal error: {e}");
@@ -144,7 +149,8 @@ impl Bin {
         while !self.bytes.len().is_multiple_of(4) {
             self.bytes.push(0);
         }
-        self.views.push(json!({"buffer": 0, "byteOffset": self.bytes.len(), "byteLength": data.len()}));
+        self.views
+            .push(json!({"buffer": 0, "byteOffset": self.bytes.len(), "byteLength": data.len()}));
         self.bytes.extend_from_slice(data);
         self.views.len() - 1
     }
@@ -155,12 +161,16 @@ impl Bin {
     fn positions(&mut self, p: &[[f32; 3]]) -> usize {
         let bytes: Vec<u8> = p.iter().flatten().flat_map(|x| x.to_le_bytes()).collect();
         let view = self.view(&bytes);
-        self.accessor(json!({"bufferView": view, "componentType": 5126, "type": "VEC3", "count": p.len()}))
+        self.accessor(
+            json!({"bufferView": view, "componentType": 5126, "type": "VEC3", "count": p.len()}),
+        )
     }
     fn indices(&mut self, ix: &[u32]) -> usize {
         let bytes: Vec<u8> = ix.iter().flat_map(|i| i.to_le_bytes()).collect();
         let view = self.view(&bytes);
-        self.accessor(json!({"bufferView": view, "componentType": 5125, "type": "SCALAR", "count": ix.len()}))
+        self.accessor(
+            json!({"bufferView": view, "componentType": 5125, "type": "SCALAR", "count": ix.len()}),
+        )
     }
     /// A document: one mesh of one primitive (POSITION `pos`, optional indices) under one node.
     fn doc(&self, pos: usize, indices: Option<usize>) -> Value {
@@ -273,17 +283,33 @@ fn triangles_glb(tris: &[[[f32; 3]; 3]]) -> Vec<u8> {
 
 #[test]
 fn a_png_is_not_gltf() {
-    let png = b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x10\0\0\0\x10\x08\x06\0\0\0\x1f\xf3\xffa".to_vec();
-    expect_error(vec![file("picture.png", png.clone())], &opts(32), ErrorKind::Input, &["not a glTF model", "picture.png"]);
+    let png =
+        b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR\0\0\0\x10\0\0\0\x10\x08\x06\0\0\0\x1f\xf3\xffa".to_vec();
+    expect_error(
+        vec![file("picture.png", png.clone())],
+        &opts(32),
+        ErrorKind::Input,
+        &["not a glTF model", "picture.png"],
+    );
     // Named .glb, it is caught by its magic.
-    expect_error(vec![file("model.glb", png)], &opts(32), ErrorKind::Input, &["not a GLB file", "magic"]);
+    expect_error(
+        vec![file("model.glb", png)],
+        &opts(32),
+        ErrorKind::Input,
+        &["not a GLB file", "magic"],
+    );
 }
 
 #[test]
 fn random_bytes_are_not_gltf() {
     let mut x = Rng(0x9E37_79B9_7F4A_7C15);
     let bytes: Vec<u8> = (0..4096).map(|_| x.next() as u8).collect();
-    expect_error(vec![file("noise.bin", bytes.clone())], &opts(32), ErrorKind::Input, &["not a glTF model"]);
+    expect_error(
+        vec![file("noise.bin", bytes.clone())],
+        &opts(32),
+        ErrorKind::Input,
+        &["not a glTF model"],
+    );
     expect_error(vec![file("noise.glb", bytes.clone())], &opts(32), ErrorKind::Input, &["magic"]);
     // Named .gltf, it is parsed as JSON and refused as such.
     expect_error(vec![file("noise.gltf", bytes)], &opts(32), ErrorKind::Input, &["JSON"]);
@@ -292,14 +318,24 @@ fn random_bytes_are_not_gltf() {
 #[test]
 fn a_text_file_is_not_gltf() {
     let text = b"solid cube\n  facet normal 0 0 1\n    outer loop\n".to_vec();
-    expect_error(vec![file("cube.stl", text)], &opts(32), ErrorKind::Input, &["not a glTF model", "cube.stl"]);
+    expect_error(
+        vec![file("cube.stl", text)],
+        &opts(32),
+        ErrorKind::Input,
+        &["not a glTF model", "cube.stl"],
+    );
     let obj = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_vec();
     expect_error(vec![file("model.gltf", obj)], &opts(32), ErrorKind::Input, &["malformed"]);
 }
 
 #[test]
 fn an_empty_file() {
-    expect_error(vec![file("model.glb", vec![])], &opts(32), ErrorKind::Input, &["empty", "model.glb"]);
+    expect_error(
+        vec![file("model.glb", vec![])],
+        &opts(32),
+        ErrorKind::Input,
+        &["empty", "model.glb"],
+    );
     expect_error(vec![file("model.gltf", vec![])], &opts(32), ErrorKind::Input, &["empty"]);
     expect_error(vec![file("x", vec![])], &opts(32), ErrorKind::Input, &["empty"]);
     expect_error(vec![], &opts(32), ErrorKind::Input, &["no file"]);
@@ -333,7 +369,8 @@ fn truncated_external_bin() {
     doc["buffers"][0]["uri"] = json!("cube.bin");
     let gltf = serde_json::to_vec(&doc).unwrap();
     for cut in [0, 1, b.bytes.len() / 2, b.bytes.len() - 1] {
-        let files = vec![file("cube.gltf", gltf.clone()), file("cube.bin", b.bytes[..cut].to_vec())];
+        let files =
+            vec![file("cube.gltf", gltf.clone()), file("cube.bin", b.bytes[..cut].to_vec())];
         expect_error(files, &opts(32), ErrorKind::Input, &["buffer 0", "truncated"]);
     }
     let files = vec![file("cube.gltf", gltf), file("cube.bin", b.bytes)];
@@ -344,7 +381,12 @@ fn truncated_external_bin() {
 fn wrong_magic() {
     let mut g = cube_glb_with(|_, _| {});
     g[..4].copy_from_slice(b"glTX");
-    expect_error(vec![file("cube.glb", g.clone())], &opts(32), ErrorKind::Input, &["not a GLB file", "magic"]);
+    expect_error(
+        vec![file("cube.glb", g.clone())],
+        &opts(32),
+        ErrorKind::Input,
+        &["not a GLB file", "magic"],
+    );
     // Wrong version.
     let mut v = cube_glb_with(|_, _| {});
     v[4..8].copy_from_slice(&7u32.to_le_bytes());
@@ -355,7 +397,12 @@ fn wrong_magic() {
     // First chunk not JSON.
     let mut c = cube_glb_with(|_, _| {});
     c[16..20].copy_from_slice(b"BIN\0");
-    expect_error(vec![file("cube.glb", c)], &opts(32), ErrorKind::Input, &["first GLB chunk must be JSON"]);
+    expect_error(
+        vec![file("cube.glb", c)],
+        &opts(32),
+        ErrorKind::Input,
+        &["first GLB chunk must be JSON"],
+    );
 }
 
 #[test]
@@ -421,7 +468,12 @@ fn malformed_json() {
     expect_error(vec![file("m.gltf", t)], &opts(32), ErrorKind::Input, &["JSON is malformed"]);
     // Valid JSON, wrong shape.
     let w = b"{\"asset\": {\"version\": \"2.0\"}, \"nodes\": {\"mesh\": 0}}".to_vec();
-    expect_error(vec![file("m.gltf", w)], &opts(32), ErrorKind::Input, &["not valid glTF 2.0 JSON"]);
+    expect_error(
+        vec![file("m.gltf", w)],
+        &opts(32),
+        ErrorKind::Input,
+        &["not valid glTF 2.0 JSON"],
+    );
     let arr = b"[1, 2, 3]".to_vec();
     expect_error(vec![file("m.gltf", arr)], &opts(32), ErrorKind::Input, &["not an object"]);
     // Not UTF-8.
@@ -429,7 +481,12 @@ fn malformed_json() {
     expect_error(vec![file("m.glb", bad)], &opts(32), ErrorKind::Input, &["malformed"]);
     // glTF 1.0.
     let old = b"{\"asset\": {\"version\": \"1.0\"}}".to_vec();
-    expect_error(vec![file("m.gltf", old)], &opts(32), ErrorKind::Unsupported, &["glTF 1.0", "2.0"]);
+    expect_error(
+        vec![file("m.gltf", old)],
+        &opts(32),
+        ErrorKind::Unsupported,
+        &["glTF 1.0", "2.0"],
+    );
 }
 
 #[test]
@@ -450,21 +507,51 @@ fn deeply_nested_json_is_refused_without_overflowing_the_stack() {
 #[test]
 fn position_accessor_of_the_wrong_type() {
     let vec2 = cube_glb_with(|d, _| d["accessors"][0]["type"] = json!("VEC2"));
-    expect_error(vec![file("c.glb", vec2)], &opts(32), ErrorKind::Input, &["POSITION", "VEC2", "must be VEC3"]);
+    expect_error(
+        vec![file("c.glb", vec2)],
+        &opts(32),
+        ErrorKind::Input,
+        &["POSITION", "VEC2", "must be VEC3"],
+    );
     let scalar = cube_glb_with(|d, _| d["accessors"][0]["type"] = json!("SCALAR"));
-    expect_error(vec![file("c.glb", scalar)], &opts(32), ErrorKind::Input, &["POSITION", "must be VEC3"]);
+    expect_error(
+        vec![file("c.glb", scalar)],
+        &opts(32),
+        ErrorKind::Input,
+        &["POSITION", "must be VEC3"],
+    );
     let bogus = cube_glb_with(|d, _| d["accessors"][0]["type"] = json!("VEC7"));
-    expect_error(vec![file("c.glb", bogus)], &opts(32), ErrorKind::Input, &["POSITION", "unknown type"]);
+    expect_error(
+        vec![file("c.glb", bogus)],
+        &opts(32),
+        ErrorKind::Input,
+        &["POSITION", "unknown type"],
+    );
 }
 
 #[test]
 fn position_accessor_of_the_wrong_component_type() {
     let uint = cube_glb_with(|d, _| d["accessors"][0]["componentType"] = json!(5125));
-    expect_error(vec![file("c.glb", uint)], &opts(32), ErrorKind::Input, &["POSITION", "UNSIGNED_INT", "must be FLOAT"]);
+    expect_error(
+        vec![file("c.glb", uint)],
+        &opts(32),
+        ErrorKind::Input,
+        &["POSITION", "UNSIGNED_INT", "must be FLOAT"],
+    );
     let short = cube_glb_with(|d, _| d["accessors"][0]["componentType"] = json!(5122));
-    expect_error(vec![file("c.glb", short)], &opts(32), ErrorKind::Input, &["POSITION", "SHORT", "KHR_mesh_quantization"]);
+    expect_error(
+        vec![file("c.glb", short)],
+        &opts(32),
+        ErrorKind::Input,
+        &["POSITION", "SHORT", "KHR_mesh_quantization"],
+    );
     let unknown = cube_glb_with(|d, _| d["accessors"][0]["componentType"] = json!(1234));
-    expect_error(vec![file("c.glb", unknown)], &opts(32), ErrorKind::Input, &["POSITION", "unknown componentType"]);
+    expect_error(
+        vec![file("c.glb", unknown)],
+        &opts(32),
+        ErrorKind::Input,
+        &["POSITION", "unknown componentType"],
+    );
     // Float indices.
     let fidx = cube_glb_with(|d, _| d["accessors"][1]["componentType"] = json!(5126));
     expect_error(vec![file("c.glb", fidx)], &opts(32), ErrorKind::Input, &["indices", "FLOAT"]);
@@ -473,9 +560,19 @@ fn position_accessor_of_the_wrong_component_type() {
 #[test]
 fn buffer_view_past_its_buffer() {
     let g = cube_glb_with(|d, _| d["bufferViews"][1]["byteOffset"] = json!(1_000_000));
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["buffer view 1", "runs past the end of buffer 0"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["buffer view 1", "runs past the end of buffer 0"],
+    );
     let g = cube_glb_with(|d, _| d["bufferViews"][0]["byteLength"] = json!(100_000));
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["buffer view 0", "runs past the end"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["buffer view 0", "runs past the end"],
+    );
     // Offset plus length overflowing.
     let g = cube_glb_with(|d, _| {
         d["bufferViews"][0]["byteOffset"] = json!(u64::MAX - 4);
@@ -484,12 +581,27 @@ fn buffer_view_past_its_buffer() {
     expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["buffer view 0"]);
     // A buffer view of a buffer that does not exist.
     let g = cube_glb_with(|d, _| d["bufferViews"][0]["buffer"] = json!(9));
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["buffer 9", "does not exist"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["buffer 9", "does not exist"],
+    );
     // An accessor past its view, and a stride too small.
     let g = cube_glb_with(|d, _| d["accessors"][0]["byteOffset"] = json!(40));
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["POSITION", "runs past the end of its buffer view"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["POSITION", "runs past the end of its buffer view"],
+    );
     let g = cube_glb_with(|d, _| d["bufferViews"][0]["byteStride"] = json!(4));
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["byteStride 4", "smaller than one element"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["byteStride 4", "smaller than one element"],
+    );
 }
 
 #[test]
@@ -498,12 +610,27 @@ fn index_out_of_range() {
         // Index 7 of the first triangle (bytes 96..100: after 8 vertices of 12 bytes) becomes 8.
         bin[96 + 4..96 + 8].copy_from_slice(&8u32.to_le_bytes());
     });
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["index 8", "out of range", "8 vertices"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["index 8", "out of range", "8 vertices"],
+    );
     let g = cube_glb_with(|_, bin| bin[96..100].copy_from_slice(&u32::MAX.to_le_bytes()));
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["index 4294967295", "out of range"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["index 4294967295", "out of range"],
+    );
     // An accessor index that does not exist.
     let g = cube_glb_with(|d, _| d["meshes"][0]["primitives"][0]["indices"] = json!(5));
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["indices accessor 5", "does not exist"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["indices accessor 5", "does not exist"],
+    );
 }
 
 #[test]
@@ -555,10 +682,20 @@ fn only_degenerate_triangles() {
         [[0.0, 1.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 1.0]], // two equal corners
         [[0.5, 0.5, 0.5], [0.5, 0.5, 0.5], [0.5, 0.5, 0.5]], // a point
     ];
-    expect_error(vec![file("d.glb", triangles_glb(&tris))], &opts(32), ErrorKind::Input, &["degenerate"]);
+    expect_error(
+        vec![file("d.glb", triangles_glb(&tris))],
+        &opts(32),
+        ErrorKind::Input,
+        &["degenerate"],
+    );
     // Every vertex at one place.
     let point = [[[3.0f32; 3]; 3]; 4];
-    expect_error(vec![file("p.glb", triangles_glb(&point))], &opts(32), ErrorKind::Input, &["single point"]);
+    expect_error(
+        vec![file("p.glb", triangles_glb(&point))],
+        &opts(32),
+        ErrorKind::Input,
+        &["single point"],
+    );
 }
 
 /// All z equal: a wall in the glTF x-y plane, facing the viewer (it stands at the backdrop).
@@ -643,11 +780,26 @@ fn a_node_hierarchy_with_a_cycle() {
     expect_error(vec![file("roots.glb", g)], &opts(32), ErrorKind::Input, &["cycle"]);
     // A child that does not exist, a mesh that does not exist, a scene that does not exist.
     let g = cube_glb_with(|d, _| d["nodes"][0]["children"] = json!([99]));
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["node 99", "does not exist"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["node 99", "does not exist"],
+    );
     let g = cube_glb_with(|d, _| d["nodes"][0]["mesh"] = json!(3));
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["mesh 3", "does not exist"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["mesh 3", "does not exist"],
+    );
     let g = cube_glb_with(|d, _| d["scene"] = json!(4));
-    expect_error(vec![file("c.glb", g)], &opts(32), ErrorKind::Input, &["scene 4", "does not exist"]);
+    expect_error(
+        vec![file("c.glb", g)],
+        &opts(32),
+        ErrorKind::Input,
+        &["scene 4", "does not exist"],
+    );
 }
 
 #[test]
@@ -659,7 +811,9 @@ fn a_deep_node_chain_is_walked_without_recursion() {
         nodes.push(json!({"mesh": 0}));
         d["nodes"] = Value::Array(nodes);
     });
-    timed(Duration::from_secs(10), "a deep node chain", || assert_card(generate(&[file("deep.glb", g)], &opts(32))));
+    timed(Duration::from_secs(10), "a deep node chain", || {
+        assert_card(generate(&[file("deep.glb", g)], &opts(32)))
+    });
 }
 
 // ---- buffers ----
@@ -689,7 +843,13 @@ fn a_missing_external_bin() {
 
 #[test]
 fn a_buffer_on_another_host_is_never_fetched() {
-    for uri in ["https://example.com/a.bin", "http://127.0.0.1:1/a.bin", "//example.com/a.bin", "file:///etc/passwd", "ftp://x/a.bin"] {
+    for uri in [
+        "https://example.com/a.bin",
+        "http://127.0.0.1:1/a.bin",
+        "//example.com/a.bin",
+        "file:///etc/passwd",
+        "ftp://x/a.bin",
+    ] {
         // Even with a dropped file of the same name, the remote URI is refused.
         let files = vec![file("m.gltf", cube_gltf(uri)), file("a.bin", cube_bytes())];
         let e = timed(Duration::from_secs(1), "a remote URI", || {
@@ -702,8 +862,19 @@ fn a_buffer_on_another_host_is_never_fetched() {
 #[test]
 fn a_buffer_outside_the_models_folder_is_never_read() {
     // A file of that name is among the dropped files: it is not used either.
-    for uri in ["../a.bin", "textures/../../a.bin", "/etc/passwd", "%2e%2e/a.bin", "..\\a.bin", "C:\\a.bin"] {
-        let files = vec![file("m.gltf", cube_gltf(uri)), file("a.bin", cube_bytes()), file("passwd", cube_bytes())];
+    for uri in [
+        "../a.bin",
+        "textures/../../a.bin",
+        "/etc/passwd",
+        "%2e%2e/a.bin",
+        "..\\a.bin",
+        "C:\\a.bin",
+    ] {
+        let files = vec![
+            file("m.gltf", cube_gltf(uri)),
+            file("a.bin", cube_bytes()),
+            file("passwd", cube_bytes()),
+        ];
         let e = expect_error(files, &opts(32), ErrorKind::Input, &["never"]);
         assert!(
             e.message.contains("outside the model's folder") || e.message.contains("another host"),
@@ -714,7 +885,8 @@ fn a_buffer_outside_the_models_folder_is_never_read() {
 
 #[test]
 fn bad_base64_in_a_data_uri() {
-    let files = vec![file("m.gltf", cube_gltf("data:application/octet-stream;base64,AAAA$$$$****"))];
+    let files =
+        vec![file("m.gltf", cube_gltf("data:application/octet-stream;base64,AAAA$$$$****"))];
     expect_error(files, &opts(32), ErrorKind::Input, &["buffer 0", "bad base64"]);
     let files = vec![file("m.gltf", cube_gltf("data:application/octet-stream;base64"))];
     expect_error(files, &opts(32), ErrorKind::Input, &["data URI", "','"]);
@@ -729,7 +901,12 @@ fn a_required_extension_we_do_not_support() {
         d["extensionsUsed"] = json!(["KHR_draco_mesh_compression"]);
         d["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
     });
-    expect_error(vec![file("draco.glb", g)], &opts(32), ErrorKind::Unsupported, &["Draco", "uncompressed"]);
+    expect_error(
+        vec![file("draco.glb", g)],
+        &opts(32),
+        ErrorKind::Unsupported,
+        &["Draco", "uncompressed"],
+    );
     let g = cube_glb_with(|d, _| d["extensionsRequired"] = json!(["EXT_meshopt_compression"]));
     expect_error(vec![file("meshopt.glb", g)], &opts(32), ErrorKind::Unsupported, &["meshopt"]);
     let g = cube_glb_with(|d, _| d["extensionsRequired"] = json!(["ACME_teleport"]));
@@ -786,10 +963,19 @@ fn limit_max_input_bytes() {
 fn limit_max_triangles() {
     let mut o = opts(32);
     o.limits.max_triangles = 100;
-    expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Limit, &["maxTriangles", "196", "100"]);
+    expect_error(
+        vec![shared("building-garage.glb")],
+        &o,
+        ErrorKind::Limit,
+        &["maxTriangles", "196", "100"],
+    );
     // Instancing counts: one cube under 10 nodes is 120 triangles.
     let g = cube_glb_with(|d, _| {
-        d["nodes"] = Value::Array((0..10).map(|i| json!({"mesh": 0, "translation": [i as f32 * 2.0, 0.0, 0.0]})).collect());
+        d["nodes"] = Value::Array(
+            (0..10)
+                .map(|i| json!({"mesh": 0, "translation": [i as f32 * 2.0, 0.0, 0.0]}))
+                .collect(),
+        );
         d["scenes"][0]["nodes"] = json!((0..10).collect::<Vec<_>>());
     });
     expect_error(vec![file("ten.glb", g.clone())], &o, ErrorKind::Limit, &["maxTriangles", "120"]);
@@ -799,14 +985,29 @@ fn limit_max_triangles() {
 
 #[test]
 fn limit_resolution_above_max() {
-    let e = expect_error(vec![shared("building-garage.glb")], &opts(513), ErrorKind::Limit, &["resolution 513", "maxResolution", "512"]);
+    let e = expect_error(
+        vec![shared("building-garage.glb")],
+        &opts(513),
+        ErrorKind::Limit,
+        &["resolution 513", "maxResolution", "512"],
+    );
     assert!(e.message.contains("limits.maxResolution"), "{e}");
     let mut o = opts(100);
     o.limits.max_resolution = 64;
-    expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Limit, &["resolution 100", "maxResolution", "64"]);
+    expect_error(
+        vec![shared("building-garage.glb")],
+        &o,
+        ErrorKind::Limit,
+        &["resolution 100", "maxResolution", "64"],
+    );
     // The check comes before any work, even on a huge resolution.
     let e = timed(Duration::from_millis(500), "resolution u32::MAX", || {
-        expect_error(vec![shared("building-garage.glb")], &opts(u32::MAX), ErrorKind::Limit, &["maxResolution"])
+        expect_error(
+            vec![shared("building-garage.glb")],
+            &opts(u32::MAX),
+            ErrorKind::Limit,
+            &["maxResolution"],
+        )
     });
     assert!(e.message.contains(&u32::MAX.to_string()));
 }
@@ -816,29 +1017,54 @@ fn limit_max_grid_cells() {
     let mut o = opts(64);
     o.limits.max_grid_cells = 50_000;
     let (_, big) = largest_allocation(|| {
-        expect_error(vec![shared("building-small-c.glb")], &o, ErrorKind::Limit, &["voxel grid", "maxGridCells", "50000"])
+        expect_error(
+            vec![shared("building-small-c.glb")],
+            &o,
+            ErrorKind::Limit,
+            &["voxel grid", "maxGridCells", "50000"],
+        )
     });
     assert!(big < 4 << 20, "{big} bytes allocated before the grid limit");
     // At the largest resolution the default limit holds every grid: a cube at N = 512 passes
     // the check (only the check is timed here: a cube takes long to generate at 512).
     let mut o = opts(512);
     o.limits.max_grid_cells = 512 * 512 * 512;
-    expect_error(vec![file("c.glb", cube_glb_with(|_, _| {}))], &o, ErrorKind::Limit, &["maxGridCells"]);
+    expect_error(
+        vec![file("c.glb", cube_glb_with(|_, _| {}))],
+        &o,
+        ErrorKind::Limit,
+        &["maxGridCells"],
+    );
 }
 
 // ---- options out of range ----
 
 #[test]
 fn option_resolution_8() {
-    let e = expect_error(vec![shared("building-garage.glb")], &opts(8), ErrorKind::Options, &["resolution 8", "at least 16"]);
+    let e = expect_error(
+        vec![shared("building-garage.glb")],
+        &opts(8),
+        ErrorKind::Options,
+        &["resolution 8", "at least 16"],
+    );
     assert!(!e.message.contains("limits"), "{e}");
-    expect_error(vec![shared("building-garage.glb")], &opts(0), ErrorKind::Options, &["resolution 0"]);
+    expect_error(
+        vec![shared("building-garage.glb")],
+        &opts(0),
+        ErrorKind::Options,
+        &["resolution 0"],
+    );
 }
 
 #[test]
 fn option_ground_1_5() {
     let o = Options { ground: 1.5, ..opts(32) };
-    expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Options, &["ground", "1.5", "below 1"]);
+    expect_error(
+        vec![shared("building-garage.glb")],
+        &o,
+        ErrorKind::Options,
+        &["ground", "1.5", "below 1"],
+    );
     for g in [1.0, -0.1, f64::NAN, f64::INFINITY] {
         let o = Options { ground: g, ..opts(32) };
         expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Options, &["ground"]);
@@ -847,14 +1073,22 @@ fn option_ground_1_5() {
     expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Options, &["backdrop", "-2"]);
     // Close to 1 is allowed: a sliver above the ground, or a clear error.
     let o = Options { ground: 0.999, backdrop: 0.999, ..opts(32) };
-    let _ = card_or_clear_error("ground and backdrop 0.999", generate(&[shared("building-garage.glb")], &o));
+    let _ = card_or_clear_error(
+        "ground and backdrop 0.999",
+        generate(&[shared("building-garage.glb")], &o),
+    );
 }
 
 #[test]
 fn option_nan_rotation() {
     for r in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         let o = Options { rotate_deg: r, ..opts(32) };
-        expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Options, &["rotation", "finite"]);
+        expect_error(
+            vec![shared("building-garage.glb")],
+            &o,
+            ErrorKind::Options,
+            &["rotation", "finite"],
+        );
     }
     // Any finite rotation works, however large.
     let o = Options { rotate_deg: 1e300, ..opts(24) };
@@ -864,13 +1098,28 @@ fn option_nan_rotation() {
 #[test]
 fn option_sheet_1_mm() {
     let o = Options { sheet_width_mm: 1.0, ..opts(32) };
-    expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Options, &["sheet width", "1 mm", "20 to 5000"]);
+    expect_error(
+        vec![shared("building-garage.glb")],
+        &o,
+        ErrorKind::Options,
+        &["sheet width", "1 mm", "20 to 5000"],
+    );
     let o = Options { sheet_height_mm: 1.0, ..opts(32) };
-    expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Options, &["sheet height", "20 to 5000"]);
+    expect_error(
+        vec![shared("building-garage.glb")],
+        &o,
+        ErrorKind::Options,
+        &["sheet height", "20 to 5000"],
+    );
     let o = Options { sheet_width_mm: f64::NAN, ..opts(32) };
     expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Options, &["sheet width"]);
     let o = Options { margin_mm: 100.0, ..opts(32) };
-    expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Options, &["margin", "100 mm"]);
+    expect_error(
+        vec![shared("building-garage.glb")],
+        &o,
+        ErrorKind::Options,
+        &["margin", "100 mm"],
+    );
     let o = Options { smoothing: 5000, ..opts(32) };
     expect_error(vec![shared("building-garage.glb")], &o, ErrorKind::Options, &["smoothing"]);
     // The smallest sheet still makes a card.
@@ -883,7 +1132,11 @@ fn options_are_checked_before_the_file_is_read() {
     // A broken file and a broken option: the option is reported (generate_mesh agrees).
     let o = opts(8);
     expect_error(vec![file("x.glb", b"junk".to_vec())], &o, ErrorKind::Options, &["resolution"]);
-    assert_error(generate_mesh(&sample::temple(), &o, &mut |_, _| {}), ErrorKind::Options, &["resolution"]);
+    assert_error(
+        generate_mesh(&sample::temple(), &o, &mut |_, _| {}),
+        ErrorKind::Options,
+        &["resolution"],
+    );
 }
 
 // ---- fuzz smoke: deterministic mutations of the shared models ----
@@ -940,7 +1193,16 @@ fn mutate(src: &[u8], rng: &mut Rng) -> Vec<u8> {
             4 => {
                 if b.len() >= 4 {
                     let at = rng.below(b.len() / 4) * 4;
-                    let v = [0u32, 1, 0x7FFF_FFFF, 0xFFFF_FFFF, 0x8000_0000, b.len() as u32, 3, 0x7F80_0000][rng.below(8)];
+                    let v = [
+                        0u32,
+                        1,
+                        0x7FFF_FFFF,
+                        0xFFFF_FFFF,
+                        0x8000_0000,
+                        b.len() as u32,
+                        3,
+                        0x7F80_0000,
+                    ][rng.below(8)];
                     b[at..at + 4].copy_from_slice(&v.to_le_bytes());
                 }
             }
@@ -982,23 +1244,39 @@ fn fuzz_smoke_mutated_shared_models() {
         match r {
             Ok(c) => {
                 let rep = verify::verify(&c.layout);
-                assert!(rep.ok, "variant {v} of {} (rng state {state:#x}): {:?}", m.name, rep.problems);
+                assert!(
+                    rep.ok,
+                    "variant {v} of {} (rng state {state:#x}): {:?}",
+                    m.name, rep.problems
+                );
                 cards += 1;
             }
             Err(e) => {
-                assert_ne!(e.kind, ErrorKind::Internal, "variant {v} of {} (rng state {state:#x}): {e}", m.name);
+                assert_ne!(
+                    e.kind,
+                    ErrorKind::Internal,
+                    "variant {v} of {} (rng state {state:#x}): {e}",
+                    m.name
+                );
                 assert!(!e.message.is_empty());
                 errors += 1;
             }
         }
     }
     eprintln!("fuzz smoke: 300 variants, {cards} cards, {errors} errors, {:?}", t0.elapsed());
-    assert!(cards > 10 && errors > 10, "{cards} cards, {errors} errors: the mutations are too mild or too harsh");
+    assert!(
+        cards > 10 && errors > 10,
+        "{cards} cards, {errors} errors: the mutations are too mild or too harsh"
+    );
 }
 
 /// Runs `f` on its own thread; panics if it has not finished within `limit` (the thread is
 /// left behind and ends with the test process) or if it panicked.
-fn within<T: Send + 'static>(limit: Duration, what: &str, f: impl FnOnce() -> T + Send + 'static) -> T {
+fn within<T: Send + 'static>(
+    limit: Duration,
+    what: &str,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> T {
     use std::sync::mpsc::{channel, RecvTimeoutError};
     let (tx, rx) = channel();
     std::thread::spawn(move || {
@@ -1033,9 +1311,11 @@ fn spanning_triangles_glb(copies: usize, nodes: usize) -> Vec<u8> {
 fn many_large_triangles_within_the_default_limits_do_not_hang() {
     let g = spanning_triangles_glb(1000, 2000);
     assert!(g.len() < 64 << 10, "{} bytes", g.len());
-    let r = within(Duration::from_secs(20), "4 000 000 large triangles from a 50 KB file at N = 128", move || {
-        generate(&[file("spanning.glb", g)], &Options::default())
-    });
+    let r = within(
+        Duration::from_secs(20),
+        "4 000 000 large triangles from a 50 KB file at N = 128",
+        move || generate(&[file("spanning.glb", g)], &Options::default()),
+    );
     let e = r.expect_err("4 000 000 spanning triangles are over the work limit");
     assert_eq!(e.kind, ErrorKind::Limit);
     assert!(e.message.contains("maxVoxelWork"), "{e}");

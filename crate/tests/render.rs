@@ -110,32 +110,54 @@ async fn check_offscreen(api: Api) {
     let mesh = card();
     r.set_card(&mesh).expect("set_card");
     r.set_angle(90.0);
-    let standing = r.render_pixels().await.unwrap_or_else(|e| panic!("{}: render at 90°: {e}", api.name()));
+    let standing =
+        r.render_pixels().await.unwrap_or_else(|e| panic!("{}: render at 90°: {e}", api.name()));
     assert_eq!(standing.len(), (W * H * 4) as usize);
 
     // The test's geometry keeps the image corners empty: every sheet corner projects inside.
     for p in [[-SX, SY, 0.0], [SX, SY, 0.0], [-SX, 0.0, SZ], [SX, 0.0, SZ]] {
         let q = r.project(p).expect("sheet corner in front of the camera");
-        assert!(q[0] > 8.0 && q[0] < (W - 8) as f32 && q[1] > 8.0 && q[1] < (H - 8) as f32, "{}: corner {p:?} projects to {q:?}", api.name());
+        assert!(
+            q[0] > 8.0 && q[0] < (W - 8) as f32 && q[1] > 8.0 && q[1] < (H - 8) as f32,
+            "{}: corner {p:?} projects to {q:?}",
+            api.name()
+        );
     }
     // Background at the image corners.
     for (x, y) in [(1, 1), (W - 2, 1), (1, H - 2), (W - 2, H - 2)] {
         let c = px(&standing, x, y);
-        assert!(near(c, BACKGROUND, 2), "{}: pixel ({x}, {y}) is {c:?}, expected the background {BACKGROUND:?}", api.name());
+        assert!(
+            near(c, BACKGROUND, 2),
+            "{}: pixel ({x}, {y}) is {c:?}, expected the background {BACKGROUND:?}",
+            api.name()
+        );
     }
     // Card colour at the centre of the box's front face.
     let front = r.project([0.0, D, BH * 0.5]).expect("front face in view");
     let (fx, fy) = pixel_at(front);
     let c_front = px(&standing, fx, fy);
-    assert!(is_paper(c_front), "{}: front face centre ({fx}, {fy}) is {c_front:?}, expected warm paper", api.name());
+    assert!(
+        is_paper(c_front),
+        "{}: front face centre ({fx}, {fy}) is {c_front:?}, expected warm paper",
+        api.name()
+    );
     // ... and on the ground in front of the box, and the box top.
     let ground = r.project([SX * 0.5 + BX * 0.5, SY * 0.7, 0.0]).expect("ground in view");
     let (gx, gy) = pixel_at(ground);
     let c_ground = px(&standing, gx, gy);
     assert!(is_paper(c_ground), "{}: ground ({gx}, {gy}) is {c_ground:?}", api.name());
     // Horizontal faces are lit more than vertical ones.
-    assert!(c_ground[0] > c_front[0] && c_ground[1] > c_front[1], "{}: ground {c_ground:?} not lighter than front {c_front:?}", api.name());
-    assert_eq!(r.pick(front[0], front[1]), PATCH_FRONT as i32, "{}: pick on the front face", api.name());
+    assert!(
+        c_ground[0] > c_front[0] && c_ground[1] > c_front[1],
+        "{}: ground {c_ground:?} not lighter than front {c_front:?}",
+        api.name()
+    );
+    assert_eq!(
+        r.pick(front[0], front[1]),
+        PATCH_FRONT as i32,
+        "{}: pick on the front face",
+        api.name()
+    );
     assert_eq!(r.pick(ground[0], ground[1]), PATCH_GROUND as i32);
     let top = r.project([0.0, D * 0.5, BH]).expect("top in view");
     assert_eq!(r.pick(top[0], top[1]), PATCH_TOP as i32);
@@ -148,7 +170,11 @@ async fn check_offscreen(api: Api) {
     let lit = r.render_pixels().await.expect("render highlighted");
     let c_lit = px(&lit, fx, fy);
     let warmth = |c: [u8; 3]| c[0] as i32 - c[2] as i32;
-    assert!(warmth(c_lit) > warmth(c_front) + 20, "{}: highlighted front {c_lit:?} vs {c_front:?}", api.name());
+    assert!(
+        warmth(c_lit) > warmth(c_front) + 20,
+        "{}: highlighted front {c_lit:?} vs {c_front:?}",
+        api.name()
+    );
     assert_eq!(px(&lit, gx, gy), c_ground, "{}: highlight leaked onto the ground", api.name());
     r.set_highlight(-1);
 
@@ -156,7 +182,13 @@ async fn check_offscreen(api: Api) {
     r.set_angle(180.0);
     let flat = r.render_pixels().await.expect("render at 180°");
     // (Where the box top was, flat paper of the same shade may now lie: check the front.)
-    let box_pixels = [[0.0, D, BH * 0.5], [-BX * 0.5, D, BH * 0.3], [BX * 0.5, D, BH * 0.7], [-BX * 0.7, D, BH * 0.8], [BX * 0.7, D, BH * 0.2]];
+    let box_pixels = [
+        [0.0, D, BH * 0.5],
+        [-BX * 0.5, D, BH * 0.3],
+        [BX * 0.5, D, BH * 0.7],
+        [-BX * 0.7, D, BH * 0.8],
+        [BX * 0.7, D, BH * 0.2],
+    ];
     let mut changed = 0;
     let mut report = Vec::new();
     for p in box_pixels {
@@ -168,13 +200,31 @@ async fn check_offscreen(api: Api) {
         }
         report.push(format!("({x},{y}): {a:?} -> {b:?}"));
     }
-    assert!(changed == 5, "{}: only {changed}/5 box pixels changed at 180°: {}", api.name(), report.join("; "));
-    let differing = standing.chunks_exact(4).zip(flat.chunks_exact(4)).filter(|(a, b)| !near([a[0], a[1], a[2]], [b[0], b[1], b[2]], 4)).count();
-    assert!(differing > (W * H / 20) as usize, "{}: only {differing} pixels changed between 90° and 180°", api.name());
+    assert!(
+        changed == 5,
+        "{}: only {changed}/5 box pixels changed at 180°: {}",
+        api.name(),
+        report.join("; ")
+    );
+    let differing = standing
+        .chunks_exact(4)
+        .zip(flat.chunks_exact(4))
+        .filter(|(a, b)| !near([a[0], a[1], a[2]], [b[0], b[1], b[2]], 4))
+        .count();
+    assert!(
+        differing > (W * H / 20) as usize,
+        "{}: only {differing} pixels changed between 90° and 180°",
+        api.name()
+    );
     // The flat card is still card where the (flat) box front now lies: (x, D - z, 0).
     let q = r.project([0.0, D, BH * 0.5]).expect("flat front");
     let (x, y) = pixel_at(q);
-    assert!(is_paper(px(&flat, x, y)), "{}: flat front at ({x}, {y}) is {:?}", api.name(), px(&flat, x, y));
+    assert!(
+        is_paper(px(&flat, x, y)),
+        "{}: flat front at ({x}, {y}) is {:?}",
+        api.name(),
+        px(&flat, x, y)
+    );
     assert_eq!(r.pick(q[0], q[1]), PATCH_FRONT as i32, "{}: pick on the flat front", api.name());
 
     // A ghost darkens/blues what it covers, drawn translucent over the card.
@@ -183,10 +233,16 @@ async fn check_offscreen(api: Api) {
     r.set_ghost(Some(&ghost)).expect("ghost");
     let ghosted = r.render_pixels().await.expect("render with ghost");
     let c_g = px(&ghosted, fx, fy);
-    assert!(c_g[2] as i32 - c_g[0] as i32 > c_front[2] as i32 - c_front[0] as i32 + 10, "{}: ghost over the front {c_g:?} vs {c_front:?}", api.name());
+    assert!(
+        c_g[2] as i32 - c_g[0] as i32 > c_front[2] as i32 - c_front[0] as i32 + 10,
+        "{}: ghost over the front {c_g:?} vs {c_front:?}",
+        api.name()
+    );
     assert!(!near(c_g, [82, 122, 199], 30), "{}: ghost looks opaque: {c_g:?}", api.name());
 
-    web_sys::console::log_1(&format!("{}: offscreen checks took {:.0} ms", api.name(), js_sys::Date::now() - t0).into());
+    web_sys::console::log_1(
+        &format!("{}: offscreen checks took {:.0} ms", api.name(), js_sys::Date::now() - t0).into(),
+    );
 }
 
 #[wasm_bindgen_test]
@@ -202,11 +258,21 @@ async fn offscreen_webgpu() {
 #[wasm_bindgen_test]
 async fn the_same_picture_on_both_backends() {
     let mesh = card();
-    let a = popup::render::render_pixels(Api::WebGl2, &mesh, None, 90.0, W, H).await.expect("WebGL2");
-    let b = popup::render::render_pixels(Api::WebGpu, &mesh, None, 90.0, W, H).await.expect("WebGPU (needs --enable-unsafe-webgpu)");
+    let a =
+        popup::render::render_pixels(Api::WebGl2, &mesh, None, 90.0, W, H).await.expect("WebGL2");
+    let b = popup::render::render_pixels(Api::WebGpu, &mesh, None, 90.0, W, H)
+        .await
+        .expect("WebGPU (needs --enable-unsafe-webgpu)");
     // Same orientation (no vertical flip on either) and nearly the same colours.
-    let differing = a.chunks_exact(4).zip(b.chunks_exact(4)).filter(|(p, q)| !near([p[0], p[1], p[2]], [q[0], q[1], q[2]], 8)).count();
-    assert!(differing < (W * H / 50) as usize, "{differing} pixels differ between WebGL2 and WebGPU");
+    let differing = a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .filter(|(p, q)| !near([p[0], p[1], p[2]], [q[0], q[1], q[2]], 8))
+        .count();
+    assert!(
+        differing < (W * H / 50) as usize,
+        "{differing} pixels differ between WebGL2 and WebGPU"
+    );
 }
 
 fn js_mesh(m: &FoldedMesh) -> JsValue {
@@ -246,7 +312,9 @@ async fn check_canvas(r: &mut Renderer, id: &str) {
     assert_eq!(r.pick_patch(1.0, 1.0), -1);
     r.set_angle(135.0);
     r.set_highlight(PATCH_TOP as i32);
-    r.set_ghost(Some(js_sys::Float32Array::from(&[0.0f32, 0.0, 0.0, 10.0, 0.0, 0.0, 0.0, 10.0, 10.0][..])));
+    r.set_ghost(Some(js_sys::Float32Array::from(
+        &[0.0f32, 0.0, 0.0, 10.0, 0.0, 0.0, 0.0, 10.0, 10.0][..],
+    )));
     r.orbit(30.0, -10.0);
     r.zoom(1.3);
     r.pan(5.0, 3.0);
@@ -261,10 +329,16 @@ async fn check_canvas(r: &mut Renderer, id: &str) {
     // Malformed input is an error, not a panic.
     assert!(r.set_card(JsValue::from_f64(3.0)).is_err());
     let bad = js_mesh(&card());
-    js_sys::Reflect::set(&bad, &"indices".into(), &js_sys::Uint32Array::from(&[0u32, 1, 99999][..]).into()).unwrap();
+    js_sys::Reflect::set(
+        &bad,
+        &"indices".into(),
+        &js_sys::Uint32Array::from(&[0u32, 1, 99999][..]).into(),
+    )
+    .unwrap();
     assert!(r.set_card(bad).is_err());
     let short = js_mesh(&card());
-    js_sys::Reflect::set(&short, &"patch".into(), &js_sys::Uint32Array::from(&[0u32][..]).into()).unwrap();
+    js_sys::Reflect::set(&short, &"patch".into(), &js_sys::Uint32Array::from(&[0u32][..]).into())
+        .unwrap();
     assert!(r.set_card(short).is_err());
     // Plain arrays work too (serde-wasm-bindgen output).
     let m = card();
@@ -283,9 +357,16 @@ async fn check_canvas(r: &mut Renderer, id: &str) {
 async fn canvas_webgl2_replaces_a_used_canvas() {
     let c = dom_canvas("view-gl");
     let _ctx = c.get_context("2d").unwrap().expect("2d context");
-    let mut r = Renderer::create(c.clone(), Some("webgl2".into())).await.map_err(JsValue::from).expect("WebGL2 renderer");
+    let mut r = Renderer::create(c.clone(), Some("webgl2".into()))
+        .await
+        .map_err(JsValue::from)
+        .expect("WebGL2 renderer");
     assert_eq!(r.backend(), "WebGL2");
-    assert_ne!(&r.canvas(), &c, "a canvas with a 2D context cannot get WebGL2: expected a fresh one");
+    assert_ne!(
+        &r.canvas(),
+        &c,
+        "a canvas with a 2D context cannot get WebGL2: expected a fresh one"
+    );
     assert_eq!(r.canvas().class_name(), "view3d");
     assert_eq!((r.canvas().width(), r.canvas().height()), (W, H));
     check_canvas(&mut r, "view-gl").await;
@@ -301,4 +382,3 @@ async fn canvas_auto_prefers_webgpu() {
     check_canvas(&mut r, "view-auto").await;
     assert!(Renderer::create(dom_canvas("view-bad"), Some("vulkan".into())).await.is_err());
 }
-

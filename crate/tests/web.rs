@@ -77,12 +77,15 @@ fn check_card(card: &JsValue) {
     assert!(get(&parsed, "edges_assignment").is_object(), "FOLD has edges_assignment");
 
     let mesh = get(card, "mesh");
-    let positions: Float32Array = get(&mesh, "positions").dyn_into().expect("positions is a Float32Array");
+    let positions: Float32Array =
+        get(&mesh, "positions").dyn_into().expect("positions is a Float32Array");
     let indices: Uint32Array = get(&mesh, "indices").dyn_into().expect("indices is a Uint32Array");
-    let orientation: Uint8Array = get(&mesh, "orientation").dyn_into().expect("orientation is a Uint8Array");
+    let orientation: Uint8Array =
+        get(&mesh, "orientation").dyn_into().expect("orientation is a Uint8Array");
     let patch: Uint32Array = get(&mesh, "patch").dyn_into().expect("patch is a Uint32Array");
     let lines: Float32Array = get(&mesh, "lines").dyn_into().expect("lines is a Float32Array");
-    let line_kind: Uint8Array = get(&mesh, "lineKind").dyn_into().expect("lineKind is a Uint8Array");
+    let line_kind: Uint8Array =
+        get(&mesh, "lineKind").dyn_into().expect("lineKind is a Uint8Array");
     let bounds: Float32Array = get(&mesh, "bounds").dyn_into().expect("bounds is a Float32Array");
     let nv = positions.length() / 3;
     assert!(nv > 0 && positions.length() % 3 == 0);
@@ -108,14 +111,16 @@ fn check_card(card: &JsValue) {
     let max_patch = patch.to_vec().into_iter().max().unwrap();
     assert!(max_patch < n_patches);
     let sheet = get(card, "sheet");
-    let (w, h) = (get(&sheet, "widthMm").as_f64().unwrap(), get(&sheet, "heightMm").as_f64().unwrap());
+    let (w, h) =
+        (get(&sheet, "widthMm").as_f64().unwrap(), get(&sheet, "heightMm").as_f64().unwrap());
     for p in patches.iter() {
         let role = get(&p, "role").as_string().unwrap();
         assert!(["ground", "backdrop", "popup"].contains(&role.as_str()));
         let outline: Array = get(&p, "outline").dyn_into().unwrap();
         assert!(outline.length() >= 1);
         for ring in outline.iter() {
-            let ring: js_sys::Float64Array = ring.dyn_into().expect("outline rings are Float64Arrays");
+            let ring: js_sys::Float64Array =
+                ring.dyn_into().expect("outline rings are Float64Arrays");
             assert!(ring.length() >= 6 && ring.length() % 2 == 0);
             for (k, v) in ring.to_vec().into_iter().enumerate() {
                 let lim = if k % 2 == 0 { w } else { h };
@@ -123,7 +128,9 @@ fn check_card(card: &JsValue) {
             }
         }
     }
-    for key in ["folds", "cuts", "triangles", "resolution", "cellSizeMm", "sliversMerged", "pathWeight"] {
+    for key in
+        ["folds", "cuts", "triangles", "resolution", "cellSizeMm", "sliversMerged", "pathWeight"]
+    {
         assert!(get(&stats, key).as_f64().is_some(), "stats.{key}");
     }
     let fidelity = get(card, "fidelity");
@@ -141,9 +148,12 @@ fn check_card(card: &JsValue) {
     let origin: Array = get(&frame, "originMm").dyn_into().unwrap();
     let (ox, oy) = (origin.get(0).as_f64().unwrap(), origin.get(1).as_f64().unwrap());
     let cv = get(card, "cutVertices");
-    let lattice: js_sys::Int32Array = get(&cv, "lattice").dyn_into().expect("cutVertices.lattice is an Int32Array");
-    let at: js_sys::Float64Array = get(&cv, "positionsMm").dyn_into().expect("cutVertices.positionsMm is a Float64Array");
-    let on_fold: Uint8Array = get(&cv, "onFold").dyn_into().expect("cutVertices.onFold is a Uint8Array");
+    let lattice: js_sys::Int32Array =
+        get(&cv, "lattice").dyn_into().expect("cutVertices.lattice is an Int32Array");
+    let at: js_sys::Float64Array =
+        get(&cv, "positionsMm").dyn_into().expect("cutVertices.positionsMm is a Float64Array");
+    let on_fold: Uint8Array =
+        get(&cv, "onFold").dyn_into().expect("cutVertices.onFold is a Uint8Array");
     let n = on_fold.length() as usize;
     assert!(n > 0, "a card has cut vertices");
     assert_eq!(lattice.length() as usize, 2 * n);
@@ -153,10 +163,16 @@ fn check_card(card: &JsValue) {
     let [nx, ny, nz] = ["nx", "ny", "nz"].map(|c| get(&grid, c).as_f64().unwrap() as i32);
     for j in 0..n {
         let (col, row) = (lattice[2 * j], lattice[2 * j + 1]);
-        assert!((0..=nx).contains(&col) && (-nz..=ny).contains(&row), "vertex ({col}, {row}) in the layout");
+        assert!(
+            (0..=nx).contains(&col) && (-nz..=ny).contains(&row),
+            "vertex ({col}, {row}) in the layout"
+        );
         let dx = (at[2 * j] - (ox + col as f64 * k)) / k;
         let dy = (at[2 * j + 1] - (oy + row as f64 * k)) / k;
-        assert!(dx.abs() <= 0.4 + 1e-9 && dy.abs() <= 0.4 + 1e-9, "vertex ({col}, {row}) off by ({dx}, {dy}) cells");
+        assert!(
+            dx.abs() <= 0.4 + 1e-9 && dy.abs() <= 0.4 + 1e-9,
+            "vertex ({col}, {row}) off by ({dx}, {dy}) cells"
+        );
     }
 }
 
@@ -202,16 +218,23 @@ fn corrupt_input_is_an_error_with_a_message() {
     bytes.extend_from_slice(&2u32.to_le_bytes());
     bytes.extend_from_slice(&4096u32.to_le_bytes());
     bytes.extend_from_slice(b"this is not a model");
-    for input in [files(&[("broken.glb", &bytes)]), files(&[("noise.glb", &[7u8; 100])]), files(&[("empty.gltf", b"")])] {
-        let err = wasm::generate(input, JsValue::UNDEFINED, JsValue::UNDEFINED).expect_err("corrupt input fails");
+    for input in [
+        files(&[("broken.glb", &bytes)]),
+        files(&[("noise.glb", &[7u8; 100])]),
+        files(&[("empty.gltf", b"")]),
+    ] {
+        let err = wasm::generate(input, JsValue::UNDEFINED, JsValue::UNDEFINED)
+            .expect_err("corrupt input fails");
         let msg = error_message(&err);
         assert!(!msg.trim().is_empty(), "the error has a message");
         assert_eq!(error_kind(&err), "input", "kind of: {msg}");
     }
     // No files, or not files at all.
-    let err = wasm::generate(Array::new().into(), JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
+    let err =
+        wasm::generate(Array::new().into(), JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
     assert!(error_message(&err).contains("no files"));
-    let err = wasm::generate(JsValue::from_f64(3.0), JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
+    let err =
+        wasm::generate(JsValue::from_f64(3.0), JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
     assert!(!error_message(&err).is_empty());
     let no_bytes = options(r#"[{"name": "a.glb"}]"#);
     let err = wasm::generate(no_bytes, JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
@@ -258,7 +281,8 @@ fn cell_rect(card: &JsValue, x0: f64, s0: f64, x1: f64, s1: f64) -> String {
 #[wasm_bindgen_test]
 fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
     let input = || files(&[("building-small-b.glb", BUILDING)]);
-    let plain = wasm::generate(input(), options(r#"{"resolution": 64}"#), JsValue::UNDEFINED).expect("the plain card");
+    let plain = wasm::generate(input(), options(r#"{"resolution": 64}"#), JsValue::UNDEFINED)
+        .expect("the plain card");
     // A window in the middle of the widest wall: a 4 × 4 cell square two cells inside it.
     let patches: Array = get(&plain, "patches").dyn_into().unwrap();
     let frame = get(&plain, "frame");
@@ -267,7 +291,9 @@ fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
     let (ox, oy) = (origin.get(0).as_f64().unwrap(), origin.get(1).as_f64().unwrap());
     let mut window = None;
     'search: for p in patches.iter() {
-        if get(&p, "role").as_string().unwrap() != "popup" || get(&p, "orientation").as_string().unwrap() != "vertical" {
+        if get(&p, "role").as_string().unwrap() != "popup"
+            || get(&p, "orientation").as_string().unwrap() != "vertical"
+        {
             continue;
         }
         // The outline in cells (x, s), all rings (even–odd).
@@ -283,7 +309,9 @@ fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
             for r in &rings {
                 for i in 0..r.len() {
                     let (a, b) = (r[i], r[(i + 1) % r.len()]);
-                    if (a[1] > y) != (b[1] > y) && x < a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]) {
+                    if (a[1] > y) != (b[1] > y)
+                        && x < a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
+                    {
                         c = !c;
                     }
                 }
@@ -297,7 +325,11 @@ fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
         for cy in (lo[1].ceil() as i32 + 2)..(hi[1].floor() as i32 - 5) {
             for cx in (lo[0].ceil() as i32 + 2)..(hi[0].floor() as i32 - 5) {
                 let (x, y) = (cx as f64, cy as f64);
-                let all = (0..=16).all(|a| (0..=16).all(|b| inside(x - 2.0 + a as f64 * 0.5 + 0.01, y - 2.0 + b as f64 * 0.5 + 0.01)));
+                let all = (0..=16).all(|a| {
+                    (0..=16).all(|b| {
+                        inside(x - 2.0 + a as f64 * 0.5 + 0.01, y - 2.0 + b as f64 * 0.5 + 0.01)
+                    })
+                });
                 if all {
                     window = Some((x + 0.2, y + 0.2, x + 3.8, y + 3.8));
                     break 'search;
@@ -307,19 +339,30 @@ fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
     }
     let (x0, s0, x1, s1) = window.expect("a wall with room for a 4 × 4 cell window");
     let win = cell_rect(&plain, x0, s0, x1, s1);
-    let card = wasm::generate(input(), options(&format!(r#"{{"resolution": 64, "edits": {{"cutouts": [{win}]}}}}"#)), JsValue::UNDEFINED)
-        .map_err(|e| error_message(&e))
-        .expect("the window is cut out");
+    let card = wasm::generate(
+        input(),
+        options(&format!(r#"{{"resolution": 64, "edits": {{"cutouts": [{win}]}}}}"#)),
+        JsValue::UNDEFINED,
+    )
+    .map_err(|e| error_message(&e))
+    .expect("the window is cut out");
     check_card(&card);
     assert_eq!(get(&get(&card, "report"), "holes").as_f64(), Some(16.0), "a 4 × 4 window");
-    assert_eq!(get(&get(&get(&card, "options"), "edits"), "cutouts").dyn_into::<Array>().unwrap().length(), 1);
+    assert_eq!(
+        get(&get(&get(&card, "options"), "edits"), "cutouts").dyn_into::<Array>().unwrap().length(),
+        1
+    );
 
     // A second cut-out over the card's corner is refused and named.
     let grid = get(&get(&plain, "stats"), "grid");
     let nz = get(&grid, "nz").as_f64().unwrap();
     let corner = cell_rect(&plain, -2.0, -nz - 2.0, 3.0, -nz + 3.0);
-    let err = wasm::generate(input(), options(&format!(r#"{{"resolution": 64, "edits": {{"cutouts": [{win}, {corner}]}}}}"#)), JsValue::UNDEFINED)
-        .expect_err("a cut-out on the outer edge is refused");
+    let err = wasm::generate(
+        input(),
+        options(&format!(r#"{{"resolution": 64, "edits": {{"cutouts": [{win}, {corner}]}}}}"#)),
+        JsValue::UNDEFINED,
+    )
+    .expect_err("a cut-out on the outer edge is refused");
     let msg = error_message(&err);
     assert!(msg.contains("cut-out 2") && msg.contains("outer edge"), "{msg}");
     assert_eq!(error_kind(&err), "options");
@@ -339,7 +382,11 @@ fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
         JsValue::UNDEFINED,
     )
     .expect_err("a vertex off the cuts cannot move");
-    assert!(error_message(&err).contains(&format!("vertex ({c}, {r}) is not on a cut line")), "{}", error_message(&err));
+    assert!(
+        error_message(&err).contains(&format!("vertex ({c}, {r}) is not on a cut line")),
+        "{}",
+        error_message(&err)
+    );
     let (c, r) = (lattice[0], lattice[1]);
     let moved = wasm::generate(
         input(),
@@ -353,7 +400,10 @@ fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
 
 #[wasm_bindgen_test]
 fn sheet_frame_is_the_frame_of_generate() {
-    for json in [r#"{"resolution": 48}"#, r#"{"resolution": 48, "sheetWidthMm": 210, "sheetHeightMm": 148, "marginMm": 4}"#] {
+    for json in [
+        r#"{"resolution": 48}"#,
+        r#"{"resolution": 48, "sheetWidthMm": 210, "sheetHeightMm": 148, "marginMm": 4}"#,
+    ] {
         let card = wasm::generate_sample(options(json), JsValue::UNDEFINED).expect(json);
         let o = get(&card, "options");
         let grid = get(&get(&card, "stats"), "grid");
@@ -367,7 +417,11 @@ fn sheet_frame_is_the_frame_of_generate() {
             get(&o, "marginMm").as_f64().unwrap(),
         )
         .unwrap();
-        assert_eq!(JSON::stringify(&f).unwrap(), JSON::stringify(&get(&card, "frame")).unwrap(), "{json}");
+        assert_eq!(
+            JSON::stringify(&f).unwrap(),
+            JSON::stringify(&get(&card, "frame")).unwrap(),
+            "{json}"
+        );
     }
     assert!(wasm::sheet_frame(0, 1, 1, 210.0, 297.0, 10.0).is_err());
 }

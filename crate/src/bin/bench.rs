@@ -108,7 +108,8 @@ fn main() {
                 let sizes = export::page_outputs(&card.layout, model);
                 stage[8].push(t.elapsed().as_secs_f64() * 1e3);
                 peak = peak.max(PEAK.load(Ordering::Relaxed) - base);
-                let names = ["import", "voxelize", "visible", "realize", "refine", "layout", "verify"];
+                let names =
+                    ["import", "voxelize", "visible", "realize", "refine", "layout", "verify"];
                 for (k, name) in names.iter().enumerate() {
                     let ms = card.timings.iter().find(|x| x.stage == *name).map_or(0.0, |x| x.ms);
                     stage[k].push(ms);
@@ -172,7 +173,8 @@ fn growth(shared: &str, runs: usize, svg_path: &str) {
         let mut row = Vec::new();
         for (_, model, min_feature) in &series {
             let (files, mesh) = load(shared, model);
-            let opts = Options { resolution: n, min_feature_mm: *min_feature, ..Options::default() };
+            let opts =
+                Options { resolution: n, min_feature_mm: *min_feature, ..Options::default() };
             let mut times = Vec::new();
             for run in 0..=runs {
                 let card = match &files {
@@ -181,7 +183,13 @@ fn growth(shared: &str, runs: usize, svg_path: &str) {
                 }
                 .expect("generate");
                 if run > 0 {
-                    times.push(card.timings.iter().filter(|t| after_vox.contains(&t.stage)).map(|t| t.ms).sum::<f64>());
+                    times.push(
+                        card.timings
+                            .iter()
+                            .filter(|t| after_vox.contains(&t.stage))
+                            .map(|t| t.ms)
+                            .sum::<f64>(),
+                    );
                 }
             }
             row.push(median(&mut times));
@@ -199,7 +207,8 @@ fn growth(shared: &str, runs: usize, svg_path: &str) {
         println!("| {n} | {} |", cells.join(" | "));
     }
     println!("(in brackets: time ÷ N² log N, 1 at N = 128)");
-    std::fs::write(svg_path, growth_chart(&sizes, &series.map(|s| s.0), &table, at128)).expect("write the chart");
+    std::fs::write(svg_path, growth_chart(&sizes, &series.map(|s| s.0), &table, at128))
+        .expect("write the chart");
     println!("chart: {svg_path}");
 }
 
@@ -217,7 +226,10 @@ fn growth_chart(sizes: &[u32], names: &[&str], table: &[Vec<f64>], anchor: usize
     let px = |n: f64| left + (n.log10() - x0) / (x1 - x0) * (w - left - right);
     let py = |ms: f64| top + (y1 - ms.log10()) / (y1 - y0) * (h - top - bottom);
     let mut s = String::new();
-    let _ = write!(s, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/>"#);
+    let _ = write!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/>"#
+    );
     for e in (y0 as i32)..=(y1 as i32) {
         for m in [1.0, 2.0, 5.0] {
             let v = m * 10f64.powi(e);
@@ -225,30 +237,76 @@ fn growth_chart(sizes: &[u32], names: &[&str], table: &[Vec<f64>], anchor: usize
                 continue;
             }
             let y = py(v);
-            let _ = write!(s, r##"<line x1="{left}" x2="{}" y1="{y:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{}" y="{:.1}" text-anchor="end">{v} ms</text>"##, w - right, left - 4.0, y + 4.0);
+            let _ = write!(
+                s,
+                r##"<line x1="{left}" x2="{}" y1="{y:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{}" y="{:.1}" text-anchor="end">{v} ms</text>"##,
+                w - right,
+                left - 4.0,
+                y + 4.0
+            );
         }
     }
     for &n in sizes {
         let x = px(n as f64);
-        let _ = write!(s, r##"<line x1="{x:.1}" x2="{x:.1}" y1="{top}" y2="{}" stroke="#eee"/><text x="{x:.1}" y="{}" text-anchor="middle">{n}</text>"##, h - bottom, h - bottom + 16.0);
+        let _ = write!(
+            s,
+            r##"<line x1="{x:.1}" x2="{x:.1}" y1="{top}" y2="{}" stroke="#eee"/><text x="{x:.1}" y="{}" text-anchor="middle">{n}</text>"##,
+            h - bottom,
+            h - bottom + 16.0
+        );
     }
-    let _ = write!(s, r#"<text x="{}" y="{}" text-anchor="middle">N (grid resolution), log scale</text>"#, (left + w - right) / 2.0, h - 8.0);
+    let _ = write!(
+        s,
+        r#"<text x="{}" y="{}" text-anchor="middle">N (grid resolution), log scale</text>"#,
+        (left + w - right) / 2.0,
+        h - 8.0
+    );
     for (j, name) in names.iter().enumerate() {
         let c = colours[j % colours.len()];
-        let pts: Vec<String> = sizes.iter().zip(table).map(|(&n, r)| format!("{:.1},{:.1}", px(n as f64), py(r[j]))).collect();
-        let _ = write!(s, r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="2"/>"#, pts.join(" "));
+        let pts: Vec<String> = sizes
+            .iter()
+            .zip(table)
+            .map(|(&n, r)| format!("{:.1},{:.1}", px(n as f64), py(r[j])))
+            .collect();
+        let _ = write!(
+            s,
+            r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="2"/>"#,
+            pts.join(" ")
+        );
         for p in &pts {
             let (x, y) = p.split_once(',').unwrap_or(("0", "0"));
             let _ = write!(s, r#"<circle cx="{x}" cy="{y}" r="3" fill="{c}"/>"#);
         }
         let k = table[anchor][j] / nlogn(sizes[anchor] as f64);
-        let reference: Vec<String> = sizes.iter().map(|&n| format!("{:.1},{:.1}", px(n as f64), py(k * nlogn(n as f64)))).collect();
-        let _ = write!(s, r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="1" stroke-dasharray="4 3"/>"#, reference.join(" "));
+        let reference: Vec<String> = sizes
+            .iter()
+            .map(|&n| format!("{:.1},{:.1}", px(n as f64), py(k * nlogn(n as f64))))
+            .collect();
+        let _ = write!(
+            s,
+            r#"<polyline points="{}" fill="none" stroke="{c}" stroke-width="1" stroke-dasharray="4 3"/>"#,
+            reference.join(" ")
+        );
         let ly = top + 14.0 + 16.0 * j as f64;
-        let _ = write!(s, r#"<line x1="{}" x2="{}" y1="{ly}" y2="{ly}" stroke="{c}" stroke-width="2"/><text x="{}" y="{}">{name}</text>"#, left + 12.0, left + 32.0, left + 38.0, ly + 4.0);
+        let _ = write!(
+            s,
+            r#"<line x1="{}" x2="{}" y1="{ly}" y2="{ly}" stroke="{c}" stroke-width="2"/><text x="{}" y="{}">{name}</text>"#,
+            left + 12.0,
+            left + 32.0,
+            left + 38.0,
+            ly + 4.0
+        );
     }
     let ly = top + 14.0 + 16.0 * names.len() as f64;
-    let _ = write!(s, r##"<line x1="{}" x2="{}" y1="{ly}" y2="{ly}" stroke="#555" stroke-dasharray="4 3"/><text x="{}" y="{}">N² log N through each series at N = {}</text></svg>"##, left + 12.0, left + 32.0, left + 38.0, ly + 4.0, sizes[anchor]);
+    let _ = write!(
+        s,
+        r##"<line x1="{}" x2="{}" y1="{ly}" y2="{ly}" stroke="#555" stroke-dasharray="4 3"/><text x="{}" y="{}">N² log N through each series at N = {}</text></svg>"##,
+        left + 12.0,
+        left + 32.0,
+        left + 38.0,
+        ly + 4.0,
+        sizes[anchor]
+    );
     s.push('\n');
     s
 }

@@ -53,7 +53,11 @@ fn parse_sheet(s: &str) -> Result<(f64, f64), String> {
             let (w, h) = other
                 .split_once('x')
                 .ok_or_else(|| format!("--sheet {s}: give a4, a5, letter or WIDTHxHEIGHT in mm"))?;
-            let num = |v: &str| v.trim().parse::<f64>().map_err(|_| format!("--sheet {s}: '{v}' is not a number of mm"));
+            let num = |v: &str| {
+                v.trim()
+                    .parse::<f64>()
+                    .map_err(|_| format!("--sheet {s}: '{v}' is not a number of mm"))
+            };
             (num(w)?, num(h)?)
         }
     };
@@ -61,7 +65,13 @@ fn parse_sheet(s: &str) -> Result<(f64, f64), String> {
 }
 
 fn parse(argv: Vec<String>) -> Result<Args, String> {
-    let mut a = Args { files: Vec::new(), opts: Options::default(), svg: None, style: SvgStyle::Print, fold: None };
+    let mut a = Args {
+        files: Vec::new(),
+        opts: Options::default(),
+        svg: None,
+        style: SvgStyle::Print,
+        fold: None,
+    };
     let mut it = argv.into_iter();
     fn val(it: &mut impl Iterator<Item = String>, flag: &str) -> Result<String, String> {
         it.next().ok_or_else(|| format!("{flag} needs a value"))
@@ -141,7 +151,8 @@ fn run(a: Args) -> Result<(), String> {
     let card = generate(&files, &a.opts).map_err(|e| e.message)?;
     let total = t0.elapsed().as_secs_f64() * 1e3;
     let l = &card.layout;
-    let title = a.files[0].file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let title =
+        a.files[0].file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     println!("model       {} ({} triangles)", a.files[0].display(), card.triangles);
     println!(
         "grid        {} × {} × {} cells of {:.4} model units (N = {})",
@@ -150,7 +161,10 @@ fn run(a: Args) -> Result<(), String> {
     println!("patches     {}", l.patches.len());
     println!("folds       {} mountain, {} valley", l.mountains.len(), l.valleys.len());
     println!("cuts        {}", l.cuts.len());
-    println!("slivers     {} merged (narrower than {} mm)", card.slivers_merged, a.opts.min_feature_mm);
+    println!(
+        "slivers     {} merged (narrower than {} mm)",
+        card.slivers_merged, a.opts.min_feature_mm
+    );
     println!(
         "fidelity    E(S,S0) = {:.1} cells, mean deviation {:.3} cells per base face, S = S0 on {:.1} %",
         card.fidelity.error,
@@ -167,14 +181,17 @@ fn run(a: Args) -> Result<(), String> {
         "sheet       {:.0} × {:.0} mm, {:.3} mm per cell",
         l.sheet.width_mm, l.sheet.height_mm, l.sheet.mm_per_cell
     );
-    let stages: Vec<String> = card.timings.iter().map(|t| format!("{} {:.1}", t.stage, t.ms)).collect();
+    let stages: Vec<String> =
+        card.timings.iter().map(|t| format!("{} {:.1}", t.stage, t.ms)).collect();
     println!("time (ms)   {} | total {:.1}", stages.join(", "), total);
     if let Some(p) = &a.svg {
-        std::fs::write(p, export::svg(l, a.style, &title)).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        std::fs::write(p, export::svg(l, a.style, &title))
+            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote       {} ({} style)", p.display(), a.style.name());
     }
     if let Some(p) = &a.fold {
-        std::fs::write(p, export::fold(l, &title)).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        std::fs::write(p, export::fold(l, &title))
+            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote       {}", p.display());
     }
     Ok(())
