@@ -25,6 +25,7 @@ pub mod voxelize;
 pub mod fidelity;
 pub mod pipeline;
 pub mod sample;
+pub mod view;
 
 #[cfg(target_arch = "wasm32")]
 pub mod bench_wasm;

@@ -8,6 +8,8 @@ use crate::layout::Layout;
 use crate::layout::Vertices;
 use crate::options::Options;
 use crate::verify::Report;
+use crate::view::{self, ViewDeviation};
+use crate::voxelize::Placement;
 use crate::{edit, fidelity, layout, realize, refine, verify, visible, voxelize};
 use serde::Serialize;
 
@@ -29,6 +31,8 @@ pub struct Card {
     pub realized: Depths,
     pub layout: Layout,
     pub fidelity: Fidelity,
+    /// The view deviation: the card against the model as a person sees them (DESIGN §7.2).
+    pub view: ViewDeviation,
     pub report: Report,
     pub timings: Vec<Timing>,
     /// Input triangles used (after dropping degenerate ones).
@@ -150,15 +154,12 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
         )));
     }
     let fidelity = fidelity::fidelity(&s, &s0);
-    // The placed model in the card frame, mm, for drawing a ghost.
+    // The placed model in the card frame: cells for the view deviation, mm for the ghost.
+    let placed = placed_model(mesh, &vox.placement);
+    let view = view::view_deviation(&layout, &placed);
+    clock.lap("view");
     let k = layout.sheet.mm_per_cell;
-    let mut ghost = Vec::with_capacity(mesh.triangles.len() * 9);
-    for t in &mesh.triangles {
-        for p in t {
-            let g = vox.placement.to_grid(*p);
-            ghost.extend_from_slice(&[(g[0] * k) as f32, (g[1] * k) as f32, (g[2] * k) as f32]);
-        }
-    }
+    let ghost: Vec<f32> = placed.iter().flatten().flatten().map(|c| (c * k) as f32).collect();
     progress("done", 1.0);
     Ok(Card {
         cell_size: vox.placement.cell,
@@ -166,6 +167,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
         realized: s,
         layout,
         fidelity,
+        view,
         report,
         timings: std::mem::take(&mut clock.laps),
         triangles: vox.triangles,
@@ -173,6 +175,11 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
         path_weight: weight,
         ghost,
     })
+}
+
+/// The model's triangles placed in the card frame at 90°, in cells of the grid.
+pub fn placed_model(mesh: &Mesh, placement: &Placement) -> Vec<[[f64; 3]; 3]> {
+    mesh.triangles.iter().map(|t| t.map(|p| placement.to_grid(p))).collect()
 }
 
 /// Stage timer that works natively and in wasm (where `std::time::Instant` panics).

@@ -160,3 +160,215 @@ mod tests {
         }
     }
 }
+
+/// Appends a prism: the convex polygon `poly` (counter-clockwise in the (a, b) plane) swept
+/// along the third axis from `t0` to `t1`. `axes` names which file axes a, b and t are
+/// (0 = X, 1 = Y, 2 = Z), a right-handed order such as (0, 1, 2) or (2, 1, 0)… either order
+/// works: faces are emitted both ways round where the orientation cannot be told, which the
+/// voxelizer ignores anyway (it marks touched cells).
+pub fn push_prism(mesh: &mut Mesh, poly: &[[f32; 2]], axes: [usize; 3], t0: f32, t1: f32) {
+    let p = |ab: [f32; 2], t: f32| {
+        let mut v = [0.0f32; 3];
+        v[axes[0]] = ab[0];
+        v[axes[1]] = ab[1];
+        v[axes[2]] = t;
+        v
+    };
+    let n = poly.len();
+    for k in 1..n - 1 {
+        mesh.triangles.push([p(poly[0], t1), p(poly[k], t1), p(poly[k + 1], t1)]);
+        mesh.triangles.push([p(poly[0], t0), p(poly[k + 1], t0), p(poly[k], t0)]);
+    }
+    for k in 0..n {
+        let (a, b) = (poly[k], poly[(k + 1) % n]);
+        mesh.triangles.push([p(a, t0), p(b, t0), p(b, t1)]);
+        mesh.triangles.push([p(a, t0), p(b, t1), p(a, t1)]);
+    }
+}
+
+/// The buildings that the method finds hard, made to test it (issue: architecture that stays
+/// recognisable). glTF frame: Y up, the front facing +Z, about a metre across. `name` is one
+/// of [`HARD_BUILDINGS`].
+pub fn hard_building(name: &str) -> Option<Mesh> {
+    Some(match name {
+        "colonnade" => colonnade(6),
+        "bridge" => arched_bridge(3),
+        "house" => eaves_house(),
+        "stair" => full_stair(6),
+        "pyramid" => stepped_pyramid(5),
+        "house-z" => z_up(&eaves_house()),
+        _ => return None,
+    })
+}
+
+/// The names [`hard_building`] knows.
+pub const HARD_BUILDINGS: [&str; 6] =
+    ["colonnade", "bridge", "house", "stair", "pyramid", "house-z"];
+
+/// A temple front: `k` columns under an entablature and a pediment, in front of a cella,
+/// on a stylobate. The entablature spans the gaps between the columns: an overhang.
+pub fn colonnade(k: usize) -> Mesh {
+    let mut m = Mesh::default();
+    let (w, d) = (1.4f32, 1.0f32);
+    push_box(&mut m, [0.0, 0.0, 0.0], [w, 0.06, d]);
+    // The cella, set back behind a deep portico.
+    push_box(&mut m, [0.15, 0.06, 0.0], [w - 0.15, 0.68, 0.5]);
+    // Columns along the front.
+    let cw = 0.08;
+    for c in 0..k {
+        let x = 0.08 + (w - 0.16 - cw) * c as f32 / (k - 1) as f32;
+        push_box(&mut m, [x, 0.06, 0.84], [x + cw, 0.68, 0.84 + cw]);
+    }
+    // Entablature over the columns and the portico, and a pediment above it.
+    push_box(&mut m, [0.04, 0.68, 0.0], [w - 0.04, 0.78, 0.95]);
+    push_prism(&mut m, &[[0.04, 0.78], [w - 0.04, 0.78], [w / 2.0, 0.98]], [0, 1, 2], 0.0, 0.95);
+    m
+}
+
+/// A bridge of `k` round arches on piers, its deck on top, standing on the ground.
+pub fn arched_bridge(k: usize) -> Mesh {
+    let mut m = Mesh::default();
+    let span = 0.5f32;
+    let pier = 0.1f32;
+    let w = k as f32 * span + (k + 1) as f32 * pier;
+    let (z0, z1) = (0.0f32, 0.25f32);
+    let (spring, deck) = (0.12f32, 0.42f32);
+    // Deck and parapet.
+    push_box(&mut m, [0.0, deck, z0], [w, deck + 0.06, z1]);
+    push_box(&mut m, [0.0, deck + 0.06, z1 - 0.03], [w, deck + 0.12, z1]);
+    for a in 0..=k {
+        let x = a as f32 * (span + pier);
+        push_box(&mut m, [x, 0.0, z0], [x + pier, deck, z1]);
+    }
+    // Each arch as thin slices of spandrel above a semicircle.
+    let r = span / 2.0;
+    let slices = 16;
+    for a in 0..k {
+        let x0 = pier + a as f32 * (span + pier);
+        for s in 0..slices {
+            let (u0, u1) = (s as f32 / slices as f32, (s + 1) as f32 / slices as f32);
+            let xa = x0 + u0 * span;
+            let xb = x0 + u1 * span;
+            let xm = (xa + xb) / 2.0 - (x0 + r);
+            let y = spring + (r * r - xm * xm).max(0.0).sqrt();
+            push_box(&mut m, [xa, y.min(deck), z0], [xb, deck, z1]);
+        }
+    }
+    m
+}
+
+/// A house with eaves on all sides and a gabled roof across its whole width (the ridge runs
+/// along X), a chimney and a door step.
+pub fn eaves_house() -> Mesh {
+    let mut m = Mesh::default();
+    let (w, d, h) = (1.2f32, 0.7f32, 0.5f32);
+    push_box(&mut m, [0.0, 0.0, 0.0], [w, h, d]);
+    // The roof overhangs the walls by 0.1 on every side; the ridge at the middle of the depth.
+    let o = 0.1;
+    push_prism(&mut m, &[[d + o, h], [d / 2.0, h + 0.32], [-o, h]], [2, 1, 0], -o, w + o);
+    push_box(&mut m, [0.85, h, 0.15], [0.97, h + 0.42, 0.27]);
+    push_box(&mut m, [0.5, 0.0, d], [0.7, 0.04, d + 0.08]);
+    m
+}
+
+/// A stair of `k` steps across the whole width, rising towards the back.
+pub fn full_stair(k: usize) -> Mesh {
+    let mut m = Mesh::default();
+    let (w, d, h) = (1.0f32, 1.0f32, 0.8f32);
+    for s in 0..k {
+        let y = h * (s + 1) as f32 / k as f32;
+        let z = d * (k - s) as f32 / k as f32;
+        push_box(&mut m, [0.0, 0.0, 0.0], [w, y, z]);
+    }
+    m
+}
+
+/// A stepped pyramid of `k` tiers with a shrine on top, free-standing (it does not touch the
+/// backdrop's plane but at its rearmost point).
+pub fn stepped_pyramid(k: usize) -> Mesh {
+    let mut m = Mesh::default();
+    let base = 1.0f32;
+    let th = 0.11f32;
+    for t in 0..k {
+        let inset = 0.09 * t as f32;
+        push_box(
+            &mut m,
+            [inset, th * t as f32, inset],
+            [base - inset, th * (t + 1) as f32, base - inset],
+        );
+    }
+    let top = th * k as f32;
+    let i = 0.09 * k as f32 + 0.05;
+    push_box(&mut m, [i, top, i], [base - i, top + 0.14, base - i]);
+    m
+}
+
+/// The same model written Z-up, facing −Y (as exporters without the Y-up conversion do):
+/// file (x, y, z) ↦ (x, −z, y).
+pub fn z_up(mesh: &Mesh) -> Mesh {
+    Mesh { triangles: mesh.triangles.iter().map(|t| t.map(|p| [p[0], -p[2], p[1]])).collect() }
+}
+
+/// A mesh as a binary glTF (GLB): one indexed triangle list, positions only, vertices shared
+/// by exact position. For writing the procedural models to files (`popup --write-sample`).
+pub fn glb(mesh: &Mesh) -> Vec<u8> {
+    let mut at = std::collections::HashMap::new();
+    let mut verts: Vec<[f32; 3]> = Vec::new();
+    let mut ix: Vec<u32> = Vec::with_capacity(mesh.triangles.len() * 3);
+    for t in &mesh.triangles {
+        for p in t {
+            let key = p.map(f32::to_bits);
+            let id = *at.entry(key).or_insert_with(|| {
+                verts.push(*p);
+                verts.len() as u32 - 1
+            });
+            ix.push(id);
+        }
+    }
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for v in &verts {
+        for a in 0..3 {
+            lo[a] = lo[a].min(v[a]);
+            hi[a] = hi[a].max(v[a]);
+        }
+    }
+    let mut bin: Vec<u8> = Vec::with_capacity(verts.len() * 12 + ix.len() * 4);
+    verts.iter().flatten().for_each(|c| bin.extend_from_slice(&c.to_le_bytes()));
+    let vlen = bin.len();
+    ix.iter().for_each(|i| bin.extend_from_slice(&i.to_le_bytes()));
+    let json = serde_json::json!({
+        "asset": {"version": "2.0", "generator": "popup sample"},
+        "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+        "buffers": [{"byteLength": bin.len()}],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": vlen},
+            {"buffer": 0, "byteOffset": vlen, "byteLength": bin.len() - vlen}
+        ],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": verts.len(), "type": "VEC3",
+             "min": lo, "max": hi},
+            {"bufferView": 1, "componentType": 5125, "count": ix.len(), "type": "SCALAR"}
+        ]
+    });
+    let mut j = serde_json::to_vec(&json).expect("JSON of a mesh");
+    while j.len() % 4 != 0 {
+        j.push(b' ');
+    }
+    while bin.len() % 4 != 0 {
+        bin.push(0);
+    }
+    let total = 12 + 8 + j.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&j);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
+}

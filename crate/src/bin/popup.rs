@@ -171,6 +171,18 @@ fn run(a: Args) -> Result<(), String> {
         card.fidelity.mean_deviation,
         card.fidelity.exact_share * 100.0
     );
+    let v = &card.view;
+    let per_view: Vec<String> = v
+        .views
+        .iter()
+        .map(|f| format!("{} {:.2} mm / IoU {:.3}", f.view, f.mean_mm, f.iou))
+        .collect();
+    println!(
+        "view        deviation {:.2} mm, silhouette IoU {:.3} ({})",
+        v.mean_mm,
+        v.iou,
+        per_view.join(", ")
+    );
     println!(
         "verifier    {} ({} patches, {} degrees of freedom)",
         if card.report.ok { "pass" } else { "FAIL" },

@@ -1,0 +1,395 @@
+//! The view deviation: how far the folded card is from the model *as a person sees it*
+//! (DESIGN §7.2).
+//!
+//! E (paper Eq. 3) compares depths along the 45° direction of the layout's projection, where the
+//! sheet covers every ray exactly once: a cut-out is invisible there, and so is the gap between
+//! two columns. Here both the card opened to 90° and the placed model are drawn as depth maps
+//! by an orthographic software rasterizer, from the front (horizontal) and from 20° above the
+//! front. Both scenes stand on a table (the ground plane z = 0) against a wall (the backdrop
+//! plane y = 0), each as large as the card's ground and backdrop, so a ray through a hole in the
+//! card meets the table or the wall, as it would on a desk. Per pixel:
+//! - the *silhouette* of a scene is where the first surface met is not the table or the wall
+//!   (the model; the card's patches off the two planes);
+//! - the *deviation* is |Δdepth| along the view, in mm on the sheet.
+//!
+//! Reported per view and as the mean of the two views: the mean deviation over the union of
+//! the two silhouettes, and the silhouettes' intersection over union (IoU).
+
+use crate::card::HOLE;
+use crate::layout::Layout;
+use serde::Serialize;
+
+/// The two views: (name, degrees above the horizontal).
+pub const VIEWS: [(&str, f64); 2] = [("front", 0.0), ("above", 20.0)];
+
+/// Pixels across the card's width in each depth map.
+pub const PIXELS_ACROSS: f64 = 160.0;
+
+/// The figures of one view.
+#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[serde(rename_all = "camelCase")]
+pub struct ViewFigure {
+    pub view: &'static str,
+    pub elevation_deg: f64,
+    /// Mean |Δdepth| over the union of the silhouettes, mm on the sheet.
+    pub mean_mm: f64,
+    /// Intersection over union of the card's and the model's silhouettes (0..1).
+    pub iou: f64,
+}
+
+/// The view deviation of a card: the mean of its views, and each view.
+#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[serde(rename_all = "camelCase")]
+pub struct ViewDeviation {
+    /// Mean over the views of the mean |Δdepth|, mm on the sheet.
+    pub mean_mm: f64,
+    /// Mean over the views of the silhouette IoU.
+    pub iou: f64,
+    pub views: Vec<ViewFigure>,
+}
+
+impl ViewDeviation {
+    /// One number to rank cards by (lower is better): the mean deviation in mm, plus the
+    /// silhouette's misses weighted as a deviation of a tenth of the card's height.
+    pub fn score(&self, card_height_mm: f64) -> f64 {
+        self.mean_mm + (1.0 - self.iou) * 0.1 * card_height_mm
+    }
+}
+
+/// A triangle in the card frame (cells), with whether it is a pop-up surface (`true`) or
+/// the table or the wall (`false`).
+type Tri = ([[f64; 3]; 3], bool);
+
+/// The card's faces at 90° (cells) off the table and the wall, holes left out. The faces on
+/// the two planes are left out too: the planes' own rectangles cover them at the same depth.
+fn card_triangles(layout: &Layout) -> Vec<Tri> {
+    let mut out = Vec::new();
+    for f in layout.faces.iter().filter(|f| f.q != HOLE) {
+        let c = f.corners3d;
+        let flat = c.iter().all(|p| p[2].abs() < 1e-9) || c.iter().all(|p| p[1].abs() < 1e-9);
+        if !flat {
+            out.push(([c[0], c[1], c[2]], true));
+            out.push(([c[0], c[2], c[3]], true));
+        }
+    }
+    out
+}
+
+/// An orthographic depth map: first depth and whether it is a pop-up surface, per pixel.
+#[derive(Clone)]
+struct DepthMap {
+    depth: Vec<f64>,
+    pop: Vec<bool>,
+}
+
+/// A view: direction into the scene `d`, image axes `u` (right) and `v` (up), all unit.
+#[derive(Clone, Copy)]
+struct Camera {
+    d: [f64; 3],
+    u: [f64; 3],
+    v: [f64; 3],
+    /// Image origin (u, v) and pixel size, cells.
+    o: [f64; 2],
+    px: f64,
+}
+
+#[inline]
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+impl Camera {
+    fn new(elevation_deg: f64, nx: f64, depth: f64, height: f64) -> (Camera, usize, usize) {
+        let (s, c) = elevation_deg.to_radians().sin_cos();
+        let d = [0.0, -c, -s];
+        let u = [1.0, 0.0, 0.0];
+        let v = [0.0, -s, c];
+        // The image covers the projections of the box [0, nx] × [0, depth] × [0, height].
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for y in [0.0, depth] {
+            for z in [0.0, height] {
+                let t = dot([0.0, y, z], v);
+                lo = lo.min(t);
+                hi = hi.max(t);
+            }
+        }
+        let px = nx / PIXELS_ACROSS;
+        let w = PIXELS_ACROSS as usize;
+        let h = ((hi - lo) / px).ceil().max(1.0) as usize;
+        (Camera { d, u, v, o: [0.0, lo], px }, w, h)
+    }
+}
+
+/// The depth map of the table and the wall alone, ray by ray.
+fn plane_map(cam: &Camera, w: usize, h: usize, nx: f64, depth: f64, height: f64) -> DepthMap {
+    let mut map = DepthMap { depth: vec![f64::INFINITY; w * h], pop: vec![false; w * h] };
+    for y in 0..h {
+        for x in 0..w {
+            let (a, b) =
+                (cam.o[0] + (x as f64 + 0.5) * cam.px, cam.o[1] + (y as f64 + 0.5) * cam.px);
+            let o = [0, 1, 2].map(|k| a * cam.u[k] + b * cam.v[k]);
+            if !(0.0..=nx).contains(&o[0]) {
+                continue;
+            }
+            let mut best = f64::INFINITY;
+            // The wall y = 0, z ∈ [0, height].
+            if cam.d[1] != 0.0 {
+                let t = -o[1] / cam.d[1];
+                let z = o[2] + t * cam.d[2];
+                if (0.0..=height).contains(&z) {
+                    best = best.min(t);
+                }
+            }
+            // The table z = 0, y ∈ [0, depth].
+            if cam.d[2] != 0.0 {
+                let t = -o[2] / cam.d[2];
+                let yy = o[1] + t * cam.d[1];
+                if (0.0..=depth).contains(&yy) {
+                    best = best.min(t);
+                }
+            }
+            map.depth[y * w + x] = best;
+        }
+    }
+    map
+}
+
+/// Draws `tris` over `map` (nearest surface wins). With `clip_planes`, what lies behind the
+/// wall or under the table is not drawn (the model is clipped there).
+fn rasterize(
+    cam: &Camera,
+    w: usize,
+    h: usize,
+    tris: &[Tri],
+    clip_planes: bool,
+    mut map: DepthMap,
+) -> DepthMap {
+    for (t, pop) in tris {
+        let p = t.map(|q| {
+            [
+                (dot(q, cam.u) - cam.o[0]) / cam.px,
+                (dot(q, cam.v) - cam.o[1]) / cam.px,
+                dot(q, cam.d),
+            ]
+        });
+        let area =
+            (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
+        if area.abs() < 1e-12 {
+            continue; // edge-on
+        }
+        let x0 = p.iter().map(|q| q[0]).fold(f64::INFINITY, f64::min).floor().max(0.0) as usize;
+        let x1 = (p.iter().map(|q| q[0]).fold(f64::NEG_INFINITY, f64::max).ceil() as usize).min(w);
+        let y0 = p.iter().map(|q| q[1]).fold(f64::INFINITY, f64::min).floor().max(0.0) as usize;
+        let y1 = (p.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max).ceil() as usize).min(h);
+        // Barycentric weights, depth and the clipped coordinates as affine functions of the
+        // pixel centre: f(x, y) = f[0]·x + f[1]·y + f[2].
+        let inv = 1.0 / area;
+        let lin = |a: [f64; 3], b: [f64; 3]| {
+            [
+                -(b[1] - a[1]) * inv,
+                (b[0] - a[0]) * inv,
+                ((b[1] - a[1]) * a[0] - (b[0] - a[0]) * a[1]) * inv,
+            ]
+        };
+        let e = [lin(p[1], p[2]), lin(p[2], p[0]), lin(p[0], p[1])];
+        let mix = |v: [f64; 3]| -> [f64; 3] {
+            [0, 1, 2].map(|c| e[0][c] * v[0] + e[1][c] * v[1] + e[2][c] * v[2])
+        };
+        let fz = mix([p[0][2], p[1][2], p[2][2]]);
+        let fy = mix([t[0][1], t[1][1], t[2][1]]);
+        let fh = mix([t[0][2], t[1][2], t[2][2]]);
+        let clip = clip_planes && *pop;
+        let at = |f: &[f64; 3], x: f64, y: f64| f[0] * x + f[1] * y + f[2];
+        for y in y0..y1 {
+            let cy = y as f64 + 0.5;
+            // The span of pixel centres inside all three edges on this row.
+            let (mut lo, mut hi) = (x0 as f64 + 0.5, x1 as f64 - 0.5);
+            for f in &e {
+                let c = f[1] * cy + f[2] + 1e-9;
+                if f[0] > 0.0 {
+                    lo = lo.max(-c / f[0]);
+                } else if f[0] < 0.0 {
+                    hi = hi.min(-c / f[0]);
+                } else if c < 0.0 {
+                    hi = f64::NEG_INFINITY;
+                }
+            }
+            if hi < lo {
+                continue;
+            }
+            let xa = (lo - 0.5).ceil().max(x0 as f64) as usize;
+            let xb = ((hi - 0.5).floor() as i64 + 1).clamp(0, x1 as i64) as usize;
+            for x in xa..xb {
+                let cx = x as f64 + 0.5;
+                let z = at(&fz, cx, cy);
+                let k = y * w + x;
+                if z >= map.depth[k] {
+                    continue;
+                }
+                // The model is clipped at the table and the wall: keep what is above and in
+                // front of them.
+                if clip && (at(&fy, cx, cy) < 0.0 || at(&fh, cx, cy) < 0.0) {
+                    continue;
+                }
+                map.depth[k] = z;
+                map.pop[k] = *pop;
+            }
+        }
+    }
+    map
+}
+
+/// The depth maps (card, model) of one view, and the camera's image size.
+fn maps(layout: &Layout, model: &[Tri], elevation_deg: f64) -> (usize, usize, DepthMap, DepthMap) {
+    let d = layout.dims;
+    let (nx, depth, height) = (d.nx as f64, d.m_end() as f64, -d.m_min() as f64);
+    let (cam, w, h) = Camera::new(elevation_deg, nx, depth, height);
+    let base = plane_map(&cam, w, h, nx, depth, height);
+    let card = rasterize(&cam, w, h, &card_triangles(layout), false, base.clone());
+    let scene = rasterize(&cam, w, h, model, true, base);
+    (w, h, card, scene)
+}
+
+fn model_tris(model: &[[[f64; 3]; 3]]) -> Vec<Tri> {
+    model.iter().map(|t| (*t, true)).collect()
+}
+
+/// The view deviation of `layout` against `model`, triangles in the card frame at 90°, in
+/// cells (the ghost's frame before scaling to mm).
+pub fn view_deviation(layout: &Layout, model: &[[[f64; 3]; 3]]) -> ViewDeviation {
+    let model = model_tris(model);
+    let k = layout.sheet.mm_per_cell;
+    let mut views = Vec::new();
+    for (name, elev) in VIEWS {
+        let (w, h, a, b) = maps(layout, &model, elev);
+        let (mut sum, mut union, mut inter) = (0.0, 0usize, 0usize);
+        for p in 0..w * h {
+            if !(a.pop[p] || b.pop[p]) {
+                continue;
+            }
+            union += 1;
+            inter += (a.pop[p] && b.pop[p]) as usize;
+            let (da, db) = (a.depth[p], b.depth[p]);
+            if da.is_finite() && db.is_finite() {
+                sum += (da - db).abs();
+            }
+        }
+        views.push(ViewFigure {
+            view: name,
+            elevation_deg: elev,
+            mean_mm: sum / union.max(1) as f64 * k,
+            iou: if union == 0 { 1.0 } else { inter as f64 / union as f64 },
+        });
+    }
+    let n = views.len() as f64;
+    ViewDeviation {
+        mean_mm: views.iter().map(|v| v.mean_mm).sum::<f64>() / n,
+        iou: views.iter().map(|v| v.iou).sum::<f64>() / n,
+        views,
+    }
+}
+
+/// Depth maps of one view as images (card, model), for looking at: grey from near (dark) to
+/// far (light), the silhouette tinted blue. Rows top to bottom, RGB.
+pub fn depth_images(
+    layout: &Layout,
+    model: &[[[f64; 3]; 3]],
+    elevation_deg: f64,
+) -> (usize, usize, Vec<u8>, Vec<u8>) {
+    let d = layout.dims;
+    let far = (d.m_end() as f64).max(-d.m_min() as f64) * 1.5;
+    let (w, h, a, b) = maps(layout, &model_tris(model), elevation_deg);
+    let img = |m: &DepthMap| {
+        let mut out = Vec::with_capacity(w * h * 3);
+        for y in (0..h).rev() {
+            for x in 0..w {
+                let k = y * w + x;
+                let g = if m.depth[k].is_finite() {
+                    (255.0 * (m.depth[k] + far * 0.5) / (far * 1.5)).clamp(0.0, 255.0) as u8
+                } else {
+                    255
+                };
+                if m.pop[k] {
+                    out.extend_from_slice(&[g / 2, g / 2 + 40, 255 - g / 3]);
+                } else {
+                    out.extend_from_slice(&[g, g, g]);
+                }
+            }
+        }
+        out
+    };
+    (w, h, img(&a), img(&b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::card::{Depths, GridDims};
+    use crate::layout::{build, Vertices};
+
+    /// A card and a model that agree: a box standing on the ground against the backdrop.
+    fn box_card(nx: usize, w: [usize; 2], h: i32, dy: i32) -> Layout {
+        let dims = GridDims { nx, ny: 12, nz: 12 };
+        let mut s = Depths::new(dims, 0);
+        for i in 0..nx {
+            for m in s.rows() {
+                s.set(i, m, crate::card::q_min(m));
+                if !(w[0]..w[1]).contains(&i) {
+                    continue;
+                }
+                // Box of depth dy and height h against the backdrop: its roof at z = h runs
+                // from y = 0 to y = dy, its front at y = dy from z = h to 0.
+                let q = if m < -h {
+                    -2 * m - 1 // backdrop
+                } else if m < dy - h {
+                    2 * h // roof
+                } else if m < dy {
+                    2 * (dy - m - 1) + 1 // front face at y = dy
+                } else {
+                    0
+                };
+                s.set(i, m, q);
+            }
+        }
+        build(&s, &Vertices::lattice(dims), [210.0, 297.0], 10.0)
+    }
+
+    fn boxes(lo: [f64; 3], hi: [f64; 3]) -> Vec<[[f64; 3]; 3]> {
+        let mut m = crate::import::Mesh::default();
+        crate::sample::push_box(
+            &mut m,
+            [lo[0], lo[2], lo[1]].map(|v| v as f32),
+            [hi[0], hi[2], hi[1]].map(|v| v as f32),
+        );
+        // The box helper is in glTF's frame (Y up, front +Z): map to the card frame.
+        m.triangles.iter().map(|t| t.map(|p| [p[0] as f64, p[2] as f64, p[1] as f64])).collect()
+    }
+
+    #[test]
+    fn a_card_equal_to_its_model_deviates_by_nothing() {
+        let l = box_card(20, [5, 15], 6, 4);
+        let v = view_deviation(&l, &boxes([5.0, 0.0, 0.0], [15.0, 4.0, 6.0]));
+        assert!(v.mean_mm < 0.05 * l.sheet.mm_per_cell, "{v:?}");
+        assert!(v.iou > 0.97, "{v:?}");
+    }
+
+    #[test]
+    fn a_deeper_card_deviates_by_the_difference_in_depth() {
+        // The card's box stands 3 cells further forward than the model's.
+        let l = box_card(20, [5, 15], 6, 7);
+        let v = view_deviation(&l, &boxes([5.0, 0.0, 0.0], [15.0, 4.0, 6.0]));
+        let front = &v.views[0];
+        // From the front, every silhouette pixel is 3 cells off.
+        assert!((front.mean_mm / l.sheet.mm_per_cell - 3.0).abs() < 0.2, "{v:?}");
+        assert!(front.iou > 0.97, "{v:?}");
+    }
+
+    #[test]
+    fn a_missing_part_lowers_the_iou() {
+        let l = box_card(20, [5, 10], 6, 4);
+        let v = view_deviation(&l, &boxes([5.0, 0.0, 0.0], [15.0, 4.0, 6.0]));
+        assert!((v.views[0].iou - 0.5).abs() < 0.05, "{v:?}");
+        assert!(v.mean_mm > 1.0, "{v:?}");
+    }
+}
