@@ -19,6 +19,8 @@ pub struct Edits {
     pub cutouts: Vec<Vec<[f64; 2]>>,
     /// Cut-line vertices moved by hand, applied after smoothing.
     pub moves: Vec<VertexMove>,
+    /// Automatic openings kept closed: a point (sheet mm) inside each (`Opening::anchor_mm`).
+    pub closed_openings: Vec<[f64; 2]>,
 }
 
 /// A lattice vertex of the layout (column line `col`, row line `row`) moved to `to_mm` on the
@@ -34,7 +36,7 @@ pub struct VertexMove {
 
 impl Edits {
     pub fn is_empty(&self) -> bool {
-        self.cutouts.is_empty() && self.moves.is_empty()
+        self.cutouts.is_empty() && self.moves.is_empty() && self.closed_openings.is_empty()
     }
 }
 

@@ -16,6 +16,7 @@ pub mod export;
 pub mod fold;
 pub mod import;
 pub mod layout;
+pub mod openings;
 pub mod realize;
 pub mod refine;
 pub mod verify;

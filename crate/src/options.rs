@@ -100,6 +100,8 @@ pub struct Options {
     pub margin_mm: f64,
     /// Patches narrower than this on the sheet (mm) are merged into their neighbours.
     pub min_feature_mm: f64,
+    /// Cut automatic openings where the model is open behind the card (`openings`).
+    pub openings: bool,
     pub limits: Limits,
     /// Cut-outs and moved cut-line vertices (paper §6), re-verified with the card.
     pub edits: crate::edit::Edits,
@@ -118,6 +120,7 @@ impl Default for Options {
             sheet_height_mm: 297.0,
             margin_mm: 10.0,
             min_feature_mm: 1.0,
+            openings: true,
             limits: Limits::default(),
             edits: Default::default(),
         }

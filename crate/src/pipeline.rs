@@ -6,6 +6,7 @@ use crate::fidelity::Fidelity;
 use crate::import::{self, Mesh};
 use crate::layout::Layout;
 use crate::layout::Vertices;
+use crate::openings::{self, Opening};
 use crate::options::Options;
 use crate::verify::Report;
 use crate::view::{self, ViewDeviation};
@@ -25,6 +26,8 @@ pub struct InputFile {
 pub struct Card {
     /// Edge of one cell in model units (metres for glTF).
     pub cell_size: f64,
+    /// How the model was placed on the grid.
+    pub placement: Placement,
     /// The visible surface S0 (paper §5.1).
     pub visible: Depths,
     /// The realizable surface S (paper §5.2).
@@ -39,6 +42,8 @@ pub struct Card {
     pub triangles: usize,
     /// Patches narrower than the minimum feature width that were merged away.
     pub slivers_merged: usize,
+    /// The openings cut automatically (DESIGN §3.8).
+    pub openings: Vec<Opening>,
     /// The path weight of region growing that gave the least error (`realize::PATH_WEIGHTS`).
     pub path_weight: f64,
     /// The placed input model as a triangle soup in the card frame at 90°, mm on the sheet
@@ -120,6 +125,29 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
         });
     clock.lap("refine");
     let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
+    // Automatic openings (DESIGN §3.8), kept only if the card then looks more like the model:
+    // the view deviation no worse and the silhouette no smaller.
+    let placed = placed_model(mesh, &vox.placement);
+    let mut openings = Vec::new();
+    if options.openings {
+        progress("openings", 0.71);
+        let closed = &options.edits.closed_openings;
+        let lattice =
+            |t: &Depths| layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
+        let mut t = s.clone();
+        let o = openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, |t| {
+            verify::verify(&lattice(t)).ok
+        });
+        if !o.is_empty() {
+            let before = view::view_deviation(&lattice(&s), &placed);
+            let after = view::view_deviation(&lattice(&t), &placed);
+            if after.mean_mm <= before.mean_mm && after.iou >= before.iou - 0.002 {
+                s = t;
+                openings = o;
+            }
+        }
+        clock.lap("openings");
+    }
     let edits = &options.edits;
     for (k, poly) in edits.cutouts.iter().enumerate() {
         progress("edit", 0.72);
@@ -154,8 +182,6 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
         )));
     }
     let fidelity = fidelity::fidelity(&s, &s0);
-    // The placed model in the card frame: cells for the view deviation, mm for the ghost.
-    let placed = placed_model(mesh, &vox.placement);
     let view = view::view_deviation(&layout, &placed);
     clock.lap("view");
     let k = layout.sheet.mm_per_cell;
@@ -163,6 +189,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
     progress("done", 1.0);
     Ok(Card {
         cell_size: vox.placement.cell,
+        placement: vox.placement,
         visible: s0,
         realized: s,
         layout,
@@ -172,6 +199,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
         timings: std::mem::take(&mut clock.laps),
         triangles: vox.triangles,
         slivers_merged,
+        openings,
         path_weight: weight,
         ghost,
     })

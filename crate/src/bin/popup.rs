@@ -9,7 +9,9 @@ use std::process::ExitCode;
 const USAGE: &str = "\
 usage: popup MODEL [MORE FILES...] [options]
 
-MODEL is a .glb, or a .gltf with its .bin files given as MORE FILES (or found beside it).
+MODEL is a .glb, or a .gltf with its .bin files given as MORE FILES (or found beside it), or
+sample:NAME for a built-in procedural model (temple, colonnade, bridge, house, stair, pyramid,
+house-z).
 
 options:
   --resolution N     cells along the model's largest extent, 16 to 512 (default 128)
@@ -21,6 +23,7 @@ options:
   --sheet WxH        sheet size in mm, or a4, a5, letter; add -landscape (default a4)
   --margin MM        empty border around the card on the sheet (default 10)
   --min-feature MM   merge patches narrower than this on the sheet (default 1)
+  --no-openings      do not cut automatic openings (arches, gaps between columns)
   --svg PATH         write the layout as SVG
   --style S          SVG style: print, cutter or simulator (default print)
   --fold PATH        write the card as FOLD 1.2 (crease pattern + folded form)
@@ -29,6 +32,8 @@ options:
   --max-resolution N raise the resolution limit (default 512)
   --max-grid-cells N raise the voxel grid limit (default 160000000)
   --max-voxel-work N raise the voxelization work limit (default 200000000)
+  --view-images P    write the depth maps of the view deviation as P-front-card.ppm, …
+  --write-glb PATH   also write the input model as GLB (e.g. to open a sample on the page)
   -h, --help         this text";
 
 struct Args {
@@ -37,6 +42,8 @@ struct Args {
     svg: Option<PathBuf>,
     style: SvgStyle,
     fold: Option<PathBuf>,
+    glb: Option<PathBuf>,
+    view_images: Option<String>,
 }
 
 fn parse_sheet(s: &str) -> Result<(f64, f64), String> {
@@ -71,6 +78,8 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
         svg: None,
         style: SvgStyle::Print,
         fold: None,
+        glb: None,
+        view_images: None,
     };
     let mut it = argv.into_iter();
     fn val(it: &mut impl Iterator<Item = String>, flag: &str) -> Result<String, String> {
@@ -108,6 +117,9 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             }
             "--svg" => a.svg = Some(val(&mut it, &arg)?.into()),
             "--fold" => a.fold = Some(val(&mut it, &arg)?.into()),
+            "--no-openings" => a.opts.openings = false,
+            "--write-glb" => a.glb = Some(val(&mut it, &arg)?.into()),
+            "--view-images" => a.view_images = Some(val(&mut it, &arg)?),
             "--style" => a.style = SvgStyle::parse(&val(&mut it, &arg)?).map_err(|e| e.message)?,
             s if s.starts_with('-') && s.len() > 1 => return Err(format!("unknown option {s}")),
             _ => a.files.push(arg.into()),
@@ -145,10 +157,48 @@ fn read_inputs(paths: &[PathBuf]) -> Result<Vec<InputFile>, String> {
     Ok(files)
 }
 
+/// The built-in model `sample:NAME`, if MODEL names one.
+fn sample_model(path: &Path) -> Result<Option<popup::import::Mesh>, String> {
+    let Some(name) = path.to_str().and_then(|p| p.strip_prefix("sample:")) else {
+        return Ok(None);
+    };
+    match name {
+        "temple" => Ok(Some(popup::sample::temple())),
+        _ => popup::sample::hard_building(name).map(Some).ok_or_else(|| {
+            format!(
+                "unknown sample '{name}': use temple or one of {}",
+                popup::sample::HARD_BUILDINGS.join(", ")
+            )
+        }),
+    }
+}
+
 fn run(a: Args) -> Result<(), String> {
-    let files = read_inputs(&a.files)?;
     let t0 = std::time::Instant::now();
-    let card = generate(&files, &a.opts).map_err(|e| e.message)?;
+    let mut model = None;
+    let card = match sample_model(&a.files[0])? {
+        Some(mesh) => {
+            model = Some(mesh.clone());
+            if let Some(p) = &a.glb {
+                std::fs::write(p, popup::sample::glb(&mesh))
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+            }
+            popup::pipeline::generate_mesh(&mesh, &a.opts, &mut |_, _| {})
+        }
+        None => {
+            let files = read_inputs(&a.files)?;
+            if let Some(p) = &a.glb {
+                let mesh = popup::import::load(&files, &a.opts.limits).map_err(|e| e.message)?;
+                std::fs::write(p, popup::sample::glb(&mesh))
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+            }
+            if a.view_images.is_some() {
+                model = Some(popup::import::load(&files, &a.opts.limits).map_err(|e| e.message)?);
+            }
+            generate(&files, &a.opts)
+        }
+    }
+    .map_err(|e| e.message)?;
     let total = t0.elapsed().as_secs_f64() * 1e3;
     let l = &card.layout;
     let title =
@@ -161,6 +211,8 @@ fn run(a: Args) -> Result<(), String> {
     println!("patches     {}", l.patches.len());
     println!("folds       {} mountain, {} valley", l.mountains.len(), l.valleys.len());
     println!("cuts        {}", l.cuts.len());
+    let area: f64 = card.openings.iter().map(|o| o.area_mm2).sum();
+    println!("openings    {} cut automatically ({:.0} mm² in all)", card.openings.len(), area);
     println!(
         "slivers     {} merged (narrower than {} mm)",
         card.slivers_merged, a.opts.min_feature_mm
@@ -196,6 +248,19 @@ fn run(a: Args) -> Result<(), String> {
     let stages: Vec<String> =
         card.timings.iter().map(|t| format!("{} {:.1}", t.stage, t.ms)).collect();
     println!("time (ms)   {} | total {:.1}", stages.join(", "), total);
+    if let (Some(prefix), Some(mesh)) = (&a.view_images, &model) {
+        let placed = popup::pipeline::placed_model(mesh, &card.placement);
+        for (name, elev) in popup::view::VIEWS {
+            let (w, h, card_img, model_img) = popup::view::depth_images(l, &placed, elev);
+            for (what, img) in [("card", card_img), ("model", model_img)] {
+                let path = format!("{prefix}-{name}-{what}.ppm");
+                let mut bytes = format!("P6\n{w} {h}\n255\n").into_bytes();
+                bytes.extend_from_slice(&img);
+                std::fs::write(&path, bytes).map_err(|e| format!("cannot write {path}: {e}"))?;
+                println!("wrote       {path}");
+            }
+        }
+    }
     if let Some(p) = &a.svg {
         std::fs::write(p, export::svg(l, a.style, &title))
             .map_err(|e| format!("cannot write {}: {e}", p.display()))?;

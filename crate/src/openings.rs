@@ -1,0 +1,220 @@
+//! Automatic openings (paper §6, Fig. 13, done without the user; DESIGN §3.8).
+//!
+//! A card's column is one monotone staircase, so where the model is open under a part that
+//! must stay — the gaps between columns under an entablature, the arches of a bridge, a
+//! free-standing arcade — the realized surface S fills the opening with a vertical face in
+//! front of it. Seen from the front, the view through such a face, were it cut away, meets
+//! what stands behind the card (the wall of the backdrop's plane, DESIGN §7.2). A base face of
+//! S becomes part of an opening when
+//! - it is vertical, at depth Y, and the model seen horizontally through its centre is set
+//!   back by at least [`MIN_SETBACK_MM`] (and two cells), and
+//! - the model there is nearer the wall than the face (its front-most surface at depth
+//!   below Y / 2): then the void shows the model's depth better than the filler does. Under
+//!   eaves, where the wall is just behind the filler, nothing is cut.
+//!
+//! The candidate faces are grouped into connected regions of one plane; a region too small to
+//! cut (under the minimum feature width in either direction), one that reaches the card's
+//! outer edge, or one the user closed, stays. The regions are cut together and the card is
+//! verified; if the verifier refuses, each is tried alone, largest first, keeping those it
+//! accepts. The verifier decides, never this module's bookkeeping.
+
+use crate::card::{orientation, plane, Depths, Orientation, HOLE};
+use crate::layout::SheetFrame;
+use crate::voxelize::Voxels;
+use serde::Serialize;
+
+/// The least set-back of the model behind a face, on the sheet, for the face to open.
+pub const MIN_SETBACK_MM: f64 = 2.0;
+
+/// Most regions tried one by one when cutting them all at once is refused.
+pub const MAX_TRIED: usize = 24;
+
+/// One opening cut by the generator.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+#[serde(rename_all = "camelCase")]
+pub struct Opening {
+    /// Base faces cut away.
+    pub faces: usize,
+    /// Its bounding box on the sheet, mm: [x0, y0, x1, y1] (the SVG's frame).
+    pub bbox_mm: [f64; 4],
+    /// A point inside the opening, mm on the sheet: give it in `edits.closedOpenings` to keep
+    /// the opening closed.
+    pub anchor_mm: [f64; 2],
+    /// Area cut away on the sheet, mm².
+    pub area_mm2: f64,
+}
+
+/// A candidate region: its base faces (column, row).
+struct Region {
+    faces: Vec<(usize, i32)>,
+}
+
+/// For each column i and layer k, the front of the model: one past the front-most marked
+/// cell's j, or 0 where the model is absent.
+fn fronts(vox: &Voxels) -> Vec<u32> {
+    let d = vox.dims;
+    let mut f = vec![0u32; d.nx * d.nz];
+    vox.for_each(|i, j, k| {
+        let e = &mut f[i * d.nz + k];
+        *e = (*e).max(j as u32 + 1);
+    });
+    f
+}
+
+/// The candidate regions of card `s`, largest first.
+fn regions(s: &Depths, vox: &Voxels, setback_cells: f64, min_cells: usize) -> Vec<Region> {
+    let d = s.dims;
+    let front = fronts(vox);
+    let rows = d.rows();
+    let idx = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
+    let mut cand = vec![false; d.nx * rows];
+    for i in 1..d.nx.saturating_sub(1) {
+        for m in d.m_min() + 1..d.m_end() - 1 {
+            let q = s.get(i, m);
+            if q == HOLE || orientation(q) != Orientation::Vertical {
+                continue;
+            }
+            let y = plane(m, q).1;
+            let k = y - m - 1; // the face spans z ∈ [k, k + 1]
+            if k < 0 || k as usize >= d.nz {
+                continue;
+            }
+            let behind = front[i * d.nz + k as usize] as f64;
+            let y = y as f64;
+            if y - behind >= setback_cells && behind < y / 2.0 {
+                cand[idx(i, m)] = true;
+            }
+        }
+    }
+    let mut seen = vec![false; cand.len()];
+    let mut out = Vec::new();
+    for i in 0..d.nx {
+        for m in s.rows() {
+            if !cand[idx(i, m)] || seen[idx(i, m)] {
+                continue;
+            }
+            // Flood fill over faces of the same plane: (i ± 1, m) with the same q, and
+            // (i, m ± 1) with q ∓ 2 (one row forward on a vertical plane is one level down).
+            let mut faces = Vec::new();
+            let mut stack = vec![(i, m)];
+            seen[idx(i, m)] = true;
+            let mut edge = false;
+            while let Some((a, b)) = stack.pop() {
+                faces.push((a, b));
+                let q = s.get(a, b);
+                let mut next = Vec::with_capacity(4);
+                if a > 0 {
+                    next.push((a - 1, b, q));
+                }
+                if a + 1 < d.nx {
+                    next.push((a + 1, b, q));
+                }
+                if b > d.m_min() {
+                    next.push((a, b - 1, q + 2));
+                }
+                if b + 1 < d.m_end() {
+                    next.push((a, b + 1, q - 2));
+                }
+                for (na, nb, nq) in next {
+                    let k = idx(na, nb);
+                    if s.get(na, nb) != nq || seen[k] {
+                        continue;
+                    }
+                    if cand[k] {
+                        seen[k] = true;
+                        stack.push((na, nb));
+                    }
+                }
+                edge |= a == 0 || a + 1 == d.nx || b == d.m_min() || b + 1 == d.m_end();
+            }
+            let (c0, c1) =
+                faces.iter().fold((usize::MAX, 0), |(lo, hi), f| (lo.min(f.0), hi.max(f.0)));
+            let (r0, r1) =
+                faces.iter().fold((i32::MAX, i32::MIN), |(lo, hi), f| (lo.min(f.1), hi.max(f.1)));
+            let wide = c1 + 1 - c0 >= min_cells && (r1 + 1 - r0) as usize >= min_cells;
+            if wide && !edge {
+                out.push(Region { faces });
+            }
+        }
+    }
+    out.sort_by(|a, b| b.faces.len().cmp(&a.faces.len()));
+    out
+}
+
+fn describe(r: &Region, frame: &SheetFrame) -> Opening {
+    let mut bb = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    for &(i, m) in &r.faces {
+        for c in [[i as f64, m as f64], [i as f64 + 1.0, m as f64 + 1.0]] {
+            let p = frame.to_mm(c);
+            bb = [bb[0].min(p[0]), bb[1].min(p[1]), bb[2].max(p[0]), bb[3].max(p[1])];
+        }
+    }
+    // The anchor: the face nearest the region's centre of mass.
+    let n = r.faces.len() as f64;
+    let cx = r.faces.iter().map(|f| f.0 as f64 + 0.5).sum::<f64>() / n;
+    let cy = r.faces.iter().map(|f| f.1 as f64 + 0.5).sum::<f64>() / n;
+    let a = r
+        .faces
+        .iter()
+        .min_by(|a, b| {
+            let da = (a.0 as f64 + 0.5 - cx).powi(2) + (a.1 as f64 + 0.5 - cy).powi(2);
+            let db = (b.0 as f64 + 0.5 - cx).powi(2) + (b.1 as f64 + 0.5 - cy).powi(2);
+            da.total_cmp(&db)
+        })
+        .expect("a region has faces");
+    let k = frame.mm_per_cell;
+    Opening {
+        faces: r.faces.len(),
+        bbox_mm: bb,
+        anchor_mm: frame.to_mm([a.0 as f64 + 0.5, a.1 as f64 + 0.5]),
+        area_mm2: n * k * k,
+    }
+}
+
+/// Does base face (i, m) lie under the point `p` (mm)?
+fn covers(frame: &SheetFrame, i: usize, m: i32, p: [f64; 2]) -> bool {
+    let c = frame.to_cells(p);
+    c[0] >= i as f64 && c[0] < i as f64 + 1.0 && c[1] >= m as f64 && c[1] < m as f64 + 1.0
+}
+
+/// Cuts the openings of card `s` (in place) that `ok` — the verifier on the card with them —
+/// accepts; returns what was cut. `closed` are points (mm) of openings the user kept closed;
+/// `min_feature_mm` is the narrowest opening cut.
+pub fn open(
+    s: &mut Depths,
+    vox: &Voxels,
+    frame: &SheetFrame,
+    min_feature_mm: f64,
+    closed: &[[f64; 2]],
+    mut ok: impl FnMut(&Depths) -> bool,
+) -> Vec<Opening> {
+    let k = frame.mm_per_cell;
+    let setback = (MIN_SETBACK_MM / k).max(2.0);
+    let min_cells = ((min_feature_mm.max(MIN_SETBACK_MM)) / k).ceil().max(2.0) as usize;
+    let mut regs = regions(s, vox, setback, min_cells);
+    regs.retain(|r| !r.faces.iter().any(|&(i, m)| closed.iter().any(|p| covers(frame, i, m, *p))));
+    if regs.is_empty() {
+        return Vec::new();
+    }
+    let cut = |s: &mut Depths, r: &Region| {
+        for &(i, m) in &r.faces {
+            s.set(i, m, HOLE);
+        }
+    };
+    let mut all = s.clone();
+    regs.iter().for_each(|r| cut(&mut all, r));
+    if ok(&all) {
+        *s = all;
+        return regs.iter().map(|r| describe(r, frame)).collect();
+    }
+    let mut kept = Vec::new();
+    for r in regs.iter().take(MAX_TRIED) {
+        let mut t = s.clone();
+        cut(&mut t, r);
+        if ok(&t) {
+            *s = t;
+            kept.push(describe(r, frame));
+        }
+    }
+    kept
+}
