@@ -1,0 +1,69 @@
+// Unit tests of web/project.js: writing and reading .popup.json project files.
+//   cd tests && npm run unit
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { fromBase64, projectOf, readProject, toBase64 } from '../../web/project.js';
+import { SAMPLE } from '../../web/state.js';
+
+const options = { resolution: 96, sheetWidthMm: 210, sheetHeightMm: 297, edits: { cutouts: [[[1, 2], [3, 2], [3, 4]]], moves: [] } };
+const project = (over) => JSON.stringify({ format: 'popup-project', version: 1, model: { sample: true }, options, ...over });
+
+test('base64 both ways, in chunks and with every byte value', () => {
+  assert.equal(toBase64(new Uint8Array([77, 97, 110])), 'TWFu');
+  assert.equal(toBase64(new Uint8Array([77, 97])), 'TWE=');
+  assert.equal(toBase64(new Uint8Array([])), '');
+  assert.deepEqual(fromBase64('TWE='), new Uint8Array([77, 97]));
+  // Longer than one 32 KiB chunk of the fallback, with every byte value.
+  const big = new Uint8Array(0x8000 * 2 + 17).map((_, i) => (i * 7 + (i >> 8)) & 255);
+  const text = toBase64(big);
+  assert.equal(text, Buffer.from(big).toString('base64'));
+  assert.deepEqual(fromBase64(text), big);
+  assert.throws(() => fromBase64('not base64!'));
+});
+
+test('projectOf writes the sample, or the model files in base64, and the exact options', () => {
+  assert.deepEqual(projectOf({ model: SAMPLE, options }), { format: 'popup-project', version: 1, model: { sample: true }, options });
+  const glb = new Uint8Array([103, 108, 84, 70, 2, 0, 0, 0]);
+  const p = projectOf({ model: { name: 'a.gltf', files: [{ name: 'a.gltf', bytes: glb }, { name: 'a.bin', bytes: glb.buffer.slice(0, 2) }] }, options });
+  assert.deepEqual(p.model, { files: [{ name: 'a.gltf', base64: 'Z2xURgIAAAA=' }, { name: 'a.bin', base64: 'Z2w=' }] });
+  assert.equal(p.options, options);
+});
+
+test('readProject reads back what projectOf wrote', () => {
+  const files = [{ name: 'house.glb', bytes: new Uint8Array([1, 2, 3, 250]) }, { name: 'extra.bin', bytes: new Uint8Array([9]) }];
+  const back = readProject(JSON.stringify(projectOf({ model: { name: 'house.glb', files }, options })));
+  assert.equal(back.model.name, 'house.glb');
+  assert.deepEqual(back.model.files, files);
+  assert.deepEqual(back.options, options);
+  const sample = readProject(JSON.stringify(projectOf({ model: SAMPLE, options })));
+  assert.equal(sample.model, SAMPLE, 'the sample is the page\'s own sample model');
+  assert.deepEqual(readProject(project({ options: undefined })).options, {}, 'no options: the defaults');
+  // The main file names the model, wherever it is in the list.
+  const m = readProject(project({ model: { files: [{ name: 'x.bin', base64: 'AA==' }, { name: 'X.GLTF', base64: 'AA==' }] } }));
+  assert.equal(m.model.name, 'X.GLTF');
+});
+
+test('readProject says what is wrong with a file that is not a project it can read', () => {
+  const bad = (text, re) => assert.throws(() => readProject(text), (err) => err instanceof Error && re.test(err.message), String(re));
+  bad('{"format": ', /not a Popup project: the file is not JSON/);
+  bad('[]', /needs "format": "popup-project"/);
+  bad('null', /needs "format": "popup-project"/);
+  bad(JSON.stringify({ format: 'fold' }), /needs "format": "popup-project"/);
+  bad(project({ version: 2 }), /project version 2 is not supported/);
+  bad(project({ version: undefined }), /project version undefined is not supported/);
+  bad(project({ model: undefined }), /has no "model"/);
+  bad(project({ model: [] }), /has no "model"/);
+  bad(project({ model: { sample: 'yes' } }), /model has no files/);
+  bad(project({ model: { files: [] } }), /model has no files/);
+  bad(project({ model: { files: [{ name: 'a.glb' }] } }), /model file 1 of the project needs a "name" and a "base64"/);
+  bad(project({ model: { files: [{ name: 'a.glb', base64: 'AA==' }, { name: '', base64: 'AA==' }] } }), /model file 2 /);
+  bad(project({ model: { files: [{ name: 'a.glb', base64: '#%' }] } }), /model file "a.glb" of the project is not valid base64/);
+  bad(project({ model: { files: [{ name: 'a.bin', base64: 'AA==' }, { name: 'b.obj', base64: 'AA==' }] } }), /\(a\.bin, b\.obj\) hold no \.glb or \.gltf/);
+  bad(project({ options: [1] }), /"options" must be an object/);
+  bad(project({ options: 'fast' }), /"options" must be an object/);
+  bad(project({ options: { edits: [] } }), /"options.edits" must be/);
+  bad(project({ options: { edits: { cutouts: {} } } }), /"options.edits" must be/);
+  bad(project({ options: { edits: { moves: 'none' } } }), /"options.edits" must be/);
+  assert.doesNotThrow(() => readProject(project({ options: { edits: {} } })));
+});

@@ -1,0 +1,148 @@
+// Unit tests of web/settings.js: the controls ⇄ the generator's options, and edits that follow
+// a new sheet.   cd tests && npm run unit
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import {
+  CONTROL_IDS, NO_EDITS, SHEETS, controlsFromOptions, editsOf, followSheet, hasEdits, round3,
+  runOptions, sheetSize, toOptions,
+} from '../../web/settings.js';
+
+/** The controls as the page starts (index.html). */
+const DEFAULT_CONTROLS = Object.freeze({
+  resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'y',
+  sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
+  'min-feature': '1',
+});
+const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
+
+test('the controls are the ones the form has, in one list', () => {
+  assert.deepEqual([...CONTROL_IDS].sort(), Object.keys(DEFAULT_CONTROLS).sort());
+});
+
+test('sheetSize turns presets and custom sizes to the orientation', () => {
+  assert.deepEqual(sheetSize(controls()), [210, 297]);
+  assert.deepEqual(sheetSize(controls({ orientation: 'landscape' })), [297, 210]);
+  assert.deepEqual(sheetSize(controls({ sheet: 'letter' })), [215.9, 279.4]);
+  assert.deepEqual(sheetSize(controls({ sheet: 'a3', orientation: 'landscape' })), [420, 297]);
+  // Custom: the fields' numbers, swapped when they disagree with the orientation.
+  assert.deepEqual(sheetSize(controls({ sheet: 'custom', 'sheet-w': '100', 'sheet-h': '150' })), [100, 150]);
+  assert.deepEqual(sheetSize(controls({ sheet: 'custom', 'sheet-w': '150', 'sheet-h': '100' })), [100, 150]);
+  assert.deepEqual(sheetSize(controls({ sheet: 'custom', 'sheet-w': '100', 'sheet-h': '150', orientation: 'landscape' })), [150, 100]);
+  // A preset ignores the custom fields.
+  assert.deepEqual(sheetSize(controls({ sheet: 'a5', 'sheet-w': '1', 'sheet-h': '2' })), SHEETS.a5);
+});
+
+test('toOptions converts every control to the option the generator takes', () => {
+  const o = toOptions(controls({
+    resolution: '200', rotate: '-45', ground: '0.25', backdrop: '0.5', smoothing: '3',
+    'up-axis': 'z', orientation: 'landscape', margin: '7.5', 'min-feature': '0.4',
+  }));
+  assert.deepEqual(o, {
+    resolution: 200, rotateDeg: -45, ground: 0.25, backdrop: 0.5, smoothing: 3, upAxis: 'z',
+    sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4,
+  });
+  for (const [k, v] of Object.entries(o)) if (k !== 'upAxis') assert.equal(typeof v, 'number', k);
+});
+
+test('runOptions: the base options, then the controls, then copies of the edits', () => {
+  const edits = { cutouts: [[[1, 2], [3, 2], [3, 4]]], moves: [{ col: 1, row: 2, toMm: [5, 6] }] };
+  const base = { limits: { maxTriangles: 9 }, resolution: 64, edits: { cutouts: [[[0, 0]]] } };
+  const o = runOptions(controls(), edits, base);
+  assert.deepEqual(o.limits, { maxTriangles: 9 }, 'options no control shows are kept');
+  assert.equal(o.resolution, 128, 'the controls win over the base');
+  assert.deepEqual(o.edits, edits, 'the edits given, not the base\'s');
+  assert.notEqual(o.edits.cutouts, edits.cutouts, 'a copy of the lists');
+  assert.notEqual(o.edits.moves, edits.moves);
+  assert.deepEqual(base.edits, { cutouts: [[[0, 0]]] }, 'the base is not changed');
+  assert.deepEqual(runOptions(controls(), NO_EDITS, null).edits, { cutouts: [], moves: [] });
+  assert.equal('limits' in runOptions(controls(), NO_EDITS, undefined), false);
+});
+
+test('controlsFromOptions finds presets (either way round, within 0.05 mm) and fills in defaults', () => {
+  const defaults = toOptions(controls());
+  assert.deepEqual(controlsFromOptions({}, defaults), DEFAULT_CONTROLS, 'defaults alone give the start');
+  const land = controlsFromOptions({ sheetWidthMm: 297.04, sheetHeightMm: 210 }, defaults);
+  assert.equal(land.sheet, 'a4');
+  assert.equal(land.orientation, 'landscape');
+  assert.equal(land['sheet-w'], '297.04');
+  assert.equal(controlsFromOptions({ sheetWidthMm: 279.4, sheetHeightMm: 215.9 }, defaults).sheet, 'letter');
+  const custom = controlsFromOptions({ sheetWidthMm: 100, sheetHeightMm: 297.1 }, defaults);
+  assert.equal(custom.sheet, 'custom');
+  assert.equal(custom.orientation, 'portrait');
+  assert.equal(controlsFromOptions({ sheetWidthMm: 210.1, sheetHeightMm: 297 }, defaults).sheet, 'custom', '0.1 mm off is not A4');
+  const c = controlsFromOptions({ resolution: 300, upAxis: 'z', minFeatureMm: 2 }, defaults);
+  assert.equal(c.resolution, '300');
+  assert.equal(c['up-axis'], 'z');
+  assert.equal(c['min-feature'], '2');
+  assert.equal(c.margin, '10', 'from the defaults');
+  for (const v of Object.values(c)) assert.equal(typeof v, 'string');
+});
+
+test('controls → options → controls is the identity for what the controls can show', () => {
+  for (const c of [
+    controls(),
+    controls({ sheet: 'a3', orientation: 'landscape', 'sheet-w': '420', 'sheet-h': '297', rotate: '90', 'up-axis': 'z' }),
+    controls({ sheet: 'custom', 'sheet-w': '123', 'sheet-h': '45', orientation: 'landscape', ground: '0.3', margin: '0' }),
+  ]) {
+    assert.deepEqual(controlsFromOptions(toOptions(c)), c);
+  }
+});
+
+test('editsOf gives both lists, whatever the options hold', () => {
+  assert.deepEqual(editsOf(undefined), { cutouts: [], moves: [] });
+  assert.deepEqual(editsOf(null), { cutouts: [], moves: [] });
+  assert.deepEqual(editsOf({}), { cutouts: [], moves: [] });
+  const cutouts = [[[1, 1], [2, 1], [2, 2]]];
+  assert.deepEqual(editsOf({ edits: { cutouts } }), { cutouts, moves: [] });
+  assert.equal(hasEdits(editsOf({ edits: { cutouts } })), true);
+  assert.equal(hasEdits(editsOf({ edits: { moves: [{ col: 0, row: 0, toMm: [0, 0] }] } })), true);
+  assert.equal(hasEdits(NO_EDITS), false);
+  assert.ok(Object.isFrozen(NO_EDITS) && Object.isFrozen(NO_EDITS.cutouts));
+});
+
+test('round3 rounds to a thousandth', () => {
+  assert.equal(round3(1.23456), 1.235);
+  assert.equal(round3(-0.0004), -0);
+  assert.equal(round3(10), 10);
+});
+
+// followSheet: a card whose lattice has cell (0, 0) at (10, 20) mm and 2 mm cells.
+const shown = {
+  options: { sheetWidthMm: 210, sheetHeightMm: 297, marginMm: 10 },
+  card: { stats: { grid: { nx: 8, ny: 5, nz: 3 } }, frame: { mmPerCell: 2, originMm: [10, 20] } },
+};
+const edits = {
+  cutouts: [[[10, 20], [14, 20], [14, 26]]],
+  moves: [{ col: 1, row: 2, toMm: [12, 24] }],
+};
+
+test('followSheet maps the edits onto the new sheet\'s lattice', () => {
+  const calls = [];
+  const sheetFrame = (...args) => {
+    calls.push(args);
+    return { mmPerCell: 3, originMm: [5, 7] };
+  };
+  const out = followSheet(edits, controls({ orientation: 'landscape' }), shown, sheetFrame);
+  assert.deepEqual(calls, [[8, 5, 3, 297, 210, 10]], 'the frame of the same grid on the new sheet');
+  assert.deepEqual(out.cutouts, [[[5, 7], [11, 7], [11, 16]]]);
+  assert.deepEqual(out.moves, [{ col: 1, row: 2, toMm: [8, 13] }]);
+  assert.deepEqual(edits.moves[0].toMm, [12, 24], 'the input is not changed');
+  // A margin alone moves them too; thirds are rounded to a thousandth.
+  const third = followSheet(edits, controls({ margin: '12' }), shown, () => ({ mmPerCell: 1 / 3, originMm: [0, 0] }));
+  assert.deepEqual(third.moves[0].toMm, [0.333, 0.667]);
+});
+
+test('followSheet leaves the edits as they are when nothing moves or it cannot tell', () => {
+  const frame = () => ({ mmPerCell: 3, originMm: [5, 7] });
+  const same = controls({ 'sheet-w': '210', 'sheet-h': '297' });
+  assert.equal(followSheet(edits, same, shown, frame), edits, 'the same sheet and margin');
+  assert.equal(followSheet(edits, controls({ resolution: '64' }), shown, frame), edits, 'another control');
+  const other = controls({ sheet: 'a3' });
+  assert.equal(followSheet(edits, other, null, frame), edits, 'no card on screen');
+  assert.equal(followSheet(NO_EDITS, other, shown, frame), NO_EDITS, 'no edits');
+  assert.equal(followSheet(edits, other, shown, undefined), edits, 'no generator');
+  assert.equal(followSheet(edits, other, shown, () => { throw new Error('no'); }), edits, 'the frame fails');
+  assert.equal(followSheet(edits, other, shown, () => ({ mmPerCell: 0, originMm: [0, 0] })), edits, 'a degenerate frame');
+  assert.notEqual(followSheet(edits, other, shown, frame), edits, 'but a new sheet does move them');
+});
