@@ -1,0 +1,85 @@
+// @ts-check
+// Showing a card: the stats panel, then the 2D sheet, its edits and the 3D view.
+
+import { $ } from './dom.js';
+import { state } from './state.js';
+import { NO_EDITS } from './settings.js';
+import { show2d } from './sheet2d.js';
+import { drawEdits, showEditsList } from './edit2d.js';
+import { show3d } from './view3d.js';
+
+/** @typedef {import('./pkg/popup.js').CardResult} CardResult */
+/** @typedef {import('./state.js').Model} Model */
+
+/** @param {number | undefined} n @param {number} [digits] */
+function fmt(n, digits = 2) {
+  return Number.isFinite(n) ? /** @type {number} */ (n).toFixed(digits) : '—';
+}
+
+let cardsShown = 0;
+
+/**
+ * Shows `card` (made from `model`) everywhere on the page. `state.shown` is already this card.
+ * @param {CardResult} card
+ * @param {Model} model
+ */
+export function showCard(card, model) {
+  // For tests and styles: how many cards this page has shown.
+  document.body.dataset.cards = String(++cardsShown);
+  $('model-name').textContent = model.name;
+  $('model-name').title = model.name;
+  const st = card.stats;
+  $('stat-patches').textContent = String(st.patches);
+  $('stat-folds').textContent = String(st.folds);
+  $('stat-folds').title = `${st.mountains} mountain, ${st.valleys} valley`;
+  $('stat-mv').textContent = `${st.mountains} / ${st.valleys}`;
+  $('stat-cuts').textContent = String(st.cuts);
+  $('stat-triangles').textContent = String(st.triangles);
+  $('stat-grid').textContent = `${st.grid.nx}×${st.grid.ny}×${st.grid.nz}`;
+  $('stat-grid').title = `resolution N = ${st.resolution}`;
+  $('stat-cell').textContent = `${fmt(st.cellSizeMm, 2)} mm`;
+  const f = /** @type {Partial<CardResult['fidelity']>} */ (card.fidelity ?? {});
+  $('stat-deviation').textContent = `${fmt(f.meanDeviation, 3)} cells`;
+  $('stat-exact').textContent = Number.isFinite(f.exactShare) ? `${(100 * /** @type {number} */ (f.exactShare)).toFixed(1)} %` : '—';
+  $('stat-slivers').textContent = String(st.sliversMerged ?? 0);
+  $('stat-slivers').title = `patches narrower than ${state.shown?.options?.minFeatureMm ?? 1} mm merged into their neighbours; path weight ${st.pathWeight ?? '—'}`;
+  const report = /** @type {Partial<CardResult['report']>} */ (card.report ?? {});
+  $('stat-holes').textContent = `${report.holes ?? 0} cells`;
+  $('stat-holes').title = 'base faces removed by cut-outs';
+  const verdict = $('stat-verdict');
+  verdict.textContent = report.ok ? 'passed' : `failed (${(report.problems ?? []).length} problems)`;
+  verdict.className = report.ok ? 'ok' : 'bad';
+  const problems = $('verifier-problems');
+  problems.replaceChildren(...(report.problems ?? []).slice(0, 20).map((p) => {
+    const li = document.createElement('li');
+    li.textContent = p;
+    return li;
+  }));
+  problems.hidden = !(report.problems ?? []).length;
+
+  const rows = (card.timings ?? []).map((t) => timingRow(t.stage, t.ms));
+  const total = (card.timings ?? []).reduce((a, t) => a + t.ms, 0);
+  rows.push(timingRow('total', total, 'total'));
+  $('timings').tBodies[0].replaceChildren(...rows);
+
+  $('download-svg').disabled = false;
+  $('download-fold').disabled = false;
+  $('save-project').disabled = false;
+  showEditsList(state.shown?.edits ?? NO_EDITS);
+
+  show2d(card);
+  drawEdits();
+  show3d(card, model);
+}
+
+/** @param {string} stage @param {number} ms @param {string} [cls] */
+function timingRow(stage, ms, cls) {
+  const tr = document.createElement('tr');
+  if (cls) tr.className = cls;
+  const a = document.createElement('td');
+  a.textContent = stage;
+  const b = document.createElement('td');
+  b.textContent = `${ms < 10 ? ms.toFixed(1) : Math.round(ms)} ms`;
+  tr.append(a, b);
+  return tr;
+}

@@ -1,0 +1,62 @@
+// @ts-check
+// Controls: the settings form on the page, read and written as a Controls object (settings.js).
+
+import { $ } from './dom.js';
+import { CONTROL_IDS, sheetSize } from './settings.js';
+
+/** @typedef {import('./settings.js').Controls} Controls */
+
+/** The settings as the controls show them now. @returns {Controls} */
+export function readControls() {
+  const v = /** @type {Controls} */ ({});
+  for (const id of CONTROL_IDS) v[id] = $(id).value;
+  return v;
+}
+
+/** Sets the controls to `values` (those given) and updates their labels. @param {Partial<Controls>} values */
+export function writeControls(values) {
+  for (const id of CONTROL_IDS) {
+    const value = values[id];
+    if (value !== undefined) $(id).value = value;
+  }
+  syncControlLabels();
+}
+
+/** The sliders' labels, and the custom sheet size fields (enabled, or showing the preset). */
+export function syncControlLabels() {
+  $('resolution-out').textContent = $('resolution').value;
+  $('rotate-out').textContent = `${$('rotate').value}°`;
+  $('ground-out').textContent = Number($('ground').value).toFixed(2);
+  $('backdrop-out').textContent = Number($('backdrop').value).toFixed(2);
+  $('smoothing-out').textContent = $('smoothing').value;
+  const custom = $('sheet').value === 'custom';
+  $('sheet-w').disabled = !custom;
+  $('sheet-h').disabled = !custom;
+  if (!custom) {
+    const [w, h] = sheetSize(readControls());
+    $('sheet-w').value = String(w);
+    $('sheet-h').value = String(h);
+  }
+}
+
+/**
+ * Wires the settings controls: a change updates the labels and calls `onChange` (which runs
+ * the generator after a pause).
+ * @param {{ onChange: () => void }} hooks
+ */
+export function attachControls({ onChange }) {
+  for (const id of /** @type {const} */ (['resolution', 'rotate', 'ground', 'backdrop', 'smoothing'])) {
+    $(id).addEventListener('input', () => {
+      syncControlLabels();
+      onChange();
+    });
+  }
+  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature'])) {
+    // Number fields recompute on 'change' (Enter or leaving the field), not on every keystroke.
+    $(id).addEventListener('change', () => {
+      syncControlLabels();
+      onChange();
+    });
+  }
+  $('controls').addEventListener('submit', (e) => e.preventDefault());
+}

@@ -1,0 +1,30 @@
+// @ts-check
+// The messages between the page (generator.js) and the generator's worker (worker.js). Types
+// only: this module exports nothing at run time.
+//
+// Messages in:  {type: 'init', module?: WebAssembly.Module}
+//               {type: 'run', id, files?: InputFile[], options}   (no files: the sample temple)
+// Messages out: {type: 'ready', version}
+//               {type: 'progress', id, stage, fraction}
+//               {type: 'result', id, card, ms}
+//               {type: 'error', id, message, kind, fatal}
+// `fatal` means this worker cannot be used again (the module failed to load, or the wasm
+// trapped); the page then terminates it and starts a new one.
+
+/** @typedef {import('./pkg/popup.js').InputFile} InputFile */
+/** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
+/** @typedef {import('./pkg/popup.js').CardResult} CardResult */
+
+/**
+ * @typedef {{ type: 'init', module?: WebAssembly.Module }
+ *   | { type: 'run', id: number, files?: InputFile[] | null, options: GenerateOptions }} ToWorker
+ */
+
+/**
+ * @typedef {{ type: 'ready', version: string }
+ *   | { type: 'progress', id: number, stage: string, fraction: number }
+ *   | { type: 'result', id: number, card: CardResult, ms: number }
+ *   | { type: 'error', id: number | null, message: string, kind: string, fatal: boolean }} FromWorker
+ */
+
+export {};
