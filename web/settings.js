@@ -24,8 +24,8 @@ export const CONTROL_IDS = /** @type {const} */ ([
 /** Sheet presets, portrait, mm. @type {Record<string, [number, number]>} */
 export const SHEETS = { a4: [210, 297], a5: [148, 210], a3: [297, 420], letter: [215.9, 279.4] };
 
-/** No edits. @type {EditList} */
-export const NO_EDITS = /** @type {EditList} */ (Object.freeze({ cutouts: Object.freeze([]), moves: Object.freeze([]) }));
+/** No edits (frozen: edits are never changed in place, only replaced). @type {EditList} */
+export const NO_EDITS = /** @type {EditList} */ (/** @type {unknown} */ (Object.freeze({ cutouts: Object.freeze([]), moves: Object.freeze([]) })));
 
 /** @param {number} a @param {number} b */
 export const near = (a, b) => Math.abs(a - b) < 0.05;

@@ -122,7 +122,7 @@ export function show2d(card) {
   edits.setAttribute('class', 'edit-layer');
   svg.append(edits);
   host.replaceChildren(svg);
-  apply2dView(svg, card);
+  apply2dView(card);
   updateLegend(svg);
   state.highlight = -1;
 }
@@ -132,8 +132,8 @@ export function show2d(card) {
 /** @type {{ box: Box | null, key: string, model?: Model | null }} */
 const view2d = { box: null, key: '' };
 
-/** @param {SVGSVGElement} svg @param {CardResult} card */
-function apply2dView(svg, card) {
+/** A new model or sheet shows the whole sheet; otherwise the zoom stays. @param {CardResult} card */
+function apply2dView(card) {
   const key = `${card.sheet.widthMm}x${card.sheet.heightMm}`;
   if (view2d.key !== key || view2d.model !== state.shown?.model) {
     view2d.box = null;
