@@ -24,6 +24,7 @@ phase "wasm tests in headless Chromium (wasm-bindgen-test)" \
   env CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_TIMEOUT=300 \
   cargo test -p popup --locked --target wasm32-unknown-unknown --test web --test render
 phase "build the page (wasm-pack, release)" bash scripts/build-web.sh
+phase "page: TypeScript check and unit tests (tsc, node:test)" bash -c 'cd tests && npm run typecheck && npm run unit'
 phase "end-to-end page tests (Playwright, headless Chromium)" bash -c 'cd tests && npm test'
 
 echo "==> test: all passed in $(( $(date +%s) - T0 ))s"
