@@ -25,6 +25,7 @@ pub mod voxelize;
 
 pub mod fidelity;
 pub mod pipeline;
+pub mod placement;
 pub mod sample;
 pub mod view;
 

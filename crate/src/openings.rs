@@ -15,8 +15,8 @@
 //! The candidate faces are grouped into connected regions of one plane; a region too small to
 //! cut (under the minimum feature width in either direction), one that reaches the card's
 //! outer edge, or one the user closed, stays. The regions are cut together and the card is
-//! verified; if the verifier refuses, each is tried alone, largest first, keeping those it
-//! accepts. The verifier decides, never this module's bookkeeping.
+//! verified; if the verifier refuses, the largest [`MAX_TRIED`] are tried alone, each on top
+//! of what was kept. The verifier decides, never this module's bookkeeping.
 
 use crate::card::{orientation, plane, Depths, Orientation, HOLE};
 use crate::layout::SheetFrame;
@@ -26,8 +26,8 @@ use serde::Serialize;
 /// The least set-back of the model behind a face, on the sheet, for the face to open.
 pub const MIN_SETBACK_MM: f64 = 2.0;
 
-/// Most regions tried one by one when cutting them all at once is refused.
-pub const MAX_TRIED: usize = 24;
+/// Regions tried alone when the card refuses them all together (the largest first).
+pub const MAX_TRIED: usize = 5;
 
 /// One opening cut by the generator.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -131,7 +131,11 @@ fn regions(s: &Depths, vox: &Voxels, setback_cells: f64, min_cells: usize) -> Ve
                 faces.iter().fold((usize::MAX, 0), |(lo, hi), f| (lo.min(f.0), hi.max(f.0)));
             let (r0, r1) =
                 faces.iter().fold((i32::MAX, i32::MIN), |(lo, hi), f| (lo.min(f.1), hi.max(f.1)));
-            let wide = c1 + 1 - c0 >= min_cells && (r1 + 1 - r0) as usize >= min_cells;
+            // Large enough to cut and to see: each side at least the minimum feature, and
+            // four times its square in area.
+            let wide = c1 + 1 - c0 >= min_cells
+                && (r1 + 1 - r0) as usize >= min_cells
+                && faces.len() >= 4 * min_cells * min_cells;
             if wide && !edge {
                 out.push(Region { faces });
             }
@@ -196,21 +200,23 @@ pub fn open(
     if regs.is_empty() {
         return Vec::new();
     }
-    let cut = |s: &mut Depths, r: &Region| {
-        for &(i, m) in &r.faces {
-            s.set(i, m, HOLE);
+    // All together first (one verification when the card takes them all); else the largest
+    // ones alone, each on top of what was kept.
+    let cut = |s: &Depths, set: &[Region]| {
+        let mut t = s.clone();
+        for &(i, m) in set.iter().flat_map(|r| &r.faces) {
+            t.set(i, m, HOLE);
         }
+        t
     };
-    let mut all = s.clone();
-    regs.iter().for_each(|r| cut(&mut all, r));
+    let all = cut(s, &regs);
     if ok(&all) {
         *s = all;
         return regs.iter().map(|r| describe(r, frame)).collect();
     }
     let mut kept = Vec::new();
     for r in regs.iter().take(MAX_TRIED) {
-        let mut t = s.clone();
-        cut(&mut t, r);
+        let t = cut(s, std::slice::from_ref(r));
         if ok(&t) {
             *s = t;
             kept.push(describe(r, frame));

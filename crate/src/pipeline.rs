@@ -139,8 +139,12 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) ->
             verify::verify(&lattice(t)).ok
         });
         if !o.is_empty() {
-            let before = view::view_deviation(&lattice(&s), &placed);
-            let after = view::view_deviation(&lattice(&t), &placed);
+            let quick = |t: &Depths| {
+                let l = lattice(t);
+                let stage = view::Stage::of_card(&l);
+                view::view_deviation_on(&l, &placed, &stage, view::PIXELS_ACROSS_QUICK)
+            };
+            let (before, after) = (quick(&s), quick(&t));
             if after.mean_mm <= before.mean_mm && after.iou >= before.iou - 0.002 {
                 s = t;
                 openings = o;
@@ -232,7 +236,7 @@ impl Clock {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
-fn now_ms() -> f64 {
+pub(crate) fn now_ms() -> f64 {
     use std::sync::OnceLock;
     static START: OnceLock<std::time::Instant> = OnceLock::new();
     START.get_or_init(std::time::Instant::now).elapsed().as_secs_f64() * 1e3

@@ -22,8 +22,10 @@ use serde::Serialize;
 /// The two views: (name, degrees above the horizontal).
 pub const VIEWS: [(&str, f64); 2] = [("front", 0.0), ("above", 20.0)];
 
-/// Pixels across the card's width in each depth map.
+/// Pixels across the card's width in each depth map of the reported figure.
 pub const PIXELS_ACROSS: f64 = 160.0;
+/// Pixels across for comparing two cards of one model (openings kept or not, placements).
+pub const PIXELS_ACROSS_QUICK: f64 = 96.0;
 
 /// The figures of one view.
 #[derive(Debug, Clone, Serialize, Default, PartialEq)]
@@ -99,7 +101,13 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 impl Camera {
-    fn new(elevation_deg: f64, nx: f64, depth: f64, height: f64) -> (Camera, usize, usize) {
+    fn new(
+        elevation_deg: f64,
+        nx: f64,
+        ys: [f64; 2],
+        zs: [f64; 2],
+        across: f64,
+    ) -> (Camera, usize, usize) {
         let (s, c) = elevation_deg.to_radians().sin_cos();
         let d = [0.0, -c, -s];
         let u = [1.0, 0.0, 0.0];
@@ -107,22 +115,24 @@ impl Camera {
         // The image covers the projections of the box [0, nx] × [0, depth] × [0, height].
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
-        for y in [0.0, depth] {
-            for z in [0.0, height] {
+        for y in ys {
+            for z in zs {
                 let t = dot([0.0, y, z], v);
                 lo = lo.min(t);
                 hi = hi.max(t);
             }
         }
-        let px = nx / PIXELS_ACROSS;
-        let w = PIXELS_ACROSS as usize;
+        let px = nx / across;
+        let w = across as usize;
         let h = ((hi - lo) / px).ceil().max(1.0) as usize;
         (Camera { d, u, v, o: [0.0, lo], px }, w, h)
     }
 }
 
 /// The depth map of the table and the wall alone, ray by ray.
-fn plane_map(cam: &Camera, w: usize, h: usize, nx: f64, depth: f64, height: f64) -> DepthMap {
+fn plane_map(cam: &Camera, w: usize, h: usize, nx: f64, stage: &Stage) -> DepthMap {
+    let [wy, tz] = stage.planes;
+    let (depth, height) = (stage.depth, stage.height);
     let mut map = DepthMap { depth: vec![f64::INFINITY; w * h], pop: vec![false; w * h] };
     for y in 0..h {
         for x in 0..w {
@@ -133,19 +143,19 @@ fn plane_map(cam: &Camera, w: usize, h: usize, nx: f64, depth: f64, height: f64)
                 continue;
             }
             let mut best = f64::INFINITY;
-            // The wall y = 0, z ∈ [0, height].
+            // The wall y = wy, z ∈ [tz, height].
             if cam.d[1] != 0.0 {
-                let t = -o[1] / cam.d[1];
+                let t = (wy - o[1]) / cam.d[1];
                 let z = o[2] + t * cam.d[2];
-                if (0.0..=height).contains(&z) {
+                if (tz..=height).contains(&z) {
                     best = best.min(t);
                 }
             }
-            // The table z = 0, y ∈ [0, depth].
+            // The table z = tz, y ∈ [wy, depth].
             if cam.d[2] != 0.0 {
-                let t = -o[2] / cam.d[2];
+                let t = (tz - o[2]) / cam.d[2];
                 let yy = o[1] + t * cam.d[1];
-                if (0.0..=depth).contains(&yy) {
+                if (wy..=depth).contains(&yy) {
                     best = best.min(t);
                 }
             }
@@ -155,16 +165,17 @@ fn plane_map(cam: &Camera, w: usize, h: usize, nx: f64, depth: f64, height: f64)
     map
 }
 
-/// Draws `tris` over `map` (nearest surface wins). With `clip_planes`, what lies behind the
-/// wall or under the table is not drawn (the model is clipped there).
+/// Draws `tris` over `map` (nearest surface wins). With `clip` = [y, z], what lies behind the
+/// wall y or under the table z is not drawn (the model is clipped there).
 fn rasterize(
     cam: &Camera,
     w: usize,
     h: usize,
     tris: &[Tri],
-    clip_planes: bool,
+    clip: Option<[f64; 2]>,
     mut map: DepthMap,
 ) -> DepthMap {
+    let [cy0, cz0] = clip.unwrap_or([f64::NEG_INFINITY; 2]);
     for (t, pop) in tris {
         let p = t.map(|q| {
             [
@@ -199,7 +210,7 @@ fn rasterize(
         let fz = mix([p[0][2], p[1][2], p[2][2]]);
         let fy = mix([t[0][1], t[1][1], t[2][1]]);
         let fh = mix([t[0][2], t[1][2], t[2][2]]);
-        let clip = clip_planes && *pop;
+        let clip = clip.is_some() && *pop;
         let at = |f: &[f64; 3], x: f64, y: f64| f[0] * x + f[1] * y + f[2];
         for y in y0..y1 {
             let cy = y as f64 + 0.5;
@@ -229,7 +240,7 @@ fn rasterize(
                 }
                 // The model is clipped at the table and the wall: keep what is above and in
                 // front of them.
-                if clip && (at(&fy, cx, cy) < 0.0 || at(&fh, cx, cy) < 0.0) {
+                if clip && (at(&fy, cx, cy) < cy0 || at(&fh, cx, cy) < cz0) {
                     continue;
                 }
                 map.depth[k] = z;
@@ -240,14 +251,40 @@ fn rasterize(
     map
 }
 
-/// The depth maps (card, model) of one view, and the camera's image size.
-fn maps(layout: &Layout, model: &[Tri], elevation_deg: f64) -> (usize, usize, DepthMap, DepthMap) {
-    let d = layout.dims;
-    let (nx, depth, height) = (d.nx as f64, d.m_end() as f64, -d.m_min() as f64);
-    let (cam, w, h) = Camera::new(elevation_deg, nx, depth, height);
-    let base = plane_map(&cam, w, h, nx, depth, height);
-    let card = rasterize(&cam, w, h, &card_triangles(layout), false, base.clone());
-    let scene = rasterize(&cam, w, h, model, true, base);
+/// Where the model stands: the wall's y and the table's z (cells of the card's grid), and
+/// how far the scene reaches forward and up.
+#[derive(Debug, Clone, Copy)]
+pub struct Stage {
+    pub planes: [f64; 2],
+    pub depth: f64,
+    pub height: f64,
+}
+
+impl Stage {
+    /// The card's own stage: the backdrop's and the ground's planes.
+    pub fn of_card(layout: &Layout) -> Stage {
+        let d = layout.dims;
+        Stage { planes: [0.0, 0.0], depth: d.m_end() as f64, height: -d.m_min() as f64 }
+    }
+}
+
+/// The depth maps (card, model) of one view, and the camera's image size. The card stands on
+/// its own stage, the model on `stage`.
+fn maps(
+    layout: &Layout,
+    model: &[Tri],
+    stage: &Stage,
+    elevation_deg: f64,
+    across: f64,
+) -> (usize, usize, DepthMap, DepthMap) {
+    let own = Stage::of_card(layout);
+    let nx = layout.dims.nx as f64;
+    let ys = [stage.planes[0].min(0.0), own.depth.max(stage.depth)];
+    let zs = [stage.planes[1].min(0.0), own.height.max(stage.height)];
+    let (cam, w, h) = Camera::new(elevation_deg, nx, ys, zs, across);
+    let card =
+        rasterize(&cam, w, h, &card_triangles(layout), None, plane_map(&cam, w, h, nx, &own));
+    let scene = rasterize(&cam, w, h, model, Some(stage.planes), plane_map(&cam, w, h, nx, stage));
     (w, h, card, scene)
 }
 
@@ -258,11 +295,23 @@ fn model_tris(model: &[[[f64; 3]; 3]]) -> Vec<Tri> {
 /// The view deviation of `layout` against `model`, triangles in the card frame at 90°, in
 /// cells (the ghost's frame before scaling to mm).
 pub fn view_deviation(layout: &Layout, model: &[[[f64; 3]; 3]]) -> ViewDeviation {
+    view_deviation_on(layout, model, &Stage::of_card(layout), PIXELS_ACROSS)
+}
+
+/// [`view_deviation`] with the model on its own `stage` (for comparing placements against the
+/// whole model: the placement search).
+/// `across` pixels across the card's width.
+pub fn view_deviation_on(
+    layout: &Layout,
+    model: &[[[f64; 3]; 3]],
+    stage: &Stage,
+    across: f64,
+) -> ViewDeviation {
     let model = model_tris(model);
     let k = layout.sheet.mm_per_cell;
     let mut views = Vec::new();
     for (name, elev) in VIEWS {
-        let (w, h, a, b) = maps(layout, &model, elev);
+        let (w, h, a, b) = maps(layout, &model, stage, elev, across);
         let (mut sum, mut union, mut inter) = (0.0, 0usize, 0usize);
         for p in 0..w * h {
             if !(a.pop[p] || b.pop[p]) {
@@ -299,7 +348,8 @@ pub fn depth_images(
 ) -> (usize, usize, Vec<u8>, Vec<u8>) {
     let d = layout.dims;
     let far = (d.m_end() as f64).max(-d.m_min() as f64) * 1.5;
-    let (w, h, a, b) = maps(layout, &model_tris(model), elevation_deg);
+    let (w, h, a, b) =
+        maps(layout, &model_tris(model), &Stage::of_card(layout), elevation_deg, PIXELS_ACROSS);
     let img = |m: &DepthMap| {
         let mut out = Vec::with_capacity(w * h * 3);
         for y in (0..h).rev() {

@@ -2,7 +2,7 @@
 
 use popup::export;
 use popup::options::{SvgStyle, UpAxis};
-use popup::{generate, InputFile, Options};
+use popup::{InputFile, Options};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -15,10 +15,11 @@ house-z).
 
 options:
   --resolution N     cells along the model's largest extent, 16 to 512 (default 128)
-  --rotate DEG       rotate the model about the vertical axis (default 0)
-  --up y|z           which axis of the file points up (default y, as glTF says)
-  --ground F         ground height as a fraction of the model's height, 0 to <1 (default 0)
-  --backdrop F       backdrop depth as a fraction of the model's depth, 0 to <1 (default 0)
+  --rotate DEG       rotate the model about the vertical axis (default: searched)
+  --up y|z           which axis of the file points up (default: detected)
+  --ground F         ground height as a fraction of the model's height, 0 to <1 (default: searched)
+  --backdrop F       backdrop depth as a fraction of the model's depth, 0 to <1 (default: searched)
+  --no-search        no placement search: rotation 0, up y, ground and backdrop 0 unless given
   --smoothing N      Laplacian smoothing passes over the cut lines (default 20; 0 = none)
   --sheet WxH        sheet size in mm, or a4, a5, letter; add -landscape (default a4)
   --margin MM        empty border around the card on the sheet (default 10)
@@ -39,6 +40,8 @@ options:
 struct Args {
     files: Vec<PathBuf>,
     opts: Options,
+    /// `--rotate`, `--backdrop`, `--ground` or `--up` given: no placement search.
+    placed: bool,
     svg: Option<PathBuf>,
     style: SvgStyle,
     fold: Option<PathBuf>,
@@ -75,6 +78,7 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
     let mut a = Args {
         files: Vec::new(),
         opts: Options::default(),
+        placed: false,
         svg: None,
         style: SvgStyle::Print,
         fold: None,
@@ -89,7 +93,10 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
         v.parse().map_err(|_| format!("{flag}: '{v}' is not a valid number"))
     }
     while let Some(arg) = it.next() {
+        a.placed |=
+            ["--rotate", "--ground", "--backdrop", "--up", "--no-search"].contains(&arg.as_str());
         match arg.as_str() {
+            "--no-search" => {}
             "-h" | "--help" => return Err(String::new()),
             "--resolution" => a.opts.resolution = num(&val(&mut it, &arg)?, &arg)?,
             "--rotate" => a.opts.rotate_deg = num(&val(&mut it, &arg)?, &arg)?,
@@ -173,32 +180,55 @@ fn sample_model(path: &Path) -> Result<Option<popup::import::Mesh>, String> {
     }
 }
 
-fn run(a: Args) -> Result<(), String> {
+fn run(mut a: Args) -> Result<(), String> {
     let t0 = std::time::Instant::now();
-    let mut model = None;
-    let card = match sample_model(&a.files[0])? {
-        Some(mesh) => {
-            model = Some(mesh.clone());
-            if let Some(p) = &a.glb {
-                std::fs::write(p, popup::sample::glb(&mesh))
-                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
-            }
-            popup::pipeline::generate_mesh(&mesh, &a.opts, &mut |_, _| {})
-        }
+    let mut import_ms = None;
+    let mesh = match sample_model(&a.files[0])? {
+        Some(mesh) => mesh,
         None => {
             let files = read_inputs(&a.files)?;
-            if let Some(p) = &a.glb {
-                let mesh = popup::import::load(&files, &a.opts.limits).map_err(|e| e.message)?;
-                std::fs::write(p, popup::sample::glb(&mesh))
-                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
-            }
-            if a.view_images.is_some() {
-                model = Some(popup::import::load(&files, &a.opts.limits).map_err(|e| e.message)?);
-            }
-            generate(&files, &a.opts)
+            let t = std::time::Instant::now();
+            let mesh = popup::import::load(&files, &a.opts.limits).map_err(|e| e.message)?;
+            import_ms = Some(t.elapsed().as_secs_f64() * 1e3);
+            mesh
         }
+    };
+    if let Some(p) = &a.glb {
+        std::fs::write(p, popup::sample::glb(&mesh))
+            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
     }
-    .map_err(|e| e.message)?;
+    let mut search_line = None;
+    let mut searched = None;
+    if !a.placed {
+        let mut s = popup::placement::search(&mesh, &a.opts, None).map_err(|e| e.message)?;
+        a.opts = s.candidates[0].apply(&a.opts);
+        searched = s.candidates[0].card.take();
+        let best = &s.candidates[0];
+        let alt: Vec<String> = s.candidates[1..]
+            .iter()
+            .map(|c| format!("{}° / {} / {}", c.rotate_deg, c.backdrop, c.ground))
+            .collect();
+        search_line = Some(format!(
+            "placement   searched: up {}, rotate {}°, backdrop {}, ground {} (best of {} placements, {:.0} ms; others: {})",
+            if best.up_axis == UpAxis::Z { "z" } else { "y" },
+            best.rotate_deg,
+            best.backdrop,
+            best.ground,
+            s.tried,
+            s.ms,
+            if alt.is_empty() { "none".to_string() } else { alt.join(", ") }
+        ));
+    }
+    let mut card = match searched {
+        Some(c) => c,
+        None => {
+            popup::pipeline::generate_mesh(&mesh, &a.opts, &mut |_, _| {}).map_err(|e| e.message)?
+        }
+    };
+    if let Some(ms) = import_ms {
+        card.timings.insert(0, popup::pipeline::Timing { stage: "import", ms });
+    }
+    let model = Some(mesh);
     let total = t0.elapsed().as_secs_f64() * 1e3;
     let l = &card.layout;
     let title =
@@ -208,6 +238,16 @@ fn run(a: Args) -> Result<(), String> {
         "grid        {} × {} × {} cells of {:.4} model units (N = {})",
         l.dims.nx, l.dims.ny, l.dims.nz, card.cell_size, a.opts.resolution
     );
+    match &search_line {
+        Some(line) => println!("{line}"),
+        None => println!(
+            "placement   as given: up {}, rotate {}°, backdrop {}, ground {}",
+            if a.opts.up_axis == UpAxis::Z { "z" } else { "y" },
+            a.opts.rotate_deg,
+            a.opts.backdrop,
+            a.opts.ground
+        ),
+    }
     println!("patches     {}", l.patches.len());
     println!("folds       {} mountain, {} valley", l.mountains.len(), l.valleys.len());
     println!("cuts        {}", l.cuts.len());
@@ -235,6 +275,13 @@ fn run(a: Args) -> Result<(), String> {
         v.iou,
         per_view.join(", ")
     );
+    if let Some(mesh) = &model {
+        let (w, _) = popup::placement::against_whole(&card, mesh);
+        println!(
+            "            against the whole model (not clipped at ground and backdrop): {:.2} mm, IoU {:.3}",
+            w.mean_mm, w.iou
+        );
+    }
     println!(
         "verifier    {} ({} patches, {} degrees of freedom)",
         if card.report.ok { "pass" } else { "FAIL" },
