@@ -34,6 +34,10 @@ pub const GROUNDS: [f64; 2] = [0.0, 0.15];
 /// A card seen from another side than the model's front must score this much better (a
 /// factor on its score) to be chosen.
 pub const TURN_PENALTY: f64 = 1.1;
+/// The price of one fold in the ranking, as a share of the model's size in deviation: a
+/// hundred folds weigh as much as a deviation of 1 % of the model's size. A building turned
+/// off its axes steps every wall into many small folds; this keeps that for where it pays.
+pub const FOLD_COST: f64 = 1e-4;
 /// Candidates of the coarse rounds grown again at the full resolution, besides the plain
 /// placement (rotation, backdrop and ground 0).
 pub const CONFIRMED: usize = 2;
@@ -172,10 +176,17 @@ pub fn detect_up(mesh: &Mesh) -> UpAxis {
 
 /// The ranking figure of a card against the whole model: the mean depth deviation of the two
 /// views as a fraction of the model's size, plus the share of the silhouettes missed times
-/// 0.1; times [`TURN_PENALTY`] when seen from another side than the front.
-pub fn score(view: &ViewDeviation, size_cells: f64, rotate_deg: f64, mm_per_cell: f64) -> f64 {
+/// 0.1, plus [`FOLD_COST`] per fold; times [`TURN_PENALTY`] when seen from another side than
+/// the front.
+pub fn score(
+    view: &ViewDeviation,
+    size_cells: f64,
+    rotate_deg: f64,
+    mm_per_cell: f64,
+    folds: usize,
+) -> f64 {
     let dev = view.mean_mm / mm_per_cell / size_cells.max(1.0);
-    let s = dev + (1.0 - view.iou) * 0.1;
+    let s = dev + (1.0 - view.iou) * 0.1 + FOLD_COST * folds as f64;
     if rotate_deg.rem_euclid(360.0) == 0.0 {
         s
     } else {
@@ -209,12 +220,13 @@ fn try_one(mesh: &Mesh, o: &Options) -> Result<Candidate> {
     let card = pipeline::generate_mesh(mesh, o, &mut |_, _| {})?;
     let (view, size) = against_whole(&card, mesh);
     let k = card.layout.sheet.mm_per_cell;
+    let folds = card.layout.mountains.len() + card.layout.valleys.len();
     Ok(Candidate {
         up_axis: o.up_axis,
         rotate_deg: o.rotate_deg,
         ground: o.ground,
         backdrop: o.backdrop,
-        score: score(&view, size, o.rotate_deg, k),
+        score: score(&view, size, o.rotate_deg, k, folds),
         view,
         card: Some(card),
     })
