@@ -65,6 +65,8 @@ export interface GenerateOptions {
   marginMm?: number;
   /** Patches narrower than this on the sheet (mm) are merged into their neighbours (default 1). */
   minFeatureMm?: number;
+  /** Cut automatic openings where the model is open behind the card (default true). */
+  openings?: boolean;
   limits?: GenerateLimits;
   /** Hand edits, re-verified with the card; a cut-out that would break it is refused. */
   edits?: Edits;
@@ -76,6 +78,58 @@ export interface Edits {
   cutouts?: [number, number][][];
   /** Cut-line vertices moved by hand, each clamped to its safe zone. */
   moves?: VertexMove[];
+  /** Automatic openings kept closed: a point inside each, sheet mm (`Opening.anchorMm`). */
+  closedOpenings?: [number, number][];
+}
+
+/** One view of the view deviation (DESIGN §7.2). */
+export interface ViewFigure {
+  view: "front" | "above";
+  elevationDeg: number;
+  /** Mean |Δdepth| over the union of the silhouettes, mm on the sheet. */
+  meanMm: number;
+  /** Intersection over union of the card's and the model's silhouettes. */
+  iou: number;
+}
+
+/** The card against the placed model as a person sees them: depth maps from the front and
+ * from 20° above, compared per pixel (DESIGN §7.2). */
+export interface ViewDeviation {
+  meanMm: number;
+  iou: number;
+  views: ViewFigure[];
+}
+
+/** An opening cut automatically (DESIGN §3.8). */
+export interface Opening {
+  faces: number;
+  /** Bounding box on the sheet, mm: [x0, y0, x1, y1]. */
+  bboxMm: [number, number, number, number];
+  /** A point inside it, mm: put it in `edits.closedOpenings` to keep it closed. */
+  anchorMm: [number, number];
+  areaMm2: number;
+}
+
+/** One placement the search tried, and how close its card came. */
+export interface PlacementCandidate {
+  upAxis: "y" | "z";
+  rotateDeg: number;
+  ground: number;
+  backdrop: number;
+  /** The ranking figure (lower is better). */
+  score: number;
+  /** Its card's view deviation against the whole model. */
+  view: ViewDeviation;
+  /** Its card's layout (print style), for a thumbnail. */
+  svg: string;
+}
+
+/** What `searchPlacement` found: the best first, then alternatives. */
+export interface PlacementSearch {
+  upAxis: "y" | "z";
+  candidates: PlacementCandidate[];
+  tried: number;
+  ms: number;
 }
 
 /** Lattice vertex (col, row) of the layout moved to `toMm` on the sheet. */
@@ -202,6 +256,10 @@ export interface CardResult {
   frame: LatticeFrame;
   cutVertices: CutVertices;
   fidelity: Fidelity;
+  /** The view deviation against the placed model (DESIGN §7.2). */
+  view: ViewDeviation;
+  /** The openings cut automatically. */
+  openings: Opening[];
   report: VerifierReport;
   timings: StageTiming[];
   stats: CardStats;
@@ -462,6 +520,8 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     set(&out, "cutVertices", cut_vertices_to_js(card));
 
     set(&out, "fidelity", to_js(&card.fidelity));
+    set(&out, "view", to_js(&card.view));
+    set(&out, "openings", to_js(&card.openings));
     set(&out, "report", to_js(&card.report));
     set(&out, "timings", to_js(&card.timings));
 
@@ -569,6 +629,40 @@ pub fn generate_sample(
     let mut progress = progress_fn(&on_progress);
     let card = pipeline::generate_mesh(&mesh, &options, &mut progress).map_err(|e| js_error(&e))?;
     card_to_js(&card, &options, "temple")
+}
+
+/// Searches placements (up axis, rotation, backdrop depth, ground height) for the card closest
+/// to the model (DESIGN §1.1): `files` as for `generate`, or `null` for the built-in sample.
+/// Slower than one card (tens of coarse cards and a few at full resolution): call it after
+/// the first card is shown.
+#[wasm_bindgen(js_name = searchPlacement, unchecked_return_type = "PlacementSearch")]
+pub fn search_placement(
+    #[wasm_bindgen(unchecked_param_type = "InputFile[] | null")] files: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "GenerateOptions")] options: JsValue,
+) -> Result<JsValue, JsValue> {
+    install_panic_hook();
+    let options = read_options(&options)?;
+    let mesh = if files.is_null() || files.is_undefined() {
+        crate::sample::temple()
+    } else {
+        let files = read_files(&files)?;
+        crate::import::load(&files, &options.limits).map_err(|e| js_error(&e))?
+    };
+    let s = crate::placement::search(&mesh, &options, None).map_err(|e| js_error(&e))?;
+    let out = Object::new();
+    set(&out, "upAxis", to_js(&s.up_axis));
+    set(&out, "tried", s.tried as u32);
+    set(&out, "ms", s.ms);
+    let list = Array::new();
+    for c in &s.candidates {
+        let o: Object = to_js(c).unchecked_into();
+        if let Some(card) = &c.card {
+            set(&o, "svg", export::svg(&card.layout, SvgStyle::Print, ""));
+        }
+        list.push(&o);
+    }
+    set(&out, "candidates", list);
+    Ok(out.into())
 }
 
 /// The default options, every field filled in.
