@@ -339,6 +339,26 @@ pub fn view_deviation_on(
     }
 }
 
+/// The depth maps of one view, rows from the bottom of the image up: per pixel the depth
+/// along the view (cells) and whether the surface met is a pop-up surface, for the card and
+/// for the placed model.
+#[derive(Debug, Clone)]
+pub struct DepthMaps {
+    pub w: usize,
+    pub h: usize,
+    pub card_depth: Vec<f64>,
+    pub card_pop: Vec<bool>,
+    pub model_depth: Vec<f64>,
+    pub model_pop: Vec<bool>,
+}
+
+/// [`DepthMaps`] of the card and its placed model from `elevation_deg` above the front.
+pub fn depth_maps(layout: &Layout, model: &[[[f64; 3]; 3]], elevation_deg: f64) -> DepthMaps {
+    let stage = Stage::of_card(layout);
+    let (w, h, a, b) = maps(layout, &model_tris(model), &stage, elevation_deg, PIXELS_ACROSS);
+    DepthMaps { w, h, card_depth: a.depth, card_pop: a.pop, model_depth: b.depth, model_pop: b.pop }
+}
+
 /// Depth maps of one view as images (card, model), for looking at: grey from near (dark) to
 /// far (light), the silhouette tinted blue. Rows top to bottom, RGB.
 pub fn depth_images(
@@ -348,19 +368,19 @@ pub fn depth_images(
 ) -> (usize, usize, Vec<u8>, Vec<u8>) {
     let d = layout.dims;
     let far = (d.m_end() as f64).max(-d.m_min() as f64) * 1.5;
-    let (w, h, a, b) =
-        maps(layout, &model_tris(model), &Stage::of_card(layout), elevation_deg, PIXELS_ACROSS);
-    let img = |m: &DepthMap| {
+    let m = depth_maps(layout, model, elevation_deg);
+    let (w, h) = (m.w, m.h);
+    let img = |depth: &[f64], pop: &[bool]| {
         let mut out = Vec::with_capacity(w * h * 3);
         for y in (0..h).rev() {
             for x in 0..w {
                 let k = y * w + x;
-                let g = if m.depth[k].is_finite() {
-                    (255.0 * (m.depth[k] + far * 0.5) / (far * 1.5)).clamp(0.0, 255.0) as u8
+                let g = if depth[k].is_finite() {
+                    (255.0 * (depth[k] + far * 0.5) / (far * 1.5)).clamp(0.0, 255.0) as u8
                 } else {
                     255
                 };
-                if m.pop[k] {
+                if pop[k] {
                     out.extend_from_slice(&[g / 2, g / 2 + 40, 255 - g / 3]);
                 } else {
                     out.extend_from_slice(&[g, g, g]);
@@ -369,7 +389,7 @@ pub fn depth_images(
         }
         out
     };
-    (w, h, img(&a), img(&b))
+    (w, h, img(&m.card_depth, &m.card_pop), img(&m.model_depth, &m.model_pop))
 }
 
 #[cfg(test)]
