@@ -41,6 +41,10 @@ pub const FOLD_COST: f64 = 1e-4;
 /// Candidates of the coarse rounds grown again at the full resolution, besides the plain
 /// placement (rotation, backdrop and ground 0).
 pub const CONFIRMED: usize = 2;
+/// A confirmed placement whose mean deviation from its visible surface (Eq. 3, per base
+/// face, mm on the sheet) exceeds the plain placement's by more than this factor is not
+/// chosen over it.
+pub const E_TOLERANCE: f64 = 1.0;
 /// Alternatives returned besides the best.
 pub const ALTERNATIVES: usize = 4;
 
@@ -239,7 +243,9 @@ fn try_one(mesh: &Mesh, o: &Options) -> Result<Candidate> {
 /// 2. for the [`KEPT_ROTATIONS`] best rotations within ±45° of the front, every backdrop of
 ///    [`BACKDROPS`] and ground of [`GROUNDS`], at N = [`SEARCH_N`].
 ///
-/// 3. the best [`CONFIRMED`] of those and the plain placement again at the full resolution.
+/// 3. the best [`CONFIRMED`] of those and the plain placement again at the full resolution;
+///    one whose mean deviation from its visible surface is worse than the plain one's
+///    ([`E_TOLERANCE`]) ranks after it.
 ///
 /// The best confirmed card comes first (within 45° of the front: the default), its `card`
 /// at the full resolution; the alternatives are the next best of round 2 and the best other
@@ -347,7 +353,18 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
             confirmed.push(c);
         }
     }
-    confirmed.sort_by(|a, b| a.score.total_cmp(&b.score));
+    // A placement only replaces the plain one if its card is no further from its visible
+    // surface either (the mean deviation of Eq. 3 per base face, in mm on the sheet).
+    let e_mm = |c: &Candidate| {
+        c.card
+            .as_ref()
+            .map_or(f64::INFINITY, |k| k.fidelity.mean_deviation * k.layout.sheet.mm_per_cell)
+    };
+    let plain_e = confirmed.iter().find(|c| c.apply(&plain) == plain).map(e_mm);
+    confirmed.sort_by(|a, b| {
+        let bad = |c: &Candidate| plain_e.is_some_and(|p| e_mm(c) > p * E_TOLERANCE);
+        bad(a).cmp(&bad(b)).then(a.score.total_cmp(&b.score))
+    });
     let mut all = confirmed;
     for c in out {
         if !all.iter().any(|a| a.apply(&plain) == c.apply(&plain)) && all.len() <= ALTERNATIVES {
