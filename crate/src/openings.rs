@@ -14,11 +14,11 @@
 //!
 //! The candidate faces are grouped into connected regions of one plane; a region too small to
 //! cut (under the minimum feature width in either direction), one that reaches the card's
-//! outer edge, or one the user closed, stays. The regions are cut together and the card is
+//! outer edge, one that would cut its patch in two, or one the user closed, stays. The regions are cut together and the card is
 //! verified; if the verifier refuses, the largest [`MAX_TRIED`] are tried alone, each on top
 //! of what was kept. The verifier decides, never this module's bookkeeping.
 
-use crate::card::{orientation, plane, Depths, Orientation, HOLE};
+use crate::card::{column_edge, orientation, plane, row_edge, Depths, EdgeKind, Orientation, HOLE};
 use crate::layout::SheetFrame;
 use crate::voxelize::Voxels;
 use serde::Serialize;
@@ -145,6 +145,69 @@ fn regions(s: &Depths, vox: &Voxels, setback_cells: f64, min_cells: usize) -> Ve
     out
 }
 
+/// The faces joined to (i, m) through flat edges (same patch), in card `s`.
+fn flat_neighbours(s: &Depths, i: usize, m: i32) -> impl Iterator<Item = (usize, i32)> + '_ {
+    let d = s.dims;
+    let q = s.get(i, m);
+    let mut out = [None; 4];
+    if i > 0 && column_edge(s.get(i - 1, m), q) == EdgeKind::Flat {
+        out[0] = Some((i - 1, m));
+    }
+    if i + 1 < d.nx && column_edge(q, s.get(i + 1, m)) == EdgeKind::Flat {
+        out[1] = Some((i + 1, m));
+    }
+    if m > d.m_min() && row_edge(s.get(i, m - 1), q) == EdgeKind::Flat {
+        out[2] = Some((i, m - 1));
+    }
+    if m + 1 < d.m_end() && row_edge(q, s.get(i, m + 1)) == EdgeKind::Flat {
+        out[3] = Some((i, m + 1));
+    }
+    out.into_iter().flatten()
+}
+
+/// Would cutting `r` split the patch it lies in? A piece cut off from the rest of its patch
+/// hangs on fewer folds and usually moves (the verifier would refuse the card): such a
+/// region is not tried.
+fn splits_patch(s: &Depths, r: &Region) -> bool {
+    let d = s.dims;
+    let rows = d.rows();
+    let idx = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
+    // 0 = not in the patch, 1 = in the patch, 2 = in the region, 3 = reached.
+    let mut mark = std::collections::HashMap::new();
+    for &(i, m) in &r.faces {
+        mark.insert(idx(i, m), 2u8);
+    }
+    let mut stack: Vec<(usize, i32)> = r.faces.clone();
+    let mut rest = Vec::new();
+    while let Some((i, m)) = stack.pop() {
+        for (a, b) in flat_neighbours(s, i, m) {
+            if let std::collections::hash_map::Entry::Vacant(e) = mark.entry(idx(a, b)) {
+                e.insert(1);
+                rest.push((a, b));
+                stack.push((a, b));
+            }
+        }
+    }
+    let Some(&first) = rest.first() else {
+        return false;
+    };
+    // Is what is left of the patch one piece?
+    let mut reached = 1;
+    mark.insert(idx(first.0, first.1), 3);
+    let mut stack = vec![first];
+    while let Some((i, m)) = stack.pop() {
+        for (a, b) in flat_neighbours(s, i, m) {
+            let e = mark.get_mut(&idx(a, b)).expect("a face of the patch");
+            if *e == 1 {
+                *e = 3;
+                reached += 1;
+                stack.push((a, b));
+            }
+        }
+    }
+    reached < rest.len()
+}
+
 fn describe(r: &Region, frame: &SheetFrame) -> Opening {
     let mut bb = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
     for &(i, m) in &r.faces {
@@ -197,6 +260,7 @@ pub fn open(
     let min_cells = ((min_feature_mm.max(MIN_SETBACK_MM)) / k).ceil().max(2.0) as usize;
     let mut regs = regions(s, vox, setback, min_cells);
     regs.retain(|r| !r.faces.iter().any(|&(i, m)| closed.iter().any(|p| covers(frame, i, m, *p))));
+    regs.retain(|r| !splits_patch(s, r));
     if regs.is_empty() {
         return Vec::new();
     }

@@ -64,14 +64,49 @@ type Tri = ([[f64; 3]; 3], bool);
 
 /// The card's faces at 90° (cells) off the table and the wall, holes left out. The faces on
 /// the two planes are left out too: the planes' own rectangles cover them at the same depth.
+/// Neighbours in a row with the same depth whose shared corners lie on the straight sides of
+/// their union are drawn as one quadrilateral (the same surface, fewer triangles).
 fn card_triangles(layout: &Layout) -> Vec<Tri> {
+    let d = layout.dims;
     let mut out = Vec::new();
-    for f in layout.faces.iter().filter(|f| f.q != HOLE) {
-        let c = f.corners3d;
-        let flat = c.iter().all(|p| p[2].abs() < 1e-9) || c.iter().all(|p| p[1].abs() < 1e-9);
-        if !flat {
-            out.push(([c[0], c[1], c[2]], true));
-            out.push(([c[0], c[2], c[3]], true));
+    let on_plane = |c: &[[f64; 3]; 4]| {
+        c.iter().all(|p| p[2].abs() < 1e-9) || c.iter().all(|p| p[1].abs() < 1e-9)
+    };
+    let on_line = |a: [f64; 3], b: [f64; 3], p: [f64; 3]| {
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let v = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
+        let c = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+        c.iter().all(|x| x.abs() < 1e-9)
+    };
+    for m in d.m_min()..d.m_end() {
+        let mut i = 0;
+        while i < d.nx {
+            let f = layout.face(i, m);
+            if f.q == HOLE || on_plane(&f.corners3d) {
+                i += 1;
+                continue;
+            }
+            let (start, q) = (f.corners3d, f.q);
+            let mut end = f.corners3d;
+            let mut j = i + 1;
+            while j < d.nx {
+                let g = layout.face(j, m);
+                let c = g.corners3d;
+                if g.q != q || c[0] != end[1] || c[3] != end[2] {
+                    break;
+                }
+                // The shared corners so far lie on the line from the start to the old end; if
+                // the old end lies on the line to the new end, all of them do.
+                if !(on_line(start[0], c[1], end[1]) && on_line(start[3], c[2], end[2])) {
+                    break;
+                }
+                end = c;
+                j += 1;
+            }
+            let quad = [start[0], end[1], end[2], start[3]];
+            out.push(([quad[0], quad[1], quad[2]], true));
+            out.push(([quad[0], quad[2], quad[3]], true));
+            i = j;
         }
     }
     out
