@@ -3,8 +3,9 @@
 //! one machine in one run.
 
 use crate::export;
+use crate::import::InputFile;
 use crate::import::Mesh;
-use crate::pipeline::{self, InputFile};
+use crate::pipeline;
 use crate::{sample, Options};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;

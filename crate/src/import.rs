@@ -7,7 +7,6 @@
 
 use crate::error::{Error, Result};
 use crate::options::Limits;
-use crate::pipeline::InputFile;
 use base64::Engine as _;
 use gj::accessor::{ComponentType, Type};
 use gj::mesh::{Mode, Semantic};
@@ -17,6 +16,13 @@ use gltf::json as gj;
 use serde_json::Value;
 use std::borrow::Cow;
 use std::cell::OnceCell;
+
+/// One input file: its name (used to match external buffers of a `.gltf`) and its bytes.
+#[derive(Debug, Clone)]
+pub struct InputFile {
+    pub name: String,
+    pub bytes: Vec<u8>,
+}
 
 /// Triangles in the file's own world space (glTF: Y up, metres), node transforms applied,
 /// wound counter-clockwise seen from the front (mirroring transforms flipped back).

@@ -37,5 +37,6 @@ pub mod render;
 pub mod wasm;
 
 pub use error::{Error, ErrorKind};
+pub use import::InputFile;
 pub use options::Options;
-pub use pipeline::{generate, Card, InputFile};
+pub use pipeline::{generate, Card};

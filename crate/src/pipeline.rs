@@ -3,6 +3,7 @@
 use crate::card::Depths;
 use crate::error::{Error, Result};
 use crate::fidelity::Fidelity;
+pub use crate::import::InputFile;
 use crate::import::{self, Mesh};
 use crate::layout::Layout;
 use crate::layout::Vertices;
@@ -13,13 +14,6 @@ use crate::view::{self, ViewDeviation};
 use crate::voxelize::Placement;
 use crate::{edit, fidelity, layout, realize, refine, verify, visible, voxelize};
 use serde::Serialize;
-
-/// One input file: its name (used to match external buffers of a `.gltf`) and its bytes.
-#[derive(Debug, Clone)]
-pub struct InputFile {
-    pub name: String,
-    pub bytes: Vec<u8>,
-}
 
 /// A finished, verified card.
 #[derive(Debug, Clone)]
