@@ -6,8 +6,9 @@
 
 use crate::card::{Depths, HOLE};
 use crate::error::{Error, Result};
+use crate::lattice::cut_graph;
 use crate::layout::{SheetFrame, Vertices};
-use crate::refine::{cut_graph, SAFE};
+use crate::refine::SAFE;
 use serde::{Deserialize, Serialize};
 
 /// All edits of a card.

@@ -4,7 +4,8 @@
 use crate::card::{
     lift, patch_ids, plane, row_edge, Depths, EdgeKind, FoldKind, GridDims, Orientation, HOLE,
 };
-use crate::refine;
+pub use crate::lattice::Vertices;
+use crate::lattice::{cut_graph, CutGraph};
 use serde::Serialize;
 
 /// One base face of the layout and the card face that covers it.
@@ -98,35 +99,6 @@ impl Layout {
     }
 }
 
-/// Positions of the layout's lattice vertices (i, m), i ∈ 0..=nx, m ∈ m_min..=m_end, after
-/// refinement; `pos[i * (rows + 1) + (m − m_min)]`.
-#[derive(Debug, Clone)]
-pub struct Vertices {
-    pub dims: GridDims,
-    pub pos: Vec<[f64; 2]>,
-}
-
-impl Vertices {
-    /// Every vertex where the lattice puts it (no refinement).
-    pub fn lattice(dims: GridDims) -> Self {
-        let mut pos = Vec::with_capacity((dims.nx + 1) * (dims.rows() + 1));
-        for i in 0..=dims.nx {
-            for m in dims.m_min()..=dims.m_end() {
-                pos.push([i as f64, m as f64]);
-            }
-        }
-        Vertices { dims, pos }
-    }
-    #[inline]
-    pub fn index(&self, i: usize, m: i32) -> usize {
-        i * (self.dims.rows() + 1) + (m - self.dims.m_min()) as usize
-    }
-    #[inline]
-    pub fn get(&self, i: usize, m: i32) -> [f64; 2] {
-        self.pos[self.index(i, m)]
-    }
-}
-
 /// Builds the layout of card `s` with refined vertex positions `v`, on a sheet of the given
 /// size and margin (the card is scaled to fit and centred).
 pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> Layout {
@@ -172,7 +144,7 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
     let ground = faces[fi(0, d.m_end() - 1)].patch;
     let backdrop = faces[fi(0, d.m_min())].patch;
     // Cut lines: chains of cut edges, broken where cuts meet or end.
-    let g = refine::cut_graph(s, v);
+    let g = cut_graph(s, v);
     let cuts = chain_cuts(&g, v);
     // Folds: maximal runs of one kind along each layout line s = m.
     let (mut mountains, mut valleys) = (Vec::new(), Vec::new());
@@ -292,7 +264,7 @@ fn area(p: &[[f64; 2]]) -> f64 {
 
 /// Chains the cut graph into polylines: from every vertex where cuts end or meet, then the
 /// closed loops that remain.
-fn chain_cuts(g: &refine::CutGraph, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
+fn chain_cuts(g: &CutGraph, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
     use std::collections::HashSet;
     let mut used: HashSet<(u32, u32)> = HashSet::new();
     let key = |a: u32, b: u32| (a.min(b), a.max(b));

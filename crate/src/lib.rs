@@ -15,6 +15,7 @@ pub mod edit;
 pub mod export;
 pub mod fold;
 pub mod import;
+pub mod lattice;
 pub mod layout;
 pub mod openings;
 pub mod realize;

@@ -5,57 +5,11 @@
 //! (`card::lift`), which moves a point of a horizontal patch by (Δx, Δs, 0) and of a vertical
 //! one by (Δx, 0, −Δs), as the paper describes.
 
-use crate::card::{column_edge, patch_ids, plane, q_min, row_edge, Depths, EdgeKind, Orientation};
-use crate::layout::Vertices;
+use crate::card::{patch_ids, plane, q_min, Depths, Orientation};
+use crate::lattice::{cut_graph, Vertices};
 
 /// Half-width of a safe zone, in cells: under half a cell, so faces stay simple and disjoint.
 pub const SAFE: f64 = 0.4;
-
-/// The cut edges at each lattice vertex and whether it lies on a fold line.
-pub(crate) struct CutGraph {
-    /// For each vertex, up to four neighbouring vertices along cut edges.
-    pub nbr: Vec<[u32; 4]>,
-    pub deg: Vec<u8>,
-    pub on_fold: Vec<bool>,
-}
-
-pub(crate) fn cut_graph(s: &Depths, v: &Vertices) -> CutGraph {
-    let d = s.dims;
-    let n = v.pos.len();
-    let mut g = CutGraph { nbr: vec![[u32::MAX; 4]; n], deg: vec![0; n], on_fold: vec![false; n] };
-    let link = |g: &mut CutGraph, a: usize, b: usize| {
-        for (x, y) in [(a, b), (b, a)] {
-            let k = g.deg[x] as usize;
-            if k < 4 {
-                g.nbr[x][k] = y as u32;
-                g.deg[x] += 1;
-            }
-        }
-    };
-    for i in 0..d.nx {
-        // Edges along X at s = m between rows m − 1 and m.
-        for m in d.m_min() + 1..d.m_end() {
-            let (a, b) = (v.index(i, m), v.index(i + 1, m));
-            match row_edge(s.get(i, m - 1), s.get(i, m)) {
-                EdgeKind::Cut => link(&mut g, a, b),
-                EdgeKind::Fold(_) => {
-                    g.on_fold[a] = true;
-                    g.on_fold[b] = true;
-                }
-                EdgeKind::Flat => {}
-            }
-        }
-        // Edges along s at x = i between columns i − 1 and i.
-        if i > 0 {
-            for m in d.m_min()..d.m_end() {
-                if column_edge(s.get(i - 1, m), s.get(i, m)) == EdgeKind::Cut {
-                    link(&mut g, v.index(i, m), v.index(i, m + 1));
-                }
-            }
-        }
-    }
-    g
-}
 
 /// Smooths the cut lines of card `s` with `passes` Gauss–Seidel Laplacian sweeps.
 /// Vertices where cuts meet or end stay fixed; the others move towards the middle of their

@@ -13,10 +13,10 @@
 use crate::error::{Error, ErrorKind};
 use crate::export;
 use crate::fold::{folded_mesh, FoldedMesh};
+use crate::lattice::cut_graph;
 use crate::layout::Vertices;
 use crate::options::{Limits, Options, SvgStyle};
 use crate::pipeline::{self, Card, InputFile};
-use crate::refine::cut_graph;
 use js_sys::{
     Array, Float32Array, Float64Array, Function, Int32Array, Object, Reflect, Uint32Array,
     Uint8Array,
