@@ -8,38 +8,8 @@ use crate::card::{Depths, HOLE};
 use crate::error::{Error, Result};
 use crate::lattice::cut_graph;
 use crate::layout::{SheetFrame, Vertices};
+pub use crate::options::{Edits, VertexMove};
 use crate::refine::SAFE;
-use serde::{Deserialize, Serialize};
-
-/// All edits of a card.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, rename_all = "camelCase")]
-pub struct Edits {
-    /// Regions to cut out of the sheet: polygons in sheet millimetres (the SVG's frame). Every
-    /// base face whose centre lies inside is removed.
-    pub cutouts: Vec<Vec<[f64; 2]>>,
-    /// Cut-line vertices moved by hand, applied after smoothing.
-    pub moves: Vec<VertexMove>,
-    /// Automatic openings kept closed: a point (sheet mm) inside each (`Opening::anchor_mm`).
-    pub closed_openings: Vec<[f64; 2]>,
-}
-
-/// A lattice vertex of the layout (column line `col`, row line `row`) moved to `to_mm` on the
-/// sheet; it stays inside its safe zone (paper §5.3, Fig. 9), only along the fold on a fold
-/// line.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub struct VertexMove {
-    pub col: u32,
-    pub row: i32,
-    pub to_mm: [f64; 2],
-}
-
-impl Edits {
-    pub fn is_empty(&self) -> bool {
-        self.cutouts.is_empty() && self.moves.is_empty() && self.closed_openings.is_empty()
-    }
-}
 
 /// Even–odd point-in-polygon test.
 fn inside(poly: &[[f64; 2]], p: [f64; 2]) -> bool {

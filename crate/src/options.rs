@@ -104,7 +104,7 @@ pub struct Options {
     pub openings: bool,
     pub limits: Limits,
     /// Cut-outs and moved cut-line vertices (paper §6), re-verified with the card.
-    pub edits: crate::edit::Edits,
+    pub edits: Edits,
 }
 
 impl Default for Options {
@@ -181,5 +181,35 @@ impl Options {
             )));
         }
         Ok(())
+    }
+}
+
+/// All edits of a card (paper §6), applied by `edit`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, rename_all = "camelCase")]
+pub struct Edits {
+    /// Regions to cut out of the sheet: polygons in sheet millimetres (the SVG's frame). Every
+    /// base face whose centre lies inside is removed.
+    pub cutouts: Vec<Vec<[f64; 2]>>,
+    /// Cut-line vertices moved by hand, applied after smoothing.
+    pub moves: Vec<VertexMove>,
+    /// Automatic openings kept closed: a point (sheet mm) inside each (`Opening::anchor_mm`).
+    pub closed_openings: Vec<[f64; 2]>,
+}
+
+/// A lattice vertex of the layout (column line `col`, row line `row`) moved to `to_mm` on the
+/// sheet; it stays inside its safe zone (paper §5.3, Fig. 9), only along the fold on a fold
+/// line.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct VertexMove {
+    pub col: u32,
+    pub row: i32,
+    pub to_mm: [f64; 2],
+}
+
+impl Edits {
+    pub fn is_empty(&self) -> bool {
+        self.cutouts.is_empty() && self.moves.is_empty() && self.closed_openings.is_empty()
     }
 }
