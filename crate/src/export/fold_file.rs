@@ -1,0 +1,489 @@
+//! The FOLD 1.2 writer: the crease pattern and the card folded at 90°.
+
+use super::round3;
+use crate::card::{self, EdgeKind, FoldKind};
+use crate::layout::Layout;
+use serde::Serialize;
+
+/// The crease-pattern graph of a layout: one vertex per lattice vertex and side of the cuts
+/// around it (those on a face's outline), one edge per outline segment and side, one face
+/// per patch (or per layout face of a patch with holes).
+/// Kept compact (`u32` ids, one byte per assignment): at N = 512 it has a million edges.
+#[derive(Debug, Default)]
+struct Graph {
+    coords: Vec<[f64; 2]>,
+    coords3d: Vec<[f64; 3]>,
+    /// (u, v): the first face of `edges_faces` runs from u to v (it lies to the left).
+    edges: Vec<[u32; 2]>,
+    /// The faces of each edge, the second `NO_FACE` for an edge with one face.
+    edges_faces: Vec<[u32; 2]>,
+    /// FOLD's assignment letter of each edge: B, F, M, V or C.
+    assignment: Vec<u8>,
+    /// Vertices of each face, counter-clockwise: a patch's outline, or a layout face's corners.
+    faces: Vec<Vec<u32>>,
+}
+
+const NO_FACE: u32 = u32::MAX;
+
+pub(super) struct UnionFind(Vec<u32>);
+
+impl UnionFind {
+    pub(super) fn new(n: usize) -> Self {
+        UnionFind((0..n as u32).collect())
+    }
+    pub(super) fn find(&mut self, a: usize) -> usize {
+        let mut a = a as u32;
+        while self.0[a as usize] != a {
+            self.0[a as usize] = self.0[self.0[a as usize] as usize];
+            a = self.0[a as usize];
+        }
+        a as usize
+    }
+    pub(super) fn union(&mut self, a: usize, b: usize) {
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra != rb {
+            self.0[ra.max(rb)] = ra.min(rb) as u32;
+        }
+    }
+}
+
+// Face corners, in the order of `Face::corners`.
+const BL: usize = 0;
+const BR: usize = 1;
+const FR: usize = 2;
+const FL: usize = 3;
+
+fn graph(layout: &Layout) -> Graph {
+    let dims = layout.dims;
+    let (nx, rows, m0, m1) = (dims.nx, dims.rows(), dims.m_min(), dims.m_end());
+    let nf = nx * rows;
+    let mut g = Graph::default();
+    if nf == 0 || layout.faces.len() != nf {
+        return g;
+    }
+    let fid = |i: usize, m: i32| i * rows + (m - m0) as usize;
+    let q = |i: usize, m: i32| layout.faces[fid(i, m)].q;
+
+    // Corner slots (4 per face) joined across every edge that is not a cut.
+    let mut uf = UnionFind::new(4 * nf);
+    for i in 0..nx {
+        for m in m0..m1 - 1 {
+            if card::row_edge(q(i, m), q(i, m + 1)) != EdgeKind::Cut {
+                let (b, f) = (fid(i, m), fid(i, m + 1));
+                uf.union(4 * b + FL, 4 * f + BL);
+                uf.union(4 * b + FR, 4 * f + BR);
+            }
+        }
+    }
+    for m in m0..m1 {
+        for i in 0..nx.saturating_sub(1) {
+            if card::column_edge(q(i, m), q(i + 1, m)) != EdgeKind::Cut {
+                let (l, r) = (fid(i, m), fid(i + 1, m));
+                uf.union(4 * l + BR, 4 * r + BL);
+                uf.union(4 * l + FR, 4 * r + FL);
+            }
+        }
+    }
+
+    // Faces cut out by an edit have no paper: no FOLD face, and their sides are boundary.
+    let present = |f: usize| layout.faces[f].q != card::HOLE;
+    // The face across side k of face f (sides in corner order: back, right, front, left).
+    let across = |f: usize, k: usize| -> Option<usize> {
+        let (i, m) = (f / rows, (f % rows) as i32 + m0);
+        let (ni, nm) = match k {
+            0 => (i, m - 1),
+            1 => (i + 1, m),
+            2 => (i, m + 1),
+            _ => (i.wrapping_sub(1), m),
+        };
+        (ni < nx && nm >= m0 && nm < m1).then(|| fid(ni, nm)).filter(|&g| present(g))
+    };
+    // A side is on its patch's boundary unless a flat join (same plane) continues the patch.
+    let boundary = |f: usize, k: usize| -> bool {
+        let Some(g) = across(f, k) else { return true };
+        let (a, b) = (layout.faces[f].q, layout.faces[g].q);
+        let kind = match k {
+            0 => card::row_edge(b, a),
+            1 => card::column_edge(a, b),
+            2 => card::row_edge(a, b),
+            _ => card::column_edge(b, a),
+        };
+        kind != EdgeKind::Flat
+    };
+    // Each patch becomes one polygon, traced along its boundary sides (face on the left),
+    // when that boundary is one loop through distinct vertices; a patch with holes (or one
+    // touching itself at a corner) keeps one quadrilateral per layout face. Interior lattice
+    // vertices and the flat joins between them are then not written: at N = 512 that is most
+    // of the file.
+    let np = layout.patches.len();
+    let mut loops = vec![0u32; np];
+    let mut seen = vec![false; 4 * nf];
+    let mut traced: Vec<Vec<(u32, u8)>> = vec![Vec::new(); np];
+    for f in (0..nf).filter(|&f| present(f)) {
+        let p = layout.faces[f].patch as usize;
+        for k in 0..4 {
+            if !boundary(f, k) || seen[4 * f + k] || p >= np {
+                continue;
+            }
+            loops[p] = loops[p].saturating_add(1);
+            let mut side = (f, k);
+            let mut cycle = Vec::new();
+            let closed = loop {
+                seen[4 * side.0 + side.1] = true;
+                cycle.push((side.0 as u32, side.1 as u8));
+                // The next boundary side: turn around the end corner through the patch.
+                let (mut h, mut c) = (side.0, (side.1 + 1) % 4);
+                let mut turns = 0;
+                while !boundary(h, c) && turns < 4 {
+                    let Some(g) = across(h, c) else { break };
+                    (h, c) = (g, (c + 3) % 4);
+                    turns += 1;
+                }
+                if turns == 4 || cycle.len() > 4 * nf {
+                    break false;
+                }
+                side = (h, c);
+                if side == (f, k) {
+                    break true;
+                }
+                if seen[4 * side.0 + side.1] {
+                    break false;
+                }
+            };
+            if !closed {
+                loops[p] = u32::MAX;
+            }
+            if loops[p] == 1 {
+                traced[p] = cycle;
+            }
+        }
+    }
+    let class = |uf: &mut UnionFind, f: usize, c: usize| uf.find(4 * f + c) as u32;
+    let mut polygon = vec![false; np];
+    for p in 0..np {
+        if loops[p] == 1 {
+            let mut classes: Vec<u32> =
+                traced[p].iter().map(|&(f, k)| class(&mut uf, f as usize, k as usize)).collect();
+            let n = classes.len();
+            classes.sort_unstable();
+            classes.dedup();
+            polygon[p] = classes.len() == n && n >= 3;
+        }
+    }
+    let merged = |f: usize| polygon.get(layout.faces[f].patch as usize).copied().unwrap_or(false);
+
+    // FOLD faces (as corner-slot classes for now), in the order of their first layout face.
+    let mut fold_face = vec![NO_FACE; nf];
+    let mut poly_id = vec![NO_FACE; np];
+    let mut faces: Vec<Vec<u32>> = Vec::new();
+    for f in (0..nf).filter(|&f| present(f)) {
+        let p = layout.faces[f].patch as usize;
+        if merged(f) {
+            if poly_id[p] == NO_FACE {
+                poly_id[p] = faces.len() as u32;
+                faces.push(
+                    traced[p]
+                        .iter()
+                        .map(|&(h, k)| class(&mut uf, h as usize, k as usize))
+                        .collect(),
+                );
+            }
+            fold_face[f] = poly_id[p];
+        } else {
+            fold_face[f] = faces.len() as u32;
+            faces.push((0..4).map(|c| class(&mut uf, f, c)).collect());
+        }
+    }
+    let mut used = vec![false; 4 * nf];
+    for &c in faces.iter().flatten() {
+        used[c as usize] = true;
+    }
+
+    // One FOLD vertex per class that a face uses, numbered lattice vertex by lattice vertex.
+    let sheet = &layout.sheet;
+    let mut vid = vec![u32::MAX; 4 * nf];
+    for i in 0..=nx {
+        for m in m0..=m1 {
+            let around = [
+                (i.checked_sub(1), m - 1, FR),
+                (Some(i), m - 1, FL),
+                (i.checked_sub(1), m, BR),
+                (Some(i), m, BL),
+            ];
+            for (fi, fm, corner) in around {
+                let Some(fi) = fi else { continue };
+                if fi >= nx || fm < m0 || fm >= m1 {
+                    continue;
+                }
+                let f = fid(fi, fm);
+                if !present(f) {
+                    continue;
+                }
+                let r = uf.find(4 * f + corner);
+                if used[r] && vid[r] == u32::MAX {
+                    vid[r] = g.coords.len() as u32;
+                    let face = &layout.faces[f];
+                    let p = sheet.to_mm(face.corners[corner]);
+                    g.coords.push([round3(p[0]), round3(p[1])]);
+                    let p3 = face.corners3d[corner].map(|c| round3(c * sheet.mm_per_cell));
+                    g.coords3d.push(p3);
+                }
+            }
+        }
+    }
+    g.faces = faces.into_iter().map(|f| f.into_iter().map(|c| vid[c as usize]).collect()).collect();
+    let mut v = |f: usize, c: usize| vid[uf.find(4 * f + c)];
+    let present = |f: &usize| present(*f);
+
+    // Edges. A face runs BL → BR → FR → FL, so for each side the face lies to the left of
+    // (from, to) in that order.
+    let n_edges = 2 * nf + nx + rows;
+    g.edges.reserve(n_edges);
+    g.edges_faces.reserve(n_edges);
+    g.assignment.reserve(n_edges);
+    let push = |g: &mut Graph, uv: [u32; 2], faces: &[usize], kind: Option<EdgeKind>| {
+        let second = faces.get(1).map_or(NO_FACE, |&f| fold_face[f]);
+        g.edges.push(uv);
+        g.edges_faces.push([fold_face[faces[0]], second]);
+        g.assignment.push(match kind {
+            None => b'B',
+            Some(EdgeKind::Flat) => b'F',
+            Some(EdgeKind::Fold(FoldKind::Mountain)) => b'M',
+            Some(EdgeKind::Fold(FoldKind::Valley)) => b'V',
+            Some(EdgeKind::Cut) => b'C',
+        });
+    };
+    // One lattice segment between face `a` (its side a0 → a1) and face `z` (side z0 → z1),
+    // either of them missing at the paper's edge; `kind` classifies the edge from a to z.
+    let mut segment = |g: &mut Graph,
+                       a: Option<usize>,
+                       z: Option<usize>,
+                       kind: fn(i32, i32) -> EdgeKind,
+                       (a0, a1): (usize, usize),
+                       (z0, z1): (usize, usize)| match (a, z) {
+        (None, Some(z)) => push(g, [v(z, z0), v(z, z1)], &[z], None),
+        (Some(a), None) => push(g, [v(a, a0), v(a, a1)], &[a], None),
+        (Some(a), Some(z)) => match kind(layout.faces[a].q, layout.faces[z].q) {
+            // Inside a patch written as one polygon there is no edge.
+            EdgeKind::Flat if merged(a) => {}
+            EdgeKind::Cut => {
+                push(g, [v(a, a0), v(a, a1)], &[a], Some(EdgeKind::Cut));
+                push(g, [v(z, z0), v(z, z1)], &[z], Some(EdgeKind::Cut));
+            }
+            k => push(g, [v(a, a0), v(a, a1)], &[a, z], Some(k)),
+        },
+        (None, None) => {}
+    };
+    // Row lines s = m, between faces (i, m − 1) behind and (i, m) in front.
+    for i in 0..nx {
+        for m in m0..=m1 {
+            let back = (m > m0).then(|| fid(i, m - 1)).filter(present);
+            let front = (m < m1).then(|| fid(i, m)).filter(present);
+            segment(&mut g, back, front, card::row_edge, (FR, FL), (BL, BR));
+        }
+    }
+    // Column lines x = i, between faces (i − 1, m) on the left and (i, m) on the right.
+    for m in m0..m1 {
+        for i in 0..=nx {
+            let left = (i > 0).then(|| fid(i - 1, m)).filter(present);
+            let right = (i < nx).then(|| fid(i, m)).filter(present);
+            segment(&mut g, left, right, card::column_edge, (BR, FR), (FL, BL));
+        }
+    }
+    g
+}
+
+#[derive(Serialize)]
+struct FoldFile<'a> {
+    file_spec: f64,
+    file_creator: &'a str,
+    file_title: &'a str,
+    file_classes: [&'a str; 1],
+    frame_title: &'a str,
+    frame_classes: [&'a str; 1],
+    frame_attributes: [&'a str; 4],
+    frame_unit: &'a str,
+    vertices_coords: &'a [[f64; 2]],
+    edges_vertices: &'a [[u32; 2]],
+    edges_faces: EdgesFaces<'a>,
+    edges_assignment: Assignments<'a>,
+    #[serde(rename = "edges_foldAngle")]
+    edges_fold_angle: FoldAngles<'a>,
+    faces_vertices: &'a [Vec<u32>],
+    file_frames: [FoldedFrame<'a>; 1],
+}
+
+#[derive(Serialize)]
+struct FoldedFrame<'a> {
+    frame_title: &'a str,
+    frame_classes: [&'a str; 1],
+    frame_attributes: [&'a str; 4],
+    frame_parent: u32,
+    frame_inherit: bool,
+    vertices_coords: &'a [[f64; 3]],
+}
+
+/// `edges_faces` written from the compact pairs: `[f]` or `[f, g]`.
+struct EdgesFaces<'a>(&'a [[u32; 2]]);
+/// `edges_assignment` written from the letters.
+struct Assignments<'a>(&'a [u8]);
+/// `edges_foldAngle` from the letters: FOLD counts valleys positive.
+struct FoldAngles<'a>(&'a [u8]);
+
+impl Serialize for EdgesFaces<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeSeq;
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for f in self.0 {
+            if f[1] == NO_FACE {
+                seq.serialize_element(&f[..1])?;
+            } else {
+                seq.serialize_element(f)?;
+            }
+        }
+        seq.end()
+    }
+}
+
+impl Serialize for Assignments<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(|&a| match a {
+            b'B' => "B",
+            b'F' => "F",
+            b'M' => "M",
+            b'V' => "V",
+            _ => "C",
+        }))
+    }
+}
+
+impl Serialize for FoldAngles<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(|&a| match a {
+            b'M' => -90.0,
+            b'V' => 90.0,
+            _ => 0.0f64,
+        }))
+    }
+}
+
+/// Length of a coordinate as serde_json writes it: coordinates are rounded to three
+/// decimals, so `-123.4` or `7.0` (digits, a point, one to three decimals).
+fn json_coord_len(v: f64) -> usize {
+    let k = (v.abs() * 1000.0).round() as u64;
+    let (int, frac) = (k / 1000, k % 1000);
+    let decimals = match frac {
+        0 => 1,
+        f if f % 100 == 0 => 1,
+        f if f % 10 == 0 => 2,
+        _ => 3,
+    };
+    (v < 0.0) as usize + digits(int) + 1 + decimals
+}
+
+fn digits(mut n: u64) -> usize {
+    let mut d = 1;
+    while n >= 10 {
+        n /= 10;
+        d += 1;
+    }
+    d
+}
+
+/// The size of the FOLD text of `g` (exact up to the few header fields, which get slack),
+/// so that it is written into one allocation instead of a buffer that doubles: at N = 512
+/// the text is tens of MB.
+fn fold_len(g: &Graph, title: &str) -> usize {
+    let list = |n: usize| n.saturating_sub(1) + 2;
+    let ids = |v: &[u32]| v.iter().map(|&x| digits(x as u64)).sum::<usize>();
+    let v2: usize = g.coords.iter().map(|p| json_coord_len(p[0]) + json_coord_len(p[1]) + 3).sum();
+    let v3: usize =
+        g.coords3d.iter().map(|p| p.iter().map(|&c| json_coord_len(c)).sum::<usize>() + 4).sum();
+    let ev: usize = g.edges.iter().map(|e| ids(e) + 3).sum();
+    let ef: usize = g
+        .edges_faces
+        .iter()
+        .map(|f| if f[1] == NO_FACE { ids(&f[..1]) + 2 } else { ids(f) + 3 })
+        .sum();
+    let ea = 3 * g.assignment.len();
+    let angles: usize = g
+        .assignment
+        .iter()
+        .map(|a| match a {
+            b'M' => 5,
+            b'V' => 4,
+            _ => 3,
+        })
+        .sum();
+    let fv: usize = g.faces.iter().map(|f| ids(f) + f.len() + 1).sum();
+    let n = g.edges.len();
+    1024 + 6 * title.len()
+        + list(g.coords.len())
+        + v2
+        + list(g.coords3d.len())
+        + v3
+        + 4 * list(n)
+        + ev
+        + ef
+        + ea
+        + angles
+        + list(g.faces.len())
+        + fv
+}
+
+/// The layout as FOLD 1.2 JSON.
+///
+/// Frame 0 is the crease pattern in sheet millimetres (the coordinates of the SVG, y down).
+/// Vertices are split along cuts: around each lattice vertex, the faces joined through
+/// non-cut edges share one vertex, so the sides of a cut can separate. Each patch is one
+/// face, the polygon of its outline through every lattice vertex on it (so neighbouring
+/// faces share their vertices and edges); a patch with a hole, or touching itself at a
+/// corner, is written as one quadrilateral per layout face instead (back-left, back-right,
+/// front-right, front-left). Faces run counter-clockwise (positive signed area) in these
+/// coordinates read as FOLD reads them, x right and y up, with the normals on the pop-up
+/// side. Lattice vertices inside a polygon are not written. Edges: `B` the paper's edge (the
+/// card's outline and cut-outs), `M`/`V` folds (`edges_foldAngle` −90/+90: FOLD counts
+/// valleys positive), `F` joins between the quadrilaterals of one patch, `C` each side of a
+/// cut (two edges, one per side); `edges_faces` lists the face on the left of
+/// `edges_vertices` first.
+/// Frame 1 (`foldedForm`, inheriting the rest) has the 3D vertices of the card opened to 90°,
+/// in mm, in the card frame (DESIGN §1). Both frames are the card's mirror image when read in
+/// a right-handed frame, consistently, so the assignments and fold angles hold in both.
+pub fn fold(layout: &Layout, title: &str) -> String {
+    let g = graph(layout);
+    let cuts = if g.assignment.contains(&b'C') { "cuts" } else { "noCuts" };
+    let file = FoldFile {
+        file_spec: 1.2,
+        file_creator: "popup",
+        file_title: title,
+        file_classes: ["singleModel"],
+        frame_title: "crease pattern",
+        frame_classes: ["creasePattern"],
+        frame_attributes: ["2D", "manifold", "orientable", cuts],
+        frame_unit: "mm",
+        vertices_coords: &g.coords,
+        edges_vertices: &g.edges,
+        edges_faces: EdgesFaces(&g.edges_faces),
+        edges_assignment: Assignments(&g.assignment),
+        edges_fold_angle: FoldAngles(&g.assignment),
+        faces_vertices: &g.faces,
+        file_frames: [FoldedFrame {
+            frame_title: "folded at 90°",
+            frame_classes: ["foldedForm"],
+            frame_attributes: ["3D", "manifold", "orientable", cuts],
+            frame_parent: 0,
+            frame_inherit: true,
+            vertices_coords: &g.coords3d,
+        }],
+    };
+    let mut out = Vec::with_capacity(fold_len(&g, title) + 1);
+    if serde_json::to_writer(&mut out, &file).is_err() {
+        return String::from("{}\n");
+    }
+    out.push(b'\n');
+    // serde_json writes UTF-8 only.
+    String::from_utf8(out).unwrap_or_else(|_| String::from("{}\n"))
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests;

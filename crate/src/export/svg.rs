@@ -1,0 +1,332 @@
+//! The SVG writer: the layout in sheet millimetres, in the print, cutter and Origami Simulator
+//! styles.
+
+use super::{card_rect_mm, round3};
+use crate::layout::Layout;
+use crate::options::SvgStyle;
+use std::fmt::Write;
+
+const SVG_NS: &str = "http://www.w3.org/2000/svg";
+const INKSCAPE_NS: &str = "http://www.inkscape.org/namespaces/inkscape";
+
+/// Print style: stroke width of every line, mm.
+pub const PRINT_WIDTH_MM: f64 = 0.25;
+/// Print style: dash pattern of valley folds (dashed), mm.
+pub const PRINT_VALLEY_DASH: &str = "3 1.5";
+/// Print style: dash pattern of mountain folds (dash-dot), mm.
+pub const PRINT_MOUNTAIN_DASH: &str = "4 1.2 0.8 1.2";
+/// Cutter style: hairline stroke width, mm.
+pub const CUTTER_WIDTH_MM: f64 = 0.1;
+/// Cutter style: colour of cuts and of the card outline (red: the usual "cut" colour of laser
+/// and blade cutters).
+pub const CUTTER_CUT: &str = "#ff0000";
+/// Cutter style: colour of mountain folds (blue: score or perforate).
+pub const CUTTER_MOUNTAIN: &str = "#0000ff";
+/// Cutter style: colour of valley folds (green: score or perforate).
+pub const CUTTER_VALLEY: &str = "#00aa00";
+
+/// One kind of line in one style.
+#[derive(Debug, Clone, Copy)]
+struct Stroke {
+    colour: &'static str,
+    width: f64,
+    dash: Option<&'static str>,
+}
+
+impl Stroke {
+    fn attrs(&self) -> String {
+        let mut s = format!(r#"stroke="{}" stroke-width="{}""#, self.colour, num(self.width));
+        if let Some(d) = self.dash {
+            let _ = write!(s, r#" stroke-dasharray="{d}""#);
+        }
+        s
+    }
+}
+
+/// Strokes of (outline, cut, mountain, valley) in the print and cutter styles.
+fn strokes(style: SvgStyle) -> [Stroke; 4] {
+    match style {
+        SvgStyle::Cutter => {
+            let w = CUTTER_WIDTH_MM;
+            [
+                Stroke { colour: CUTTER_CUT, width: w, dash: None },
+                Stroke { colour: CUTTER_CUT, width: w, dash: None },
+                Stroke { colour: CUTTER_MOUNTAIN, width: w, dash: None },
+                Stroke { colour: CUTTER_VALLEY, width: w, dash: None },
+            ]
+        }
+        _ => {
+            let w = PRINT_WIDTH_MM;
+            [
+                Stroke { colour: "#000000", width: w, dash: None },
+                Stroke { colour: "#000000", width: w, dash: None },
+                Stroke { colour: "#000000", width: w, dash: Some(PRINT_MOUNTAIN_DASH) },
+                Stroke { colour: "#000000", width: w, dash: Some(PRINT_VALLEY_DASH) },
+            ]
+        }
+    }
+}
+
+/// The layout as SVG in millimetres (`width="…mm"`, `viewBox` in mm), with plain presentation
+/// attributes and no CSS.
+///
+/// - [`SvgStyle::Print`]: layers (`<g>`, also marked as Inkscape layers) `outline` (the card's
+///   outer edge), `cut` (solid), `mountain` (dash-dot), `valley` (dashed), all black, 0.25 mm,
+///   and a `legend` layer in the sheet margin with the title, line samples and a 10 mm scale
+///   bar.
+/// - [`SvgStyle::Cutter`]: the same four layers, all solid 0.1 mm hairlines, colour-coded: cuts
+///   and outline [`CUTTER_CUT`] (red), mountains [`CUTTER_MOUNTAIN`] (blue), valleys
+///   [`CUTTER_VALLEY`] (green); no text.
+/// - [`SvgStyle::Simulator`]: Origami Simulator's importer: only `<line>` children of the root,
+///   border `#000` (the card's outer edge), mountain `#f00`, valley `#00f`, cut `#0f0`, folds
+///   with `stroke-opacity="0.5"` (90°).
+pub fn svg(layout: &Layout, style: SvgStyle, title: &str) -> String {
+    let sheet = &layout.sheet;
+    let (w, h) = (sheet.width_mm, sheet.height_mm);
+    let mut out =
+        String::with_capacity(4096 + 64 * (layout.mountains.len() + layout.valleys.len()));
+    out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = write!(out, r#"<svg xmlns="{SVG_NS}""#);
+    if style != SvgStyle::Simulator {
+        let _ = write!(out, r#" xmlns:inkscape="{INKSCAPE_NS}""#);
+    }
+    let _ = writeln!(
+        out,
+        r#" version="1.1" width="{w}mm" height="{h}mm" viewBox="0 0 {w} {h}">"#,
+        w = num(w),
+        h = num(h)
+    );
+    if style == SvgStyle::Simulator {
+        simulator_body(&mut out, layout);
+    } else {
+        let _ = writeln!(out, "<title>{}</title>", xml_escape(title));
+        let [outline, cut, mountain, valley] = strokes(style);
+        let (x0, y0, x1, y1) = card_rect_mm(layout);
+        open_layer(&mut out, "outline", &outline);
+        let _ = writeln!(
+            out,
+            r#"<rect x="{}" y="{}" width="{}" height="{}"/>"#,
+            num(x0),
+            num(y0),
+            num(x1 - x0),
+            num(y1 - y0)
+        );
+        out.push_str("</g>\n");
+        open_layer(&mut out, "cut", &cut);
+        for c in layout.cuts.iter().filter(|c| c.len() >= 2) {
+            out.push_str(r#"<polyline points=""#);
+            for (k, p) in c.iter().enumerate() {
+                let p = sheet.to_mm(*p);
+                let _ = write!(out, "{}{},{}", if k > 0 { " " } else { "" }, num(p[0]), num(p[1]));
+            }
+            out.push_str("\"/>\n");
+        }
+        out.push_str("</g>\n");
+        for (id, stroke, segs) in
+            [("mountain", &mountain, &layout.mountains), ("valley", &valley, &layout.valleys)]
+        {
+            open_layer(&mut out, id, stroke);
+            for s in segs {
+                line(&mut out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), "");
+            }
+            out.push_str("</g>\n");
+        }
+        if style == SvgStyle::Print {
+            legend(
+                &mut out,
+                layout,
+                title,
+                [("cut", cut), ("mountain", mountain), ("valley", valley)],
+            );
+        }
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+/// The flat `<line>` list Origami Simulator reads.
+fn simulator_body(out: &mut String, layout: &Layout) {
+    let sheet = &layout.sheet;
+    let (x0, y0, x1, y1) = card_rect_mm(layout);
+    let border = r##" stroke="#000" stroke-width="0.2""##;
+    for (a, b) in
+        [([x0, y0], [x1, y0]), ([x1, y0], [x1, y1]), ([x1, y1], [x0, y1]), ([x0, y1], [x0, y0])]
+    {
+        line(out, a, b, border);
+    }
+    let mountain = r##" stroke="#f00" stroke-opacity="0.5" stroke-width="0.2""##;
+    for s in &layout.mountains {
+        line(out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), mountain);
+    }
+    let valley = r##" stroke="#00f" stroke-opacity="0.5" stroke-width="0.2""##;
+    for s in &layout.valleys {
+        line(out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), valley);
+    }
+    let cut = r##" stroke="#0f0" stroke-width="0.2""##;
+    for c in &layout.cuts {
+        for s in c.windows(2) {
+            line(out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), cut);
+        }
+    }
+}
+
+fn open_layer(out: &mut String, id: &str, stroke: &Stroke) {
+    let _ = writeln!(
+        out,
+        r#"<g id="{id}" inkscape:groupmode="layer" inkscape:label="{id}" fill="none" stroke-linejoin="round" {}>"#,
+        stroke.attrs()
+    );
+}
+
+fn line(out: &mut String, a: [f64; 2], b: [f64; 2], attrs: &str) {
+    let _ = writeln!(
+        out,
+        r#"<line x1="{}" y1="{}" x2="{}" y2="{}"{attrs}/>"#,
+        num(a[0]),
+        num(a[1]),
+        num(b[0]),
+        num(b[1])
+    );
+}
+
+/// Title, line samples and a 10 mm scale bar, below the card (above it if there is no room
+/// below), scaled down when the sheet is narrow or the margin thin; the scale bar stays 10 mm.
+fn legend(out: &mut String, layout: &Layout, title: &str, kinds: [(&str, Stroke); 3]) {
+    const TITLE_FONT: f64 = 3.0;
+    const FONT: f64 = 2.5;
+    const CHAR: f64 = 0.6; // mean glyph width / font size, generous for sans-serif
+    const SAMPLE: f64 = 8.0;
+    const PAD: f64 = 1.5;
+    const GAP: f64 = 4.0;
+    const BAR: f64 = 10.0;
+    const HEIGHT: f64 = 7.5; // at k = 1: title row, sample row, descenders
+    const SCALE_LABEL: &str = "10 mm";
+    let (w, h) = (layout.sheet.width_mm, layout.sheet.height_mm);
+    let (x0, y0, _, y1) = card_rect_mm(layout);
+    let text_w = |s: &str, f: f64| s.chars().count() as f64 * CHAR * f;
+    // Row width at scale k is BAR + a·k.
+    let a = kinds.iter().map(|(l, _)| SAMPLE + PAD + text_w(l, FONT) + GAP).sum::<f64>()
+        + PAD
+        + text_w(SCALE_LABEL, FONT);
+    let mut k = ((w - 2.0 - BAR) / a).clamp(0.2, 1.0);
+    let below = h - y1 - 2.0;
+    let above = y0 - 2.0;
+    let top = if below >= HEIGHT * k {
+        y1 + 1.0
+    } else if above >= HEIGHT * k {
+        y0 - 1.0 - HEIGHT * k
+    } else {
+        k = (below.max(above) / HEIGHT).clamp(0.2, 1.0).min(k);
+        if below >= above {
+            y1 + 1.0
+        } else {
+            y0 - 1.0 - HEIGHT * k
+        }
+    };
+    let top = top.min(h - HEIGHT * k).max(0.0);
+    let width = BAR + a * k;
+    let left = x0.min(w - 1.0 - width).max(0.0);
+
+    let _ = writeln!(
+        out,
+        r##"<g id="legend" inkscape:groupmode="layer" inkscape:label="legend" font-family="sans-serif" fill="#000000">"##
+    );
+    // Title, cut short to stay on the sheet.
+    let room = ((w - left - 1.0) / (CHAR * TITLE_FONT * k)).floor().max(1.0) as usize;
+    let shown: String = if title.chars().count() > room {
+        title.chars().take(room.saturating_sub(1)).chain(std::iter::once('…')).collect()
+    } else {
+        title.to_string()
+    };
+    if !shown.is_empty() {
+        let _ = writeln!(
+            out,
+            r#"<text x="{}" y="{}" font-size="{}">{}</text>"#,
+            num(left),
+            num(top + 3.0 * k),
+            num(TITLE_FONT * k),
+            xml_escape(&shown)
+        );
+    }
+    let row = top + 6.0 * k;
+    let baseline = row + 0.35 * FONT * k;
+    let mut x = left;
+    for (label, stroke) in kinds {
+        let _ = writeln!(
+            out,
+            r#"<line id="legend-{label}" x1="{}" y1="{}" x2="{}" y2="{}" fill="none" {}/>"#,
+            num(x),
+            num(row),
+            num(x + SAMPLE * k),
+            num(row),
+            stroke.attrs()
+        );
+        x += (SAMPLE + PAD) * k;
+        let _ = writeln!(
+            out,
+            r#"<text x="{}" y="{}" font-size="{}">{label}</text>"#,
+            num(x),
+            num(baseline),
+            num(FONT * k)
+        );
+        x += (text_w(label, FONT) + GAP) * k;
+    }
+    let bar = format!(r##"stroke="#000000" stroke-width="{}""##, num(PRINT_WIDTH_MM));
+    let tick = 0.8 * k;
+    let _ = writeln!(
+        out,
+        r#"<line id="scale-bar" x1="{}" y1="{}" x2="{}" y2="{}" {bar}/>"#,
+        num(x),
+        num(row),
+        num(x + BAR),
+        num(row)
+    );
+    for tx in [x, x + BAR] {
+        let _ = writeln!(
+            out,
+            r#"<line x1="{}" y1="{}" x2="{}" y2="{}" {bar}/>"#,
+            num(tx),
+            num(row - tick),
+            num(tx),
+            num(row + tick)
+        );
+    }
+    let _ = writeln!(
+        out,
+        r#"<text x="{}" y="{}" font-size="{}">{SCALE_LABEL}</text>"#,
+        num(x + BAR + PAD * k),
+        num(baseline),
+        num(FONT * k)
+    );
+    out.push_str("</g>\n");
+}
+
+/// A number with at most three decimals, without trailing zeros (and never "-0").
+fn num(v: f64) -> String {
+    let r = round3(v);
+    if r == 0.0 {
+        return "0".into();
+    }
+    let s = format!("{r:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+/// Escapes text for XML content and attributes; control characters become spaces.
+fn xml_escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c if c.is_control() || c == '\u{FFFE}' || c == '\u{FFFF}' => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests;
