@@ -1,0 +1,390 @@
+//! The document: the parsed glTF JSON, its extensions, its scene graph and the primitives to
+//! draw.
+
+use super::accessors::{Elements, Role};
+use super::buffers::Buffers;
+use super::HINT;
+use crate::error::{Error, Result};
+use gj::mesh::{Mode, Semantic};
+use gj::validation::Checked;
+use glam::{DMat3, DMat4, DQuat, DVec3};
+use gltf::json as gj;
+use serde_json::Value;
+
+/// The parsed JSON: typed, and as a value tree for the extension objects.
+pub(super) struct Doc {
+    pub(super) root: gj::Root,
+    pub(super) value: Value,
+    pub(super) quantized: bool,
+}
+
+/// One primitive to draw under one node.
+pub(super) struct Draw {
+    pub(super) node: usize,
+    mesh: usize,
+    pub(super) prim: usize,
+    world: DMat4,
+    pub(super) triangles: u64,
+}
+
+fn is_compression(ext: &str) -> bool {
+    matches!(
+        ext,
+        "KHR_draco_mesh_compression" | "EXT_meshopt_compression" | "KHR_meshopt_compression"
+    )
+}
+
+pub(super) fn compressed_error(ext: &str) -> Error {
+    let kind = if ext.contains("draco") { "Draco" } else { "meshopt" };
+    Error::unsupported(format!(
+        "the mesh is {kind}-compressed ({ext}), which Popup cannot read: export the model again \
+         uncompressed (turn off {kind} compression in the exporter)"
+    ))
+}
+
+/// Required extensions that change nothing in the geometry we read, or that we implement.
+fn understood(ext: &str) -> bool {
+    const PREFIXES: [&str; 3] = ["KHR_materials_", "KHR_texture_", "EXT_texture_"];
+    const NAMES: [&str; 4] = [
+        "KHR_mesh_quantization",
+        "KHR_lights_punctual",
+        "KHR_xmp_json_ld",
+        "KHR_animation_pointer",
+    ];
+    PREFIXES.iter().any(|p| ext.starts_with(p)) || NAMES.contains(&ext)
+}
+
+fn with_name(kind: &str, i: usize, name: Option<&str>) -> String {
+    match name {
+        Some(n) if !n.is_empty() => format!("{kind} {i} ('{n}')"),
+        _ => format!("{kind} {i}"),
+    }
+}
+
+impl Doc {
+    pub(super) fn parse(json: &[u8], name: &str) -> Result<Doc> {
+        let value: Value = serde_json::from_slice(json)
+            .map_err(|e| Error::input(format!("'{name}': the glTF JSON is malformed: {e}")))?;
+        if !value.is_object() {
+            return Err(Error::input(format!(
+                "not a glTF model: '{name}' is JSON but not an object: {HINT}"
+            )));
+        }
+        if let Some(v) = value.pointer("/asset/version").and_then(Value::as_str) {
+            if v.split('.').next() != Some("2") {
+                return Err(Error::unsupported(format!(
+                    "'{name}' is glTF {v}: only glTF 2.0 is read; convert the model to glTF 2.0"
+                )));
+            }
+        }
+        let root: gj::Root = serde_json::from_slice(json)
+            .map_err(|e| Error::input(format!("'{name}' is not valid glTF 2.0 JSON: {e}")))?;
+        let quantized = root
+            .extensions_used
+            .iter()
+            .chain(&root.extensions_required)
+            .any(|e| e == "KHR_mesh_quantization");
+        Ok(Doc { root, value, quantized })
+    }
+
+    /// §3.12: a client must refuse a model that requires an extension it does not implement.
+    pub(super) fn check_required_extensions(&self) -> Result<()> {
+        for ext in &self.root.extensions_required {
+            if is_compression(ext) {
+                return Err(compressed_error(ext));
+            }
+            if !understood(ext) {
+                return Err(Error::unsupported(format!(
+                    "the model requires the glTF extension {ext}, which Popup does not understand: \
+                     export it again without {ext}"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    fn mesh_label(&self, m: usize) -> String {
+        let name = self.root.meshes.get(m).and_then(|x| mesh_name(x));
+        with_name("mesh", m, name)
+    }
+
+    fn node_label(&self, n: usize) -> String {
+        let name = self.root.nodes.get(n).and_then(|x| node_name(x));
+        with_name("node", n, name)
+    }
+
+    pub(super) fn ext(&self, pointer: String) -> bool {
+        self.value.pointer(&pointer).is_some()
+    }
+
+    /// The scene's root nodes (§3.4): the default scene, else scene 0, else every node that is
+    /// no node's child.
+    fn scene_roots(&self) -> Result<Vec<usize>> {
+        let root = &self.root;
+        let scene = match root.scene {
+            Some(s) => Some(root.scenes.get(s.value()).ok_or_else(|| {
+                Error::input(format!(
+                    "the default scene {} does not exist (the file has {} scenes)",
+                    s.value(),
+                    root.scenes.len()
+                ))
+            })?),
+            None => root.scenes.first(),
+        };
+        if let Some(scene) = scene {
+            return Ok(scene.nodes.iter().map(|n| n.value()).collect());
+        }
+        let mut is_child = vec![false; root.nodes.len()];
+        for node in &root.nodes {
+            for c in node.children.iter().flatten() {
+                if let Some(flag) = is_child.get_mut(c.value()) {
+                    *flag = true;
+                }
+            }
+        }
+        let roots: Vec<usize> = (0..root.nodes.len()).filter(|&n| !is_child[n]).collect();
+        if roots.is_empty() && !root.nodes.is_empty() {
+            return Err(Error::input(
+                "the node hierarchy has a cycle: every node is some node's child",
+            ));
+        }
+        Ok(roots)
+    }
+
+    /// Walks the scene graph iteratively (§3.5), composing transforms; a node met again while
+    /// it is its own ancestor is a cycle.
+    pub(super) fn plan_draws(&self) -> Result<Vec<Draw>> {
+        enum Step {
+            Enter(usize, DMat4, Option<usize>),
+            Exit(usize),
+        }
+        const ON_PATH: u8 = 1;
+        const DONE: u8 = 2;
+        let nodes = &self.root.nodes;
+        let mut state = vec![0u8; nodes.len()];
+        let mut stack: Vec<Step> = self
+            .scene_roots()?
+            .into_iter()
+            .rev()
+            .map(|n| Step::Enter(n, DMat4::IDENTITY, None))
+            .collect();
+        let mut draws = Vec::new();
+        while let Some(step) = stack.pop() {
+            let (n, parent_world, parent) = match step {
+                Step::Exit(n) => {
+                    state[n] = DONE;
+                    continue;
+                }
+                Step::Enter(n, w, p) => (n, w, p),
+            };
+            let Some(node) = nodes.get(n) else {
+                let by = match parent {
+                    Some(p) => format!("{} lists child node {n}", self.node_label(p)),
+                    None => format!("the scene lists node {n}"),
+                };
+                return Err(Error::input(format!(
+                    "{by}, which does not exist (the file has {} nodes)",
+                    nodes.len()
+                )));
+            };
+            match state[n] {
+                ON_PATH => {
+                    return Err(Error::input(format!(
+                        "the node hierarchy has a cycle: {} is its own ancestor (glTF §3.5 \
+                         requires the nodes to form trees)",
+                        self.node_label(n)
+                    )))
+                }
+                // A node with two parents breaks §3.5 too; draw it once.
+                DONE => continue,
+                _ => {}
+            }
+            state[n] = ON_PATH;
+            let world = parent_world * self.local_matrix(n, node)?;
+            if !world.is_finite() {
+                return Err(Error::input(format!(
+                    "the transforms of {} and its ancestors overflow to infinity",
+                    self.node_label(n)
+                )));
+            }
+            if let Some(m) = node.mesh {
+                self.plan_mesh(n, m.value(), world, &mut draws)?;
+            }
+            stack.push(Step::Exit(n));
+            for c in node.children.iter().flatten().rev() {
+                stack.push(Step::Enter(c.value(), world, Some(n)));
+            }
+        }
+        Ok(draws)
+    }
+
+    /// The node's local matrix (§3.5.2): `matrix` (column-major), else T·R·S.
+    fn local_matrix(&self, n: usize, node: &gj::Node) -> Result<DMat4> {
+        let bad =
+            |what: &str| Error::input(format!("{} has a {what} transform", self.node_label(n)));
+        if let Some(m) = node.matrix {
+            let m = DMat4::from_cols_array(&m.map(f64::from));
+            return if m.is_finite() { Ok(m) } else { Err(bad("non-finite")) };
+        }
+        let t = DVec3::from_array(node.translation.unwrap_or([0.0; 3]).map(f64::from));
+        let s = DVec3::from_array(node.scale.unwrap_or([1.0; 3]).map(f64::from));
+        let q = node.rotation.map(|q| q.0).unwrap_or([0.0, 0.0, 0.0, 1.0]).map(f64::from);
+        let q = DQuat::from_array(q);
+        if !(t.is_finite() && s.is_finite() && q.is_finite()) {
+            return Err(bad("non-finite"));
+        }
+        let len = q.length();
+        if !(len > 1e-12 && len.is_finite()) {
+            return Err(bad("zero-length rotation quaternion in its"));
+        }
+        Ok(DMat4::from_scale_rotation_translation(s, q / len, t))
+    }
+
+    fn plan_mesh(&self, n: usize, m: usize, world: DMat4, draws: &mut Vec<Draw>) -> Result<()> {
+        let root = &self.root;
+        let mesh = root.meshes.get(m).ok_or_else(|| {
+            Error::input(format!(
+                "{} refers to mesh {m}, which does not exist (the file has {} meshes)",
+                self.node_label(n),
+                root.meshes.len()
+            ))
+        })?;
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let label = || format!("{} primitive {p}", self.mesh_label(m));
+            let mode = match prim.mode {
+                Checked::Valid(mode) => mode,
+                Checked::Invalid => {
+                    return Err(Error::input(format!("{} has an unknown mode", label())))
+                }
+            };
+            if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+                continue; // Points and lines have no area.
+            }
+            // §3.7.2.1: a primitive without positions is not rendered.
+            let Some(pos) = prim.attributes.get(&Checked::Valid(Semantic::Positions)) else {
+                continue;
+            };
+            let accessor = |i: usize, what: &str| {
+                root.accessors.get(i).ok_or_else(|| {
+                    Error::input(format!(
+                        "{}: its {what} accessor {i} does not exist (the file has {} accessors)",
+                        label(),
+                        root.accessors.len()
+                    ))
+                })
+            };
+            let pos_acc = accessor(pos.value(), "POSITION")?;
+            let idx_acc = match prim.indices {
+                Some(i) => Some(accessor(i.value(), "indices")?),
+                None => None,
+            };
+            // Draco used, not required: the accessors hold an uncompressed fallback, if any.
+            let draco = "KHR_draco_mesh_compression";
+            if self.ext(format!("/meshes/{m}/primitives/{p}/extensions/{draco}"))
+                && [Some(pos_acc), idx_acc]
+                    .into_iter()
+                    .flatten()
+                    .any(|a| a.buffer_view.is_none() && a.sparse.is_none())
+            {
+                return Err(compressed_error(draco));
+            }
+            let count = idx_acc.unwrap_or(pos_acc).count.0;
+            let triangles = match mode {
+                Mode::Triangles => count / 3,
+                _ => count.saturating_sub(2),
+            };
+            draws.push(Draw { node: n, mesh: m, prim: p, world, triangles });
+        }
+        Ok(())
+    }
+
+    /// Appends the triangles of one primitive (§3.7.2.1 topology), flipping the winding under
+    /// a mirroring transform.
+    pub(super) fn emit(
+        &self,
+        buffers: &Buffers,
+        draw: &Draw,
+        out: &mut Vec<[[f32; 3]; 3]>,
+    ) -> Result<()> {
+        let root = &self.root;
+        let Some(mesh) = root.meshes.get(draw.mesh) else {
+            return Ok(());
+        };
+        let Some(prim) = mesh.primitives.get(draw.prim) else {
+            return Ok(());
+        };
+        let label = format!("{} primitive {}", self.mesh_label(draw.mesh), draw.prim);
+        let Some(pos) = prim.attributes.get(&Checked::Valid(Semantic::Positions)) else {
+            return Ok(());
+        };
+        let pos = Elements::new(self, buffers, pos.value(), Role::Position, &label)?;
+        let indices = match prim.indices {
+            Some(i) => Some(Elements::new(self, buffers, i.value(), Role::Indices, &label)?),
+            None => None,
+        };
+        let n = indices.as_ref().map_or(pos.count, |e| e.count);
+        // Reserved only now that the counts are checked against the bytes (or are zero-fill).
+        out.reserve(usize::try_from(draw.triangles).unwrap_or(0));
+        let world = draw.world;
+        let flip = DMat3::from_mat4(world).determinant() < 0.0;
+        let vertex = |k: usize| -> Result<[f32; 3]> {
+            let i = match &indices {
+                Some(ix) => {
+                    let i = ix.index(k)?;
+                    if i >= pos.count {
+                        return Err(Error::input(format!(
+                            "{}: index {i} (element {k}) is out of range: the POSITION \
+                             accessor {} has {} vertices",
+                            ix.what, pos.index, pos.count
+                        )));
+                    }
+                    i
+                }
+                None => k,
+            };
+            let p = pos.position(i)?;
+            let w = world.transform_point3(DVec3::from_array(p.map(f64::from)));
+            let w = [w.x as f32, w.y as f32, w.z as f32];
+            if !w.iter().all(|c| c.is_finite()) {
+                return Err(Error::input(format!(
+                    "{}: vertex {i} transformed by {} leaves the range of 32-bit floats",
+                    pos.what,
+                    self.node_label(draw.node)
+                )));
+            }
+            Ok(w)
+        };
+        let mut push = |a: usize, b: usize, c: usize| -> Result<()> {
+            let (a, b, c) = (vertex(a)?, vertex(b)?, vertex(c)?);
+            out.push(if flip { [a, c, b] } else { [a, b, c] });
+            Ok(())
+        };
+        match prim.mode {
+            Checked::Valid(Mode::Triangles) => {
+                for t in 0..n / 3 {
+                    push(3 * t, 3 * t + 1, 3 * t + 2)?;
+                }
+            }
+            Checked::Valid(Mode::TriangleStrip) => {
+                for i in 0..n.saturating_sub(2) {
+                    push(i, i + 1 + i % 2, i + 2 - i % 2)?;
+                }
+            }
+            Checked::Valid(Mode::TriangleFan) => {
+                for i in 0..n.saturating_sub(2) {
+                    push(i + 1, i + 2, 0)?;
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+}
+
+fn mesh_name(m: &gj::Mesh) -> Option<&str> {
+    m.name.as_deref()
+}
+
+fn node_name(n: &gj::Node) -> Option<&str> {
+    n.name.as_deref()
+}

@@ -1,0 +1,78 @@
+//! Import (DESIGN §3.1): every triangle of a glTF 2.0 scene in world space.
+//!
+//! The JSON is parsed by `gltf::json`; the GLB container, the buffers (GLB blob, base64 data
+//! URIs, dropped files matched by name) and the accessors are resolved here, and every offset
+//! or length read from the file is bounds-checked before use. Section numbers (§) refer to the
+//! glTF 2.0 specification.
+
+use crate::error::{Error, Result};
+use crate::options::Limits;
+
+mod accessors;
+mod buffers;
+mod container;
+mod document;
+
+use buffers::Buffers;
+use container::{choose_model, split_container};
+use document::Doc;
+
+/// One input file: its name (used to match external buffers of a `.gltf`) and its bytes.
+#[derive(Debug, Clone)]
+pub struct InputFile {
+    pub name: String,
+    pub bytes: Vec<u8>,
+}
+
+/// Triangles in the file's own world space (glTF: Y up, metres), node transforms applied,
+/// wound counter-clockwise seen from the front (mirroring transforms flipped back).
+#[derive(Debug, Clone, Default)]
+pub struct Mesh {
+    pub triangles: Vec<[[f32; 3]; 3]>,
+}
+
+/// Loads the model among `files`: one `.glb`, or one `.gltf` with its external `.bin` files
+/// matched by name. Never touches the file system or the network.
+pub fn load(files: &[InputFile], limits: &Limits) -> Result<Mesh> {
+    let total: u64 = files.iter().map(|f| f.bytes.len() as u64).fold(0, u64::saturating_add);
+    if total > limits.max_input_bytes {
+        return Err(Error::limit(format!(
+            "the input is {total} bytes, above the limit of {} bytes: raise limits.maxInputBytes to load it",
+            limits.max_input_bytes
+        )));
+    }
+    let model = choose_model(files)?;
+    let (json, bin) = split_container(model)?;
+    let doc = Doc::parse(json, &model.name)?;
+    doc.check_required_extensions()?;
+    let draws = doc.plan_draws()?;
+    let count = draws.iter().map(|d| d.triangles).fold(0, u64::saturating_add);
+    if count > limits.max_triangles {
+        return Err(Error::limit(format!(
+            "the model has {count} triangles, above the limit of {}: raise limits.maxTriangles \
+             to load it, or simplify the model",
+            limits.max_triangles
+        )));
+    }
+    if count == 0 {
+        return Err(Error::input("the model has no triangles: its scene holds no triangle mesh"));
+    }
+    let buffers = Buffers::new(&doc, bin, files, &model.name);
+    let mut triangles = Vec::new();
+    for draw in &draws {
+        doc.emit(&buffers, draw, &mut triangles)?;
+    }
+    if triangles.is_empty() {
+        return Err(Error::input("the model has no triangles"));
+    }
+    Ok(Mesh { triangles })
+}
+
+pub(super) const HINT: &str = "drop a .glb, or a .gltf with its .bin files";
+
+pub(super) fn to_usize(v: u64, what: impl FnOnce() -> String) -> Result<usize> {
+    usize::try_from(v).map_err(|_| Error::input(format!("{} ({v}) is too large", what())))
+}
+
+#[cfg(test)]
+mod tests;
