@@ -5,7 +5,8 @@
 //! way: bytes → triangles → grid → S0 → S → refined layout → exports and render meshes.
 //!
 //! The algorithm is plain Rust. The wasm boundary ([`wasm`]) and the wgpu renderer
-//! ([`render`]) are thin outer layers compiled for the browser only.
+//! ([`render`]) are thin outer layers compiled for the browser only (but for the render
+//! camera, which builds and is tested natively).
 
 pub mod card;
 pub mod error;
@@ -30,10 +31,10 @@ pub mod placement;
 pub mod sample;
 pub mod view;
 
+pub mod render;
+
 #[cfg(target_arch = "wasm32")]
 pub mod bench_wasm;
-#[cfg(target_arch = "wasm32")]
-pub mod render;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
 
