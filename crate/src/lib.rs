@@ -14,7 +14,7 @@ pub mod options;
 
 pub mod edit;
 pub mod export;
-pub mod fold;
+pub mod folded;
 pub mod import;
 pub mod lattice;
 pub mod layout;

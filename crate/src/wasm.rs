@@ -12,7 +12,7 @@
 
 use crate::error::{Error, ErrorKind};
 use crate::export;
-use crate::fold::{folded_mesh, FoldedMesh};
+use crate::folded::{folded_mesh, FoldedMesh};
 use crate::lattice::cut_graph;
 use crate::layout::Vertices;
 use crate::options::{Limits, Options, SvgStyle};

@@ -4,7 +4,7 @@
 //! Run: `CHROMEDRIVER=/usr/bin/chromedriver cargo test -p popup --target wasm32-unknown-unknown --test render`
 #![cfg(target_arch = "wasm32")]
 
-use popup::fold::{FoldedMesh, LINE_CUT, LINE_MOUNTAIN, LINE_VALLEY};
+use popup::folded::{FoldedMesh, LINE_CUT, LINE_MOUNTAIN, LINE_VALLEY};
 use popup::render::{Api, Offscreen, Renderer, BACKGROUND};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;

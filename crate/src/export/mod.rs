@@ -38,7 +38,7 @@ pub fn page_outputs(layout: &Layout, title: &str) -> OutputSizes {
         }
     }
     out.fold = fold(layout, title).len();
-    let m = crate::fold::folded_mesh(layout);
+    let m = crate::folded::folded_mesh(layout);
     out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len())
         + m.orientation.len()
         + 4 * m.patch.len()

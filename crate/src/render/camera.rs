@@ -18,7 +18,7 @@ pub fn card_to_world(p: [f32; 3]) -> Vec3 {
     Vec3::new(p[0], p[2], p[1])
 }
 
-/// Eq. 2 in f32 (the same formula as [`crate::fold::pose`] and the vertex shader).
+/// Eq. 2 in f32 (the same formula as [`crate::folded::pose`] and the vertex shader).
 #[inline]
 pub fn pose_f32(p: [f32; 3], theta_deg: f32) -> [f32; 3] {
     let (s, c) = theta_deg.to_radians().sin_cos();

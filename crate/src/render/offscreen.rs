@@ -4,7 +4,7 @@ use super::camera::Camera;
 use super::device::{new_instance, Api, Gpu};
 use super::renderer::sleep;
 use super::scene::Scene;
-use crate::fold::FoldedMesh;
+use crate::folded::FoldedMesh;
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::JsCast;

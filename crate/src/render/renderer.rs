@@ -4,7 +4,7 @@
 use super::camera::Camera;
 use super::device::{new_instance, Api, Gpu};
 use super::scene::{usable_bounds, validate_mesh, Scene};
-use crate::fold::FoldedMesh;
+use crate::folded::FoldedMesh;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use wasm_bindgen_futures::JsFuture;

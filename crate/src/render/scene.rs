@@ -4,7 +4,7 @@ use super::camera::{card_to_world, pose_f32, ray_triangle, Camera};
 use super::device::Gpu;
 use super::pipelines::{rgb, Pipelines, Uniforms, DEPTH_FORMAT};
 use super::{BACKGROUND, PAPER_HORIZONTAL, PAPER_VERTICAL};
-use crate::fold::FoldedMesh;
+use crate::folded::FoldedMesh;
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 

@@ -1,4 +1,6 @@
-//! The pop-up transform (paper Eq. 2, DESIGN §3.7) and the folded card as a render mesh.
+//! The card folded: the pop-up transform (paper Eq. 2, DESIGN §3.7) and the folded card as a
+//! render mesh. ("Folded" is the card's state; the FOLD file format is `export::fold_file`,
+//! and mountain and valley creases are `card::CreaseKind`.)
 //!
 //! With the ground fixed, the point at (x, y, z) on the card opened to 90° sits at
 //! (x, y + z·cos θ, z·sin θ) when the card is opened to θ (180° flat, 90° standing, 0° closed).
