@@ -449,7 +449,7 @@ fn fold_len(g: &Graph, title: &str) -> usize {
 /// Frame 1 (`foldedForm`, inheriting the rest) has the 3D vertices of the card opened to 90°,
 /// in mm, in the card frame (DESIGN §1). Both frames are the card's mirror image when read in
 /// a right-handed frame, consistently, so the assignments and fold angles hold in both.
-pub fn fold(layout: &Layout, title: &str) -> String {
+pub fn fold_file(layout: &Layout, title: &str) -> String {
     let g = graph(layout);
     let cuts = if g.assignment.contains(&b'C') { "cuts" } else { "noCuts" };
     let file = FoldFile {

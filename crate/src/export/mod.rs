@@ -10,7 +10,7 @@ mod svg;
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod test_layouts;
 
-pub use fold_file::fold;
+pub use fold_file::fold_file;
 pub use svg::{
     svg, CUTTER_CUT, CUTTER_MOUNTAIN, CUTTER_VALLEY, CUTTER_WIDTH_MM, PRINT_MOUNTAIN_DASH,
     PRINT_VALLEY_DASH, PRINT_WIDTH_MM,
@@ -37,7 +37,7 @@ pub fn page_outputs(layout: &Layout, title: &str) -> OutputSizes {
             out.svg_print = svg.len();
         }
     }
-    out.fold = fold(layout, title).len();
+    out.fold = fold_file(layout, title).len();
     let m = crate::folded::folded_mesh(layout);
     out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len())
         + m.orientation.len()

@@ -433,7 +433,7 @@ fn check_fold(l: &Layout, text: &str) -> Counts {
 #[test]
 fn fold_of_a_flat_card() {
     let l = layout_of(&flat_depths(4, 3, 3), false);
-    let c = check_fold(&l, &fold(&l, "flat"));
+    let c = check_fold(&l, &fold_file(&l, "flat"));
     assert_eq!(
         c,
         Counts { b: 20, m: 0, v: 4, f: 0, c: 0, vertices: 23, faces: 2, most_copies: 1, pieces: 1 }
@@ -448,7 +448,7 @@ fn fold_of_a_box_against_the_backdrop() {
     // top front (2); valleys: the central fold beside the box (2), the top's back and the
     // front's foot (4). The 4 lattice vertices inside the backdrop and ground are left out.
     let l = layout_of(&box_against(), false);
-    let text = fold(&l, "box");
+    let text = fold_file(&l, "box");
     let c = check_fold(&l, &text);
     assert_eq!(c, BOX_AGAINST);
     assert_eq!((c.m, c.v, c.c), (l.mountains.len(), l.valleys.len(), 2 * l.cuts.len()));
@@ -479,7 +479,7 @@ fn fold_of_a_box_away_from_the_backdrop() {
     // each side. Mountains: the top's front (3); valleys: the top's back (3), the front's
     // foot (3) and the central fold beside the box (2). Refined (jittered) vertices.
     let l = layout_of(&box_away(), true);
-    let c = check_fold(&l, &fold(&l, "box away"));
+    let c = check_fold(&l, &fold_file(&l, "box away"));
     assert_eq!(c, BOX_AWAY);
 }
 
@@ -487,26 +487,26 @@ fn fold_of_a_box_away_from_the_backdrop() {
 fn fold_of_layouts_from_the_real_builder() {
     // Merged folds and chained, smoothed cuts: the graph is the same as by hand.
     let l = built(&box_against());
-    let c = check_fold(&l, &fold(&l, "box"));
+    let c = check_fold(&l, &fold_file(&l, "box"));
     assert_eq!(c, BOX_AGAINST);
     let l = built(&box_away());
-    let c = check_fold(&l, &fold(&l, "box away"));
+    let c = check_fold(&l, &fold_file(&l, "box away"));
     assert_eq!(c, BOX_AWAY);
     for seed in 0..8 {
         let l = built(&random_depths(seed));
-        check_fold(&l, &fold(&l, "random"));
+        check_fold(&l, &fold_file(&l, "random"));
     }
     // A whole card: the sample temple, with smoothed cuts and a cut-out window.
     let mut opts = crate::Options { resolution: 48, ..Default::default() };
     let card =
         crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {}).unwrap();
-    let c = check_fold(&card.layout, &fold(&card.layout, "temple"));
+    let c = check_fold(&card.layout, &fold_file(&card.layout, "temple"));
     assert!(c.faces < card.layout.faces.len() / 10 && c.m > 0 && c.c > 0, "{c:?}");
     opts.edits.cutouts.push(vec![[95.0, 60.0], [115.0, 60.0], [115.0, 75.0], [95.0, 75.0]]);
     let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {})
         .expect("the window is accepted");
     assert!(card.layout.faces.iter().any(|f| f.q == card::HOLE));
-    check_fold(&card.layout, &fold(&card.layout, "temple with a window"));
+    check_fold(&card.layout, &fold_file(&card.layout, "temple with a window"));
 }
 
 #[test]
@@ -515,7 +515,7 @@ fn fold_text_is_written_into_one_allocation_of_about_its_size() {
         [built(&box_against()), built(&box_away()), built(&random_depths(3))].iter().enumerate()
     {
         let title = "a \"quoted\" title";
-        let (text, want) = (fold(l, title), fold_len(&graph(l), title));
+        let (text, want) = (fold_file(l, title), fold_len(&graph(l), title));
         assert!(
             want >= text.len() && want - text.len() < 1200,
             "layout {k}: {} bytes, {want} reserved",
@@ -529,7 +529,7 @@ fn fold_invariants_hold_for_any_depths() {
     let (mut most, mut polygons, mut quads) = (0, 0, 0);
     for seed in 0..24 {
         let l = layout_of(&random_depths(seed), seed % 2 == 1);
-        let c = check_fold(&l, &fold(&l, "random"));
+        let c = check_fold(&l, &fold_file(&l, "random"));
         most = most.max(c.most_copies);
         // Patches with holes (or touching themselves) are written face by face.
         if c.faces > l.patches.len() {
@@ -553,7 +553,7 @@ fn fold_of_a_card_with_a_cut_out_window() {
     let mut d = flat_depths(6, 4, 4);
     d.set(2, -2, card::HOLE);
     let l = built(&d);
-    let c = check_fold(&l, &fold(&l, "window"));
+    let c = check_fold(&l, &fold_file(&l, "window"));
     assert!(c.faces > l.patches.len() && c.f > 0, "{c:?}");
     assert_eq!(c.b, 2 * (6 + 8) + 4, "{c:?}");
 }
@@ -565,7 +565,7 @@ fn fold_of_a_patch_inside_another() {
     let mut d = flat_depths(6, 4, 4);
     d.set(2, -2, 5);
     let l = layout_of(&d, true);
-    let c = check_fold(&l, &fold(&l, "island"));
+    let c = check_fold(&l, &fold_file(&l, "island"));
     assert_eq!(l.patches.len(), 3);
     assert!(c.faces > l.patches.len() && c.faces < l.faces.len() && c.f > 0, "{c:?}");
 }
@@ -573,10 +573,10 @@ fn fold_of_a_patch_inside_another() {
 #[test]
 fn fold_title_is_json_escaped_and_bad_layouts_do_not_panic() {
     let mut l = layout_of(&box_against(), false);
-    let j: Value = serde_json::from_str(&fold(&l, "a \"b\"\n\\c")).unwrap();
+    let j: Value = serde_json::from_str(&fold_file(&l, "a \"b\"\n\\c")).unwrap();
     assert_eq!(j["file_title"], "a \"b\"\n\\c");
     l.faces.pop();
-    let j: Value = serde_json::from_str(&fold(&l, "broken")).unwrap();
+    let j: Value = serde_json::from_str(&fold_file(&l, "broken")).unwrap();
     assert_eq!(arr(&j["faces_vertices"]).len(), 0);
     let _ = svg(&l, SvgStyle::Print, "broken");
 }
