@@ -15,10 +15,11 @@ pub enum Orientation {
     Vertical,
 }
 
-/// The kind of a fold between two joined faces of different orientation.
+/// The kind of a crease (a fold line) between two joined faces of different orientation,
+/// seen from the pop-up side of the sheet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "camelCase")]
-pub enum FoldKind {
+pub enum CreaseKind {
     Mountain,
     Valley,
 }
@@ -28,8 +29,8 @@ pub enum FoldKind {
 pub enum EdgeKind {
     /// Coplanar and joined: the same patch, nothing drawn.
     Flat,
-    /// Joined at a fold.
-    Fold(FoldKind),
+    /// Joined at a crease: a mountain or valley fold.
+    Crease(CreaseKind),
     /// Not joined in 3D: a cut line.
     Cut,
 }
@@ -83,8 +84,8 @@ pub fn row_edge(q_back: i32, q_front: i32) -> EdgeKind {
         return EdgeKind::Cut;
     }
     match (orientation(q_back), orientation(q_front)) {
-        (Orientation::Vertical, Orientation::Horizontal) => EdgeKind::Fold(FoldKind::Valley),
-        (Orientation::Horizontal, Orientation::Vertical) => EdgeKind::Fold(FoldKind::Mountain),
+        (Orientation::Vertical, Orientation::Horizontal) => EdgeKind::Crease(CreaseKind::Valley),
+        (Orientation::Horizontal, Orientation::Vertical) => EdgeKind::Crease(CreaseKind::Mountain),
         _ => EdgeKind::Flat,
     }
 }
@@ -263,9 +264,9 @@ mod tests {
     #[test]
     fn central_fold_is_a_valley_and_box_top_front_a_mountain() {
         // Backdrop in row −1 (q = 1) then ground in row 0 (q = 0).
-        assert_eq!(row_edge(1, 0), EdgeKind::Fold(FoldKind::Valley));
+        assert_eq!(row_edge(1, 0), EdgeKind::Crease(CreaseKind::Valley));
         // Top of a box (q = 4, level 2) then its front face (q = 3, back level 2).
-        assert_eq!(row_edge(4, 3), EdgeKind::Fold(FoldKind::Mountain));
+        assert_eq!(row_edge(4, 3), EdgeKind::Crease(CreaseKind::Mountain));
         assert_eq!(row_edge(4, 4), EdgeKind::Flat);
         assert_eq!(row_edge(5, 3), EdgeKind::Flat);
         assert_eq!(row_edge(4, 0), EdgeKind::Cut);

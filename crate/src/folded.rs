@@ -6,7 +6,7 @@
 //! (x, y + z·cos θ, z·sin θ) when the card is opened to θ (180° flat, 90° standing, 0° closed).
 //! Every patch moves rigidly and every state is free of self-intersection (Prop. 1).
 
-use crate::card::{column_edge, row_edge, EdgeKind, FoldKind, Orientation, HOLE};
+use crate::card::{column_edge, row_edge, CreaseKind, EdgeKind, Orientation, HOLE};
 use crate::layout::Layout;
 use serde::Serialize;
 
@@ -99,8 +99,8 @@ pub fn folded_mesh(layout: &Layout) -> FoldedMesh {
         if m + 1 < d.m_end() {
             match row_edge(face.q, layout.face(i, m + 1).q) {
                 EdgeKind::Cut => line(2, 3, LINE_CUT),
-                EdgeKind::Fold(FoldKind::Mountain) => line(2, 3, LINE_MOUNTAIN),
-                EdgeKind::Fold(FoldKind::Valley) => line(2, 3, LINE_VALLEY),
+                EdgeKind::Crease(CreaseKind::Mountain) => line(2, 3, LINE_MOUNTAIN),
+                EdgeKind::Crease(CreaseKind::Valley) => line(2, 3, LINE_VALLEY),
                 EdgeKind::Flat => {}
             }
         }

@@ -60,7 +60,7 @@ pub(crate) fn cut_graph(s: &Depths, v: &Vertices) -> CutGraph {
             let (a, b) = (v.index(i, m), v.index(i + 1, m));
             match row_edge(s.get(i, m - 1), s.get(i, m)) {
                 EdgeKind::Cut => link(&mut g, a, b),
-                EdgeKind::Fold(_) => {
+                EdgeKind::Crease(_) => {
                     g.on_fold[a] = true;
                     g.on_fold[b] = true;
                 }

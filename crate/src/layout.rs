@@ -2,7 +2,7 @@
 //! polygons, cut lines, mountain and valley folds, and the frame that places it on the sheet.
 
 use crate::card::{
-    lift, patch_ids, plane, row_edge, Depths, EdgeKind, FoldKind, GridDims, Orientation, HOLE,
+    lift, patch_ids, plane, row_edge, CreaseKind, Depths, EdgeKind, GridDims, Orientation, HOLE,
 };
 pub use crate::lattice::Vertices;
 use crate::lattice::{cut_graph, CutGraph};
@@ -152,15 +152,15 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
         let mut i = 0;
         while i < d.nx {
             let kind = row_edge(s.get(i, m - 1), s.get(i, m));
-            if let EdgeKind::Fold(f) = kind {
+            if let EdgeKind::Crease(f) = kind {
                 let start = i;
                 while i < d.nx && row_edge(s.get(i, m - 1), s.get(i, m)) == kind {
                     i += 1;
                 }
                 let seg = [v.get(start, m), v.get(i, m)];
                 match f {
-                    FoldKind::Mountain => mountains.push(seg),
-                    FoldKind::Valley => valleys.push(seg),
+                    CreaseKind::Mountain => mountains.push(seg),
+                    CreaseKind::Valley => valleys.push(seg),
                 }
             } else {
                 i += 1;

@@ -1,7 +1,7 @@
 //! The FOLD 1.2 writer: the crease pattern and the card folded at 90°.
 
 use super::round3;
-use crate::card::{self, EdgeKind, FoldKind};
+use crate::card::{self, CreaseKind, EdgeKind};
 use crate::layout::Layout;
 use serde::Serialize;
 
@@ -248,8 +248,8 @@ fn graph(layout: &Layout) -> Graph {
         g.assignment.push(match kind {
             None => b'B',
             Some(EdgeKind::Flat) => b'F',
-            Some(EdgeKind::Fold(FoldKind::Mountain)) => b'M',
-            Some(EdgeKind::Fold(FoldKind::Valley)) => b'V',
+            Some(EdgeKind::Crease(CreaseKind::Mountain)) => b'M',
+            Some(EdgeKind::Crease(CreaseKind::Valley)) => b'V',
             Some(EdgeKind::Cut) => b'C',
         });
     };

@@ -2,7 +2,7 @@
 //! the real builder.
 
 use super::fold_file::UnionFind;
-use crate::card::{self, Depths, EdgeKind, FoldKind, GridDims};
+use crate::card::{self, CreaseKind, Depths, EdgeKind, GridDims};
 use crate::layout::{Face, Layout, Patch, SheetFrame, Vertices};
 use std::collections::HashMap;
 
@@ -15,7 +15,7 @@ pub(super) fn layout_of(d: &Depths, jitter: bool) -> Layout {
     let (nx, rows, m0, m1) = (dims.nx, dims.rows(), dims.m_min(), dims.m_end());
     let mut v = Vertices::lattice(dims);
     if jitter {
-        let is_fold = |k: EdgeKind| matches!(k, EdgeKind::Fold(_));
+        let is_fold = |k: EdgeKind| matches!(k, EdgeKind::Crease(_));
         for i in 1..nx {
             for m in m0 + 1..m1 {
                 let on_fold = is_fold(card::row_edge(d.get(i - 1, m - 1), d.get(i - 1, m)))
@@ -61,8 +61,8 @@ pub(super) fn layout_of(d: &Depths, jitter: bool) -> Layout {
     let (mut cuts, mut mountains, mut valleys) = (vec![], vec![], vec![]);
     let mut add = |kind: EdgeKind, a: [f64; 2], b: [f64; 2]| match kind {
         EdgeKind::Cut => cuts.push(vec![a, b]),
-        EdgeKind::Fold(FoldKind::Mountain) => mountains.push([a, b]),
-        EdgeKind::Fold(FoldKind::Valley) => valleys.push([a, b]),
+        EdgeKind::Crease(CreaseKind::Mountain) => mountains.push([a, b]),
+        EdgeKind::Crease(CreaseKind::Valley) => valleys.push([a, b]),
         EdgeKind::Flat => {}
     };
     for i in 0..nx {

@@ -1,6 +1,6 @@
 use super::order::Adjacency;
 use super::*;
-use crate::card::{self, Depths, EdgeKind, FoldKind, GridDims};
+use crate::card::{self, CreaseKind, Depths, EdgeKind, GridDims};
 use crate::layout::{Face, SheetFrame};
 
 /// Builds a layout from depths the way a faithful generator would: faces with their corners
@@ -20,7 +20,7 @@ fn layout_with(d: &Depths, pos: &dyn Fn(usize, i32) -> [f64; 2]) -> Layout {
     let (mut mountains, mut valleys, mut cuts) = (Vec::new(), Vec::new(), Vec::new());
     for m in d.rows().skip(1) {
         // The line s = m between rows m − 1 and m.
-        let mut run: Option<(FoldKind, usize)> = None;
+        let mut run: Option<(CreaseKind, usize)> = None;
         for i in 0..=dims.nx {
             let k = if i < dims.nx {
                 card::row_edge(d.get(i, m - 1), d.get(i, m))
@@ -31,15 +31,15 @@ fn layout_with(d: &Depths, pos: &dyn Fn(usize, i32) -> [f64; 2]) -> Layout {
                 cuts.push(vec![pos(i, m), pos(i + 1, m)]);
             }
             let kind = match k {
-                EdgeKind::Fold(f) => Some(f),
+                EdgeKind::Crease(f) => Some(f),
                 _ => None,
             };
             if let Some((f, start)) = run {
                 if kind != Some(f) {
                     let seg = [pos(start, m), pos(i, m)];
                     match f {
-                        FoldKind::Mountain => mountains.push(seg),
-                        FoldKind::Valley => valleys.push(seg),
+                        CreaseKind::Mountain => mountains.push(seg),
+                        CreaseKind::Valley => valleys.push(seg),
                     }
                     run = None;
                 }
@@ -87,7 +87,8 @@ fn refined_layout(d: &Depths, seed: u64) -> Layout {
             return false;
         }
         [i.wrapping_sub(1), i].iter().any(|&c| {
-            c < dims.nx && matches!(card::row_edge(d.get(c, m - 1), d.get(c, m)), EdgeKind::Fold(_))
+            c < dims.nx
+                && matches!(card::row_edge(d.get(c, m - 1), d.get(c, m)), EdgeKind::Crease(_))
         })
     };
     let rnd = move |i: usize, m: i32, k: u64| -> f64 {

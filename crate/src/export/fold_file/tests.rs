@@ -296,8 +296,8 @@ fn check_fold(l: &Layout, text: &str) -> Counts {
                 } else {
                     assert_ne!(pl.0, pr.0, "fold {e} between parallel faces");
                     let (b, f) = if fl.row < fr.row { (fl, fr) } else { (fr, fl) };
-                    let kind = if a == "M" { FoldKind::Mountain } else { FoldKind::Valley };
-                    assert_eq!(card::row_edge(b.q, f.q), EdgeKind::Fold(kind));
+                    let kind = if a == "M" { CreaseKind::Mountain } else { CreaseKind::Valley };
+                    assert_eq!(card::row_edge(b.q, f.q), EdgeKind::Crease(kind));
                     if a == "M" {
                         counts.m += 1
                     } else {
