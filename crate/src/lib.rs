@@ -2,41 +2,40 @@
 //!
 //! An implementation of Li, Shen, Huang, Ju and Hu, *Popup: Automatic Paper Architectures from
 //! 3D Models* (SIGGRAPH 2010). Modules follow the pipeline in order (DESIGN §3); data flows one
-//! way: bytes → triangles → grid → S0 → S → refined layout → exports and render meshes.
+//! way: bytes → triangles → grid → S0 → S → refined layout → exports and render meshes, and no
+//! module imports one later in the pipeline.
 //!
 //! The algorithm is plain Rust. The wasm boundary ([`wasm`]) and the wgpu renderer
 //! ([`render`]) are thin outer layers compiled for the browser only (but for the render
 //! camera, which builds and is tested natively).
 
-pub mod card;
+// In pipeline order: a module uses only the modules above it (tests apart).
 pub mod error;
 pub mod options;
-
-pub mod edit;
-pub mod export;
-pub mod folded;
+pub mod card;
 pub mod import;
-pub mod lattice;
-pub mod layout;
-pub mod openings;
-pub mod realize;
-pub mod refine;
-pub mod verify;
-pub mod visible;
 pub mod voxelize;
-
+pub mod visible;
+pub mod realize;
+pub mod lattice;
+pub mod refine;
+pub mod layout;
+pub mod verify;
+pub mod folded;
+pub mod export;
+pub mod edit;
+pub mod openings;
+pub mod sample;
 pub mod fidelity;
+pub mod view;
 pub mod pipeline;
 pub mod placement;
-pub mod sample;
-pub mod view;
 
 pub mod render;
-
-#[cfg(target_arch = "wasm32")]
-pub mod bench_wasm;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
+#[cfg(target_arch = "wasm32")]
+pub mod bench_wasm;
 
 pub use error::{Error, ErrorKind};
 pub use import::InputFile;
