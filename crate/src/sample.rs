@@ -145,22 +145,6 @@ pub fn organic(triangles: usize) -> Mesh {
     m
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn temple_is_a_closed_box_soup() {
-        let t = temple();
-        assert_eq!(t.triangles.len(), 12 * (3 + 2 + 4 + 18));
-        for tri in &t.triangles {
-            for v in tri {
-                assert!(v.iter().all(|c| c.is_finite()));
-            }
-        }
-    }
-}
-
 /// Appends a prism: the convex polygon `poly` (counter-clockwise in the (a, b) plane) swept
 /// along the third axis from `t0` to `t1`. `axes` names which file axes a, b and t are
 /// (0 = X, 1 = Y, 2 = Z), a right-handed order such as (0, 1, 2) or (2, 1, 0)… either order
@@ -352,14 +336,20 @@ pub fn glb(mesh: &Mesh) -> Vec<u8> {
             {"bufferView": 1, "componentType": 5125, "count": ix.len(), "type": "SCALAR"}
         ]
     });
-    let mut j = serde_json::to_vec(&json).expect("JSON of a mesh");
-    while j.len() % 4 != 0 {
-        j.push(b' ');
-    }
-    while bin.len() % 4 != 0 {
-        bin.push(0);
-    }
-    let total = 12 + 8 + j.len() + 8 + bin.len();
+    glb_container(&serde_json::to_vec(&json).expect("JSON of a mesh"), &bin)
+}
+
+/// The GLB container (glTF §4.4) around a JSON text and a binary buffer: the 12-byte header,
+/// the JSON chunk (padded with spaces) and, unless `bin` is empty, the BIN chunk (padded with
+/// zeros). The JSON is written as given, so tests can frame broken documents too.
+pub fn glb_container(json: &[u8], bin: &[u8]) -> Vec<u8> {
+    let pad = |b: &[u8], with: u8| {
+        let mut v = b.to_vec();
+        v.resize(b.len().next_multiple_of(4), with);
+        v
+    };
+    let (j, b) = (pad(json, b' '), pad(bin, 0));
+    let total = 12 + 8 + j.len() + if b.is_empty() { 0 } else { 8 + b.len() };
     let mut out = Vec::with_capacity(total);
     out.extend_from_slice(b"glTF");
     out.extend_from_slice(&2u32.to_le_bytes());
@@ -367,8 +357,26 @@ pub fn glb(mesh: &Mesh) -> Vec<u8> {
     out.extend_from_slice(&(j.len() as u32).to_le_bytes());
     out.extend_from_slice(b"JSON");
     out.extend_from_slice(&j);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
+    if !b.is_empty() {
+        out.extend_from_slice(&(b.len() as u32).to_le_bytes());
+        out.extend_from_slice(b"BIN\0");
+        out.extend_from_slice(&b);
+    }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn temple_is_a_closed_box_soup() {
+        let t = temple();
+        assert_eq!(t.triangles.len(), 12 * (3 + 2 + 4 + 18));
+        for tri in &t.triangles {
+            for v in tri {
+                assert!(v.iter().all(|c| c.is_finite()));
+            }
+        }
+    }
 }
