@@ -37,6 +37,9 @@ pub mod wasm;
 #[cfg(target_arch = "wasm32")]
 pub mod bench_wasm;
 
+#[cfg(test)]
+mod test_util;
+
 pub use error::{Error, ErrorKind};
 pub use import::InputFile;
 pub use options::Options;

@@ -4,8 +4,10 @@
 
 use std::process::Command;
 
+mod common;
+
 fn model(name: &str) -> String {
-    let p = format!("{}/../tests/models/{name}", env!("CARGO_MANIFEST_DIR"));
+    let p = common::model_path(name);
     assert!(
         std::path::Path::new(&p).exists(),
         "{p} is missing (the test models live in tests/models of the repository)"

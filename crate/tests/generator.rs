@@ -5,12 +5,11 @@
 
 use popup::card::{q_min, Depths};
 use popup::import::Mesh;
-use popup::pipeline::{generate, generate_mesh, Card, InputFile};
+use popup::pipeline::{generate, generate_mesh, Card};
 use popup::{sample, verify, Options};
 
-fn opts(n: u32) -> Options {
-    Options { resolution: n, ..Options::default() }
-}
+mod common;
+use common::{opts, shared, MODELS};
 
 fn card(mesh: &Mesh, o: &Options) -> Card {
     let c =
@@ -178,17 +177,6 @@ fn the_sample_temple_makes_a_card() {
     let c = card(&sample::temple(), &opts(64));
     assert!(c.layout.patches.len() > 10);
 }
-
-fn shared(name: &str) -> InputFile {
-    let path = format!("{}/../tests/models/{name}", env!("CARGO_MANIFEST_DIR"));
-    let bytes = std::fs::read(&path).unwrap_or_else(|e| {
-        panic!("cannot read {path}: {e} (the test models live in tests/models of the repository)")
-    });
-    InputFile { name: name.into(), bytes }
-}
-
-const MODELS: [&str; 4] =
-    ["building-garage.glb", "building-small-b.glb", "building-small-c.glb", "grass-trees-tall.glb"];
 
 #[test]
 fn every_shared_model_at_32_64_and_128() {

@@ -12,6 +12,9 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::time::{Duration, Instant};
 
+mod common;
+use common::{file, opts, shared, MODELS};
+
 // ---- the largest single allocation, per thread (each test runs on its own thread) ----
 
 struct Tracking;
@@ -57,25 +60,6 @@ fn largest_allocation<T>(f: impl FnOnce() -> T) -> (T, usize) {
 }
 
 // ---- helpers ----
-
-fn file(name: &str, bytes: Vec<u8>) -> InputFile {
-    InputFile { name: name.into(), bytes }
-}
-
-fn opts(n: u32) -> Options {
-    Options { resolution: n, ..Options::default() }
-}
-
-fn shared(name: &str) -> InputFile {
-    let path = format!("{}/../tests/models/{name}", env!("CARGO_MANIFEST_DIR"));
-    let bytes = std::fs::read(&path).unwrap_or_else(|e| {
-        panic!("cannot read {path}: {e} (the test models live in tests/models of the repository)")
-    });
-    InputFile { name: name.into(), bytes }
-}
-
-const MODELS: [&str; 4] =
-    ["building-garage.glb", "building-small-b.glb", "building-small-c.glb", "grass-trees-tall.glb"];
 
 /// The error of a generation that must fail, checked: its kind, never Internal, and every
 /// word of `words` in its message (case-insensitive).
@@ -191,35 +175,13 @@ impl Bin {
     }
 }
 
-fn pad(mut v: Vec<u8>, with: u8) -> Vec<u8> {
-    while !v.len().is_multiple_of(4) {
-        v.push(with);
-    }
-    v
-}
-
 /// A GLB (glTF §4.4): header, JSON chunk, BIN chunk when `bin` is not empty.
 fn glb(json: &Value, bin: &[u8]) -> Vec<u8> {
     glb_raw(&serde_json::to_vec(json).unwrap(), bin)
 }
 
 fn glb_raw(json: &[u8], bin: &[u8]) -> Vec<u8> {
-    let j = pad(json.to_vec(), b' ');
-    let b = pad(bin.to_vec(), 0);
-    let total = 12 + 8 + j.len() + if b.is_empty() { 0 } else { 8 + b.len() };
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&j);
-    if !b.is_empty() {
-        out.extend_from_slice(&(b.len() as u32).to_le_bytes());
-        out.extend_from_slice(b"BIN\0");
-        out.extend_from_slice(&b);
-    }
-    out
+    sample::glb_container(json, bin)
 }
 
 /// A box as 8 vertices and 12 indexed triangles.
@@ -256,23 +218,7 @@ fn cube_glb_with(edit: impl FnOnce(&mut Value, &mut Vec<u8>)) -> Vec<u8> {
 
 /// A mesh as an indexed GLB, vertices shared by exact position.
 fn mesh_glb(mesh: &Mesh) -> Vec<u8> {
-    let mut at = std::collections::HashMap::with_capacity(mesh.triangles.len() / 2);
-    let mut verts: Vec<[f32; 3]> = Vec::new();
-    let mut ix: Vec<u32> = Vec::with_capacity(mesh.triangles.len() * 3);
-    for t in &mesh.triangles {
-        for p in t {
-            let key = p.map(f32::to_bits);
-            let i = *at.entry(key).or_insert_with(|| {
-                verts.push(*p);
-                verts.len() as u32 - 1
-            });
-            ix.push(i);
-        }
-    }
-    let mut b = Bin::default();
-    let pos = b.positions(&verts);
-    let idx = b.indices(&ix);
-    glb(&b.doc(pos, Some(idx)), &b.bytes)
+    sample::glb(mesh)
 }
 
 fn triangles_glb(tris: &[[[f32; 3]; 3]]) -> Vec<u8> {

@@ -72,28 +72,7 @@ impl Bin {
 }
 
 fn glb(json: &Value, bin: &[u8]) -> Vec<u8> {
-    let mut j = serde_json::to_vec(json).unwrap();
-    while !j.len().is_multiple_of(4) {
-        j.push(b' ');
-    }
-    let mut b = bin.to_vec();
-    while !b.len().is_multiple_of(4) {
-        b.push(0);
-    }
-    let total = 12 + 8 + j.len() + if b.is_empty() { 0 } else { 8 + b.len() };
-    let mut out = Vec::new();
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&j);
-    if !b.is_empty() {
-        out.extend_from_slice(&(b.len() as u32).to_le_bytes());
-        out.extend_from_slice(b"BIN\0");
-        out.extend_from_slice(&b);
-    }
-    out
+    crate::sample::glb_container(&serde_json::to_vec(json).unwrap(), bin)
 }
 
 fn with_uri(json: &Value, uri: &str) -> Vec<u8> {
@@ -510,19 +489,15 @@ fn huge_coordinates() {
 
 #[test]
 fn real_models() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/models");
     let models = [
         ("building-garage.glb", 196, [1.00, 0.55, 1.00]),
         ("building-small-b.glb", 600, [1.00, 1.63, 1.00]),
         ("building-small-c.glb", 834, [1.00, 1.75, 1.00]),
         ("grass-trees-tall.glb", 472, [1.07, 0.76, 1.01]),
     ];
+    assert_eq!(models.map(|m| m.0), crate::test_util::MODELS);
     for (name, count, size) in models {
-        let path = format!("{dir}/{name}");
-        let bytes = std::fs::read(&path).unwrap_or_else(|e| {
-            panic!("cannot read the shared test model {path}: {e} (the test models live in tests/models of the repository)")
-        });
-        let t = load_ok(vec![file(name, bytes)]);
+        let t = load_ok(vec![file(name, crate::test_util::model_bytes(name))]);
         assert_eq!(t.len(), count, "{name}");
         let (lo, hi) = bbox(&t);
         for c in 0..3 {
