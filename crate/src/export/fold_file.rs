@@ -1,4 +1,5 @@
-//! The FOLD 1.2 writer: the crease pattern and the card folded at 90°.
+//! The FOLD 1.2 writer: the crease pattern and the card folded at 90°, upright (see the
+//! frames in the `export` module documentation).
 
 use super::round3;
 use crate::card::{self, CreaseKind, EdgeKind};
@@ -7,20 +8,22 @@ use serde::Serialize;
 
 /// The crease-pattern graph of a layout: one vertex per lattice vertex and side of the cuts
 /// around it (those on a face's outline), one edge per outline segment and side, one face
-/// per patch (or per layout face of a patch with holes).
+/// per patch (or per layout face of a patch with holes); [`straighten`] then merges the
+/// straight runs. Coordinates are upright: `coords` in the FOLD crease-pattern frame,
+/// `coords3d` in the FOLD folded frame.
 /// Kept compact (`u32` ids, one byte per assignment): at N = 512 it has a million edges.
 #[derive(Debug, Default)]
-struct Graph {
-    coords: Vec<[f64; 2]>,
-    coords3d: Vec<[f64; 3]>,
+pub(super) struct Graph {
+    pub(super) coords: Vec<[f64; 2]>,
+    pub(super) coords3d: Vec<[f64; 3]>,
     /// (u, v): the first face of `edges_faces` runs from u to v (it lies to the left).
-    edges: Vec<[u32; 2]>,
+    pub(super) edges: Vec<[u32; 2]>,
     /// The faces of each edge, the second `NO_FACE` for an edge with one face.
-    edges_faces: Vec<[u32; 2]>,
-    /// FOLD's assignment letter of each edge: B, F, M, V or C.
-    assignment: Vec<u8>,
+    pub(super) edges_faces: Vec<[u32; 2]>,
+    /// FOLD's assignment letter of each edge: B, F, M or V.
+    pub(super) assignment: Vec<u8>,
     /// Vertices of each face, counter-clockwise: a patch's outline, or a layout face's corners.
-    faces: Vec<Vec<u32>>,
+    pub(super) faces: Vec<Vec<u32>>,
 }
 
 const NO_FACE: u32 = u32::MAX;
@@ -53,7 +56,15 @@ const BR: usize = 1;
 const FR: usize = 2;
 const FL: usize = 3;
 
-fn graph(layout: &Layout) -> Graph {
+/// The crease pattern of `layout`, straight runs merged.
+pub(super) fn graph(layout: &Layout) -> Graph {
+    let mut g = lattice_graph(layout);
+    straighten(&mut g);
+    g
+}
+
+/// The crease pattern of `layout` with a vertex at every lattice vertex on a face's outline.
+pub(super) fn lattice_graph(layout: &Layout) -> Graph {
     let dims = layout.dims;
     let (nx, rows, m0, m1) = (dims.nx, dims.rows(), dims.m_min(), dims.m_end());
     let nf = nx * rows;
@@ -224,9 +235,9 @@ fn graph(layout: &Layout) -> Graph {
                     vid[r] = g.coords.len() as u32;
                     let face = &layout.faces[f];
                     let p = sheet.to_mm(face.corners[corner]);
-                    g.coords.push([round3(p[0]), round3(p[1])]);
-                    let p3 = face.corners3d[corner].map(|c| round3(c * sheet.mm_per_cell));
-                    g.coords3d.push(p3);
+                    g.coords.push([round3(p[0]), round3(sheet.height_mm - p[1])]);
+                    let [x, y, z] = face.corners3d[corner].map(|c| c * sheet.mm_per_cell);
+                    g.coords3d.push([round3(x), round3(z), round3(y)]);
                 }
             }
         }
@@ -236,21 +247,23 @@ fn graph(layout: &Layout) -> Graph {
     let present = |f: &usize| present(*f);
 
     // Edges. A face runs BL → BR → FR → FL, so for each side the face lies to the left of
-    // (from, to) in that order.
+    // (from, to) in that order in the layout's frame (s down the sheet); the upright frame
+    // mirrors that, and the end of this function turns faces and edges round.
     let n_edges = 2 * nf + nx + rows;
     g.edges.reserve(n_edges);
     g.edges_faces.reserve(n_edges);
     g.assignment.reserve(n_edges);
+    // Each side of a cut is the paper's edge: `B`, as Origami Simulator reads it (its
+    // importer does not take `C` edges without `vertices_vertices`).
     let push = |g: &mut Graph, uv: [u32; 2], faces: &[usize], kind: Option<EdgeKind>| {
         let second = faces.get(1).map_or(NO_FACE, |&f| fold_face[f]);
         g.edges.push(uv);
         g.edges_faces.push([fold_face[faces[0]], second]);
         g.assignment.push(match kind {
-            None => b'B',
+            None | Some(EdgeKind::Cut) => b'B',
             Some(EdgeKind::Flat) => b'F',
             Some(EdgeKind::Crease(CreaseKind::Mountain)) => b'M',
             Some(EdgeKind::Crease(CreaseKind::Valley)) => b'V',
-            Some(EdgeKind::Cut) => b'C',
         });
     };
     // One lattice segment between face `a` (its side a0 → a1) and face `z` (side z0 → z1),
@@ -290,7 +303,125 @@ fn graph(layout: &Layout) -> Graph {
             segment(&mut g, left, right, card::column_edge, (BR, FR), (FL, BL));
         }
     }
+    // Upright, the sheet is seen mirrored from the layout's frame: every face turns round to
+    // stay counter-clockwise, and every edge to keep its first face on its left.
+    g.faces.iter_mut().for_each(|f| f.reverse());
+    g.edges.iter_mut().for_each(|e| e.swap(0, 1));
     g
+}
+
+/// Merges straight runs: a vertex joining exactly two edges that are collinear (and on either
+/// side of it), of one assignment and between the same faces on the same sides, is dropped
+/// and its two edges become one, so that the file has vertices only at corners and real
+/// junctions (Origami Simulator's ear-cutting triangulation makes slivers of in-line
+/// points). Faces then list only the remaining vertices. Collinear means exactly, in the
+/// coordinates written (whole micrometres): so the order of the merges does not matter, and
+/// a reader finds no in-line vertex left.
+pub(super) fn straighten(g: &mut Graph) {
+    let nv = g.coords.len();
+    let ne = g.edges.len();
+    // Up to two edges per vertex, and the degree.
+    let mut deg = vec![0u32; nv];
+    let mut inc = vec![[u32::MAX; 2]; nv];
+    for (e, uv) in g.edges.iter().enumerate() {
+        for &v in uv {
+            let v = v as usize;
+            if deg[v] < 2 {
+                inc[v][deg[v] as usize] = e as u32;
+            }
+            deg[v] += 1;
+        }
+    }
+    let mut uses = vec![0u32; nv];
+    for &v in g.faces.iter().flatten() {
+        uses[v as usize] += 1;
+    }
+    // The faces (left, right) of edge `e` walked from vertex `from`.
+    let sides = |g: &Graph, e: usize, from: u32| {
+        let [f, h] = g.edges_faces[e];
+        if g.edges[e][0] == from {
+            (f, h)
+        } else {
+            (h, f)
+        }
+    };
+    let other = |g: &Graph, e: usize, v: u32| {
+        let [a, b] = g.edges[e];
+        if a == v {
+            b
+        } else {
+            a
+        }
+    };
+    let mut gone = vec![false; nv];
+    let mut dead = vec![false; ne];
+    for v in 0..nv {
+        if deg[v] != 2 {
+            continue;
+        }
+        let (e1, e2) = (inc[v][0] as usize, inc[v][1] as usize);
+        let vv = v as u32;
+        let (a, b) = (other(g, e1, vv), other(g, e2, vv));
+        if a == b || g.assignment[e1] != g.assignment[e2] {
+            continue;
+        }
+        // Walking a → v → b, the same faces on the same sides, and no other face at v.
+        let (left, right) = sides(g, e1, a);
+        if (left, right) != sides(g, e2, vv) {
+            continue;
+        }
+        let faces = (left != NO_FACE) as u32 + (right != NO_FACE) as u32;
+        if uses[v] != faces {
+            continue;
+        }
+        let um = |v: u32| g.coords[v as usize].map(|c| (c * 1000.0).round() as i64);
+        let (pa, pv, pb) = (um(a), um(vv), um(b));
+        let (da, db) = ([pa[0] - pv[0], pa[1] - pv[1]], [pb[0] - pv[0], pb[1] - pv[1]]);
+        let cross = da[0] as i128 * db[1] as i128 - da[1] as i128 * db[0] as i128;
+        let dot = da[0] as i128 * db[0] as i128 + da[1] as i128 * db[1] as i128;
+        if cross != 0 || dot >= 0 {
+            continue;
+        }
+        // e1 becomes a → b (or b → a, keeping its direction), e2 goes; b now meets e1.
+        g.edges[e1] = if g.edges[e1][0] == a { [a, b] } else { [b, a] };
+        dead[e2] = true;
+        gone[v] = true;
+        let b = b as usize;
+        if deg[b] == 2 {
+            let k = (inc[b][1] as usize == e2) as usize;
+            inc[b][k] = e1 as u32;
+        }
+    }
+    // Renumber what is left.
+    let mut id = vec![u32::MAX; nv];
+    let mut n = 0u32;
+    for v in 0..nv {
+        if !gone[v] {
+            id[v] = n;
+            g.coords[n as usize] = g.coords[v];
+            g.coords3d[n as usize] = g.coords3d[v];
+            n += 1;
+        }
+    }
+    let n = n as usize;
+    g.coords.truncate(n);
+    g.coords3d.truncate(n);
+    let mut k = 0;
+    for e in 0..ne {
+        if !dead[e] {
+            g.edges[k] = g.edges[e].map(|v| id[v as usize]);
+            g.edges_faces[k] = g.edges_faces[e];
+            g.assignment[k] = g.assignment[e];
+            k += 1;
+        }
+    }
+    g.edges.truncate(k);
+    g.edges_faces.truncate(k);
+    g.assignment.truncate(k);
+    for f in &mut g.faces {
+        f.retain(|&v| !gone[v as usize]);
+        f.iter_mut().for_each(|v| *v = id[*v as usize]);
+    }
 }
 
 #[derive(Serialize)]
@@ -351,8 +482,7 @@ impl Serialize for Assignments<'_> {
             b'B' => "B",
             b'F' => "F",
             b'M' => "M",
-            b'V' => "V",
-            _ => "C",
+            _ => "V",
         }))
     }
 }
@@ -431,27 +561,32 @@ fn fold_len(g: &Graph, title: &str) -> usize {
         + fv
 }
 
-/// The layout as FOLD 1.2 JSON.
+/// The layout as FOLD 1.2 JSON, upright: viewers show it as the page does.
 ///
-/// Frame 0 is the crease pattern in sheet millimetres (the coordinates of the SVG, y down).
-/// Vertices are split along cuts: around each lattice vertex, the faces joined through
-/// non-cut edges share one vertex, so the sides of a cut can separate. Each patch is one
-/// face, the polygon of its outline through every lattice vertex on it (so neighbouring
-/// faces share their vertices and edges); a patch with a hole, or touching itself at a
-/// corner, is written as one quadrilateral per layout face instead (back-left, back-right,
-/// front-right, front-left). Faces run counter-clockwise (positive signed area) in these
-/// coordinates read as FOLD reads them, x right and y up, with the normals on the pop-up
-/// side. Lattice vertices inside a polygon are not written. Edges: `B` the paper's edge (the
-/// card's outline and cut-outs), `M`/`V` folds (`edges_foldAngle` −90/+90: FOLD counts
-/// valleys positive), `F` joins between the quadrilaterals of one patch, `C` each side of a
-/// cut (two edges, one per side); `edges_faces` lists the face on the left of
-/// `edges_vertices` first.
+/// Frame 0 is the crease pattern in sheet millimetres, y up (see the frames in the module
+/// documentation of `export`). Vertices are split along cuts: around each lattice vertex,
+/// the faces joined through non-cut edges share one vertex, so the sides of a cut can
+/// separate. Each patch is one face, the polygon of its outline (so neighbouring faces share
+/// their vertices and edges); a patch with a hole, or touching itself at a corner, is
+/// written as one quadrilateral per layout face instead. Straight runs are one edge: there
+/// are vertices only at corners and where edges of another kind, or other faces, meet
+/// (lattice vertices inside a polygon or in line on its outline are not written). Faces run
+/// counter-clockwise seen from the front of the sheet (positive signed area), so their
+/// normals are on the pop-up side. Edges: `B` the paper's edge — the card's outline,
+/// cut-outs, and each side of a cut (two edges, one per side, as Origami Simulator reads
+/// cuts) —, `M`/`V` folds as seen from the pop-up side (`edges_foldAngle` −90/+90: FOLD
+/// counts valleys positive), `F` joins between the quadrilaterals of one patch;
+/// `edges_faces` lists the face on the left of `edges_vertices` first.
 /// Frame 1 (`foldedForm`, inheriting the rest) has the 3D vertices of the card opened to 90°,
-/// in mm, in the card frame (DESIGN §1). Both frames are the card's mirror image when read in
-/// a right-handed frame, consistently, so the assignments and fold angles hold in both.
+/// in mm: x along the central fold, y up, z towards the viewer; ground y = 0, backdrop z = 0.
 pub fn fold_file(layout: &Layout, title: &str) -> String {
-    let g = graph(layout);
-    let cuts = if g.assignment.contains(&b'C') { "cuts" } else { "noCuts" };
+    write(&graph(layout), title)
+}
+
+/// The FOLD text of a crease-pattern graph.
+pub(super) fn write(g: &Graph, title: &str) -> String {
+    // Cuts are written as the paper's edge (`B`), so the frames have no `C` edge.
+    let cuts = "noCuts";
     let file = FoldFile {
         file_spec: 1.2,
         file_creator: "popup",
@@ -476,7 +611,7 @@ pub fn fold_file(layout: &Layout, title: &str) -> String {
             vertices_coords: &g.coords3d,
         }],
     };
-    let mut out = Vec::with_capacity(fold_len(&g, title) + 1);
+    let mut out = Vec::with_capacity(fold_len(g, title) + 1);
     if serde_json::to_writer(&mut out, &file).is_err() {
         return String::from("{}\n");
     }

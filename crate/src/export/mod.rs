@@ -1,9 +1,32 @@
-//! Exports of a finished layout (DESIGN §6): SVG in three styles and FOLD 1.2 JSON.
+//! Exports of a finished layout (DESIGN §6): SVG in three styles ([`svg`]) and FOLD 1.2 JSON
+//! ([`fold_file`]).
 //!
-//! All output is in millimetres on the sheet ([`SheetFrame::to_mm`]); numbers carry at most
-//! three decimals.
+//! All output is in millimetres ([`SheetFrame::to_mm`]); numbers carry at most three
+//! decimals.
+//!
+//! # Frames
+//!
+//! - **SVG**: the sheet, x to the right and y down (SVG's frame), origin at the sheet's
+//!   top-left corner; backdrop above the central fold, ground below, seen from the pop-up
+//!   side. Cut-out polygons of the edits are given in this frame too.
+//! - **FOLD crease pattern** (frame 0): the same sheet seen from the same side, y up: (x, y) =
+//!   (x_svg, sheet height − y_svg), origin at the sheet's bottom-left corner. Faces run
+//!   counter-clockwise in it, so their normals (+z) point out of the pop-up side, and
+//!   mountain and valley are as seen from that side (`edges_foldAngle` −90 and +90).
+//! - **FOLD folded form** (frame 1, `foldedForm`): the card opened to 90°, right-handed, x to
+//!   the right along the central fold, y up, z towards the viewer (the FOLD and Origami
+//!   Simulator convention): ground in the plane y = 0 (z ≥ 0), backdrop in the plane z = 0
+//!   (y ≥ 0), the central fold on the x axis. From the card frame (X, Y, Z) of DESIGN §1 it
+//!   is (x, y, z) = (X, Z, Y). The backdrop lies as in frame 0 (moved), the ground is turned
+//!   about the fold; normals point up on horizontal faces and towards the viewer on vertical
+//!   ones.
+//! - **Render mesh** ([`folded_mesh`]): the card frame of DESIGN §1 itself, left-handed: X
+//!   along the central fold to the right, Y towards the viewer, Z up; ground z = 0, backdrop
+//!   y = 0. The renderer maps it to its right-handed world by the same (X, Z, Y) and applies
+//!   Eq. 2 in the card frame.
 //!
 //! [`SheetFrame::to_mm`]: crate::layout::SheetFrame::to_mm
+//! [`folded_mesh`]: crate::folded::folded_mesh
 
 mod fold_file;
 mod svg;
