@@ -257,3 +257,103 @@ pub fn ray_triangle(o: Vec3, d: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<f32> 
     let t = e2.dot(q) * inv;
     (t > 0.0 && t.is_finite()).then_some(t)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A card 200 mm wide, 100 deep and 120 high at 90°, in the card frame.
+    const BOUNDS: [f32; 6] = [0.0, 0.0, 0.0, 200.0, 100.0, 120.0];
+    const W: u32 = 640;
+    const H: u32 = 480;
+
+    fn corners() -> Vec<[f32; 3]> {
+        (0..8)
+            .map(|i| {
+                let c = |bit: usize, a: usize| BOUNDS[a + 3 * (i >> bit & 1)];
+                [c(0, 0), c(1, 1), c(2, 2)]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn card_frame_to_world_and_the_pop_up_transform() {
+        assert_eq!(card_to_world([1.0, 2.0, 3.0]), Vec3::new(1.0, 3.0, 2.0));
+        let p = [5.0, 10.0, 20.0];
+        assert_eq!(pose_f32(p, 90.0).map(|c| c.round()), p);
+        let flat = pose_f32(p, 180.0);
+        assert!((flat[1] + 10.0).abs() < 1e-4 && flat[2].abs() < 1e-4, "{flat:?}");
+        let closed = pose_f32(p, 0.0);
+        assert!((closed[1] - 30.0).abs() < 1e-4 && closed[2].abs() < 1e-4, "{closed:?}");
+        for theta in [0.0, 45.0, 90.0, 135.0, 180.0] {
+            let q = pose_f32(p, theta);
+            let (x, y, z) = (q[0] as f64, q[1] as f64, q[2] as f64);
+            let want = crate::folded::pose([5.0, 10.0, 20.0], theta as f64);
+            assert!((x - want[0]).abs() + (y - want[1]).abs() + (z - want[2]).abs() < 1e-4);
+        }
+    }
+
+    #[test]
+    fn the_default_view_frames_the_card_from_the_front_above() {
+        let cam = Camera::framing(BOUNDS);
+        assert_eq!(cam.center, Vec3::new(100.0, 60.0, 50.0));
+        let back = cam.back();
+        assert!(back.y > 0.0 && back.z > 0.0, "from above and in front: {back}");
+        assert!((back.length() - 1.0).abs() < 1e-5);
+        for p in corners() {
+            let [x, y] = cam.project_card(p, 90.0, W, H).expect("in front of the eye");
+            assert!((0.0..=W as f32).contains(&x) && (0.0..=H as f32).contains(&y), "{p:?}");
+        }
+        // The ground's front edge is below the backdrop's top on screen (y down).
+        let front = cam.project_card([100.0, 100.0, 0.0], 90.0, W, H).unwrap();
+        let top = cam.project_card([100.0, 0.0, 120.0], 90.0, W, H).unwrap();
+        assert!(front[1] > top[1]);
+    }
+
+    #[test]
+    fn the_ray_through_a_projected_point_passes_through_it() {
+        let mut cam = Camera::framing(BOUNDS);
+        cam.orbit(40.0, -25.0);
+        cam.zoom_by(1.3);
+        cam.pan_by(12.0, -7.0, W, H);
+        for p in corners() {
+            let world = card_to_world(p);
+            let [x, y] = cam.project_world(world, W, H).unwrap();
+            let (o, d) = cam.ray(x, y, W, H).unwrap();
+            let miss = (world - o).cross(d).length();
+            assert!(miss < 1e-2 * cam.radius, "{p:?}: {miss}");
+        }
+    }
+
+    #[test]
+    fn gestures_stay_in_range() {
+        let mut cam = Camera::framing(BOUNDS);
+        cam.orbit(0.0, 1e6);
+        assert_eq!(cam.pitch, MAX_PITCH);
+        cam.orbit(f32::NAN, 3.0);
+        assert_eq!(cam.pitch, MAX_PITCH);
+        cam.zoom_by(1e9);
+        assert_eq!(cam.zoom, 0.02);
+        cam.zoom_by(0.0);
+        assert_eq!(cam.zoom, 0.02);
+        cam.pan_by(1e9, 0.0, W, H);
+        assert!(cam.pan.abs().max_element() <= 20.0);
+        // Bad bounds keep the last framing.
+        let before = cam.clone();
+        cam.refit([f32::NAN; 6]);
+        cam.refit([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(cam, before);
+    }
+
+    #[test]
+    fn rays_hit_triangles_from_both_sides() {
+        let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
+        let t = ray_triangle(Vec3::new(0.2, 0.2, 5.0), -Vec3::Z, a, b, c);
+        assert_eq!(t, Some(5.0));
+        let t = ray_triangle(Vec3::new(0.2, 0.2, -2.0), Vec3::Z, a, b, c);
+        assert_eq!(t, Some(2.0));
+        assert_eq!(ray_triangle(Vec3::new(0.8, 0.8, 5.0), -Vec3::Z, a, b, c), None);
+        assert_eq!(ray_triangle(Vec3::new(0.2, 0.2, 5.0), Vec3::Z, a, b, c), None);
+        assert_eq!(ray_triangle(Vec3::new(0.2, 0.2, 5.0), Vec3::X, a, b, c), None);
+    }
+}
