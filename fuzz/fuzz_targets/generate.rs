@@ -24,7 +24,11 @@ fn options(b: [u8; 4]) -> Options {
         ground: f64::from(b[2] & 0x0f) / 20.0,
         backdrop: f64::from(b[2] >> 4) / 20.0,
         smoothing: u32::from(b[3] % 8),
-        up_axis: if b[3] & 0x80 != 0 { popup::options::UpAxis::Z } else { popup::options::UpAxis::Y },
+        up_axis: if b[3] & 0x80 != 0 {
+            popup::options::UpAxis::Z
+        } else {
+            popup::options::UpAxis::Y
+        },
         limits: Limits {
             max_input_bytes: 4 << 20,
             max_triangles: 200_000,
