@@ -19,6 +19,7 @@ phase() {
 }
 
 phase "setup" bash scripts/setup.sh
+phase "format and lints (cargo fmt --check, clippy native and wasm32, fuzz target builds)" bash scripts/lint.sh
 phase "native tests (cargo test)" cargo test --workspace --locked
 phase "wasm tests in headless Chromium (wasm-bindgen-test)" \
   env CHROMEDRIVER=/usr/bin/chromedriver WASM_BINDGEN_TEST_TIMEOUT=300 \
