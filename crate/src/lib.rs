@@ -9,6 +9,8 @@
 //! ([`render`]) are thin outer layers compiled for the browser only (but for the render
 //! camera, which builds and is tested natively).
 
+#![forbid(unsafe_code)]
+
 // In pipeline order: a module uses only the modules above it (tests apart).
 pub mod error;
 pub mod options;

@@ -141,7 +141,7 @@ fn regions(s: &Depths, vox: &Voxels, setback_cells: f64, min_cells: usize) -> Ve
             }
         }
     }
-    out.sort_by(|a, b| b.faces.len().cmp(&a.faces.len()));
+    out.sort_by_key(|r| std::cmp::Reverse(r.faces.len()));
     out
 }
 

@@ -60,7 +60,7 @@ pub struct Timing {
 }
 
 /// Runs the pipeline on an already imported mesh (glTF frame: Y up).
-pub fn generate_mesh(mesh: &Mesh, options: &Options, progress: Progress) -> Result<Card> {
+pub fn generate_mesh(mesh: &Mesh, options: &Options, progress: Progress<'_>) -> Result<Card> {
     options.validate()?;
     let mut clock = Clock::new();
     run(mesh, options, progress, &mut clock)
@@ -72,7 +72,11 @@ pub fn generate(files: &[InputFile], options: &Options) -> Result<Card> {
 }
 
 /// [`generate`] with a progress callback.
-pub fn generate_with(files: &[InputFile], options: &Options, progress: Progress) -> Result<Card> {
+pub fn generate_with(
+    files: &[InputFile],
+    options: &Options,
+    progress: Progress<'_>,
+) -> Result<Card> {
     options.validate()?;
     let mut clock = Clock::new();
     progress("import", 0.0);
@@ -81,7 +85,7 @@ pub fn generate_with(files: &[InputFile], options: &Options, progress: Progress)
     run(&mesh, options, progress, &mut clock)
 }
 
-fn run(mesh: &Mesh, options: &Options, progress: Progress, clock: &mut Clock) -> Result<Card> {
+fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock) -> Result<Card> {
     progress("voxelize", 0.1);
     let vox = voxelize::voxelize(mesh, options)?;
     clock.lap("voxelize");

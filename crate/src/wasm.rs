@@ -362,7 +362,7 @@ fn field_names<T: Serialize>(value: &T) -> Vec<String> {
 fn check_known_keys(obj: &JsValue, known: &[String], prefix: &str) -> Result<(), JsValue> {
     for key in Object::keys(obj.unchecked_ref::<Object>()).iter() {
         let key = key.as_string().unwrap_or_default();
-        if !known.iter().any(|k| *k == key) {
+        if !known.contains(&key) {
             return Err(options_err(format!(
                 "unknown option '{prefix}{key}': known options are {}",
                 known.iter().map(|k| format!("{prefix}{k}")).collect::<Vec<_>>().join(", ")

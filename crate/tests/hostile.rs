@@ -3,6 +3,8 @@
 //! never `Internal`) or in a card the verifier accepts. No panic, no hang, no huge allocation.
 //! The files are built here, procedurally; the shared models are read from tests/models.
 #![cfg(not(target_arch = "wasm32"))]
+// The global allocator that measures the largest allocation is unsafe by nature.
+#![allow(unsafe_code)]
 
 use popup::import::Mesh;
 use popup::pipeline::{generate_mesh, Card};

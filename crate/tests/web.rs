@@ -88,10 +88,10 @@ fn check_card(card: &JsValue) {
         get(&mesh, "lineKind").dyn_into().expect("lineKind is a Uint8Array");
     let bounds: Float32Array = get(&mesh, "bounds").dyn_into().expect("bounds is a Float32Array");
     let nv = positions.length() / 3;
-    assert!(nv > 0 && positions.length() % 3 == 0);
+    assert!(nv > 0 && positions.length().is_multiple_of(3));
     assert_eq!(orientation.length(), nv);
     assert_eq!(patch.length(), nv);
-    assert!(indices.length() > 0 && indices.length() % 3 == 0);
+    assert!(indices.length() > 0 && indices.length().is_multiple_of(3));
     assert!(indices.to_vec().iter().all(|&i| i < nv));
     assert_eq!(lines.length() % 6, 0);
     assert_eq!(line_kind.length(), lines.length() / 6);
@@ -101,7 +101,7 @@ fn check_card(card: &JsValue) {
     assert!(b[0] <= b[3] && b[1] <= b[4] && b[2] <= b[5]);
 
     let ghost: Float32Array = get(card, "ghost").dyn_into().expect("ghost is a Float32Array");
-    assert!(ghost.length() > 0 && ghost.length() % 9 == 0);
+    assert!(ghost.length() > 0 && ghost.length().is_multiple_of(9));
 
     let patches: Array = get(card, "patches").dyn_into().unwrap();
     let stats = get(card, "stats");
@@ -121,7 +121,7 @@ fn check_card(card: &JsValue) {
         for ring in outline.iter() {
             let ring: js_sys::Float64Array =
                 ring.dyn_into().expect("outline rings are Float64Arrays");
-            assert!(ring.length() >= 6 && ring.length() % 2 == 0);
+            assert!(ring.length() >= 6 && ring.length().is_multiple_of(2));
             for (k, v) in ring.to_vec().into_iter().enumerate() {
                 let lim = if k % 2 == 0 { w } else { h };
                 assert!((-1e-6..=lim + 1e-6).contains(&v), "outline point off the sheet: {v}");

@@ -7,6 +7,9 @@
 //! With `--growth FILE.svg` it instead times everything after voxelization at eleven sizes
 //! from 64 to 512, prints the table against N² log N and draws it as a log-log chart.
 
+// The global allocator that counts peak memory is unsafe by nature.
+#![allow(unsafe_code)]
+
 use popup::export;
 use popup::import::{self, Mesh};
 use popup::{pipeline, sample, InputFile, Options};

@@ -407,13 +407,11 @@ pub(super) fn straighten(g: &mut Graph) {
     g.coords.truncate(n);
     g.coords3d.truncate(n);
     let mut k = 0;
-    for e in 0..ne {
-        if !dead[e] {
-            g.edges[k] = g.edges[e].map(|v| id[v as usize]);
-            g.edges_faces[k] = g.edges_faces[e];
-            g.assignment[k] = g.assignment[e];
-            k += 1;
-        }
+    for (e, _) in dead.iter().enumerate().filter(|(_, &d)| !d) {
+        g.edges[k] = g.edges[e].map(|v| id[v as usize]);
+        g.edges_faces[k] = g.edges_faces[e];
+        g.assignment[k] = g.assignment[e];
+        k += 1;
     }
     g.edges.truncate(k);
     g.edges_faces.truncate(k);

@@ -52,7 +52,7 @@ fn type_name(t: Type) -> &'static str {
 impl<'a> Elements<'a> {
     pub(super) fn new(
         doc: &Doc,
-        buffers: &'a Buffers,
+        buffers: &'a Buffers<'_>,
         index: usize,
         role: Role,
         label: &str,
@@ -133,7 +133,7 @@ impl<'a> Elements<'a> {
     fn read_sparse(
         &mut self,
         doc: &Doc,
-        buffers: &'a Buffers,
+        buffers: &'a Buffers<'_>,
         sp: &gj::accessor::sparse::Sparse,
     ) -> Result<()> {
         let what = &self.what;
@@ -328,7 +328,7 @@ fn read_uint(b: &[u8], at: usize, comp: ComponentType) -> Option<u32> {
 /// A buffer view's bytes, checked against its buffer, and its byteStride.
 fn view_bytes<'a>(
     doc: &Doc,
-    buffers: &'a Buffers,
+    buffers: &'a Buffers<'_>,
     v: usize,
     what: &str,
 ) -> Result<(&'a [u8], Option<usize>)> {

@@ -302,7 +302,7 @@ impl Doc {
     /// a mirroring transform.
     pub(super) fn emit(
         &self,
-        buffers: &Buffers,
+        buffers: &Buffers<'_>,
         draw: &Draw,
         out: &mut Vec<[[f32; 3]; 3]>,
     ) -> Result<()> {

@@ -642,7 +642,7 @@ fn nan_position() {
 #[test]
 fn node_errors() {
     let e = cube_err(|d| {
-        d["nodes"] = json!([{"name": "top", "children": [1]}, {"children": [2]}, {"children": [0], "mesh": 0}])
+        d["nodes"] = json!([{"name": "top", "children": [1]}, {"children": [2]}, {"children": [0], "mesh": 0}]);
     });
     assert_err(&e, ErrorKind::Input, &["cycle", "node 0 ('top')"]);
     let e = cube_err(|d| d["nodes"] = json!([{"children": [0], "mesh": 0}]));

@@ -20,6 +20,13 @@ pub struct Offscreen {
     _surface: Option<wgpu::Surface<'static>>,
 }
 
+impl std::fmt::Debug for Offscreen {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (backend, size) = (self.backend(), self.size());
+        f.debug_struct("Offscreen").field("backend", &backend).field("size", &size).finish()
+    }
+}
+
 impl Offscreen {
     /// A renderer of `width` × `height` pixels on exactly `api` (no fallback).
     pub async fn new(api: Api, width: u32, height: u32) -> Result<Offscreen, String> {

@@ -184,6 +184,15 @@ pub struct Renderer {
     canvas: HtmlCanvasElement,
 }
 
+impl std::fmt::Debug for Renderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Renderer")
+            .field("backend", &self.backend())
+            .field("size", &(self.config.width, self.config.height))
+            .finish_non_exhaustive()
+    }
+}
+
 fn js_err(msg: impl AsRef<str>) -> JsError {
     JsError::new(msg.as_ref())
 }

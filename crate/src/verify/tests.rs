@@ -734,6 +734,8 @@ fn random_boxes(dims: GridDims, boxes: &[(i32, i32)]) -> Depths {
     })
 }
 
+// proptest is a native dev-dependency only.
+#[cfg(not(target_arch = "wasm32"))]
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
     #[test]

@@ -426,7 +426,7 @@ fn check_fold(l: &Layout, text: &str, runs: Runs) -> Counts {
                 assert!(on.iter().all(|&e| ea[e] == "B"), "cut {s:?}");
             }
             Some(EdgeKind::Flat) => {
-                assert!(on.len() <= 1 && on.iter().all(|&e| ea[e] == "F"), "flat join {s:?}")
+                assert!(on.len() <= 1 && on.iter().all(|&e| ea[e] == "F"), "flat join {s:?}");
             }
             Some(EdgeKind::Crease(k)) => {
                 let want = if k == CreaseKind::Mountain { "M" } else { "V" };
@@ -460,8 +460,8 @@ fn check_fold(l: &Layout, text: &str, runs: Runs) -> Counts {
         at_vertex[uv[1]].push(e);
     }
     let mut in_line = 0;
-    for v in 0..nv {
-        let [e1, e2] = at_vertex[v][..] else { continue };
+    for (v, edges) in at_vertex.iter().enumerate() {
+        let [e1, e2] = edges[..] else { continue };
         let other = |e: usize| if ev[e][0] == v { ev[e][1] } else { ev[e][0] };
         // In whole micrometres, as written.
         let um = |v: usize| [0, 1].map(|c| (p2[v][c] * 1000.0).round() as i64);
@@ -618,7 +618,7 @@ fn fold_is_upright() {
     let p3: Vec<Vec<f64>> = arr(&j["file_frames"][0]["vertices_coords"]).iter().map(nums).collect();
     let (k, h) = (l.sheet.mm_per_cell, l.sheet.height_mm);
     let (x0, y0, x1, y1) = card_rect_mm(&l);
-    let mut want2 = vec![
+    let want2 = [
         [x0, h - y0],
         [x1, h - y0],
         [x0, h - y1],
@@ -626,7 +626,7 @@ fn fold_is_upright() {
         [x0, h - (y0 + 3.0 * k)],
         [x1, h - (y0 + 3.0 * k)],
     ];
-    let mut want3 = vec![
+    let want3 = [
         [0.0, 3.0 * k, 0.0],
         [4.0 * k, 3.0 * k, 0.0],
         [0.0, 0.0, 3.0 * k],
@@ -636,8 +636,8 @@ fn fold_is_upright() {
     ];
     let sorted = |v: &mut Vec<Vec<f64>>| v.sort_by(|a, b| a.partial_cmp(b).unwrap());
     let (mut got2, mut got3) = (p2.clone(), p3.clone());
-    let mut want2: Vec<Vec<f64>> = want2.iter_mut().map(|p| p.map(round3).to_vec()).collect();
-    let mut want3: Vec<Vec<f64>> = want3.iter_mut().map(|p| p.map(round3).to_vec()).collect();
+    let mut want2: Vec<Vec<f64>> = want2.iter().map(|p| p.map(round3).to_vec()).collect();
+    let mut want3: Vec<Vec<f64>> = want3.iter().map(|p| p.map(round3).to_vec()).collect();
     for v in [&mut got2, &mut got3, &mut want2, &mut want3] {
         sorted(v);
     }

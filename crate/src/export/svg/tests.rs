@@ -7,7 +7,7 @@ fn parse(text: &str) -> roxmltree::Document<'_> {
     roxmltree::Document::parse(text).unwrap_or_else(|e| panic!("not well-formed: {e}\n{text}"))
 }
 
-fn f(n: roxmltree::Node, a: &str) -> f64 {
+fn f(n: roxmltree::Node<'_, '_>, a: &str) -> f64 {
     n.attribute(a).unwrap_or_else(|| panic!("no {a}")).parse().unwrap()
 }
 
