@@ -2,9 +2,10 @@
 //! polygons, cut lines, mountain and valley folds, and the frame that places it on the sheet.
 
 use crate::card::{
-    lift, patch_ids, plane, row_edge, Depths, EdgeKind, FoldKind, GridDims, Orientation, HOLE,
+    lift, patch_ids, plane, row_edge, CreaseKind, Depths, EdgeKind, GridDims, Orientation, HOLE,
 };
-use crate::refine;
+pub use crate::lattice::Vertices;
+use crate::lattice::{cut_graph, CutGraph};
 use serde::Serialize;
 
 /// One base face of the layout and the card face that covers it.
@@ -98,35 +99,6 @@ impl Layout {
     }
 }
 
-/// Positions of the layout's lattice vertices (i, m), i ∈ 0..=nx, m ∈ m_min..=m_end, after
-/// refinement; `pos[i * (rows + 1) + (m − m_min)]`.
-#[derive(Debug, Clone)]
-pub struct Vertices {
-    pub dims: GridDims,
-    pub pos: Vec<[f64; 2]>,
-}
-
-impl Vertices {
-    /// Every vertex where the lattice puts it (no refinement).
-    pub fn lattice(dims: GridDims) -> Self {
-        let mut pos = Vec::with_capacity((dims.nx + 1) * (dims.rows() + 1));
-        for i in 0..=dims.nx {
-            for m in dims.m_min()..=dims.m_end() {
-                pos.push([i as f64, m as f64]);
-            }
-        }
-        Vertices { dims, pos }
-    }
-    #[inline]
-    pub fn index(&self, i: usize, m: i32) -> usize {
-        i * (self.dims.rows() + 1) + (m - self.dims.m_min()) as usize
-    }
-    #[inline]
-    pub fn get(&self, i: usize, m: i32) -> [f64; 2] {
-        self.pos[self.index(i, m)]
-    }
-}
-
 /// Builds the layout of card `s` with refined vertex positions `v`, on a sheet of the given
 /// size and margin (the card is scaled to fit and centred).
 pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> Layout {
@@ -172,7 +144,7 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
     let ground = faces[fi(0, d.m_end() - 1)].patch;
     let backdrop = faces[fi(0, d.m_min())].patch;
     // Cut lines: chains of cut edges, broken where cuts meet or end.
-    let g = refine::cut_graph(s, v);
+    let g = cut_graph(s, v);
     let cuts = chain_cuts(&g, v);
     // Folds: maximal runs of one kind along each layout line s = m.
     let (mut mountains, mut valleys) = (Vec::new(), Vec::new());
@@ -180,15 +152,15 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
         let mut i = 0;
         while i < d.nx {
             let kind = row_edge(s.get(i, m - 1), s.get(i, m));
-            if let EdgeKind::Fold(f) = kind {
+            if let EdgeKind::Crease(f) = kind {
                 let start = i;
                 while i < d.nx && row_edge(s.get(i, m - 1), s.get(i, m)) == kind {
                     i += 1;
                 }
                 let seg = [v.get(start, m), v.get(i, m)];
                 match f {
-                    FoldKind::Mountain => mountains.push(seg),
-                    FoldKind::Valley => valleys.push(seg),
+                    CreaseKind::Mountain => mountains.push(seg),
+                    CreaseKind::Valley => valleys.push(seg),
                 }
             } else {
                 i += 1;
@@ -292,7 +264,7 @@ fn area(p: &[[f64; 2]]) -> f64 {
 
 /// Chains the cut graph into polylines: from every vertex where cuts end or meet, then the
 /// closed loops that remain.
-fn chain_cuts(g: &refine::CutGraph, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
+fn chain_cuts(g: &CutGraph, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
     use std::collections::HashSet;
     let mut used: HashSet<(u32, u32)> = HashSet::new();
     let key = |a: u32, b: u32| (a.min(b), a.max(b));

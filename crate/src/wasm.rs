@@ -12,11 +12,11 @@
 
 use crate::error::{Error, ErrorKind};
 use crate::export;
-use crate::fold::{folded_mesh, FoldedMesh};
+use crate::folded::{folded_mesh, FoldedMesh};
+use crate::lattice::cut_graph;
 use crate::layout::Vertices;
 use crate::options::{Limits, Options, SvgStyle};
 use crate::pipeline::{self, Card, InputFile};
-use crate::refine::cut_graph;
 use js_sys::{
     Array, Float32Array, Float64Array, Function, Int32Array, Object, Reflect, Uint32Array,
     Uint8Array,
@@ -362,7 +362,7 @@ fn field_names<T: Serialize>(value: &T) -> Vec<String> {
 fn check_known_keys(obj: &JsValue, known: &[String], prefix: &str) -> Result<(), JsValue> {
     for key in Object::keys(obj.unchecked_ref::<Object>()).iter() {
         let key = key.as_string().unwrap_or_default();
-        if !known.iter().any(|k| *k == key) {
+        if !known.contains(&key) {
             return Err(options_err(format!(
                 "unknown option '{prefix}{key}': known options are {}",
                 known.iter().map(|k| format!("{prefix}{k}")).collect::<Vec<_>>().join(", ")
@@ -471,7 +471,7 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
         set(&svg, style.name(), export::svg(layout, style, title));
     }
     set(&out, "svg", svg);
-    set(&out, "fold", export::fold(layout, title));
+    set(&out, "fold", export::fold_file(layout, title));
 
     let mesh_triangles = mesh.indices.len() / 3;
     set(&out, "mesh", mesh_to_js(&mesh));

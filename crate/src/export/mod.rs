@@ -1,0 +1,85 @@
+//! Exports of a finished layout (DESIGN §6): SVG in three styles ([`svg`]) and FOLD 1.2 JSON
+//! ([`fold_file`]).
+//!
+//! All output is in millimetres ([`SheetFrame::to_mm`]); numbers carry at most three
+//! decimals.
+//!
+//! # Frames
+//!
+//! - **SVG**: the sheet, x to the right and y down (SVG's frame), origin at the sheet's
+//!   top-left corner; backdrop above the central fold, ground below, seen from the pop-up
+//!   side. Cut-out polygons of the edits are given in this frame too.
+//! - **FOLD crease pattern** (frame 0): the same sheet seen from the same side, y up: (x, y) =
+//!   (x_svg, sheet height − y_svg), origin at the sheet's bottom-left corner. Faces run
+//!   counter-clockwise in it, so their normals (+z) point out of the pop-up side, and
+//!   mountain and valley are as seen from that side (`edges_foldAngle` −90 and +90).
+//! - **FOLD folded form** (frame 1, `foldedForm`): the card opened to 90°, right-handed, x to
+//!   the right along the central fold, y up, z towards the viewer (the FOLD and Origami
+//!   Simulator convention): ground in the plane y = 0 (z ≥ 0), backdrop in the plane z = 0
+//!   (y ≥ 0), the central fold on the x axis. From the card frame (X, Y, Z) of DESIGN §1 it
+//!   is (x, y, z) = (X, Z, Y). The backdrop lies as in frame 0 (moved), the ground is turned
+//!   about the fold; normals point up on horizontal faces and towards the viewer on vertical
+//!   ones.
+//! - **Render mesh** ([`folded_mesh`]): the card frame of DESIGN §1 itself, left-handed: X
+//!   along the central fold to the right, Y towards the viewer, Z up; ground z = 0, backdrop
+//!   y = 0. The renderer maps it to its right-handed world by the same (X, Z, Y) and applies
+//!   Eq. 2 in the card frame.
+//!
+//! [`SheetFrame::to_mm`]: crate::layout::SheetFrame::to_mm
+//! [`folded_mesh`]: crate::folded::folded_mesh
+
+mod fold_file;
+mod svg;
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod test_layouts;
+
+pub use fold_file::fold_file;
+pub use svg::{
+    svg, CUTTER_CUT, CUTTER_MOUNTAIN, CUTTER_VALLEY, CUTTER_WIDTH_MM, PRINT_MOUNTAIN_DASH,
+    PRINT_VALLEY_DASH, PRINT_WIDTH_MM,
+};
+
+use crate::layout::Layout;
+use crate::options::SvgStyle;
+
+/// Sizes of what the page builds from every card, in bytes.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OutputSizes {
+    pub svg_print: usize,
+    pub fold: usize,
+    pub mesh: usize,
+}
+
+/// Builds everything the page builds from a card — the SVG in all three styles, the FOLD
+/// file and the folded 3D mesh — and drops it again, returning the sizes (for the benchmarks).
+pub fn page_outputs(layout: &Layout, title: &str) -> OutputSizes {
+    let mut out = OutputSizes::default();
+    for style in SvgStyle::ALL {
+        let svg = svg(layout, style, title);
+        if style == SvgStyle::Print {
+            out.svg_print = svg.len();
+        }
+    }
+    out.fold = fold_file(layout, title).len();
+    let m = crate::folded::folded_mesh(layout);
+    out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len())
+        + m.orientation.len()
+        + 4 * m.patch.len()
+        + m.line_kind.len();
+    out
+}
+
+/// The card's outer edge on the sheet, mm: (left, top, right, bottom).
+pub(super) fn card_rect_mm(layout: &Layout) -> (f64, f64, f64, f64) {
+    let (lo, hi) = layout.bounds();
+    let (a, b) = (layout.sheet.to_mm(lo), layout.sheet.to_mm(hi));
+    (a[0].min(b[0]), a[1].min(b[1]), a[0].max(b[0]), a[1].max(b[1]))
+}
+
+/// Rounds to three decimals; non-finite values become 0 and −0 becomes 0.
+pub(super) fn round3(v: f64) -> f64 {
+    if !v.is_finite() {
+        return 0.0;
+    }
+    (v * 1000.0).round() / 1000.0 + 0.0
+}
