@@ -471,7 +471,7 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
         set(&svg, style.name(), export::svg(layout, style, title));
     }
     set(&out, "svg", svg);
-    set(&out, "fold", export::fold_file(layout, title));
+    set(&out, "fold", export::fold_file_placed(layout, title, &card.placement));
 
     let mesh_triangles = mesh.indices.len() / 3;
     set(&out, "mesh", mesh_to_js(&mesh));

@@ -366,3 +366,31 @@ fn openings_only_where_they_help() {
     }
     assert!(cut > 0, "no shared model got an opening");
 }
+
+/// The FOLD file records the placement: its matrix takes every vertex of the model to where
+/// the ghost (the placed model at 90°) has it, in the folded frame's axes (x, z, y of the card
+/// frame) and mm.
+#[test]
+fn the_fold_file_records_the_model_placement() {
+    for (up, rot) in [(popup::options::UpAxis::Y, 0.0), (popup::options::UpAxis::Z, 37.0)] {
+        let mesh = sample::temple();
+        let o = Options { up_axis: up, rotate_deg: rot, backdrop: 0.2, ..opts(48) };
+        let c = card(&mesh, &o);
+        let text = popup::export::fold_file_placed(&c.layout, "t", &c.placement);
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let m: Vec<Vec<f64>> = serde_json::from_value(v["popup:modelToFolded"].clone()).unwrap();
+        assert_eq!(m.len(), 4);
+        assert!(v["popup:modelToFoldedUnits"]["to"].as_str().unwrap().contains("mm"));
+        for (t, g) in mesh.triangles.iter().zip(c.ghost.chunks(9)) {
+            for (p, q) in t.iter().zip(g.chunks(3)) {
+                let p = [p[0] as f64, p[1] as f64, p[2] as f64, 1.0];
+                let f: Vec<f64> = (0..4).map(|r| (0..4).map(|k| m[r][k] * p[k]).sum()).collect();
+                let want = [q[0] as f64, q[2] as f64, q[1] as f64];
+                for a in 0..3 {
+                    assert!((f[a] - want[a]).abs() < 1e-3, "{f:?} against {want:?}");
+                }
+                assert_eq!(f[3], 1.0);
+            }
+        }
+    }
+}

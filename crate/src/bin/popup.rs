@@ -314,7 +314,7 @@ fn run(mut a: Args) -> Result<(), String> {
         println!("wrote       {} ({} style)", p.display(), a.style.name());
     }
     if let Some(p) = &a.fold {
-        std::fs::write(p, export::fold_file(l, &title))
+        std::fs::write(p, export::fold_file_placed(l, &title, &card.placement))
             .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote       {}", p.display());
     }

@@ -4,6 +4,7 @@
 use super::round3;
 use crate::card::{self, CreaseKind, EdgeKind};
 use crate::layout::Layout;
+use crate::voxelize::Placement;
 use serde::Serialize;
 
 /// The crease-pattern graph of a layout: one vertex per lattice vertex and side of the cuts
@@ -440,6 +441,18 @@ struct FoldFile<'a> {
     edges_fold_angle: FoldAngles<'a>,
     faces_vertices: &'a [Vec<u32>],
     file_frames: [FoldedFrame<'a>; 1],
+    /// The placement: model coordinates (file units) to the folded frame (mm), 4 × 4.
+    #[serde(rename = "popup:modelToFolded", skip_serializing_if = "Option::is_none")]
+    model_to_folded: Option<[[f64; 4]; 4]>,
+    #[serde(rename = "popup:modelToFoldedUnits", skip_serializing_if = "Option::is_none")]
+    model_to_folded_units: Option<Units>,
+}
+
+#[derive(Serialize)]
+struct Units {
+    from: &'static str,
+    to: &'static str,
+    convention: &'static str,
 }
 
 #[derive(Serialize)]
@@ -578,11 +591,32 @@ fn fold_len(g: &Graph, title: &str) -> usize {
 /// Frame 1 (`foldedForm`, inheriting the rest) has the 3D vertices of the card opened to 90°,
 /// in mm: x along the central fold, y up, z towards the viewer; ground y = 0, backdrop z = 0.
 pub fn fold_file(layout: &Layout, title: &str) -> String {
-    write(&graph(layout), title)
+    write(&graph(layout), title, None)
+}
+
+/// [`fold_file`] with the model's placement recorded (key `popup:modelToFolded`): the 4 × 4
+/// matrix, row-major, that takes a point of the model file (x, y, z, 1), in the file's units
+/// (metres for glTF), to its place in the `foldedForm` frame, in mm — so that other tools can
+/// measure the card against the model.
+pub fn fold_file_placed(layout: &Layout, title: &str, placement: &Placement) -> String {
+    write(&graph(layout), title, Some(model_to_folded(placement, layout.sheet.mm_per_cell)))
+}
+
+/// The matrix of [`fold_file_placed`]: the file's axes mapped into the card frame and turned
+/// about the vertical (`Placement::to_card`, linear), shifted to the grid's origin, scaled to
+/// mm on the sheet, then written (X, Z, Y) as the folded frame is.
+pub fn model_to_folded(placement: &Placement, mm_per_cell: f64) -> [[f64; 4]; 4] {
+    let s = mm_per_cell / placement.cell;
+    let col = |e: [f32; 3]| placement.to_card(e);
+    let a = [col([1.0, 0.0, 0.0]), col([0.0, 1.0, 0.0]), col([0.0, 0.0, 1.0])];
+    let o = placement.origin;
+    // Card-frame row r of the linear part: a[j][r] is the r-th coordinate of axis j's image.
+    let row = |r: usize| [a[0][r] * s, a[1][r] * s, a[2][r] * s, -o[r] * s];
+    [row(0), row(2), row(1), [0.0, 0.0, 0.0, 1.0]]
 }
 
 /// The FOLD text of a crease-pattern graph.
-pub(super) fn write(g: &Graph, title: &str) -> String {
+pub(super) fn write(g: &Graph, title: &str, model_to_folded: Option<[[f64; 4]; 4]>) -> String {
     // Cuts are written as the paper's edge (`B`), so the frames have no `C` edge.
     let cuts = "noCuts";
     let file = FoldFile {
@@ -608,6 +642,12 @@ pub(super) fn write(g: &Graph, title: &str) -> String {
             frame_inherit: true,
             vertices_coords: &g.coords3d,
         }],
+        model_to_folded,
+        model_to_folded_units: model_to_folded.map(|_| Units {
+            from: "model file coordinates (x, y, z, 1), in the file's units (metres for glTF)",
+            to: "the foldedForm frame, mm",
+            convention: "row-major; folded = M · model",
+        }),
     };
     let mut out = Vec::with_capacity(fold_len(g, title) + 1);
     if serde_json::to_writer(&mut out, &file).is_err() {

@@ -33,7 +33,7 @@ mod svg;
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod test_layouts;
 
-pub use fold_file::fold_file;
+pub use fold_file::{fold_file, fold_file_placed, model_to_folded};
 pub use svg::{
     svg, CUTTER_CUT, CUTTER_MOUNTAIN, CUTTER_VALLEY, CUTTER_WIDTH_MM, PRINT_MOUNTAIN_DASH,
     PRINT_VALLEY_DASH, PRINT_WIDTH_MM,
