@@ -9,7 +9,8 @@
 //!   fractions, smoothing); for a `.gltf`, bytes 5..7 (u16 LE) are the JSON's length, the JSON
 //!   follows (`model.gltf`) and the rest is `model.bin`.
 //!
-//! Any card must pass the verifier; an error must never be `Internal` (that is the pipeline
+//! Automatic openings and the view deviation run inside `generate`; the up-axis detection of
+//! the placement search runs on every mesh the importer accepts. Any card must pass the verifier; an error must never be `Internal` (that is the pipeline
 //! saying its own card failed verification).
 #![no_main]
 
@@ -62,6 +63,10 @@ fuzz_target!(|data: &[u8]| {
             (vec![file("model.gltf", json), file("model.bin", bin)], o)
         }
     };
+    // Up-axis detection on whatever the importer accepts (it voxelizes coarsely on its own).
+    if let Ok(mesh) = popup::import::load(&files, &o.limits) {
+        let _ = popup::placement::detect_up(&mesh);
+    }
     match popup::generate(&files, &o) {
         Ok(card) => {
             let r = verify::verify(&card.layout);
