@@ -251,7 +251,7 @@ fn run(mut a: Args) -> Result<(), String> {
     println!("patches     {}", l.patches.len());
     println!("folds       {} mountain, {} valley", l.mountains.len(), l.valleys.len());
     println!("cuts        {}", l.cuts.len());
-    let area: f64 = card.openings.iter().map(|o| o.area_mm2).sum();
+    let area: f64 = card.openings.iter().map(|o| o.area_mm2).sum::<f64>() + 0.0;
     println!("openings    {} cut automatically ({:.0} mm² in all)", card.openings.len(), area);
     println!(
         "slivers     {} merged (narrower than {} mm)",
