@@ -26,6 +26,10 @@ use serde::Serialize;
 /// The least set-back of the model behind a face, on the sheet, for the face to open.
 pub const MIN_SETBACK_MM: f64 = 2.0;
 
+/// The narrowest opening cut, on the sheet, in either direction (a slit is fragile, and
+/// reads as a cut line rather than as a view through).
+pub const MIN_OPENING_MM: f64 = 4.0;
+
 /// Regions tried alone when the card refuses them all together (the largest first).
 pub const MAX_TRIED: usize = 5;
 
@@ -257,7 +261,7 @@ pub fn open(
 ) -> Vec<Opening> {
     let k = frame.mm_per_cell;
     let setback = (MIN_SETBACK_MM / k).max(2.0);
-    let min_cells = ((min_feature_mm.max(MIN_SETBACK_MM)) / k).ceil().max(2.0) as usize;
+    let min_cells = ((min_feature_mm.max(MIN_OPENING_MM)) / k).ceil().max(2.0) as usize;
     let mut regs = regions(s, vox, setback, min_cells);
     regs.retain(|r| !r.faces.iter().any(|&(i, m)| closed.iter().any(|p| covers(frame, i, m, *p))));
     regs.retain(|r| !splits_patch(s, r));
