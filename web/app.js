@@ -12,14 +12,14 @@
 //   files.js      pickers, Sample, dropping files         downloads.js SVG, FOLD, project
 //   sheet2d.js    the 2D sheet, zoom and pan              edit2d.js    cut-outs, moved vertices
 //   highlight.js  the highlighted patch in both views     view3d.js    the 3D view, Play, planes
-//   worker.js     the generator's thread
+//   placement.js  the placement search, its thumbnails    worker.js    the generator's thread
 
 import { $ } from './dom.js';
 import { SAMPLE, exposeState, state } from './state.js';
 import { attachMessages, showError } from './messages.js';
 import { attachControls, syncControlLabels } from './controls.js';
 import { Generator } from './generator.js';
-import { attachRunner, runGenerator, scheduleRun, showProgress } from './run.js';
+import { attachRunner, scheduleRun, showProgress } from './run.js';
 import { attachUndo } from './undo.js';
 import { showCard } from './card.js';
 import { attachFiles } from './files.js';
@@ -28,6 +28,7 @@ import { attachSheet2d } from './sheet2d.js';
 import { attachEdit2d, drawTool } from './edit2d.js';
 import { setHighlight } from './highlight.js';
 import { attachView3d, attachViewControls, startRenderer } from './view3d.js';
+import { attachPlacement, loadModel } from './placement.js';
 
 async function main() {
   exposeState();
@@ -41,6 +42,7 @@ async function main() {
   attachSheet2d({ onHover: setHighlight, onZoom: drawTool });
   attachEdit2d();
   attachView3d();
+  attachPlacement();
 
   syncControlLabels();
   let popup;
@@ -63,7 +65,7 @@ async function main() {
   const prefer = new URLSearchParams(location.search).get('backend') ?? undefined;
   if (prefer === 'webgl2') state.triedWebGl2 = true;
   const rendererReady = startRenderer(prefer);
-  await runGenerator(SAMPLE);
+  await loadModel(SAMPLE);
   await rendererReady;
   document.body.classList.add('ready');
 }

@@ -5,8 +5,9 @@ import { $ } from './dom.js';
 import { state } from './state.js';
 import { NO_EDITS } from './settings.js';
 import { show2d } from './sheet2d.js';
-import { drawEdits, showEditsList } from './edit2d.js';
+import { drawEdits, showEditsList, showOpeningsList } from './edit2d.js';
 import { show3d } from './view3d.js';
+import { placementAfterCard } from './placement.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./state.js').Model} Model */
@@ -41,11 +42,21 @@ export function showCard(card, model) {
   const f = /** @type {Partial<CardResult['fidelity']>} */ (card.fidelity ?? {});
   $('stat-deviation').textContent = `${fmt(f.meanDeviation, 3)} cells`;
   $('stat-exact').textContent = Number.isFinite(f.exactShare) ? `${(100 * /** @type {number} */ (f.exactShare)).toFixed(1)} %` : '—';
+  const v = card.view;
+  if (v && Number.isFinite(v.meanMm)) {
+    $('stat-view').textContent = `${v.meanMm.toFixed(1)} mm · silhouette ${Math.round(100 * v.iou)} %`;
+    $('stat-view').title = `the folded card against the model, seen ${v.views.map((f) => `${f.view === 'front' ? 'from the front' : `from ${f.elevationDeg}° above`}: ${f.meanMm.toFixed(1)} mm, silhouette ${(100 * f.iou).toFixed(1)} %`).join('; ')}`;
+  } else {
+    $('stat-view').textContent = '—';
+    $('stat-view').title = '';
+  }
+  $('stat-openings').textContent = String(card.openings?.length ?? 0);
+  $('stat-openings').title = 'openings cut automatically where the model is open behind a face (arches, gaps)';
   $('stat-slivers').textContent = String(st.sliversMerged ?? 0);
   $('stat-slivers').title = `patches narrower than ${state.shown?.options?.minFeatureMm ?? 1} mm merged into their neighbours; path weight ${st.pathWeight ?? '—'}`;
   const report = /** @type {Partial<CardResult['report']>} */ (card.report ?? {});
   $('stat-holes').textContent = `${report.holes ?? 0} cells`;
-  $('stat-holes').title = 'base faces removed by cut-outs';
+  $('stat-holes').title = 'base faces removed by cut-outs and automatic openings';
   const verdict = $('stat-verdict');
   verdict.textContent = report.ok ? 'passed' : `failed (${(report.problems ?? []).length} problems)`;
   verdict.className = report.ok ? 'ok' : 'bad';
@@ -66,10 +77,12 @@ export function showCard(card, model) {
   $('download-fold').disabled = false;
   $('save-project').disabled = false;
   showEditsList(state.shown?.edits ?? NO_EDITS);
+  showOpeningsList(card);
 
   show2d(card);
   drawEdits();
   show3d(card, model);
+  placementAfterCard(model);
 }
 
 /** @param {string} stage @param {number} ms @param {string} [cls] */

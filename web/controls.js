@@ -6,10 +6,13 @@ import { CONTROL_IDS, sheetSize } from './settings.js';
 
 /** @typedef {import('./settings.js').Controls} Controls */
 
-/** The settings as the controls show them now. @returns {Controls} */
+/** The settings as the controls show them now (a checkbox as 'true' or 'false'). @returns {Controls} */
 export function readControls() {
   const v = /** @type {Controls} */ ({});
-  for (const id of CONTROL_IDS) v[id] = $(id).value;
+  for (const id of CONTROL_IDS) {
+    const el = /** @type {HTMLInputElement | HTMLSelectElement} */ ($(id));
+    v[id] = el instanceof HTMLInputElement && el.type === 'checkbox' ? String(el.checked) : el.value;
+  }
   return v;
 }
 
@@ -17,7 +20,10 @@ export function readControls() {
 export function writeControls(values) {
   for (const id of CONTROL_IDS) {
     const value = values[id];
-    if (value !== undefined) $(id).value = value;
+    if (value === undefined) continue;
+    const el = /** @type {HTMLInputElement | HTMLSelectElement} */ ($(id));
+    if (el instanceof HTMLInputElement && el.type === 'checkbox') el.checked = value !== 'false';
+    else el.value = value;
   }
   syncControlLabels();
 }
@@ -51,7 +57,7 @@ export function attachControls({ onChange }) {
       onChange();
     });
   }
-  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature'])) {
+  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings'])) {
     // Number fields recompute on 'change' (Enter or leaving the field), not on every keystroke.
     $(id).addEventListener('change', () => {
       syncControlLabels();

@@ -16,6 +16,7 @@ import { setHighlight } from './highlight.js';
 /** @typedef {import('./state.js').ToolDrag} ToolDrag */
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./pkg/popup.js').CutVertices} CutVertices */
+/** @typedef {import('./pkg/popup.js').Opening} Opening */
 
 /** @type {Record<ToolKind, string>} */
 const TOOL_HINTS = {
@@ -55,6 +56,11 @@ export function drawEdits() {
   const edits = shown?.edits ?? NO_EDITS;
   /** @type {SVGElement[]} */
   const kids = [];
+  // The automatic openings: dashed boxes, under the cut-outs.
+  (shown?.card?.openings ?? []).forEach((o, k) => {
+    const [x0, y0, x1, y1] = o.bboxMm;
+    kids.push(svgEl('rect', { class: 'opening', 'data-opening': k, x: x0, y: y0, width: x1 - x0, height: y1 - y0 }));
+  });
   edits.cutouts.forEach((poly, k) => {
     kids.push(svgEl('polygon', { class: 'cutout', 'data-cutout': k, points: pointsAttr(poly) }));
   });
@@ -157,7 +163,7 @@ function runEdit(edits) {
 /** @param {Point[]} poly */
 function addCutout(poly) {
   const e = /** @type {NonNullable<typeof state.shown>} */ (state.shown).edits;
-  return runEdit({ cutouts: [...e.cutouts, poly.map(([x, y]) => /** @type {Point} */ ([round3(x), round3(y)]))], moves: e.moves });
+  return runEdit({ ...e, cutouts: [...e.cutouts, poly.map(([x, y]) => /** @type {Point} */ ([round3(x), round3(y)]))] });
 }
 
 /** @param {PickedVertex} v @param {Point} to */
@@ -165,7 +171,14 @@ function moveVertex(v, to) {
   const e = /** @type {NonNullable<typeof state.shown>} */ (state.shown).edits;
   const moves = e.moves.filter((m) => m.col !== v.col || m.row !== v.row);
   moves.push({ col: v.col, row: v.row, toMm: [round3(to[0]), round3(to[1])] });
-  return runEdit({ cutouts: e.cutouts, moves });
+  return runEdit({ ...e, moves });
+}
+
+/** Keeps automatic opening `o` closed (its anchor goes into the edits). @param {Opening} o */
+function closeOpening(o) {
+  const e = /** @type {NonNullable<typeof state.shown>} */ (state.shown).edits;
+  const at = /** @type {Point} */ ([round3(o.anchorMm[0]), round3(o.anchorMm[1])]);
+  return runEdit({ ...e, closedOpenings: [...e.closedOpenings, at] });
 }
 
 function commitPolygon() {
@@ -173,6 +186,57 @@ function commitPolygon() {
   tool.poly = [];
   drawTool();
   if (poly.length >= 3) addCutout(poly);
+}
+
+/**
+ * A list item with a label and a × button that removes what it names.
+ * @param {string} label
+ * @param {string} title
+ * @param {() => void} remove
+ * @param {Record<string, number>} attrs its data- attributes
+ * @param {string} [verb] what the button does, for its accessible name
+ */
+function listItem(label, title, remove, attrs, verb = 'Remove') {
+  const li = document.createElement('li');
+  for (const [k, v] of Object.entries(attrs)) li.dataset[k] = String(v);
+  const span = document.createElement('span');
+  span.textContent = label;
+  span.title = title;
+  const x = document.createElement('button');
+  x.type = 'button';
+  x.className = 'remove';
+  x.textContent = '×';
+  x.setAttribute('aria-label', `${verb} ${label.toLowerCase()}`);
+  x.addEventListener('click', remove);
+  li.append(span, x);
+  return li;
+}
+
+/** Highlights the mark `selector` of the sheet while the pointer is over `li`. @param {HTMLLIElement} li @param {string} selector */
+function markOnHover(li, selector) {
+  /** @param {boolean} on */
+  const mark = (on) => sheetSvg()?.querySelector(selector)?.classList.toggle('hl', on);
+  li.addEventListener('pointerenter', () => mark(true));
+  li.addEventListener('pointerleave', () => mark(false));
+}
+
+/**
+ * The automatic openings of `card` under the 2D view, each with a button that keeps it closed
+ * (an edit: undo opens it again).
+ * @param {CardResult | null | undefined} card
+ */
+export function showOpeningsList(card) {
+  const openings = card?.openings ?? [];
+  const items = openings.map((o, k) => {
+    const [x0, y0, x1, y1] = o.bboxMm;
+    const li = listItem(`Opening ${k + 1}`, `${(x1 - x0).toFixed(1)} × ${(y1 - y0).toFixed(1)} mm, ${o.areaMm2.toFixed(0)} mm², ${o.faces} faces; × keeps it closed`, () => {
+      closeOpening(o);
+    }, { opening: k }, 'Close');
+    markOnHover(li, `.opening[data-opening="${k}"]`);
+    return li;
+  });
+  $('openings-list').replaceChildren(...items);
+  $('openings-box').hidden = items.length === 0;
 }
 
 /**
@@ -189,37 +253,31 @@ export function showEditsList(edits) {
    * @param {Record<string, number>} attrs
    */
   const item = (label, title, remove, attrs) => {
-    const li = document.createElement('li');
-    for (const [k, v] of Object.entries(attrs)) li.dataset[k] = String(v);
-    const span = document.createElement('span');
-    span.textContent = label;
-    span.title = title;
-    const x = document.createElement('button');
-    x.type = 'button';
-    x.className = 'remove';
-    x.textContent = '×';
-    x.setAttribute('aria-label', `Remove ${label.toLowerCase()}`);
-    x.addEventListener('click', remove);
-    li.append(span, x);
+    const li = listItem(label, title, remove, attrs);
     items.push(li);
     return li;
   };
+  const closed = edits.closedOpenings ?? [];
+  /** @param {Partial<EditList>} over */
+  const without = (over) => runEdit({ cutouts: edits.cutouts, moves: edits.moves, closedOpenings: closed, ...over });
   edits.cutouts.forEach((poly, k) => {
     const xs = poly.map((p) => p[0]);
     const ys = poly.map((p) => p[1]);
     const size = `${(Math.max(...xs) - Math.min(...xs)).toFixed(1)} × ${(Math.max(...ys) - Math.min(...ys)).toFixed(1)} mm`;
     const li = item(`Cut-out ${k + 1}`, `${poly.length} points, ${size}`, () => {
-      runEdit({ cutouts: edits.cutouts.filter((_, j) => j !== k), moves: edits.moves });
+      without({ cutouts: edits.cutouts.filter((_, j) => j !== k) });
     }, { cutout: k });
-    /** @param {boolean} on */
-    const mark = (on) => sheetSvg()?.querySelector(`.cutout[data-cutout="${k}"]`)?.classList.toggle('hl', on);
-    li.addEventListener('pointerenter', () => mark(true));
-    li.addEventListener('pointerleave', () => mark(false));
+    markOnHover(li, `.cutout[data-cutout="${k}"]`);
   });
   edits.moves.forEach((m, k) => {
     item(`Vertex ${m.col}, ${m.row}`, `moved to ${m.toMm[0].toFixed(1)}, ${m.toMm[1].toFixed(1)} mm`, () => {
-      runEdit({ cutouts: edits.cutouts, moves: edits.moves.filter((_, j) => j !== k) });
+      without({ moves: edits.moves.filter((_, j) => j !== k) });
     }, { move: k });
+  });
+  closed.forEach((p, k) => {
+    item(`Closed opening ${k + 1}`, `an automatic opening kept closed (at ${p[0].toFixed(1)}, ${p[1].toFixed(1)} mm); × opens it again`, () => {
+      without({ closedOpenings: closed.filter((_, j) => j !== k) });
+    }, { closed: k });
   });
   $('edits-list').replaceChildren(...items);
   $('edits').hidden = items.length === 0;
@@ -307,5 +365,5 @@ export function attachEdit2d() {
     if (!tool.drag) drawTool();
   });
 
-  $('clear-edits').addEventListener('click', () => runEdit({ cutouts: [], moves: [] }));
+  $('clear-edits').addEventListener('click', () => runEdit({ cutouts: [], moves: [], closedOpenings: [] }));
 }

@@ -8,7 +8,7 @@ import { NO_EDITS, controlsFromOptions, editsOf } from './settings.js';
 import { writeControls } from './controls.js';
 import { readProject } from './project.js';
 import { showError } from './messages.js';
-import { runGenerator } from './run.js';
+import { loadModel } from './placement.js';
 
 /**
  * Opens dropped or picked files: a model (a .glb, or a .gltf with its .bin files), or else a
@@ -35,11 +35,12 @@ export async function openFiles(fileList) {
     showError(`Could not read ${main.name}: ${/** @type {Error} */ (err).message}`);
     return;
   }
-  await runGenerator({ name: main.name, files: inputs });
+  await loadModel({ name: main.name, files: inputs });
 }
 
 /**
  * Opens a project: the model, the settings and the edits, regenerated (and so re-verified).
+ * Its placement is the project's: the placement search shows others but applies none.
  * @param {File} file
  * @returns {Promise<boolean>}
  */
@@ -54,7 +55,7 @@ export async function openProject(file) {
   const { model, options } = project;
   const controls = controlsFromOptions(options, state.popup?.defaultOptions?.() ?? {});
   writeControls(controls);
-  return runGenerator(model, { controls, edits: editsOf(options), options, label: file.name });
+  return loadModel(model, { controls, edits: editsOf(options), options, label: file.name }, { auto: false });
 }
 
 /** Wires the pickers, the Sample button and dropping files on the page. */
@@ -68,7 +69,7 @@ export function attachFiles() {
     });
   }
 
-  $('load-sample').addEventListener('click', () => runGenerator(SAMPLE, { edits: NO_EDITS }));
+  $('load-sample').addEventListener('click', () => loadModel(SAMPLE, { edits: NO_EDITS }));
 
   let dragDepth = 0;
   /** @param {DragEvent} e */

@@ -1,21 +1,29 @@
 // @ts-check
-// The generator worker, seen from the page: one job at a time, cancelled by restarting the
-// worker; a worker that dies is restarted (three failed starts in a row give up).
+// The generator worker, seen from the page: one card at a time, and one placement search
+// after it, each cancelled by restarting the worker (which stops both); a worker that dies is
+// restarted (three failed starts in a row give up). A new card stops a search in progress: the
+// card comes first.
 
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
+/** @typedef {import('./pkg/popup.js').PlacementSearch} PlacementSearch */
 /** @typedef {import('./protocol.js').FromWorker} FromWorker */
 /** @typedef {import('./protocol.js').ToWorker} ToWorker */
 
 /**
- * A failed run: `kind` is the generator's (PopupError), `cancelled` a cancelled run and
- * `reported` a failure whose message says it all (the generator cannot start).
- * @typedef {Error & { kind?: string, cancelled?: boolean, reported?: boolean }} RunError
+ * A failed run: `kind` is the generator's (PopupError), `cancelled` a cancelled run (a search
+ * stopped for a new card is also `superseded`) and `reported` a failure whose message says it
+ * all (the generator cannot start).
+ * @typedef {Error & { kind?: string, cancelled?: boolean, superseded?: boolean, reported?: boolean }} RunError
  */
 
 /**
  * @typedef {{ id: number, resolve: (result: { card: CardResult, ms: number }) => void, reject: (err: RunError) => void }} Job
+ */
+
+/**
+ * @typedef {{ id: number, resolve: (result: { search: PlacementSearch, ms: number }) => void, reject: (err: RunError) => void }} SearchJob
  */
 
 export class Generator {
@@ -36,6 +44,8 @@ export class Generator {
     this.nextId = 1;
     /** @type {Job | null} */
     this.job = null;
+    /** @type {SearchJob | null} */
+    this.searchJob = null;
     this.failedStarts = 0;
     /** Set once the worker could not be started three times in a row. */
     this.dead = false;
@@ -71,18 +81,22 @@ export class Generator {
   /** @param {string} message */
   died(message) {
     const job = this.job;
+    const searchJob = this.searchJob;
     this.job = null;
+    this.searchJob = null;
     this.failedStarts += this.readyOnce ? 0 : 1;
     this.worker.terminate();
     if (this.failedStarts >= 3) {
       this.dead = true;
       this.onFatal(`${message}. The generator could not be started; reload the page.`);
       if (job) job.reject(Object.assign(new Error(message), { reported: true }));
+      if (searchJob) searchJob.reject(Object.assign(new Error(message), { reported: true }));
       return;
     }
     this.start();
+    if (searchJob) searchJob.reject(new Error(message));
     if (job) job.reject(new Error(message));
-    else this.onFatal(`${message}; it was restarted.`);
+    else if (!searchJob) this.onFatal(`${message}; it was restarted.`);
   }
 
   /** @param {FromWorker} msg */
@@ -95,6 +109,18 @@ export class Generator {
     }
     if (msg.type === 'error' && msg.id === null) {
       this.died(msg.message);
+      return;
+    }
+    const searchJob = this.searchJob;
+    if (searchJob && msg.id === searchJob.id) {
+      if (msg.type === 'placement') {
+        this.searchJob = null;
+        searchJob.resolve({ search: msg.search, ms: msg.ms });
+      } else if (msg.type === 'error') {
+        this.searchJob = null;
+        if (msg.fatal) this.restart();
+        searchJob.reject(Object.assign(new Error(msg.message), { kind: msg.kind }));
+      }
       return;
     }
     const job = this.job;
@@ -111,18 +137,26 @@ export class Generator {
     }
   }
 
+  /** Whether a card is being made (a placement search alone is not `busy`). */
   get busy() {
     return this.job !== null;
   }
 
+  /** Whether a placement search is running or queued. */
+  get searching() {
+    return this.searchJob !== null;
+  }
+
   /**
-   * Runs one job; a job already running is cancelled first.
+   * Makes one card; a card already being made is cancelled first, and so is a placement
+   * search (rejected as `superseded`: the page may start it again after the card).
    * @param {InputFile[] | null} files the model's files (null: the sample)
    * @param {GenerateOptions} options
    * @returns {Promise<{ card: CardResult, ms: number }>}
    */
   run(files, options) {
     if (this.job) this.cancel();
+    else if (this.searchJob) this.stopSearch(true);
     if (this.dead) {
       return Promise.reject(Object.assign(new Error('the generator could not be started; reload the page'), { reported: true }));
     }
@@ -133,12 +167,50 @@ export class Generator {
     });
   }
 
-  /** Stops the running job by terminating the worker and starting a fresh one. */
+  /**
+   * Searches placements of the model (`searchPlacement`), after the card being made if there is
+   * one; a search already running is stopped first.
+   * @param {InputFile[] | null} files the model's files (null: the sample)
+   * @param {GenerateOptions} options
+   * @returns {Promise<{ search: PlacementSearch, ms: number }>}
+   */
+  search(files, options) {
+    if (this.searchJob) this.stopSearch(true);
+    if (this.dead) {
+      return Promise.reject(Object.assign(new Error('the generator could not be started; reload the page'), { reported: true }));
+    }
+    return new Promise((resolve, reject) => {
+      const id = this.nextId++;
+      this.searchJob = { id, resolve, reject };
+      this.post({ type: 'search', id, files, options });
+    });
+  }
+
+  /**
+   * Stops a placement search (and so a card being made, if any: the worker restarts).
+   * @param {boolean} [superseded] stopped for other work, not by the user
+   */
+  stopSearch(superseded = false) {
+    const searchJob = this.searchJob;
+    if (!searchJob) return;
+    if (this.job) {
+      this.cancel();
+      return;
+    }
+    this.searchJob = null;
+    this.restart();
+    searchJob.reject(Object.assign(new Error('cancelled'), { cancelled: true, superseded }));
+  }
+
+  /** Stops the running job and any placement search by terminating the worker and starting a fresh one. */
   cancel() {
     const job = this.job;
-    if (!job) return;
+    const searchJob = this.searchJob;
+    if (!job && !searchJob) return;
     this.job = null;
+    this.searchJob = null;
     this.restart();
-    job.reject(Object.assign(new Error('cancelled'), { cancelled: true }));
+    if (searchJob) searchJob.reject(Object.assign(new Error('cancelled'), { cancelled: true }));
+    if (job) job.reject(Object.assign(new Error('cancelled'), { cancelled: true }));
   }
 }

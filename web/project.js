@@ -4,7 +4,10 @@
 //
 //   {"format": "popup-project", "version": 1,
 //    "model": {"sample": true} | {"files": [{"name": "x.glb", "base64": "…"}]},
-//    "options": {…, "edits": {"cutouts": […], "moves": […]}}}
+//    "options": {…, "openings": true, "edits": {"cutouts": […], "moves": […], "closedOpenings": […]}}}
+//
+// Files written before automatic openings (no "openings", no "closedOpenings") open with the
+// defaults: openings on, none kept closed.
 
 import { SAMPLE } from './state.js';
 
@@ -114,8 +117,12 @@ export function readProject(text) {
   const options = p.options ?? {};
   if (!isObject(options)) throw new Error('the project\'s "options" must be an object');
   const e = options.edits;
-  if (e !== undefined && (!isObject(e) || (e.cutouts !== undefined && !Array.isArray(e.cutouts)) || (e.moves !== undefined && !Array.isArray(e.moves)))) {
-    throw new Error('the project\'s "options.edits" must be {"cutouts": [...], "moves": [...]}');
+  const list = (/** @type {unknown} */ v) => v === undefined || Array.isArray(v);
+  if (e !== undefined && (!isObject(e) || !list(e.cutouts) || !list(e.moves) || !list(e.closedOpenings))) {
+    throw new Error('the project\'s "options.edits" must be {"cutouts": [...], "moves": [...], "closedOpenings": [...]}');
+  }
+  if (options.openings !== undefined && typeof options.openings !== 'boolean') {
+    throw new Error('the project\'s "options.openings" must be true or false');
   }
   return { model, options: /** @type {GenerateOptions} */ (options) };
 }

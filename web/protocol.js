@@ -4,26 +4,33 @@
 //
 // Messages in:  {type: 'init', module?: WebAssembly.Module}
 //               {type: 'run', id, files?: InputFile[], options}   (no files: the sample temple)
+//               {type: 'search', id, files?: InputFile[], options}  (the placement search)
 // Messages out: {type: 'ready', version}
 //               {type: 'progress', id, stage, fraction}
 //               {type: 'result', id, card, ms}
+//               {type: 'placement', id, search, ms}
 //               {type: 'error', id, message, kind, fatal}
+// The worker takes one message at a time, in order: a search posted after a run starts when
+// the run's card is made.
 // `fatal` means this worker cannot be used again (the module failed to load, or the wasm
 // trapped); the page then terminates it and starts a new one.
 
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
+/** @typedef {import('./pkg/popup.js').PlacementSearch} PlacementSearch */
 
 /**
  * @typedef {{ type: 'init', module?: WebAssembly.Module }
- *   | { type: 'run', id: number, files?: InputFile[] | null, options: GenerateOptions }} ToWorker
+ *   | { type: 'run', id: number, files?: InputFile[] | null, options: GenerateOptions }
+ *   | { type: 'search', id: number, files?: InputFile[] | null, options: GenerateOptions }} ToWorker
  */
 
 /**
  * @typedef {{ type: 'ready', version: string }
  *   | { type: 'progress', id: number, stage: string, fraction: number }
  *   | { type: 'result', id: number, card: CardResult, ms: number }
+ *   | { type: 'placement', id: number, search: PlacementSearch, ms: number }
  *   | { type: 'error', id: number | null, message: string, kind: string, fatal: boolean }} FromWorker
  */
 

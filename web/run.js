@@ -96,7 +96,7 @@ export async function runGenerator(model, how = {}) {
   const controls = how.controls ?? readControls();
   let edits = how.edits ?? (state.shown && model === state.shown.model ? state.shown.edits : NO_EDITS);
   if (!how.edits && !how.options) edits = followSheet(edits, controls, state.shown, state.popup?.sheetFrame);
-  const options = how.options ?? runOptions(controls, edits, state.shown?.options);
+  const options = how.options ?? runOptions(controls, edits, state.shown?.options, model.detectedUp);
   const seq = ++state.runSeq;
   // Settings changed while this runs apply to this model, not to the one on screen.
   state.model = model;

@@ -10,22 +10,33 @@
 /** The ids of the settings controls, which are also the keys of {@link Controls}. */
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
-  'sheet-w', 'sheet-h', 'margin', 'min-feature',
+  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings',
 ]);
 
+/** The controls that place the model (the placement search sets them). */
+export const PLACEMENT_IDS = /** @type {const} */ (['rotate', 'ground', 'backdrop', 'up-axis']);
+
 /** @typedef {typeof CONTROL_IDS[number]} ControlId */
-/** The values of the settings controls, as the controls hold them (strings). @typedef {Record<ControlId, string>} Controls */
+/**
+ * The values of the settings controls, as the controls hold them (strings; a checkbox is
+ * 'true' or 'false'; 'up-axis' is 'auto', 'y' or 'z').
+ * @typedef {Record<ControlId, string>} Controls
+ */
+
+/** @typedef {'y' | 'z'} UpAxis */
+/** @typedef {import('./pkg/popup.js').PlacementCandidate} PlacementCandidate */
 
 /**
- * Hand edits as the page keeps them: both lists always present.
- * @typedef {{ cutouts: [number, number][][], moves: VertexMove[] }} EditList
+ * Hand edits as the page keeps them: all lists always present. `closedOpenings` holds a point
+ * (sheet mm) inside each automatic opening kept closed.
+ * @typedef {{ cutouts: [number, number][][], moves: VertexMove[], closedOpenings: [number, number][] }} EditList
  */
 
 /** Sheet presets, portrait, mm. @type {Record<string, [number, number]>} */
 export const SHEETS = { a4: [210, 297], a5: [148, 210], a3: [297, 420], letter: [215.9, 279.4] };
 
 /** No edits (frozen: edits are never changed in place, only replaced). @type {EditList} */
-export const NO_EDITS = /** @type {EditList} */ (/** @type {unknown} */ (Object.freeze({ cutouts: Object.freeze([]), moves: Object.freeze([]) })));
+export const NO_EDITS = /** @type {EditList} */ (/** @type {unknown} */ (Object.freeze({ cutouts: Object.freeze([]), moves: Object.freeze([]), closedOpenings: Object.freeze([]) })));
 
 /** @param {number} a @param {number} b */
 export const near = (a, b) => Math.abs(a - b) < 0.05;
@@ -46,10 +57,20 @@ export function sheetSize(c) {
 }
 
 /**
- * The generator's options that the controls set.
- * @param {Controls} c
+ * The up axis the controls ask for: 'auto' is the axis the placement search detected for the
+ * model (`detected`), else Y (what glTF says).
+ * @param {string} control the 'up-axis' control
+ * @param {UpAxis | null | undefined} [detected]
+ * @returns {UpAxis}
  */
-export function toOptions(c) {
+export const upAxisOf = (control, detected) => (control === 'z' || control === 'y' ? control : detected ?? 'y');
+
+/**
+ * The generator's options that the controls set; `detected` resolves the 'auto' up axis.
+ * @param {Controls} c
+ * @param {UpAxis | null} [detected]
+ */
+export function toOptions(c, detected) {
   const [w, h] = sheetSize(c);
   return {
     resolution: Number(c.resolution),
@@ -57,34 +78,37 @@ export function toOptions(c) {
     ground: Number(c.ground),
     backdrop: Number(c.backdrop),
     smoothing: Number(c.smoothing),
-    upAxis: /** @type {GenerateOptions['upAxis']} */ (c['up-axis']),
+    upAxis: upAxisOf(c['up-axis'], detected),
     sheetWidthMm: w,
     sheetHeightMm: h,
     marginMm: Number(c.margin),
     minFeatureMm: Number(c['min-feature']),
+    openings: c.openings !== 'false',
   };
 }
 
 /**
  * The options of a run: `base` (the card on screen: keeps options no control shows, such as
- * limits), then the controls, then the edits.
+ * limits), then the controls (`detected` resolves the 'auto' up axis), then the edits.
  * @param {Controls} controls
  * @param {EditList} edits
  * @param {GenerateOptions | null | undefined} base
+ * @param {UpAxis | null} [detected]
  * @returns {GenerateOptions}
  */
-export function runOptions(controls, edits, base) {
+export function runOptions(controls, edits, base, detected) {
   /** @type {GenerateOptions} */
   const o = { ...(base ?? {}) };
   delete o.edits;
-  Object.assign(o, toOptions(controls));
-  o.edits = { cutouts: [...edits.cutouts], moves: [...edits.moves] };
+  Object.assign(o, toOptions(controls, detected));
+  o.edits = { cutouts: [...edits.cutouts], moves: [...edits.moves], closedOpenings: [...(edits.closedOpenings ?? [])] };
   return o;
 }
 
 /**
  * The controls that show `options` (a project's): the sheet becomes a preset when it is one.
- * `defaults` fills in what `options` leaves out (the generator's `defaultOptions()`).
+ * `defaults` fills in what `options` leaves out (the generator's `defaultOptions()`), but for
+ * the up axis: none given is 'auto'.
  * @param {GenerateOptions} options
  * @param {GenerateOptions} [defaults]
  * @returns {Controls}
@@ -103,28 +127,29 @@ export function controlsFromOptions(options, defaults = {}) {
     ground: String(d.ground),
     backdrop: String(d.backdrop),
     smoothing: String(d.smoothing),
-    'up-axis': String(d.upAxis),
+    'up-axis': options.upAxis === 'y' || options.upAxis === 'z' ? options.upAxis : 'auto',
     sheet,
     orientation: w > h ? 'landscape' : 'portrait',
     'sheet-w': String(w),
     'sheet-h': String(h),
     margin: String(d.marginMm),
     'min-feature': String(d.minFeatureMm),
+    openings: String(d.openings !== false),
   };
 }
 
 /**
- * The edits in `options`, both lists present.
+ * The edits in `options`, all lists present.
  * @param {GenerateOptions | null | undefined} options
  * @returns {EditList}
  */
 export function editsOf(options) {
   const e = options?.edits ?? {};
-  return { cutouts: e.cutouts ?? [], moves: e.moves ?? [] };
+  return { cutouts: e.cutouts ?? [], moves: e.moves ?? [], closedOpenings: e.closedOpenings ?? [] };
 }
 
 /** @param {EditList} e */
-export const hasEdits = (e) => e.cutouts.length > 0 || e.moves.length > 0;
+export const hasEdits = (e) => e.cutouts.length > 0 || e.moves.length > 0 || (e.closedOpenings ?? []).length > 0;
 
 /**
  * Edits are in sheet millimetres. When only the sheet or its margin changes, the grid stays
@@ -159,5 +184,57 @@ export function followSheet(edits, controls, shown, sheetFrame) {
   return {
     cutouts: edits.cutouts.map((poly) => poly.map(map)),
     moves: edits.moves.map((m) => ({ ...m, toMm: map(m.toMm) })),
+    closedOpenings: (edits.closedOpenings ?? []).map(map),
   };
+}
+
+// ---------------------------------------------------------------------------------------------
+// Placement: rotation, ground, backdrop and up axis, as the search proposes them.
+
+/** A rotation in degrees as the slider shows it: (-180, 180]. @param {number} deg */
+export function sliderDeg(deg) {
+  const r = ((Math.round(deg * 1000) / 1000) % 360 + 360) % 360;
+  return r > 180 ? r - 360 : r;
+}
+
+/**
+ * The placement controls for `candidate`: its rotation (as the slider shows it), ground and
+ * backdrop; the up axis 'auto' when the candidate's is the detected one.
+ * @param {Pick<PlacementCandidate, 'rotateDeg' | 'ground' | 'backdrop' | 'upAxis'>} candidate
+ * @param {UpAxis | null | undefined} detected
+ * @returns {Pick<Controls, typeof PLACEMENT_IDS[number]>}
+ */
+export function candidateControls(candidate, detected) {
+  return {
+    rotate: String(sliderDeg(candidate.rotateDeg)),
+    ground: String(round3(candidate.ground)),
+    backdrop: String(round3(candidate.backdrop)),
+    'up-axis': candidate.upAxis === detected ? 'auto' : candidate.upAxis,
+  };
+}
+
+/**
+ * Whether options `a` and `b` place the model the same way (rotation modulo 360°).
+ * @param {Pick<GenerateOptions, 'rotateDeg' | 'ground' | 'backdrop' | 'upAxis'>} a
+ * @param {Pick<GenerateOptions, 'rotateDeg' | 'ground' | 'backdrop' | 'upAxis'>} b
+ */
+export function samePlacement(a, b) {
+  const turn = Math.abs(sliderDeg(Number(a.rotateDeg ?? 0) - Number(b.rotateDeg ?? 0)));
+  return turn < 0.05 && Math.abs(Number(a.ground ?? 0) - Number(b.ground ?? 0)) < 1e-6
+    && Math.abs(Number(a.backdrop ?? 0) - Number(b.backdrop ?? 0)) < 1e-6 && (a.upAxis ?? 'y') === (b.upAxis ?? 'y');
+}
+
+/**
+ * Whether the placement controls of `a` and `b` are the same (the user has not touched them).
+ * @param {Controls} a
+ * @param {Controls} b
+ */
+export const samePlacementControls = (a, b) => PLACEMENT_IDS.every((id) => a[id] === b[id]);
+
+/**
+ * A short label of a candidate: rotation, backdrop, ground and its view deviation.
+ * @param {Pick<PlacementCandidate, 'rotateDeg' | 'ground' | 'backdrop' | 'view'>} c
+ */
+export function candidateLabel(c) {
+  return `${sliderDeg(c.rotateDeg)}° · backdrop ${c.backdrop.toFixed(2)} · ground ${c.ground.toFixed(2)} · ${c.view.meanMm.toFixed(1)} mm`;
 }

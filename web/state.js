@@ -14,9 +14,10 @@ import { createHistory } from './history.js';
 /** @typedef {import('./generator.js').Generator} Generator */
 
 /**
- * A model: its name and its files (null: the built-in sample). Runs compare models by
- * identity: the same object is the same model.
- * @typedef {{ name: string, files: InputFile[] | null }} Model
+ * A model: its name and its files (null: the built-in sample), and the up axis the placement
+ * search detected (once it has). Runs compare models by identity: the same object is the same
+ * model.
+ * @typedef {{ name: string, files: InputFile[] | null, detectedUp?: 'y' | 'z' }} Model
  */
 
 /**

@@ -5,7 +5,7 @@
 // `fatal` means this worker cannot be used again (the module failed to load, or the wasm
 // trapped); the page then terminates it and starts a new one.
 
-import init, { generate, generateSample, version } from './pkg/popup.js';
+import init, { generate, generateSample, searchPlacement, version } from './pkg/popup.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./protocol.js').ToWorker} ToWorker */
@@ -70,17 +70,38 @@ async function run({ id, files, options }) {
     const card = files ? generate(files, options, progress) : generateSample(options, progress);
     post({ type: 'result', id, card, ms: performance.now() - t0 }, transferables(card));
   } catch (e) {
-    const err = /** @type {{ message?: string, kind?: string } | null | undefined} */ (e);
-    const panic = /** @type {{ __popupPanic?: string }} */ (/** @type {unknown} */ (self)).__popupPanic;
-    if (panic || e instanceof WebAssembly.RuntimeError) {
-      // A Rust panic or a trap: a bug. The instance is unusable now.
-      broken = `internal error: ${panic ?? /** @type {Error} */ (e).message}`;
-      post({ type: 'error', id, message: broken, kind: 'internal', fatal: true });
-    } else {
-      const message = err?.message ?? String(e);
-      const kind = err?.kind ?? (e instanceof RangeError ? 'limit' : 'internal');
-      post({ type: 'error', id, message, kind, fatal: false });
-    }
+    failed(id, e);
+  }
+}
+
+/** @param {Extract<ToWorker, { type: 'search' }>} msg */
+async function search({ id, files, options }) {
+  await start();
+  if (broken) {
+    post({ type: 'error', id, message: broken, kind: 'internal', fatal: true });
+    return;
+  }
+  const t0 = performance.now();
+  try {
+    const found = searchPlacement(files ?? null, options);
+    post({ type: 'placement', id, search: found, ms: performance.now() - t0 });
+  } catch (e) {
+    failed(id, e);
+  }
+}
+
+/** Reports a failed job. @param {number} id @param {unknown} e */
+function failed(id, e) {
+  const err = /** @type {{ message?: string, kind?: string } | null | undefined} */ (e);
+  const panic = /** @type {{ __popupPanic?: string }} */ (/** @type {unknown} */ (self)).__popupPanic;
+  if (panic || e instanceof WebAssembly.RuntimeError) {
+    // A Rust panic or a trap: a bug. The instance is unusable now.
+    broken = `internal error: ${panic ?? /** @type {Error} */ (e).message}`;
+    post({ type: 'error', id, message: broken, kind: 'internal', fatal: true });
+  } else {
+    const message = err?.message ?? String(e);
+    const kind = err?.kind ?? (e instanceof RangeError ? 'limit' : 'internal');
+    post({ type: 'error', id, message, kind, fatal: false });
   }
 }
 
@@ -88,4 +109,5 @@ self.onmessage = (e) => {
   const msg = /** @type {ToWorker | null | undefined} */ (e.data);
   if (msg?.type === 'init') start(msg.module);
   else if (msg?.type === 'run') run(msg);
+  else if (msg?.type === 'search') search(msg);
 };

@@ -77,13 +77,23 @@ export async function launch({ viewport = { width: 1360, height: 860 } } = {}) {
     },
     /** How many cards the page has shown. */
     cardsShown: () => page.evaluate(() => Number(document.body.dataset.cards ?? 0)),
-    /** Waits for a card after the `after`-th, and for the progress bar to go. */
+    /**
+     * Waits for a card after the `after`-th, for the progress bar to go and for the placement
+     * search that follows a newly opened model (and the card of the best placement, if it is
+     * applied): the page is then settled.
+     */
     async waitForCard(after) {
+      await page.waitForFunction((n) => Number(document.body.dataset.cards ?? 0) > n, after, { timeout: GEN_TIMEOUT });
+      await h.idle();
+    },
+    /** Waits until no run and no placement search is in progress. */
+    idle: () =>
+      page.waitForFunction(() => document.getElementById('busy').hidden && document.body.dataset.placement !== 'searching', null, { timeout: GEN_TIMEOUT }),
+    /** Waits for a card and for the progress bar to go, not for a placement search. */
+    async waitForCardOnly(after) {
       await page.waitForFunction((n) => Number(document.body.dataset.cards ?? 0) > n, after, { timeout: GEN_TIMEOUT });
       await page.waitForFunction(() => document.getElementById('busy').hidden, null, { timeout: GEN_TIMEOUT });
     },
-    /** Waits until no run is in progress. */
-    idle: () => page.waitForFunction(() => document.getElementById('busy').hidden, null, { timeout: GEN_TIMEOUT }),
     /** The stats panel as {patches, folds, …} (text). */
     stats: () =>
       page.evaluate(() => {
