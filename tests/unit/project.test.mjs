@@ -5,6 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { fromBase64, projectOf, readProject, toBase64 } from '../../web/project.js';
 import { SAMPLE } from '../../web/state.js';
+import { NO_EDITS, controlsFromOptions, editsOf, runOptions, toOptions } from '../../web/settings.js';
 
 const options = { resolution: 96, sheetWidthMm: 210, sheetHeightMm: 297, edits: { cutouts: [[[1, 2], [3, 2], [3, 4]]], moves: [] } };
 const project = (over) => JSON.stringify({ format: 'popup-project', version: 1, model: { sample: true }, options, ...over });
@@ -65,5 +66,50 @@ test('readProject says what is wrong with a file that is not a project it can re
   bad(project({ options: { edits: [] } }), /"options.edits" must be/);
   bad(project({ options: { edits: { cutouts: {} } } }), /"options.edits" must be/);
   bad(project({ options: { edits: { moves: 'none' } } }), /"options.edits" must be/);
+  bad(project({ options: { edits: { closedOpenings: { x: 1 } } } }), /"options.edits" must be/);
+  bad(project({ options: { openings: 'yes' } }), /"options.openings" must be true or false/);
   assert.doesNotThrow(() => readProject(project({ options: { edits: {} } })));
+});
+
+/** The controls as the page starts (index.html). */
+const START = Object.freeze({
+  resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
+  sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
+  'min-feature': '1', openings: 'true',
+});
+
+test('a project keeps the automatic-openings setting and the closed openings, both ways', () => {
+  const controls = { ...START, openings: 'false', rotate: '-15', ground: '0.15' };
+  const edits = { cutouts: [[[1, 2], [3, 2], [3, 4]]], moves: [], closedOpenings: [[46.429, 157.786], [105, 157.786]] };
+  const options = runOptions(controls, edits, null, 'z');
+  const files = [{ name: 'bridge.glb', bytes: new Uint8Array([1, 2, 3]) }];
+  const back = readProject(JSON.stringify(projectOf({ model: { name: 'bridge.glb', files }, options })));
+  assert.deepEqual(back.options, options);
+  assert.equal(back.options.openings, false);
+  assert.deepEqual(editsOf(back.options), edits, 'the closed openings come back as edits');
+  const c = controlsFromOptions(back.options, toOptions(START));
+  assert.equal(c.openings, 'false', 'the checkbox comes back unchecked');
+  assert.equal(c['up-axis'], 'z', 'the axis that made the card');
+  assert.equal(c.rotate, '-15');
+  assert.equal(c.ground, '0.15');
+  // And on: the default.
+  const on = readProject(JSON.stringify(projectOf({ model: SAMPLE, options: runOptions(START, NO_EDITS, null) })));
+  assert.equal(on.options.openings, true);
+  assert.deepEqual(on.options.edits.closedOpenings, []);
+});
+
+test('a project written before automatic openings opens with the defaults', () => {
+  // As the page wrote them: no "openings", edits without "closedOpenings".
+  const old = JSON.stringify({
+    format: 'popup-project', version: 1, model: { sample: true },
+    options: { resolution: 96, rotateDeg: 0, ground: 0, backdrop: 0, smoothing: 20, upAxis: 'y', sheetWidthMm: 210, sheetHeightMm: 297, marginMm: 10, minFeatureMm: 1, edits: { cutouts: [], moves: [] } },
+  });
+  const p = readProject(old);
+  assert.equal(p.model, SAMPLE);
+  assert.equal('openings' in p.options, false, 'the options are the file\'s: the generator fills in its default');
+  assert.deepEqual(editsOf(p.options), { cutouts: [], moves: [], closedOpenings: [] });
+  const c = controlsFromOptions(p.options, { ...toOptions(START), openings: true });
+  assert.equal(c.openings, 'true', 'automatic openings on');
+  assert.equal(c['up-axis'], 'y');
+  assert.equal(c.resolution, '96');
 });

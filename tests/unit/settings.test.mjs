@@ -4,15 +4,16 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  CONTROL_IDS, NO_EDITS, SHEETS, controlsFromOptions, editsOf, followSheet, hasEdits, round3,
-  runOptions, sheetSize, toOptions,
+  CONTROL_IDS, NO_EDITS, PLACEMENT_IDS, SHEETS, candidateControls, candidateLabel, controlsFromOptions,
+  editsOf, followSheet, hasEdits, round3, runOptions, samePlacement, samePlacementControls, sheetSize,
+  sliderDeg, toOptions, upAxisOf,
 } from '../../web/settings.js';
 
 /** The controls as the page starts (index.html). */
 const DEFAULT_CONTROLS = Object.freeze({
-  resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'y',
+  resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1',
+  'min-feature': '1', openings: 'true',
 });
 const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
 
@@ -36,17 +37,28 @@ test('sheetSize turns presets and custom sizes to the orientation', () => {
 test('toOptions converts every control to the option the generator takes', () => {
   const o = toOptions(controls({
     resolution: '200', rotate: '-45', ground: '0.25', backdrop: '0.5', smoothing: '3',
-    'up-axis': 'z', orientation: 'landscape', margin: '7.5', 'min-feature': '0.4',
+    'up-axis': 'z', orientation: 'landscape', margin: '7.5', 'min-feature': '0.4', openings: 'false',
   }));
   assert.deepEqual(o, {
     resolution: 200, rotateDeg: -45, ground: 0.25, backdrop: 0.5, smoothing: 3, upAxis: 'z',
-    sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4,
+    sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, openings: false,
   });
-  for (const [k, v] of Object.entries(o)) if (k !== 'upAxis') assert.equal(typeof v, 'number', k);
+  for (const [k, v] of Object.entries(o)) if (k !== 'upAxis' && k !== 'openings') assert.equal(typeof v, 'number', k);
+  assert.equal(toOptions(controls()).openings, true, 'automatic openings are on by default');
+});
+
+test('the up axis: auto is the detected axis, else Y; Y and Z are themselves', () => {
+  assert.equal(toOptions(controls()).upAxis, 'y', 'auto before a search: Y, as glTF says');
+  assert.equal(toOptions(controls(), 'z').upAxis, 'z', 'auto after a search that found Z');
+  assert.equal(toOptions(controls({ 'up-axis': 'y' }), 'z').upAxis, 'y', 'a chosen axis wins');
+  assert.equal(toOptions(controls({ 'up-axis': 'z' }), 'y').upAxis, 'z');
+  assert.equal(upAxisOf('auto', null), 'y');
+  assert.equal(upAxisOf('auto', undefined), 'y');
+  assert.equal(runOptions(controls(), NO_EDITS, null, 'z').upAxis, 'z');
 });
 
 test('runOptions: the base options, then the controls, then copies of the edits', () => {
-  const edits = { cutouts: [[[1, 2], [3, 2], [3, 4]]], moves: [{ col: 1, row: 2, toMm: [5, 6] }] };
+  const edits = { cutouts: [[[1, 2], [3, 2], [3, 4]]], moves: [{ col: 1, row: 2, toMm: [5, 6] }], closedOpenings: [[7, 8]] };
   const base = { limits: { maxTriangles: 9 }, resolution: 64, edits: { cutouts: [[[0, 0]]] } };
   const o = runOptions(controls(), edits, base);
   assert.deepEqual(o.limits, { maxTriangles: 9 }, 'options no control shows are kept');
@@ -54,8 +66,10 @@ test('runOptions: the base options, then the controls, then copies of the edits'
   assert.deepEqual(o.edits, edits, 'the edits given, not the base\'s');
   assert.notEqual(o.edits.cutouts, edits.cutouts, 'a copy of the lists');
   assert.notEqual(o.edits.moves, edits.moves);
+  assert.notEqual(o.edits.closedOpenings, edits.closedOpenings);
   assert.deepEqual(base.edits, { cutouts: [[[0, 0]]] }, 'the base is not changed');
-  assert.deepEqual(runOptions(controls(), NO_EDITS, null).edits, { cutouts: [], moves: [] });
+  assert.deepEqual(runOptions(controls(), NO_EDITS, null).edits, { cutouts: [], moves: [], closedOpenings: [] });
+  assert.equal(runOptions(controls({ openings: 'false' }), NO_EDITS, { openings: true }).openings, false, 'the setting wins over the base');
   assert.equal('limits' in runOptions(controls(), NO_EDITS, undefined), false);
 });
 
@@ -71,9 +85,15 @@ test('controlsFromOptions finds presets (either way round, within 0.05 mm) and f
   assert.equal(custom.sheet, 'custom');
   assert.equal(custom.orientation, 'portrait');
   assert.equal(controlsFromOptions({ sheetWidthMm: 210.1, sheetHeightMm: 297 }, defaults).sheet, 'custom', '0.1 mm off is not A4');
-  const c = controlsFromOptions({ resolution: 300, upAxis: 'z', minFeatureMm: 2 }, defaults);
+  const c = controlsFromOptions({ resolution: 300, upAxis: 'z', minFeatureMm: 2, openings: false }, defaults);
   assert.equal(c.resolution, '300');
   assert.equal(c['up-axis'], 'z');
+  assert.equal(c.openings, 'false');
+  assert.equal(controlsFromOptions({ upAxis: 'y' }, defaults)['up-axis'], 'y', 'a project\'s axis is kept');
+  assert.equal(controlsFromOptions({}, { ...defaults, upAxis: 'y' })['up-axis'], 'auto', 'no axis given: auto');
+  // Options written before automatic openings: the default, on.
+  assert.equal(controlsFromOptions({ resolution: 64 }, {})['openings'], 'true');
+  assert.equal(controlsFromOptions({ resolution: 64 }, { ...defaults, openings: true }).openings, 'true');
   assert.equal(c['min-feature'], '2');
   assert.equal(c.margin, '10', 'from the defaults');
   for (const v of Object.values(c)) assert.equal(typeof v, 'string');
@@ -83,22 +103,28 @@ test('controls → options → controls is the identity for what the controls ca
   for (const c of [
     controls(),
     controls({ sheet: 'a3', orientation: 'landscape', 'sheet-w': '420', 'sheet-h': '297', rotate: '90', 'up-axis': 'z' }),
-    controls({ sheet: 'custom', 'sheet-w': '123', 'sheet-h': '45', orientation: 'landscape', ground: '0.3', margin: '0' }),
+    controls({ sheet: 'custom', 'sheet-w': '123', 'sheet-h': '45', orientation: 'landscape', ground: '0.3', margin: '0', 'up-axis': 'y', openings: 'false' }),
   ]) {
-    assert.deepEqual(controlsFromOptions(toOptions(c)), c);
+    const back = controlsFromOptions(toOptions(c));
+    // 'auto' is written as the axis it stood for: the options say which axis made the card.
+    assert.deepEqual(back, { ...c, 'up-axis': c['up-axis'] === 'auto' ? 'y' : c['up-axis'] });
   }
 });
 
-test('editsOf gives both lists, whatever the options hold', () => {
-  assert.deepEqual(editsOf(undefined), { cutouts: [], moves: [] });
-  assert.deepEqual(editsOf(null), { cutouts: [], moves: [] });
-  assert.deepEqual(editsOf({}), { cutouts: [], moves: [] });
+test('editsOf gives all lists, whatever the options hold', () => {
+  const none = { cutouts: [], moves: [], closedOpenings: [] };
+  assert.deepEqual(editsOf(undefined), none);
+  assert.deepEqual(editsOf(null), none);
+  assert.deepEqual(editsOf({}), none);
+  assert.deepEqual(NO_EDITS, none);
   const cutouts = [[[1, 1], [2, 1], [2, 2]]];
-  assert.deepEqual(editsOf({ edits: { cutouts } }), { cutouts, moves: [] });
+  assert.deepEqual(editsOf({ edits: { cutouts } }), { cutouts, moves: [], closedOpenings: [] }, 'edits written before closedOpenings');
+  assert.deepEqual(editsOf({ edits: { closedOpenings: [[3, 4]] } }).closedOpenings, [[3, 4]]);
+  assert.equal(hasEdits(editsOf({ edits: { closedOpenings: [[3, 4]] } })), true, 'a closed opening is an edit');
   assert.equal(hasEdits(editsOf({ edits: { cutouts } })), true);
   assert.equal(hasEdits(editsOf({ edits: { moves: [{ col: 0, row: 0, toMm: [0, 0] }] } })), true);
   assert.equal(hasEdits(NO_EDITS), false);
-  assert.ok(Object.isFrozen(NO_EDITS) && Object.isFrozen(NO_EDITS.cutouts));
+  assert.ok(Object.isFrozen(NO_EDITS) && Object.isFrozen(NO_EDITS.cutouts) && Object.isFrozen(NO_EDITS.closedOpenings));
 });
 
 test('round3 rounds to a thousandth', () => {
@@ -115,6 +141,7 @@ const shown = {
 const edits = {
   cutouts: [[[10, 20], [14, 20], [14, 26]]],
   moves: [{ col: 1, row: 2, toMm: [12, 24] }],
+  closedOpenings: [[16, 22]],
 };
 
 test('followSheet maps the edits onto the new sheet\'s lattice', () => {
@@ -125,8 +152,13 @@ test('followSheet maps the edits onto the new sheet\'s lattice', () => {
   };
   const out = followSheet(edits, controls({ orientation: 'landscape' }), shown, sheetFrame);
   assert.deepEqual(calls, [[8, 5, 3, 297, 210, 10]], 'the frame of the same grid on the new sheet');
+  calls.length = 0;
   assert.deepEqual(out.cutouts, [[[5, 7], [11, 7], [11, 16]]]);
   assert.deepEqual(out.moves, [{ col: 1, row: 2, toMm: [8, 13] }]);
+  assert.deepEqual(out.closedOpenings, [[14, 10]], 'a closed opening stays on its cells');
+  // Closed openings alone follow the sheet too.
+  const closedOnly = { cutouts: [], moves: [], closedOpenings: [[16, 22]] };
+  assert.deepEqual(followSheet(closedOnly, controls({ orientation: 'landscape' }), shown, sheetFrame).closedOpenings, [[14, 10]]);
   assert.deepEqual(edits.moves[0].toMm, [12, 24], 'the input is not changed');
   // A margin alone moves them too; thirds are rounded to a thousandth.
   const third = followSheet(edits, controls({ margin: '12' }), shown, () => ({ mmPerCell: 1 / 3, originMm: [0, 0] }));
@@ -145,4 +177,29 @@ test('followSheet leaves the edits as they are when nothing moves or it cannot t
   assert.equal(followSheet(edits, other, shown, () => { throw new Error('no'); }), edits, 'the frame fails');
   assert.equal(followSheet(edits, other, shown, () => ({ mmPerCell: 0, originMm: [0, 0] })), edits, 'a degenerate frame');
   assert.notEqual(followSheet(edits, other, shown, frame), edits, 'but a new sheet does move them');
+});
+
+test('placement: slider degrees, the controls of a candidate, and comparing placements', () => {
+  assert.deepEqual(PLACEMENT_IDS, ['rotate', 'ground', 'backdrop', 'up-axis']);
+  assert.equal(sliderDeg(0), 0);
+  assert.equal(sliderDeg(345), -15);
+  assert.equal(sliderDeg(180), 180);
+  assert.equal(sliderDeg(270), -90);
+  assert.equal(sliderDeg(-180), 180);
+  assert.equal(sliderDeg(720 + 15), 15);
+  const cand = { upAxis: 'z', rotateDeg: 315, ground: 0.15, backdrop: 0.25 };
+  assert.deepEqual(candidateControls(cand, 'z'), { rotate: '-45', ground: '0.15', backdrop: '0.25', 'up-axis': 'auto' });
+  assert.deepEqual(candidateControls(cand, 'y'), { rotate: '-45', ground: '0.15', backdrop: '0.25', 'up-axis': 'z' }, 'an axis other than the detected one is chosen');
+  // The candidate's controls give its placement back.
+  assert.ok(samePlacement(toOptions(controls(candidateControls(cand, 'z')), 'z'), cand));
+  assert.ok(samePlacement({ rotateDeg: -15, ground: 0, backdrop: 0, upAxis: 'y' }, { rotateDeg: 345, ground: 0, backdrop: 0, upAxis: 'y' }), 'modulo 360°');
+  assert.ok(!samePlacement({ rotateDeg: 0, ground: 0, backdrop: 0, upAxis: 'y' }, { rotateDeg: 0, ground: 0, backdrop: 0, upAxis: 'z' }));
+  assert.ok(!samePlacement({ rotateDeg: 0, ground: 0, backdrop: 0.25 }, { rotateDeg: 0, ground: 0, backdrop: 0 }));
+  assert.ok(!samePlacement({ rotateDeg: 0, ground: 0.15, backdrop: 0 }, { rotateDeg: 0, ground: 0, backdrop: 0 }));
+  assert.ok(!samePlacement({ rotateDeg: 15 }, { rotateDeg: 0 }));
+  assert.ok(samePlacement({}, { rotateDeg: 0, ground: 0, backdrop: 0, upAxis: 'y' }), 'missing fields are the defaults');
+  // Placement controls: only those four count.
+  assert.ok(samePlacementControls(controls(), controls({ resolution: '64', smoothing: '3', openings: 'false' })));
+  for (const id of PLACEMENT_IDS) assert.ok(!samePlacementControls(controls(), controls({ [id]: id === 'up-axis' ? 'z' : '0.3' })), id);
+  assert.equal(candidateLabel({ rotateDeg: 345, ground: 0.15, backdrop: 0.5, view: { meanMm: 3.14159 } }), '-15° · backdrop 0.50 · ground 0.15 · 3.1 mm');
 });

@@ -1,0 +1,337 @@
+// End-to-end tests of architecture that stays recognisable (issue #12): the view deviation in
+// the stats, automatic openings (listed, outlined, closed as an undoable edit, a setting), and
+// the placement search after a model is opened (thumbnails, the best applied by itself, the
+// detected up axis, stopped by a new card or by the user).
+//
+//   cd tests && npm test          (after scripts/build-web.sh)
+//
+// One browser for the file; the tests run in order and build on each other.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { basename, join } from 'node:path';
+import { launch, ROOT, GEN_TIMEOUT } from './harness.mjs';
+
+const BUILDINGS = join(ROOT, 'tests/fixtures/buildings');
+const BRIDGE = join(BUILDINGS, 'bridge.glb');
+const HOUSE_Z = join(BUILDINGS, 'house-z.glb');
+const COLONNADE = join(BUILDINGS, 'colonnade.glb');
+
+let h;
+let page;
+
+before(async () => {
+  h = await launch();
+  page = h.page;
+});
+
+after(async () => {
+  await h?.close();
+});
+
+/** The card on screen and the page's placement, as far as the checks need them. */
+const summary = () =>
+  page.evaluate(() => {
+    const p = window.__popup;
+    const c = p.card;
+    return {
+      ok: c.report.ok,
+      openings: c.openings,
+      view: c.view,
+      options: p.options,
+      edits: p.edits,
+      history: p.history,
+      placement: p.placement && { status: p.placement.status, detectedUp: p.placement.detectedUp, candidates: p.placement.search?.candidates.map(({ svg, ...rest }) => ({ ...rest, svg: svg.length })) ?? [] },
+    };
+  });
+
+/** The placement controls on screen. */
+const placementControls = async () => ({
+  rotate: Number(await page.inputValue('#rotate')),
+  ground: Number(await page.inputValue('#ground')),
+  backdrop: Number(await page.inputValue('#backdrop')),
+  upAxis: await page.inputValue('#up-axis'),
+});
+
+/** Rotation modulo 360°, in (-180, 180]. */
+const deg = (r) => {
+  const x = ((r % 360) + 360) % 360;
+  return x > 180 ? x - 360 : x;
+};
+
+/** Opens a model file and waits until the page has settled (its search done). */
+async function open(path) {
+  const n = await h.cardsShown();
+  await page.setInputFiles('#file-input', path);
+  await h.waitForCard(n);
+  assert.equal(await page.isVisible('#error'), false, await page.textContent('#error-text'));
+}
+
+test('the view deviation is shown beside the fidelity, per view in its tooltip', { timeout: GEN_TIMEOUT * 2 }, async () => {
+  await page.goto(h.url);
+  await h.waitForCard(0);
+  const c = await summary();
+  assert.equal(c.view.views.length, 2);
+  const text = (await page.textContent('#stat-view')).trim();
+  assert.match(text, /^\d+\.\d mm · silhouette \d+ %$/);
+  assert.equal(text, `${c.view.meanMm.toFixed(1)} mm · silhouette ${Math.round(100 * c.view.iou)} %`);
+  const title = await page.getAttribute('#stat-view', 'title');
+  assert.match(title, /from the front: \d+\.\d mm, silhouette \d+\.\d %/);
+  assert.match(title, /from 20° above: \d+\.\d mm/);
+  assert.match((await h.stats()).deviation, /cells/, 'the fidelity stays');
+});
+
+test('bridge.glb: its automatic openings are listed and outlined; closing one is an undoable edit', { timeout: GEN_TIMEOUT * 3 }, async () => {
+  await open(BRIDGE);
+  let c = await summary();
+  assert.equal(c.ok, true);
+  const k = c.openings.length;
+  assert.ok(k >= 1, `the bridge has openings: ${k}`);
+  assert.equal(await page.locator('#openings-list li').count(), k);
+  assert.equal(await page.locator('#sheet2d .edit-layer rect.opening').count(), k, 'outlined on the sheet');
+  assert.equal((await h.stats()).openings, String(k));
+  assert.match(await page.textContent('#openings-list li'), /Opening 1/);
+  // The outline is the opening's box.
+  const rect = await page.evaluate(() => {
+    const r = document.querySelector('#sheet2d .edit-layer rect.opening[data-opening="0"]');
+    return ['x', 'y', 'width', 'height'].map((a) => Number(r.getAttribute(a)));
+  });
+  const [x0, y0, x1, y1] = c.openings[0].bboxMm;
+  for (const [got, want] of [[rect[0], x0], [rect[1], y0], [rect[2], x1 - x0], [rect[3], y1 - y0]]) assert.ok(Math.abs(got - want) < 1e-3, `${got} vs ${want}`);
+  // Hovering the list item marks its outline.
+  await page.hover('#openings-list li[data-opening="0"] span');
+  assert.equal(await page.locator('#sheet2d rect.opening.hl').count(), 1);
+
+  // × keeps it closed: a new card with one opening fewer.
+  const history = c.history;
+  const anchor = c.openings[0].anchorMm;
+  let n = await h.cardsShown();
+  await page.click('#openings-list li[data-opening="0"] button.remove');
+  await h.waitForCard(n);
+  assert.equal(await page.isVisible('#error'), false, await page.textContent('#error-text'));
+  c = await summary();
+  assert.equal(c.ok, true);
+  assert.equal(c.openings.length, k - 1, 'one opening fewer');
+  assert.equal(c.edits.closedOpenings.length, 1);
+  assert.ok(Math.hypot(c.edits.closedOpenings[0][0] - anchor[0], c.edits.closedOpenings[0][1] - anchor[1]) < 0.01, 'its anchor is kept');
+  assert.deepEqual(c.options.edits.closedOpenings, c.edits.closedOpenings, 'in the options the card was made with');
+  assert.equal(c.history.index, history.index + 1, 'a state of the history');
+  assert.equal(await page.locator('#openings-list li').count(), k - 1);
+  assert.match(await page.textContent('#edits-list'), /Closed opening 1/);
+
+  // Saved in the project.
+  const saved = JSON.parse((await h.download(() => page.click('#save-project'))).text);
+  assert.equal(saved.options.openings, true);
+  assert.deepEqual(saved.options.edits.closedOpenings, c.edits.closedOpenings);
+
+  // Undo brings it back; redo closes it again; its × in the edits opens it again.
+  n = await h.cardsShown();
+  await page.click('#undo');
+  await h.waitForCard(n);
+  c = await summary();
+  assert.equal(c.openings.length, k, 'undo: the opening is back');
+  assert.equal(c.edits.closedOpenings.length, 0);
+  assert.equal(await page.locator('#openings-list li').count(), k);
+  n = await h.cardsShown();
+  await page.click('#redo');
+  await h.waitForCard(n);
+  assert.equal((await summary()).openings.length, k - 1);
+  n = await h.cardsShown();
+  await page.click('#edits-list li[data-closed="0"] button.remove');
+  await h.waitForCard(n);
+  c = await summary();
+  assert.equal(c.openings.length, k);
+  assert.equal(c.edits.closedOpenings.length, 0);
+});
+
+test('"Automatic openings" off makes the card without them; on again brings them back', { timeout: GEN_TIMEOUT * 2 }, async () => {
+  const k = (await summary()).openings.length;
+  assert.equal(await page.isChecked('#openings'), true, 'on by default');
+  let n = await h.cardsShown();
+  await page.uncheck('#openings');
+  await h.waitForCard(n);
+  let c = await summary();
+  assert.equal(c.options.openings, false);
+  assert.equal(c.openings.length, 0);
+  assert.equal(await page.isVisible('#openings-box'), false, 'no list');
+  assert.equal(await page.locator('#sheet2d rect.opening').count(), 0);
+  n = await h.cardsShown();
+  await page.check('#openings');
+  await h.waitForCard(n);
+  c = await summary();
+  assert.equal(c.options.openings, true);
+  assert.equal(c.openings.length, k);
+});
+
+test('after a model is opened, placement thumbnails appear; a click applies one, undoably', { timeout: GEN_TIMEOUT * 2 }, async () => {
+  let c = await summary();
+  assert.equal(c.placement.status, 'done');
+  const thumbs = page.locator('#placement-list .candidate');
+  const count = await thumbs.count();
+  assert.ok(count >= 2 && count <= 5, `${count} thumbnails`);
+  assert.equal(count, Math.min(5, c.placement.candidates.length));
+  // Each shows its layout (an SVG from a blob URL) and a label.
+  const imgs = await page.evaluate(() => [...document.querySelectorAll('#placement-list .candidate img')].map((i) => ({ src: i.src, ok: i.complete && i.naturalWidth > 0 })));
+  for (const i of imgs) assert.match(i.src, /^blob:/);
+  await page.waitForFunction(() => [...document.querySelectorAll('#placement-list .candidate img')].every((i) => i.complete && i.naturalWidth > 0), null, { timeout: 10_000 });
+  assert.match(await thumbs.nth(0).textContent(), /^Best · -?\d+° · backdrop \d\.\d\d · ground \d\.\d\d · \d+\.\d mm$/);
+  // The best was applied by itself when the bridge was opened: it is the placement on screen.
+  const best = c.placement.candidates[0];
+  assert.equal(await thumbs.nth(0).getAttribute('aria-pressed'), 'true');
+  const now = await placementControls();
+  assert.equal(now.rotate, deg(best.rotateDeg));
+  assert.equal(now.backdrop, best.backdrop);
+  assert.equal(now.ground, best.ground);
+
+  // Another rotation or backdrop.
+  const j = c.placement.candidates.findIndex((x, i) => i > 0 && i < count && (deg(x.rotateDeg) !== now.rotate || x.backdrop !== now.backdrop));
+  assert.ok(j > 0, 'a thumbnail with another rotation or backdrop');
+  const pick = c.placement.candidates[j];
+  const history = c.history;
+  const n = await h.cardsShown();
+  await thumbs.nth(j).click();
+  await h.waitForCard(n);
+  assert.equal(await page.isVisible('#error'), false, await page.textContent('#error-text'));
+  const after = await placementControls();
+  assert.equal(after.rotate, deg(pick.rotateDeg));
+  assert.equal(after.backdrop, pick.backdrop);
+  assert.equal(after.ground, pick.ground);
+  assert.equal(await page.textContent('#rotate-out'), `${deg(pick.rotateDeg)}°`);
+  c = await summary();
+  assert.equal(c.ok, true);
+  assert.equal(deg(c.options.rotateDeg), deg(pick.rotateDeg));
+  assert.equal(c.options.backdrop, pick.backdrop);
+  assert.equal(c.history.index, history.index + 1);
+  assert.equal(await thumbs.nth(j).getAttribute('aria-pressed'), 'true');
+  assert.equal(await thumbs.nth(0).getAttribute('aria-pressed'), 'false');
+  assert.equal(await page.locator('#placement-list .candidate').count(), count, 'the thumbnails stay');
+
+  // Undo: the best placement again.
+  const m = await h.cardsShown();
+  await page.click('#undo');
+  await h.waitForCard(m);
+  assert.deepEqual(await placementControls(), now);
+});
+
+test('house-z.glb: the up axis is detected as Z and the best placement applied by itself', { timeout: GEN_TIMEOUT * 2 }, async () => {
+  const before = (await summary()).history;
+  await open(HOUSE_Z);
+  const c = await summary();
+  assert.equal(c.placement.detectedUp, 'z');
+  assert.equal(c.options.upAxis, 'z', 'the card is made Z-up');
+  assert.equal(await page.inputValue('#up-axis'), 'auto');
+  assert.equal((await page.textContent('#up-axis option[value="auto"]')).trim(), 'auto (detected: z)');
+  // Two states: the first card (read Y-up, as glTF says), then the best placement.
+  assert.equal(c.history.index, before.index + 2);
+  const n = await h.cardsShown();
+  await page.click('#undo');
+  await h.waitForCard(n);
+  assert.equal((await summary()).options.upAxis, 'y', 'undo: the first card, read Y-up');
+  const m = await h.cardsShown();
+  await page.click('#redo');
+  await h.waitForCard(m);
+  assert.equal((await summary()).options.upAxis, 'z');
+});
+
+/**
+ * Arms `action` to run in the page the moment a placement search starts: 'rotate' (the
+ * rotation slider to 20°), 'drop' (a model file dropped on the page) or 'stop' (the Stop
+ * button). Resolves once armed; `acted()` resolves when it ran.
+ */
+async function whenSearching(action, file) {
+  const b64 = file ? readFileSync(file).toString('base64') : null;
+  const name = file ? basename(file) : null;
+  await page.evaluate(([action, b64, name]) => {
+    window.__acted = new Promise((resolve) => {
+      const act = () => {
+        if (action === 'rotate') {
+          const r = document.getElementById('rotate');
+          r.value = '20';
+          r.dispatchEvent(new Event('input', { bubbles: true }));
+        } else if (action === 'drop') {
+          const t = new DataTransfer();
+          t.items.add(new File([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], name));
+          document.querySelector('main').dispatchEvent(new DragEvent('drop', { dataTransfer: t, bubbles: true, cancelable: true }));
+        } else if (action === 'stop') {
+          document.getElementById('placement-stop').click();
+        }
+        resolve(true);
+      };
+      const mo = new MutationObserver(() => {
+        if (document.body.dataset.placement === 'searching') {
+          mo.disconnect();
+          act();
+        }
+      });
+      mo.observe(document.body, { attributes: true, attributeFilter: ['data-placement'] });
+    });
+  }, [action, b64, name]);
+}
+const acted = () => page.evaluate(() => window.__acted);
+
+test('a placement changed by hand is not overridden; a new model or Stop stops the search, and cards still come', { timeout: GEN_TIMEOUT * 3 }, async () => {
+  // The user moves the model while its search runs: the card comes first, the search runs
+  // again after it, and the best is not applied over the user's placement.
+  let n = await h.cardsShown();
+  await whenSearching('rotate');
+  await page.setInputFiles('#file-input', COLONNADE);
+  await acted();
+  await h.waitForCard(n + 1);
+  let c = await summary();
+  assert.equal((await page.textContent('#model-name')).trim(), 'colonnade.glb');
+  assert.equal(c.placement.status, 'done', 'the search ran again after the card');
+  assert.equal(c.options.rotateDeg, 20, 'the user\'s placement is not overridden by the best');
+  assert.equal(await page.inputValue('#rotate'), '20');
+  assert.equal(await h.cardsShown(), n + 2, 'the first card and the user\'s, no other');
+  assert.ok(await page.locator('#placement-list .candidate').count() >= 2);
+  assert.equal(await page.locator('#placement-list .candidate[aria-pressed="true"]').count(), 0, 'none is on screen');
+
+  // A new model while the search runs: that search is dropped, the new model's is made.
+  n = await h.cardsShown();
+  await whenSearching('drop', HOUSE_Z);
+  await page.setInputFiles('#file-input', BRIDGE);
+  await acted();
+  await page.waitForFunction(() => document.getElementById('model-name').textContent.trim() === 'house-z.glb', null, { timeout: GEN_TIMEOUT });
+  await h.waitForCard(n + 1);
+  c = await summary();
+  assert.equal(c.placement.status, 'done');
+  assert.equal(c.placement.detectedUp, 'z');
+  assert.equal(c.options.upAxis, 'z');
+  assert.equal(await page.isVisible('#error'), false, await page.textContent('#error-text'));
+
+  // Stop: the search ends, the card stays, and a setting change still makes a card.
+  n = await h.cardsShown();
+  await whenSearching('stop');
+  await page.setInputFiles('#file-input', BRIDGE);
+  await acted();
+  await h.waitForCard(n);
+  assert.equal(await h.cardsShown(), n + 1, 'the first card only');
+  assert.equal((await summary()).placement.status, 'stopped');
+  assert.match(await page.textContent('#placement-status'), /stopped/);
+  assert.equal(await page.isVisible('#placement-retry'), true);
+  assert.equal(await page.isVisible('#placement-stop'), false);
+  assert.equal(await page.locator('#placement-list .candidate').count(), 0);
+  assert.equal((await page.textContent('#model-name')).trim(), 'bridge.glb');
+  assert.equal(await page.isVisible('#error'), false);
+  n = await h.cardsShown();
+  await page.locator('#resolution').fill('96');
+  await h.waitForCard(n);
+  assert.equal((await summary()).placement.status, 'stopped', 'a stopped search stays stopped');
+  assert.equal(await h.cardsShown(), n + 1);
+  // Search again: the thumbnails, and the best on screen (the user has not placed the bridge).
+  await page.click('#placement-retry');
+  await h.idle();
+  c = await summary();
+  assert.equal(c.placement.status, 'done');
+  assert.ok(await page.locator('#placement-list .candidate').count() >= 2);
+  const best = c.placement.candidates[0];
+  assert.equal(deg(c.options.rotateDeg), deg(best.rotateDeg));
+  assert.equal(c.options.backdrop, best.backdrop);
+  assert.equal(await page.getAttribute('#placement-list .candidate[data-candidate="0"]', 'aria-pressed'), 'true');
+});
+
+test('no console errors, and no request outside the page\'s own origin', () => {
+  assert.deepEqual(h.consoleErrors, []);
+  assert.deepEqual(h.foreignRequests, []);
+});
