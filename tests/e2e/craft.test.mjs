@@ -19,6 +19,9 @@ let page;
 let dir;
 // Carried from test to test.
 let plain; // stats of the building without edits
+let plainCard; // {holes, …} of that card: its automatic openings are holes too
+let plainGround; // its ground height control (the placement search may have set it)
+let plainBackdrop;
 let windowed; // stats with the window cut out
 let windowedCard; // {holes, patches, cuts}
 let projectPath;
@@ -46,6 +49,8 @@ const cardSummary = () =>
     return {
       ok: c.report.ok,
       holes: c.report.holes,
+      // The automatic openings' faces, which are holes too.
+      openingFaces: c.openings.reduce((a, o) => a + o.faces, 0),
       problems: c.report.problems,
       patches: c.stats.patches,
       cuts: c.stats.cuts,
@@ -151,8 +156,15 @@ test('a window cut out of a wall with the mouse: verified, with a hole; SVG and 
   await h.waitForCard(n);
   assert.equal((await page.textContent('#model-name')).trim(), 'building-small-b.glb');
   plain = await h.stats();
+  plainCard = await cardSummary();
+  plainGround = await page.inputValue('#ground');
+  plainBackdrop = await page.inputValue('#backdrop');
   assert.equal(plain.verdict, 'passed');
-  assert.equal(plain.holes, '0 cells');
+  // No cut-out yet: the only holes are the automatic openings.
+  assert.equal(plainCard.edits.cutouts.length, 0);
+  assert.equal(plain.holes, `${plainCard.holes} cells`);
+  assert.equal(plainCard.holes, plainCard.openingFaces, 'the holes are the faces of the automatic openings');
+  assert.equal(plain.openings, String(await page.evaluate(() => window.__popup.card.openings.length)));
   assert.match(plain.slivers, /^\d+$/, 'slivers merged are shown');
   const before = await cardSummary();
   assert.deepEqual(before.sheet, [210, 297]);
@@ -168,7 +180,7 @@ test('a window cut out of a wall with the mouse: verified, with a hole; SVG and 
 
   const c = await cardSummary();
   assert.equal(c.ok, true, `the verifier passes: ${c.problems}`);
-  assert.ok(c.holes > 0, `the card has a hole: ${c.holes}`);
+  assert.ok(c.holes > plainCard.holes, `the card has a hole: ${c.holes} cells, ${plainCard.holes} before`);
   // The cut-out is the dragged rectangle, in sheet mm.
   assert.equal(c.edits.cutouts.length, 1);
   const xs = c.edits.cutouts[0].map((p) => p[0]);
@@ -178,7 +190,9 @@ test('a window cut out of a wall with the mouse: verified, with a hole; SVG and 
   }
   // A hole of (size/k)² cells, give or take the cells on its border.
   const cells = Math.round((win.rect[1][0] - win.rect[0][0]) / win.k);
-  assert.ok(c.holes >= (cells - 1) ** 2 && c.holes <= (cells + 1) ** 2, `${c.holes} cells for a ${cells}-cell square`);
+  assert.equal(c.openingFaces, plainCard.openingFaces, 'the same automatic openings');
+  const cut = c.holes - plainCard.holes;
+  assert.ok(cut >= (cells - 1) ** 2 && cut <= (cells + 1) ** 2, `${cut} cells for a ${cells}-cell square`);
   windowed = await h.stats();
   windowedCard = c;
   assert.equal(windowed.verdict, 'passed');
@@ -277,7 +291,7 @@ test('undo and redo (buttons and keys) bring back the previous cards and their s
   await h.waitForCard(n);
   assert.deepEqual(await h.stats(), plain, 'undo: the card without the window');
   let c = await cardSummary();
-  assert.equal(c.holes, 0);
+  assert.equal(c.holes, plainCard.holes);
   assert.equal(c.edits.cutouts.length, 0);
   assert.equal(c.history.index, start.index - 1);
   assert.equal(await page.isVisible('#edits'), false);
@@ -415,7 +429,8 @@ test('A5 landscape gives a 210 × 148 mm SVG, with the cut-out on the same cells
   assert.equal(await page.isVisible('#error'), false, await page.textContent('#error-text'));
   const c = await cardSummary();
   assert.equal(c.ok, true);
-  assert.equal(c.holes, windowedCard.holes, 'the cut-out followed the card onto the new sheet');
+  // The automatic openings depend on the sheet (a narrow one is not cut on a small sheet).
+  assert.equal(c.holes - c.openingFaces, windowedCard.holes - windowedCard.openingFaces, 'the cut-out followed the card onto the new sheet');
   const svg = await h.download(() => page.click('#download-svg'));
   const root = await svgRoot(page, svg.text);
   assert.equal(root.width, '210mm');
@@ -532,7 +547,7 @@ test('a cut-line vertex dragged in 2D moves within its safe zone; a vertex off t
   await page.click('#edits-list li[data-cutout="0"] button.remove');
   await h.waitForCard(n);
   c = await cardSummary();
-  assert.equal(c.holes, 0);
+  assert.equal(c.holes, plainCard.holes);
   assert.deepEqual(await h.stats(), plain, 'without edits, the plain card again');
 });
 
@@ -552,7 +567,7 @@ test('ground and backdrop dragged in the 3D view move the sliders and make a new
   await h.waitForCard(n);
   assert.equal(await page.isVisible('#error'), false, await page.textContent('#error-text'));
   const ground = Number(await page.inputValue('#ground'));
-  assert.ok(Math.abs(ground - 0.2) < 0.02, `ground ${ground}`);
+  assert.ok(Math.abs(ground - (Number(plainGround) + 0.2)) < 0.02, `ground ${ground}, from ${plainGround}`);
   assert.equal(await page.textContent('#ground-out'), ground.toFixed(2));
   let c = await page.evaluate(() => ({ ok: window.__popup.card.report.ok, o: window.__popup.options }));
   assert.equal(c.ok, true);
@@ -570,7 +585,7 @@ test('ground and backdrop dragged in the 3D view move the sliders and make a new
   await h.waitForCard(n);
   assert.equal(await page.isVisible('#error'), false, await page.textContent('#error-text'));
   const backdrop = Number(await page.inputValue('#backdrop'));
-  assert.ok(Math.abs(backdrop - 0.1) < 0.02, `backdrop ${backdrop}`);
+  assert.ok(Math.abs(backdrop - (Number(plainBackdrop) + 0.1)) < 0.02, `backdrop ${backdrop}, from ${plainBackdrop}`);
   c = await page.evaluate(() => ({ ok: window.__popup.card.report.ok, o: window.__popup.options }));
   assert.equal(c.ok, true);
   assert.equal(c.o.backdrop, backdrop);
@@ -580,7 +595,7 @@ test('ground and backdrop dragged in the 3D view move the sliders and make a new
   n = await h.cardsShown();
   await page.click('#undo');
   await h.waitForCard(n);
-  assert.equal(await page.inputValue('#backdrop'), '0');
+  assert.equal(await page.inputValue('#backdrop'), plainBackdrop);
   assert.equal(Number(await page.inputValue('#ground')), ground);
 });
 
@@ -601,7 +616,7 @@ test('undo far back: states whose card was let go are made again, to the same st
     await h.waitForCard(n);
   }
   assert.equal((await cardSummary()).history.index, start.index - 1);
-  assert.equal(await page.inputValue('#ground'), '0');
+  assert.equal(await page.inputValue('#ground'), plainGround);
   assert.equal(await page.inputValue('#smoothing'), '20');
   assert.deepEqual(await h.stats(), plain, 'the plain card, made again');
 });
