@@ -283,7 +283,9 @@ test('a settings change recomputes; Cancel keeps the card and its settings', { t
   // A slow run, cancelled while it runs.
   await page.locator('#resolution').fill('512');
   await page.waitForSelector('#busy:not([hidden])', { timeout: 10_000 });
-  await page.click('#cancel');
+  // Clicked at once, in the page: the run takes about a second, less than Playwright's
+  // actionability checks may wait for.
+  await page.evaluate(() => document.getElementById('cancel').click());
   await page.waitForSelector('#busy', { state: 'hidden', timeout: 10_000 });
   assert.equal(await cardsShown(), m, 'the cancelled run made no card');
   assert.equal(await page.inputValue('#resolution'), '48', 'the settings of the card on screen are back');
