@@ -19,7 +19,7 @@ json=$(mktemp)
 echo
 echo "## wasm in headless Chromium (release build of web/pkg)"
 bash scripts/build-web.sh >/dev/null
-echo "| model | N | import | voxelize | visible | realize | refine | layout | verify | outputs | wasm total | native total | wasm/native | outputs wasm/native | wasm memory MB | native peak MB |"
+echo "| model | N | import | voxelize | visible | realize | refine | openings | layout | verify | view | outputs | wasm total | native total | wasm/native | outputs wasm/native | wasm memory MB | native peak MB |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 node tests/bench/wasm-bench.mjs "$json" --runs "$RUNS"
 rm -f "$json"

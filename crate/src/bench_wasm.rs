@@ -30,7 +30,10 @@ pub fn benchmark(
     let files = model.map(|bytes| vec![InputFile { name: "model.glb".into(), bytes }]);
     let mesh: Mesh =
         if files.is_none() { sample::organic(organic_triangles as usize) } else { Mesh::default() };
-    let names = ["import", "voxelize", "visible", "realize", "refine", "layout", "verify"];
+    let names = [
+        "import", "voxelize", "visible", "realize", "refine", "openings", "layout", "verify",
+        "view",
+    ];
     // Stages, then the outputs the page builds from a card, then the pipeline's total.
     let mut stage: Vec<Vec<f64>> = vec![Vec::new(); names.len() + 2];
     let total = names.len() + 1;

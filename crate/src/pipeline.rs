@@ -209,7 +209,19 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
 
 /// The model's triangles placed in the card frame at 90°, in cells of the grid.
 pub fn placed_model(mesh: &Mesh, placement: &Placement) -> Vec<[[f64; 3]; 3]> {
-    mesh.triangles.iter().map(|t| t.map(|p| placement.to_grid(p))).collect()
+    // `to_grid` is affine: its matrix once (the rotation's sine and cosine included), then
+    // three multiply-adds per coordinate.
+    let o = placement.to_grid([0.0; 3]);
+    let axis = |e: [f32; 3]| {
+        let g = placement.to_grid(e);
+        [g[0] - o[0], g[1] - o[1], g[2] - o[2]]
+    };
+    let (a, b, c) = (axis([1.0, 0.0, 0.0]), axis([0.0, 1.0, 0.0]), axis([0.0, 0.0, 1.0]));
+    let map = |p: [f32; 3]| {
+        let [x, y, z] = p.map(f64::from);
+        [0, 1, 2].map(|r| o[r] + a[r] * x + b[r] * y + c[r] * z)
+    };
+    mesh.triangles.iter().map(|t| t.map(map)).collect()
 }
 
 /// Stage timer that works natively and in wasm (where `std::time::Instant` panics).

@@ -200,6 +200,24 @@ fn plane_map(cam: &Camera, w: usize, h: usize, nx: f64, stage: &Stage) -> DepthM
     map
 }
 
+/// ⌊x⌋ for the image's range, without a call into libm (x86-64's baseline has no rounding
+/// instruction, and this runs for every triangle of a dense model).
+#[inline]
+fn floor(x: f64) -> i64 {
+    let t = x.clamp(-1e15, 1e15) as i64;
+    if (t as f64) > x {
+        t - 1
+    } else {
+        t
+    }
+}
+
+/// ⌈x⌉, as [`floor`].
+#[inline]
+fn ceil(x: f64) -> i64 {
+    -floor(-x)
+}
+
 /// Draws `tris` over `map` (nearest surface wins). With `clip` = [y, z], what lies behind the
 /// wall y or under the table z is not drawn (the model is clipped there).
 fn rasterize(
@@ -224,10 +242,18 @@ fn rasterize(
         if area.abs() < 1e-12 {
             continue; // edge-on
         }
-        let x0 = p.iter().map(|q| q[0]).fold(f64::INFINITY, f64::min).floor().max(0.0) as usize;
-        let x1 = (p.iter().map(|q| q[0]).fold(f64::NEG_INFINITY, f64::max).ceil() as usize).min(w);
-        let y0 = p.iter().map(|q| q[1]).fold(f64::INFINITY, f64::min).floor().max(0.0) as usize;
-        let y1 = (p.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max).ceil() as usize).min(h);
+        // The pixel centres (x + ½, y + ½) inside the bounding box; none for most triangles of
+        // a dense mesh, which are skipped before any more work.
+        let (lo_x, hi_x) = (p[0][0].min(p[1][0]).min(p[2][0]), p[0][0].max(p[1][0]).max(p[2][0]));
+        let (lo_y, hi_y) = (p[0][1].min(p[1][1]).min(p[2][1]), p[0][1].max(p[1][1]).max(p[2][1]));
+        let x0 = ceil(lo_x - 0.5).max(0);
+        let y0 = ceil(lo_y - 0.5).max(0);
+        let x1 = (floor(hi_x - 0.5) + 1).min(w as i64);
+        let y1 = (floor(hi_y - 0.5) + 1).min(h as i64);
+        if x0 >= x1 || y0 >= y1 {
+            continue;
+        }
+        let (x0, x1, y0, y1) = (x0 as usize, x1 as usize, y0 as usize, y1 as usize);
         // Barycentric weights, depth and the clipped coordinates as affine functions of the
         // pixel centre: f(x, y) = f[0]·x + f[1]·y + f[2].
         let inv = 1.0 / area;
@@ -264,8 +290,8 @@ fn rasterize(
             if hi < lo {
                 continue;
             }
-            let xa = (lo - 0.5).ceil().max(x0 as f64) as usize;
-            let xb = ((hi - 0.5).floor() as i64 + 1).clamp(0, x1 as i64) as usize;
+            let xa = ceil(lo - 0.5).max(x0 as i64) as usize;
+            let xb = (floor(hi - 0.5) + 1).clamp(0, x1 as i64) as usize;
             for x in xa..xb {
                 let cx = x as f64 + 0.5;
                 let z = at(&fz, cx, cy);

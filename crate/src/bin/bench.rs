@@ -73,14 +73,20 @@ fn main() {
     }
     println!("runs per row: {runs} (median); one thread; times in ms");
     println!(
-        "| model | triangles | N | import | voxelize | visible | realize | refine | layout | verify | total | outputs | peak MB | SVG KB | FOLD KB | patches |"
+        "| model | triangles | N | import | voxelize | visible | realize | refine | openings | layout | verify | view | total | outputs | peak MB | SVG KB | FOLD KB | patches |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for model in &models {
         let (files, mesh) = load(&shared, model);
         for &n in &sizes {
             let opts = Options { resolution: n, ..Options::default() };
-            let mut stage: Vec<Vec<f64>> = vec![Vec::new(); 9];
+            let names = [
+                "import", "voxelize", "visible", "realize", "refine", "openings", "layout",
+                "verify", "view",
+            ];
+            // The stages, the pipeline's total, then the outputs.
+            let (total_at, outputs_at) = (names.len(), names.len() + 1);
+            let mut stage: Vec<Vec<f64>> = vec![Vec::new(); names.len() + 2];
             let mut peak = 0usize;
             let mut out = (0usize, 0usize, 0usize);
             // Untimed runs first, for at least a second (one at least, 20 at most), as in the
@@ -109,24 +115,22 @@ fn main() {
                 // What the page builds from the card: three SVGs, the FOLD file, the 3D mesh.
                 let t = std::time::Instant::now();
                 let sizes = export::page_outputs(&card.layout, model);
-                stage[8].push(t.elapsed().as_secs_f64() * 1e3);
+                stage[outputs_at].push(t.elapsed().as_secs_f64() * 1e3);
                 peak = peak.max(PEAK.load(Ordering::Relaxed) - base);
-                let names =
-                    ["import", "voxelize", "visible", "realize", "refine", "layout", "verify"];
                 for (k, name) in names.iter().enumerate() {
                     let ms = card.timings.iter().find(|x| x.stage == *name).map_or(0.0, |x| x.ms);
                     stage[k].push(ms);
                 }
-                stage[7].push(total);
+                stage[total_at].push(total);
                 out = (sizes.svg_print, sizes.fold, card.layout.patches.len());
             }
             let tris = mesh.triangles.len();
             let med: Vec<f64> = stage.iter_mut().map(|v| median(v)).collect();
             json_rows.push(format!(
                 "{{\"model\":\"{model}\",\"n\":{n},\"total\":{:.3},\"realize\":{:.3},\"outputs\":{:.3},\"peakMb\":{:.3}}}",
-                med[7],
+                med[total_at],
                 med[3],
-                med[8],
+                med[outputs_at],
                 peak as f64 / 1048576.0
             ));
             let m: Vec<String> = stage.iter_mut().map(|v| format!("{:.1}", median(v))).collect();
