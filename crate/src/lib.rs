@@ -30,6 +30,7 @@ pub mod openings;
 pub mod sample;
 pub mod fidelity;
 pub mod view;
+pub mod cost;
 pub mod pipeline;
 pub mod placement;
 

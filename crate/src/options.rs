@@ -76,6 +76,44 @@ impl Default for Limits {
     }
 }
 
+/// The tool a card is made for (DESIGN §3.9): each sets the resolution, the minimum feature
+/// width and the fold budget, and every one of them can be overridden.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Preset {
+    /// Scissors and a craft knife: no feature under 2 mm, at most 150 folds.
+    Hand,
+    /// A cutting machine (Cricut, Silhouette, ScanNCut): 1 mm, at most 600 folds.
+    Cutter,
+    /// A laser: 0.3 mm, no fold limit, resolution 256.
+    Laser,
+}
+
+impl Preset {
+    pub const ALL: [Preset; 3] = [Preset::Hand, Preset::Cutter, Preset::Laser];
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Hand => "hand",
+            Preset::Cutter => "cutter",
+            Preset::Laser => "laser",
+        }
+    }
+    pub fn parse(s: &str) -> Result<Self> {
+        Preset::ALL.into_iter().find(|p| p.name() == s).ok_or_else(|| {
+            Error::options(format!("unknown preset '{s}': use hand, cutter or laser"))
+        })
+    }
+    /// The default options with this preset's settings.
+    pub fn options(self) -> Options {
+        let (resolution, min_feature_mm, max_folds) = match self {
+            Preset::Hand => (128, 2.0, Some(150)),
+            Preset::Cutter => (160, 1.0, Some(600)),
+            Preset::Laser => (256, 0.3, None),
+        };
+        Options { resolution, min_feature_mm, max_folds, ..Options::default() }
+    }
+}
+
 /// Everything the generator can be told.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, rename_all = "camelCase")]
@@ -102,6 +140,10 @@ pub struct Options {
     pub min_feature_mm: f64,
     /// Cut automatic openings where the model is open behind the card (`openings`).
     pub openings: bool,
+    /// A fold budget: at most this many fold segments (mountains and valleys). Met by raising
+    /// the minimum feature width step by step, then, if that is not enough, the resolution
+    /// (DESIGN §3.9). `None`: no budget.
+    pub max_folds: Option<u32>,
     pub limits: Limits,
     /// Cut-outs and moved cut-line vertices (paper §6), re-verified with the card.
     pub edits: Edits,
@@ -121,6 +163,7 @@ impl Default for Options {
             margin_mm: 10.0,
             min_feature_mm: 1.0,
             openings: true,
+            max_folds: None,
             limits: Limits::default(),
             edits: Default::default(),
         }
@@ -173,6 +216,11 @@ impl Options {
             return Err(Error::options(format!(
                 "margin {m} mm leaves no room on the sheet: use 0 mm or more, under half the sheet's shorter side"
             )));
+        }
+        if self.max_folds == Some(0) {
+            return Err(Error::options(
+                "a fold budget (maxFolds) of 0 leaves no card: give at least 1, or none",
+            ));
         }
         let f = self.min_feature_mm;
         if !(f.is_finite() && (0.0..=50.0).contains(&f)) {

@@ -1,6 +1,7 @@
 //! The whole pipeline, stage by stage (DESIGN §3), with the time of each stage.
 
 use crate::card::Depths;
+use crate::cost::{self, Cost};
 use crate::error::{Error, Result};
 use crate::fidelity::Fidelity;
 pub use crate::import::InputFile;
@@ -38,6 +39,10 @@ pub struct Card {
     pub slivers_merged: usize,
     /// The openings cut automatically (DESIGN §3.8).
     pub openings: Vec<Opening>,
+    /// What the card costs to make (DESIGN §3.9).
+    pub cost: Cost,
+    /// How a fold budget was met, if one was set.
+    pub budget: Option<Budget>,
     /// The path weight of region growing that gave the least error (`realize::PATH_WEIGHTS`).
     pub path_weight: f64,
     /// The placed input model as a triangle soup in the card frame at 90°, mm on the sheet
@@ -63,7 +68,63 @@ pub struct Timing {
 pub fn generate_mesh(mesh: &Mesh, options: &Options, progress: Progress<'_>) -> Result<Card> {
     options.validate()?;
     let mut clock = Clock::new();
-    run(mesh, options, progress, &mut clock)
+    within_budget(mesh, options, progress, &mut clock)
+}
+
+/// The largest minimum feature width a fold budget raises it to, mm.
+pub const BUDGET_MAX_FEATURE_MM: f64 = 24.0;
+/// The lowest resolution a fold budget lowers it to.
+pub const BUDGET_MIN_RESOLUTION: u32 = 48;
+
+/// How a fold budget was met (DESIGN §3.9).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+#[serde(rename_all = "camelCase")]
+pub struct Budget {
+    pub max_folds: u32,
+    /// Whether the card keeps within it.
+    pub met: bool,
+    /// The settings that made the card: the minimum feature width and the resolution.
+    pub min_feature_mm: f64,
+    pub resolution: u32,
+    /// Cards grown to meet it, the first included.
+    pub tries: u32,
+}
+
+/// [`run`], again with a wider minimum feature (× 1.5 up to [`BUDGET_MAX_FEATURE_MM`]) and
+/// then a lower resolution (× ¾ down to [`BUDGET_MIN_RESOLUTION`], not when there are edits,
+/// which live on the grid) while the card has more folds than `options.max_folds`.
+fn within_budget(
+    mesh: &Mesh,
+    options: &Options,
+    progress: Progress<'_>,
+    clock: &mut Clock,
+) -> Result<Card> {
+    let mut card = run(mesh, options, progress, clock)?;
+    let Some(max) = options.max_folds else {
+        return Ok(card);
+    };
+    let folds = |c: &Card| c.layout.mountains.len() + c.layout.valleys.len();
+    let mut o = options.clone();
+    let mut tries = 1;
+    while folds(&card) > max as usize {
+        if o.min_feature_mm < BUDGET_MAX_FEATURE_MM {
+            o.min_feature_mm = (o.min_feature_mm.max(0.5) * 1.5).min(BUDGET_MAX_FEATURE_MM);
+        } else if o.resolution > BUDGET_MIN_RESOLUTION && o.edits.is_empty() {
+            o.resolution = (o.resolution * 3 / 4).max(BUDGET_MIN_RESOLUTION);
+        } else {
+            break;
+        }
+        card = run(mesh, &o, progress, clock)?;
+        tries += 1;
+    }
+    card.budget = Some(Budget {
+        max_folds: max,
+        met: folds(&card) <= max as usize,
+        min_feature_mm: o.min_feature_mm,
+        resolution: o.resolution,
+        tries,
+    });
+    Ok(card)
 }
 
 /// Runs import → place/voxelize → visible → realize → refine → layout → verify.
@@ -82,7 +143,7 @@ pub fn generate_with(
     progress("import", 0.0);
     let mesh = import::load(files, &options.limits)?;
     clock.lap("import");
-    run(&mesh, options, progress, &mut clock)
+    within_budget(&mesh, options, progress, &mut clock)
 }
 
 fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock) -> Result<Card> {
@@ -189,6 +250,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     let k = layout.sheet.mm_per_cell;
     let ghost: Vec<f32> = placed.iter().flatten().flatten().map(|c| (c * k) as f32).collect();
     progress("done", 1.0);
+    let cost = cost::cost(&layout);
     Ok(Card {
         cell_size: vox.placement.cell,
         placement: vox.placement,
@@ -202,6 +264,8 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         triangles: vox.triangles,
         slivers_merged,
         openings,
+        cost,
+        budget: None,
         path_weight: weight,
         ghost,
     })

@@ -67,6 +67,9 @@ export interface GenerateOptions {
   minFeatureMm?: number;
   /** Cut automatic openings where the model is open behind the card (default true). */
   openings?: boolean;
+  /** Fold budget: the minimum feature is raised, then the resolution lowered, until the card
+   * has at most this many fold segments (null: none). The presets set it. */
+  maxFolds?: number | null;
   limits?: GenerateLimits;
   /** Hand edits, re-verified with the card; a cut-out that would break it is refused. */
   edits?: Edits;
@@ -109,6 +112,35 @@ export interface Opening {
   anchorMm: [number, number];
   areaMm2: number;
 }
+
+/** What a card costs to make (DESIGN §3.9). */
+export interface Cost {
+  mountains: number;
+  valleys: number;
+  /** Cut polylines. */
+  cutLines: number;
+  /** Total cut length on the sheet, mm. */
+  cutLengthMm: number;
+  /** Turns sharper than 30° along the cut lines. */
+  corners: number;
+  /** The narrowest pop-up patch: the shorter side of its bounding box, mm. */
+  narrowestMm: number;
+  /** Cutting and folding by hand: 8 mm/s of cut, 2 s a corner, 4 s a fold. */
+  handMinutes: number;
+}
+
+/** How a fold budget was met. */
+export interface Budget {
+  maxFolds: number;
+  met: boolean;
+  /** The minimum feature width and resolution that made the card. */
+  minFeatureMm: number;
+  resolution: number;
+  tries: number;
+}
+
+/** The tools the presets are for. */
+export type Preset = "hand" | "cutter" | "laser";
 
 /** One placement the search tried, and how close its card came. */
 export interface PlacementCandidate {
@@ -260,6 +292,10 @@ export interface CardResult {
   view: ViewDeviation;
   /** The openings cut automatically. */
   openings: Opening[];
+  /** What the card costs to make: folds, cuts, cut length, narrowest feature, hand time. */
+  cost: Cost;
+  /** How the fold budget was met, or null when there is none. */
+  budget: Budget | null;
   report: VerifierReport;
   timings: StageTiming[];
   stats: CardStats;
@@ -522,6 +558,8 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     set(&out, "fidelity", to_js(&card.fidelity));
     set(&out, "view", to_js(&card.view));
     set(&out, "openings", to_js(&card.openings));
+    set(&out, "cost", to_js(&card.cost));
+    set(&out, "budget", to_js(&card.budget));
     set(&out, "report", to_js(&card.report));
     set(&out, "timings", to_js(&card.timings));
 
@@ -663,6 +701,17 @@ pub fn search_placement(
     }
     set(&out, "candidates", list);
     Ok(out.into())
+}
+
+/// The options of a preset (`"hand"`, `"cutter"` or `"laser"`), every field filled in:
+/// spread your own over them to override (`{...presetOptions("hand"), resolution: 96}`).
+#[wasm_bindgen(js_name = presetOptions, unchecked_return_type = "CardResult['options']")]
+pub fn preset_options(
+    #[wasm_bindgen(unchecked_param_type = "Preset")] name: &str,
+) -> Result<JsValue, JsValue> {
+    install_panic_hook();
+    let p = crate::options::Preset::parse(name).map_err(|e| js_error(&e))?;
+    Ok(to_js(&p.options()))
 }
 
 /// The default options, every field filled in.

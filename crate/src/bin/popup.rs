@@ -10,8 +10,8 @@ const USAGE: &str = "\
 usage: popup MODEL [MORE FILES...] [options]
 
 MODEL is a .glb, or a .gltf with its .bin files given as MORE FILES (or found beside it), or
-sample:NAME for a built-in procedural model (temple, colonnade, bridge, house, stair, pyramid,
-house-z).
+sample:NAME for a built-in procedural model (temple, organic — the benchmark's 200,000-triangle
+blob —, colonnade, bridge, house, stair, pyramid, house-z).
 
 options:
   --resolution N     cells along the model's largest extent, 16 to 512 (default 128)
@@ -24,6 +24,10 @@ options:
   --sheet WxH        sheet size in mm, or a4, a5, letter; add -landscape (default a4)
   --margin MM        empty border around the card on the sheet (default 10)
   --min-feature MM   merge patches narrower than this on the sheet (default 1)
+  --for TOOL         preset for the tool: hand (2 mm, at most 150 folds), cutter (1 mm, 600
+                     folds, N = 160) or laser (0.3 mm, no limit, N = 256); options after it win
+  --max-folds N      fold budget: raise the minimum feature, then lower N, until the card has
+                     at most N folds (none: no budget)
   --no-openings      do not cut automatic openings (arches, gaps between columns)
   --svg PATH         write the layout as SVG
   --style S          SVG style: print, cutter or simulator (default print)
@@ -75,9 +79,16 @@ fn parse_sheet(s: &str) -> Result<(f64, f64), String> {
 }
 
 fn parse(argv: Vec<String>) -> Result<Args, String> {
+    // A preset first, whatever its place: the other options override it.
+    let preset = argv.iter().position(|a| a == "--for").map(|k| argv.get(k + 1));
+    let base = match preset {
+        None => Options::default(),
+        Some(None) => return Err("--for needs a value: hand, cutter or laser".into()),
+        Some(Some(p)) => popup::options::Preset::parse(p).map_err(|e| e.message)?.options(),
+    };
     let mut a = Args {
         files: Vec::new(),
-        opts: Options::default(),
+        opts: base,
         placed: false,
         svg: None,
         style: SvgStyle::Print,
@@ -105,6 +116,13 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--smoothing" => a.opts.smoothing = num(&val(&mut it, &arg)?, &arg)?,
             "--margin" => a.opts.margin_mm = num(&val(&mut it, &arg)?, &arg)?,
             "--min-feature" => a.opts.min_feature_mm = num(&val(&mut it, &arg)?, &arg)?,
+            "--for" => {
+                val(&mut it, &arg)?;
+            }
+            "--max-folds" => {
+                let v = val(&mut it, &arg)?;
+                a.opts.max_folds = if v == "none" { None } else { Some(num(&v, &arg)?) };
+            }
             "--max-triangles" => a.opts.limits.max_triangles = num(&val(&mut it, &arg)?, &arg)?,
             "--max-bytes" => a.opts.limits.max_input_bytes = num(&val(&mut it, &arg)?, &arg)?,
             "--max-resolution" => a.opts.limits.max_resolution = num(&val(&mut it, &arg)?, &arg)?,
@@ -171,9 +189,10 @@ fn sample_model(path: &Path) -> Result<Option<popup::import::Mesh>, String> {
     };
     match name {
         "temple" => Ok(Some(popup::sample::temple())),
+        "organic" => Ok(Some(popup::sample::organic(200_000))),
         _ => popup::sample::hard_building(name).map(Some).ok_or_else(|| {
             format!(
-                "unknown sample '{name}': use temple or one of {}",
+                "unknown sample '{name}': use temple, organic or one of {}",
                 popup::sample::HARD_BUILDINGS.join(", ")
             )
         }),
@@ -253,6 +272,28 @@ fn run(mut a: Args) -> Result<(), String> {
     println!("cuts        {}", l.cuts.len());
     let area: f64 = card.openings.iter().map(|o| o.area_mm2).sum::<f64>() + 0.0;
     println!("openings    {} cut automatically ({:.0} mm² in all)", card.openings.len(), area);
+    let k = &card.cost;
+    println!(
+        "cutting     {} cut lines, {:.0} mm of cut, {} corners; narrowest feature {:.1} mm; about {:.0} min by hand (knife {} mm/s, {} s a corner, {} s a fold)",
+        k.cut_lines,
+        k.cut_length_mm,
+        k.corners,
+        k.narrowest_mm,
+        k.hand_minutes,
+        popup::cost::KNIFE_MM_PER_S,
+        popup::cost::CORNER_S,
+        popup::cost::FOLD_S
+    );
+    if let Some(b) = &card.budget {
+        println!(
+            "budget      at most {} folds: {} (minimum feature {:.2} mm, N = {}, {} cards grown)",
+            b.max_folds,
+            if b.met { "met" } else { "NOT met" },
+            b.min_feature_mm,
+            b.resolution,
+            b.tries
+        );
+    }
     println!(
         "slivers     {} merged (narrower than {} mm)",
         card.slivers_merged, a.opts.min_feature_mm
