@@ -35,6 +35,15 @@ export function showCard(card, model) {
   $('stat-folds').title = `${st.mountains} mountain, ${st.valleys} valley`;
   $('stat-mv').textContent = `${st.mountains} / ${st.valleys}`;
   $('stat-cuts').textContent = String(st.cuts);
+  const k = card.cost;
+  if (k) {
+    $('stat-cutting').textContent = `${(k.cutLengthMm / 1000).toFixed(2)} m, ${k.corners} corners · narrowest ${k.narrowestMm.toFixed(1)} mm`;
+    $('stat-cutting').title = `${k.cutLines} cut lines, ${k.cutLengthMm.toFixed(0)} mm in all; the narrowest pop-up patch is ${k.narrowestMm.toFixed(1)} mm across`;
+    $('stat-hand').textContent = `about ${Math.max(1, Math.round(k.handMinutes))} min`;
+    $('stat-hand').title = 'cut with a craft knife at 8 mm/s, 2 s a corner, 4 s to score and crease a fold';
+  }
+  const b = card.budget;
+  if (b) $('stat-folds').title += `; budget ${b.maxFolds}: ${b.met ? 'met' : 'not met'} (min. feature ${b.minFeatureMm.toFixed(2)} mm, N = ${b.resolution})`;
   $('stat-triangles').textContent = String(st.triangles);
   $('stat-grid').textContent = `${st.grid.nx}×${st.grid.ny}×${st.grid.nz}`;
   $('stat-grid').title = `resolution N = ${st.resolution}`;

@@ -2,7 +2,7 @@
 // Controls: the settings form on the page, read and written as a Controls object (settings.js).
 
 import { $ } from './dom.js';
-import { CONTROL_IDS, sheetSize } from './settings.js';
+import { CONTROL_IDS, PRESETS, presetOf, sheetSize } from './settings.js';
 
 /** @typedef {import('./settings.js').Controls} Controls */
 
@@ -31,6 +31,9 @@ export function writeControls(values) {
 /** The sliders' labels, and the custom sheet size fields (enabled, or showing the preset). */
 export function syncControlLabels() {
   $('resolution-out').textContent = $('resolution').value;
+  // The preset control follows the values (a change by hand makes it 'custom').
+  const c = readControls();
+  if ($('preset').value !== presetOf(c)) $('preset').value = presetOf(c);
   $('rotate-out').textContent = `${$('rotate').value}°`;
   $('ground-out').textContent = Number($('ground').value).toFixed(2);
   $('backdrop-out').textContent = Number($('backdrop').value).toFixed(2);
@@ -57,12 +60,19 @@ export function attachControls({ onChange }) {
       onChange();
     });
   }
-  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings'])) {
+  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings', 'max-folds'])) {
     // Number fields recompute on 'change' (Enter or leaving the field), not on every keystroke.
     $(id).addEventListener('change', () => {
       syncControlLabels();
       onChange();
     });
   }
+  // A preset sets the resolution, the minimum feature and the fold budget (one run).
+  $('preset').addEventListener('change', () => {
+    const p = PRESETS[/** @type {keyof typeof PRESETS} */ ($('preset').value)];
+    if (p) writeControls(p);
+    syncControlLabels();
+    onChange();
+  });
   $('controls').addEventListener('submit', (e) => e.preventDefault());
 }

@@ -10,8 +10,31 @@
 /** The ids of the settings controls, which are also the keys of {@link Controls}. */
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
-  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings',
+  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings', 'max-folds', 'preset',
 ]);
+
+/**
+ * The presets for the tool in hand (the generator's `presetOptions`, DESIGN §3.9): the controls
+ * each sets. Any of them may be changed after; the preset control then reads 'custom'.
+ * @type {Record<'hand' | 'cutter' | 'laser', { resolution: string, 'min-feature': string, 'max-folds': string }>}
+ */
+export const PRESETS = {
+  hand: { resolution: '128', 'min-feature': '2', 'max-folds': '150' },
+  cutter: { resolution: '160', 'min-feature': '1', 'max-folds': '600' },
+  laser: { resolution: '256', 'min-feature': '0.3', 'max-folds': '' },
+};
+
+/**
+ * The preset whose settings the controls hold, or 'custom'.
+ * @param {Pick<Controls, 'resolution' | 'min-feature' | 'max-folds'>} c
+ * @returns {string}
+ */
+export function presetOf(c) {
+  for (const [name, p] of Object.entries(PRESETS)) {
+    if (Number(p.resolution) === Number(c.resolution) && Number(p['min-feature']) === Number(c['min-feature']) && String(p['max-folds']) === String(c['max-folds'] ?? '')) return name;
+  }
+  return 'custom';
+}
 
 /** The controls that place the model (the placement search sets them). */
 export const PLACEMENT_IDS = /** @type {const} */ (['rotate', 'ground', 'backdrop', 'up-axis']);
@@ -84,6 +107,7 @@ export function toOptions(c, detected) {
     marginMm: Number(c.margin),
     minFeatureMm: Number(c['min-feature']),
     openings: c.openings !== 'false',
+    maxFolds: c['max-folds'] === undefined || c['max-folds'] === '' ? null : Number(c['max-folds']),
   };
 }
 
@@ -135,6 +159,8 @@ export function controlsFromOptions(options, defaults = {}) {
     margin: String(d.marginMm),
     'min-feature': String(d.minFeatureMm),
     openings: String(d.openings !== false),
+    'max-folds': d.maxFolds == null ? '' : String(d.maxFolds),
+    preset: presetOf({ resolution: String(d.resolution), 'min-feature': String(d.minFeatureMm), 'max-folds': d.maxFolds == null ? '' : String(d.maxFolds) }),
   };
 }
 

@@ -331,6 +331,41 @@ test('a placement changed by hand is not overridden; a new model or Stop stops t
   assert.equal(await page.getAttribute('#placement-list .candidate[data-candidate="0"]', 'aria-pressed'), 'true');
 });
 
+test('"Made for": a preset sets resolution, minimum feature and fold budget; the cost is shown', { timeout: GEN_TIMEOUT * 3 }, async () => {
+  let n = await h.cardsShown();
+  await page.selectOption('#preset', 'hand');
+  await h.waitForCard(n);
+  assert.equal(await page.inputValue('#resolution'), '128');
+  assert.equal(await page.inputValue('#min-feature'), '2');
+  assert.equal(await page.inputValue('#max-folds'), '150');
+  const card = await page.evaluate(() => {
+    const c = window.__popup.card;
+    return { folds: c.stats.folds, budget: c.budget, cost: c.cost, ok: c.report.ok, maxFolds: c.options.maxFolds };
+  });
+  assert.ok(card.ok);
+  assert.equal(card.maxFolds, 150);
+  assert.ok(card.folds <= 150, `${card.folds} folds`);
+  assert.ok(card.budget && card.budget.met, JSON.stringify(card.budget));
+  assert.ok(card.cost.cutLengthMm > 0 && card.cost.handMinutes > 0, JSON.stringify(card.cost));
+  const stats = await h.stats();
+  assert.match(stats.hand, /^about \d+ min$/);
+  assert.match(stats.cutting, /m, \d+ corners · narrowest [\d.]+ mm$/);
+  // A value changed by hand makes the preset "custom"; the laser has no budget.
+  n = await h.cardsShown();
+  await page.fill('#min-feature', '1.5');
+  await page.press('#min-feature', 'Enter');
+  await h.waitForCard(n);
+  assert.equal(await page.inputValue('#preset'), 'custom');
+  n = await h.cardsShown();
+  await page.selectOption('#preset', 'laser');
+  await h.waitForCard(n);
+  assert.equal(await page.inputValue('#max-folds'), '');
+  assert.equal(await page.evaluate(() => window.__popup.card.budget), null);
+  n = await h.cardsShown();
+  await page.selectOption('#preset', 'cutter');
+  await h.waitForCard(n);
+});
+
 test('no console errors, and no request outside the page\'s own origin', () => {
   assert.deepEqual(h.consoleErrors, []);
   assert.deepEqual(h.foreignRequests, []);

@@ -4,7 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  CONTROL_IDS, NO_EDITS, PLACEMENT_IDS, SHEETS, candidateControls, candidateLabel, controlsFromOptions,
+  CONTROL_IDS, NO_EDITS, PLACEMENT_IDS, PRESETS, SHEETS, presetOf, candidateControls, candidateLabel, controlsFromOptions,
   editsOf, followSheet, hasEdits, round3, runOptions, samePlacement, samePlacementControls, sheetSize,
   sliderDeg, toOptions, upAxisOf,
 } from '../../web/settings.js';
@@ -13,7 +13,7 @@ import {
 const DEFAULT_CONTROLS = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', openings: 'true',
+  'min-feature': '1', openings: 'true', 'max-folds': '', preset: 'custom',
 });
 const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
 
@@ -42,8 +42,10 @@ test('toOptions converts every control to the option the generator takes', () =>
   assert.deepEqual(o, {
     resolution: 200, rotateDeg: -45, ground: 0.25, backdrop: 0.5, smoothing: 3, upAxis: 'z',
     sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, openings: false,
+    maxFolds: null,
   });
-  for (const [k, v] of Object.entries(o)) if (k !== 'upAxis' && k !== 'openings') assert.equal(typeof v, 'number', k);
+  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'maxFolds'].includes(k)) assert.equal(typeof v, 'number', k);
+  assert.equal(toOptions(controls({ 'max-folds': '150' })).maxFolds, 150, 'a fold budget');
   assert.equal(toOptions(controls()).openings, true, 'automatic openings are on by default');
 });
 
@@ -109,6 +111,19 @@ test('controls → options → controls is the identity for what the controls ca
     // 'auto' is written as the axis it stood for: the options say which axis made the card.
     assert.deepEqual(back, { ...c, 'up-axis': c['up-axis'] === 'auto' ? 'y' : c['up-axis'] });
   }
+});
+
+test('presets: the controls each sets, found again from the values; by hand they are custom', () => {
+  for (const [name, p] of Object.entries(PRESETS)) {
+    assert.equal(presetOf(controls(p)), name);
+    const back = controlsFromOptions(toOptions(controls({ ...p, preset: name })));
+    assert.equal(back.preset, name, `${name} survives a round trip through the options`);
+    assert.equal(back['max-folds'], p['max-folds']);
+  }
+  assert.equal(presetOf(controls()), 'custom', 'the page starts on its own settings');
+  assert.equal(presetOf(controls({ ...PRESETS.hand, resolution: '96' })), 'custom', 'one value changed by hand');
+  assert.deepEqual(PRESETS.hand, { resolution: '128', 'min-feature': '2', 'max-folds': '150' });
+  assert.equal(toOptions(controls(PRESETS.laser)).maxFolds, null, 'the laser has no fold limit');
 });
 
 test('editsOf gives all lists, whatever the options hold', () => {
