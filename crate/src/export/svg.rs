@@ -7,6 +7,11 @@ use crate::options::SvgStyle;
 use std::fmt::Write;
 
 const SVG_NS: &str = "http://www.w3.org/2000/svg";
+
+/// Simulator style: user units per mm. Origami Simulator merges vertices closer than 3 user
+/// units on import; in hundredths of a millimetre the points of a card (0.5–2 mm apart at the
+/// finest) stay apart. `width` and `height` stay in mm, so the sheet prints at its size.
+pub const SIMULATOR_UNITS_PER_MM: f64 = 100.0;
 const INKSCAPE_NS: &str = "http://www.inkscape.org/namespaces/inkscape";
 
 /// Print style: stroke width of every line, mm.
@@ -79,7 +84,8 @@ fn strokes(style: SvgStyle) -> [Stroke; 4] {
 ///   [`CUTTER_VALLEY`] (green); no text.
 /// - [`SvgStyle::Simulator`]: Origami Simulator's importer: only `<line>` children of the root,
 ///   border `#000` (the card's outer edge), mountain `#f00`, valley `#00f`, cut `#0f0`, folds
-///   with `stroke-opacity="0.5"` (90°).
+///   with `stroke-opacity="0.5"` (90°); coordinates in hundredths of a mm
+///   ([`SIMULATOR_UNITS_PER_MM`]) so that the importer's merge tolerance keeps them apart.
 pub fn svg(layout: &Layout, style: SvgStyle, title: &str) -> String {
     let sheet = &layout.sheet;
     let (w, h) = (sheet.width_mm, sheet.height_mm);
@@ -90,11 +96,14 @@ pub fn svg(layout: &Layout, style: SvgStyle, title: &str) -> String {
     if style != SvgStyle::Simulator {
         let _ = write!(out, r#" xmlns:inkscape="{INKSCAPE_NS}""#);
     }
+    let u = if style == SvgStyle::Simulator { SIMULATOR_UNITS_PER_MM } else { 1.0 };
     let _ = writeln!(
         out,
-        r#" version="1.1" width="{w}mm" height="{h}mm" viewBox="0 0 {w} {h}">"#,
+        r#" version="1.1" width="{w}mm" height="{h}mm" viewBox="0 0 {vw} {vh}">"#,
         w = num(w),
-        h = num(h)
+        h = num(h),
+        vw = num(w * u),
+        vh = num(h * u)
     );
     if style == SvgStyle::Simulator {
         simulator_body(&mut out, layout);
@@ -144,25 +153,33 @@ pub fn svg(layout: &Layout, style: SvgStyle, title: &str) -> String {
     out
 }
 
-/// The flat `<line>` list Origami Simulator reads.
+/// The flat `<line>` list Origami Simulator reads, in [`SIMULATOR_UNITS_PER_MM`] units.
 fn simulator_body(out: &mut String, layout: &Layout) {
-    let sheet = &layout.sheet;
+    let k = SIMULATOR_UNITS_PER_MM;
+    let frame = &layout.sheet;
+    let sheet = crate::layout::SheetFrame {
+        mm_per_cell: frame.mm_per_cell * k,
+        origin_mm: [frame.origin_mm[0] * k, frame.origin_mm[1] * k],
+        ..*frame
+    };
+    let sheet = &sheet;
     let (x0, y0, x1, y1) = card_rect_mm(layout);
-    let border = r##" stroke="#000" stroke-width="0.2""##;
+    let (x0, y0, x1, y1) = (x0 * k, y0 * k, x1 * k, y1 * k);
+    let border = r##" stroke="#000" stroke-width="20""##;
     for (a, b) in
         [([x0, y0], [x1, y0]), ([x1, y0], [x1, y1]), ([x1, y1], [x0, y1]), ([x0, y1], [x0, y0])]
     {
         line(out, a, b, border);
     }
-    let mountain = r##" stroke="#f00" stroke-opacity="0.5" stroke-width="0.2""##;
+    let mountain = r##" stroke="#f00" stroke-opacity="0.5" stroke-width="20""##;
     for s in &layout.mountains {
         line(out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), mountain);
     }
-    let valley = r##" stroke="#00f" stroke-opacity="0.5" stroke-width="0.2""##;
+    let valley = r##" stroke="#00f" stroke-opacity="0.5" stroke-width="20""##;
     for s in &layout.valleys {
         line(out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), valley);
     }
-    let cut = r##" stroke="#0f0" stroke-width="0.2""##;
+    let cut = r##" stroke="#0f0" stroke-width="20""##;
     for c in &layout.cuts {
         for s in c.windows(2) {
             line(out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), cut);

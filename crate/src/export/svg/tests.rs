@@ -50,7 +50,9 @@ fn svg_root_is_the_sheet_in_millimetres() {
                 root.attribute("height"),
                 Some(format!("{}mm", num(l.sheet.height_mm)).as_str())
             );
-            assert_eq!(root.attribute("viewBox"), Some("0 0 210 297"));
+            // The simulator style counts in hundredths of a mm; the others in mm.
+            let vb = if style == SvgStyle::Simulator { "0 0 21000 29700" } else { "0 0 210 297" };
+            assert_eq!(root.attribute("viewBox"), Some(vb));
             assert!(!text.contains("<style") && !text.contains("style="), "{name}: no CSS");
             check_numbers(&text);
         }
@@ -234,12 +236,39 @@ fn simulator_svg_is_flat_lines_in_its_colours() {
             count.values().sum::<usize>(),
             4 + l.mountains.len() + l.valleys.len() + cut_segments
         );
-        // The border is the card's outer edge.
+        // The border is the card's outer edge, in hundredths of a mm.
+        let k = super::SIMULATOR_UNITS_PER_MM;
         let (x0, y0, x1, y1) = card_rect_mm(&l);
         for n in root.children().filter(|n| n.attribute("stroke") == Some("#000")) {
             for (a, lo, hi) in [("x1", x0, x1), ("x2", x0, x1), ("y1", y0, y1), ("y2", y0, y1)] {
                 let v = f(n, a);
-                assert!((v - round3(lo)).abs() < 1e-9 || (v - round3(hi)).abs() < 1e-9);
+                assert!((v - round3(lo * k)).abs() < 1e-6 || (v - round3(hi * k)).abs() < 1e-6);
+            }
+        }
+        // The sheet keeps its size in mm; the view box is in the finer unit.
+        assert_eq!(
+            root.attribute("width"),
+            Some(format!("{}mm", round3(l.sheet.width_mm)).as_str())
+        );
+        let vb: Vec<f64> =
+            root.attribute("viewBox").unwrap().split(' ').map(|v| v.parse().unwrap()).collect();
+        assert!((vb[2] - l.sheet.width_mm * k).abs() < 1e-6);
+        // Origami Simulator merges points closer than 3 user units: distinct points of the
+        // layout must be farther apart than that.
+        let mut pts: Vec<(f64, f64)> = Vec::new();
+        for n in root.children().filter(|n| n.is_element()) {
+            pts.push((f(n, "x1"), f(n, "y1")));
+            pts.push((f(n, "x2"), f(n, "y2")));
+        }
+        pts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        pts.dedup();
+        for (i, a) in pts.iter().enumerate() {
+            for b in &pts[i + 1..] {
+                if b.0 - a.0 >= 3.0 {
+                    break;
+                }
+                let d = ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
+                assert!(d >= 3.0, "{name}: points {a:?} and {b:?} are {d} units apart");
             }
         }
     }
