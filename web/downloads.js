@@ -1,5 +1,5 @@
 // @ts-check
-// Downloads: the card's SVG (in the chosen style) and FOLD, and the project file.
+// Downloads: the card's SVG (in the chosen style), PDF and FOLD, and the project file.
 
 import { $ } from './dom.js';
 import { state } from './state.js';
@@ -8,13 +8,13 @@ import { projectOf } from './project.js';
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 
 /**
- * Saves `text` as a file named `filename`.
- * @param {string} text
+ * Saves `text` (or bytes) as a file named `filename`.
+ * @param {string | Uint8Array} text
  * @param {string} filename
  * @param {string} type its MIME type
  */
 export function download(text, filename, type) {
-  const url = URL.createObjectURL(new Blob([text], { type }));
+  const url = URL.createObjectURL(new Blob([/** @type {BlobPart} */ (text)], { type }));
   const a = document.createElement('a');
   a.href = url;
   a.download = filename;
@@ -25,13 +25,19 @@ export function download(text, filename, type) {
   setTimeout(() => URL.revokeObjectURL(url), 10_000);
 }
 
-/** Wires the SVG, FOLD and Save project buttons. */
+/** Wires the SVG, PDF, FOLD and Save project buttons. */
 export function attachDownloads() {
   $('download-svg').addEventListener('click', () => {
     const card = state.shown?.card;
     if (!card) return;
     const style = /** @type {keyof CardResult['svg']} */ ($('svg-style').value);
     download(card.svg[style], `${card.title}-${style}.svg`, 'image/svg+xml');
+  });
+
+  $('download-pdf').addEventListener('click', () => {
+    const card = state.shown?.card;
+    if (!card) return;
+    download(card.pdf, `${card.title}.pdf`, 'application/pdf');
   });
 
   $('download-fold').addEventListener('click', () => {

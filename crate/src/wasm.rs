@@ -279,6 +279,8 @@ export interface CardResult {
   svg: { print: string; cutter: string; simulator: string };
   /** FOLD 1.2 JSON. */
   fold: string;
+  /** The layout as a PDF the size of the sheet, to print at 100 % (print style, scale bar). */
+  pdf: Uint8Array;
   mesh: CardMesh;
   /** The placed model as a triangle soup at 90°, flattened xyz, mm. */
   ghost: Float32Array;
@@ -508,6 +510,7 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     }
     set(&out, "svg", svg);
     set(&out, "fold", export::fold_file_placed(layout, title, &card.placement));
+    set(&out, "pdf", Uint8Array::from(&export::pdf(layout, title)[..]));
 
     let mesh_triangles = mesh.indices.len() / 3;
     set(&out, "mesh", mesh_to_js(&mesh));

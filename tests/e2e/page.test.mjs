@@ -227,6 +227,14 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
   assert.ok(m.lines > 0);
   await page.selectOption('#svg-style', 'print');
 
+  const pdf = await downloadText(() => page.click('#download-pdf'));
+  assert.equal(pdf.name, 'building-small-b.pdf');
+  assert.ok(pdf.text.startsWith('%PDF-'), 'a PDF');
+  // A4 in points (1/72 inch): the page prints at the sheet's size.
+  const box = /\/MediaBox \[([^\]]+)\]/.exec(pdf.text)[1].trim().split(/\s+/).map(Number);
+  assert.ok(Math.abs(box[2] - 595.276) < 0.01 && Math.abs(box[3] - 841.89) < 0.01, String(box));
+  assert.ok(pdf.text.includes('print at 100 %'));
+
   const fold = await downloadText(() => page.click('#download-fold'));
   assert.equal(fold.name, 'building-small-b.fold');
   const f = JSON.parse(fold.text);

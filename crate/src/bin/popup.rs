@@ -32,6 +32,7 @@ options:
   --svg PATH         write the layout as SVG
   --style S          SVG style: print, cutter or simulator (default print)
   --fold PATH        write the card as FOLD 1.2 (crease pattern + folded form)
+  --pdf PATH         write the layout as a PDF the size of the sheet (print at 100 %)
   --max-triangles N  raise the triangle limit (default 4000000)
   --max-bytes N      raise the input size limit in bytes (default 268435456)
   --max-resolution N raise the resolution limit (default 512)
@@ -51,6 +52,7 @@ struct Args {
     fold: Option<PathBuf>,
     glb: Option<PathBuf>,
     view_images: Option<String>,
+    pdf: Option<PathBuf>,
 }
 
 fn parse_sheet(s: &str) -> Result<(f64, f64), String> {
@@ -95,6 +97,7 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
         fold: None,
         glb: None,
         view_images: None,
+        pdf: None,
     };
     let mut it = argv.into_iter();
     fn val(it: &mut impl Iterator<Item = String>, flag: &str) -> Result<String, String> {
@@ -144,6 +147,7 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--fold" => a.fold = Some(val(&mut it, &arg)?.into()),
             "--no-openings" => a.opts.openings = false,
             "--write-glb" => a.glb = Some(val(&mut it, &arg)?.into()),
+            "--pdf" => a.pdf = Some(val(&mut it, &arg)?.into()),
             "--view-images" => a.view_images = Some(val(&mut it, &arg)?),
             "--style" => a.style = SvgStyle::parse(&val(&mut it, &arg)?).map_err(|e| e.message)?,
             s if s.starts_with('-') && s.len() > 1 => return Err(format!("unknown option {s}")),
@@ -348,6 +352,11 @@ fn run(mut a: Args) -> Result<(), String> {
                 println!("wrote       {path}");
             }
         }
+    }
+    if let Some(p) = &a.pdf {
+        std::fs::write(p, export::pdf(l, &title))
+            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        println!("wrote       {}", p.display());
     }
     if let Some(p) = &a.svg {
         std::fs::write(p, export::svg(l, a.style, &title))

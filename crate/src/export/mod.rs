@@ -29,11 +29,13 @@
 //! [`folded_mesh`]: crate::folded::folded_mesh
 
 mod fold_file;
+mod pdf;
 mod svg;
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod test_layouts;
 
 pub use fold_file::{fold_file, fold_file_placed, model_to_folded};
+pub use pdf::{pdf, PT_PER_MM, SCALE_BAR_MM};
 pub use svg::{
     svg, CUTTER_CUT, CUTTER_MOUNTAIN, CUTTER_VALLEY, CUTTER_WIDTH_MM, PRINT_MOUNTAIN_DASH,
     PRINT_VALLEY_DASH, PRINT_WIDTH_MM,
