@@ -10,7 +10,7 @@
 
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { launch, ROOT } from './harness.mjs';
+import { launch, ROOT, sizeViews } from './harness.mjs';
 
 const OUT =
   process.env.UPDATE_DOCS === '1' ? join(ROOT, 'docs/gallery/architecture') : join(ROOT, 'tests/artifacts/gallery-architecture');
@@ -24,15 +24,7 @@ try {
   mkdirSync(OUT, { recursive: true });
   await page.goto(`${h.url}?backend=webgl2`);
   await h.waitForCard(0);
-  await page.evaluate((w) => {
-    const views = document.querySelector('.views');
-    views.style.gridTemplateColumns = `${w}px ${w + 20}px`;
-    const wrap = document.getElementById('view3d-wrap');
-    Object.assign(wrap.style, { flex: 'none', width: `${w}px`, height: `${Math.round(w * 0.75)}px` });
-    document.getElementById('backend').style.visibility = 'hidden';
-    const sheet = document.getElementById('sheet2d');
-    Object.assign(sheet.style, { flex: 'none', width: `${w + 20}px`, height: `${Math.round((w * 297) / 210) + 20}px` });
-  }, WIDTH);
+  await sizeViews(page, WIDTH);
 
   /** Sets a control and lets the page regenerate. */
   async function set(id, value) {

@@ -8,7 +8,7 @@
 
 import { mkdirSync, readdirSync, statSync } from 'node:fs';
 import { basename, join } from 'node:path';
-import { launch, MODELS, ROOT } from './harness.mjs';
+import { launch, MODELS, ROOT, sizeViews } from './harness.mjs';
 
 const OUT = process.env.UPDATE_DOCS === '1' ? join(ROOT, 'docs/gallery') : join(ROOT, 'tests/artifacts/gallery');
 const WIDTH = 600;
@@ -21,16 +21,7 @@ try {
   await h.waitForCard(0);
   await page.waitForFunction(() => document.getElementById('backend').textContent === 'WebGL2', null, { timeout: 30_000 });
 
-  // Views of a fixed size (CSSOM, which the page's content security policy allows).
-  await page.evaluate((w) => {
-    const views = document.querySelector('.views');
-    views.style.gridTemplateColumns = `${w}px ${w + 20}px`;
-    const wrap = document.getElementById('view3d-wrap');
-    Object.assign(wrap.style, { flex: 'none', width: `${w}px`, height: `${Math.round(w * 0.75)}px` });
-    document.getElementById('backend').style.visibility = 'hidden';
-    const sheet = document.getElementById('sheet2d');
-    Object.assign(sheet.style, { flex: 'none', width: `${w + 20}px`, height: `${Math.round((w * 297) / 210) + 20}px` });
-  }, WIDTH);
+  await sizeViews(page, WIDTH);
 
   const models = readdirSync(MODELS)
     .filter((f) => f.toLowerCase().endsWith('.glb'))

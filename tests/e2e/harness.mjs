@@ -113,6 +113,22 @@ export async function launch({ viewport = { width: 1360, height: 860 } } = {}) {
   return h;
 }
 
+/**
+ * Gives the 3D view and the 2D sheet a fixed size, `w` pixels wide (for pictures; CSSOM, which
+ * the page's content security policy allows), and hides the backend badge.
+ */
+export async function sizeViews(page, w) {
+  await page.evaluate((w) => {
+    const views = document.querySelector('.views');
+    views.style.gridTemplateColumns = `${w}px ${w + 20}px`;
+    const wrap = document.getElementById('view3d-wrap');
+    Object.assign(wrap.style, { flex: 'none', width: `${w}px`, height: `${Math.round(w * 0.75)}px` });
+    document.getElementById('backend').style.visibility = 'hidden';
+    const sheet = document.getElementById('sheet2d');
+    Object.assign(sheet.style, { flex: 'none', width: `${w + 20}px`, height: `${Math.round((w * 297) / 210) + 20}px` });
+  }, w);
+}
+
 /** The root of an SVG document, parsed in the page. */
 export function svgRoot(page, text) {
   return page.evaluate((t) => {
