@@ -105,6 +105,7 @@ fn within_budget(
     };
     let folds = |c: &Card| c.layout.mountains.len() + c.layout.valleys.len();
     let mut o = options.clone();
+    let mut kept = (o.min_feature_mm, o.resolution);
     let mut tries = 1;
     while folds(&card) > max as usize {
         if o.min_feature_mm < BUDGET_MAX_FEATURE_MM {
@@ -114,14 +115,22 @@ fn within_budget(
         } else {
             break;
         }
-        card = run(mesh, &o, progress, clock)?;
         tries += 1;
+        // A card refused on the way (an edit that no longer fits the wider features, say)
+        // ends the search: the last good card is kept, over budget, rather than lost.
+        match run(mesh, &o, progress, clock) {
+            Ok(c) => {
+                card = c;
+                kept = (o.min_feature_mm, o.resolution);
+            }
+            Err(_) => break,
+        }
     }
     card.budget = Some(Budget {
         max_folds: max,
         met: folds(&card) <= max as usize,
-        min_feature_mm: o.min_feature_mm,
-        resolution: o.resolution,
+        min_feature_mm: kept.0,
+        resolution: kept.1,
         tries,
     });
     Ok(card)
