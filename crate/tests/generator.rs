@@ -351,7 +351,8 @@ fn openings_only_where_they_help() {
             let with = generate(&[shared(name)], &opts(n)).unwrap();
             let without =
                 generate(&[shared(name)], &Options { openings: false, ..opts(n) }).unwrap();
-            assert!(verify::verify(&with.layout).ok);
+            assert!(verify::verify(&with.layout).ok, "{name} N = {n}");
+            assert!(verify::verify(&without.layout).ok, "{name} N = {n} without openings");
             if with.openings.is_empty() {
                 assert_eq!(with.realized, without.realized, "{name} N = {n}");
                 continue;
