@@ -32,7 +32,7 @@ export const SVG_NS = 'http://www.w3.org/2000/svg';
  *   'tool-cutout': HTMLButtonElement, 'tool-vertex': HTMLButtonElement,
  *   'tool-hint': HTMLSpanElement, 'fit-2d': HTMLButtonElement, 'sheet2d': HTMLDivElement,
  *   'edits': HTMLDivElement, 'edits-list': HTMLUListElement, 'clear-edits': HTMLButtonElement,
- *   'openings': HTMLInputElement, 'openings-box': HTMLDivElement, 'openings-list': HTMLUListElement,
+ *   'openings': HTMLInputElement, 'supports': HTMLInputElement, 'openings-box': HTMLDivElement, 'openings-list': HTMLUListElement,
  *   'placement': HTMLDivElement, 'placement-status': HTMLSpanElement,
  *   'placement-stop': HTMLButtonElement, 'placement-retry': HTMLButtonElement,
  *   'placement-list': HTMLUListElement,

@@ -121,8 +121,10 @@ export function readProject(text) {
   if (e !== undefined && (!isObject(e) || !list(e.cutouts) || !list(e.moves) || !list(e.closedOpenings))) {
     throw new Error('the project\'s "options.edits" must be {"cutouts": [...], "moves": [...], "closedOpenings": [...]}');
   }
-  if (options.openings !== undefined && typeof options.openings !== 'boolean') {
-    throw new Error('the project\'s "options.openings" must be true or false');
+  for (const key of ['openings', 'supports']) {
+    if (options[key] !== undefined && typeof options[key] !== 'boolean') {
+      throw new Error(`the project's "options.${key}" must be true or false`);
+    }
   }
   return { model, options: /** @type {GenerateOptions} */ (options) };
 }

@@ -10,7 +10,8 @@
 /** The ids of the settings controls, which are also the keys of {@link Controls}. */
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
-  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings', 'max-folds', 'preset',
+  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings', 'supports', 'max-folds',
+  'preset',
 ]);
 
 /**
@@ -107,6 +108,7 @@ export function toOptions(c, detected) {
     marginMm: Number(c.margin),
     minFeatureMm: Number(c['min-feature']),
     openings: c.openings !== 'false',
+    supports: c.supports !== 'false',
     maxFolds: c['max-folds'] === undefined || c['max-folds'] === '' ? null : Number(c['max-folds']),
   };
 }
@@ -159,6 +161,7 @@ export function controlsFromOptions(options, defaults = {}) {
     margin: String(d.marginMm),
     'min-feature': String(d.minFeatureMm),
     openings: String(d.openings !== false),
+    supports: String(d.supports !== false),
     'max-folds': d.maxFolds == null ? '' : String(d.maxFolds),
     preset: presetOf({ resolution: String(d.resolution), 'min-feature': String(d.minFeatureMm), 'max-folds': d.maxFolds == null ? '' : String(d.maxFolds) }),
   };

@@ -21,6 +21,7 @@ pub mod visible;
 pub mod realize;
 pub mod lattice;
 pub mod refine;
+pub mod support;
 pub mod layout;
 pub mod verify;
 pub mod folded;

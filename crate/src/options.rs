@@ -140,6 +140,9 @@ pub struct Options {
     pub min_feature_mm: f64,
     /// Cut automatic openings where the model is open behind the card (`openings`).
     pub openings: bool,
+    /// Hold steps across the width (stairs, stepped roofs) by supports at one end
+    /// (`supports`, DESIGN §3.5.1).
+    pub supports: bool,
     /// A fold budget: at most this many fold segments (mountains and valleys). Met by raising
     /// the minimum feature width step by step, then, if that is not enough, the resolution
     /// (DESIGN §3.9). `None`: no budget.
@@ -163,6 +166,7 @@ impl Default for Options {
             margin_mm: 10.0,
             min_feature_mm: 1.0,
             openings: true,
+            supports: true,
             max_folds: None,
             limits: Limits::default(),
             edits: Default::default(),

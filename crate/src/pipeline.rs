@@ -10,6 +10,7 @@ use crate::layout::Layout;
 use crate::layout::Vertices;
 use crate::openings::{self, Opening};
 use crate::options::Options;
+use crate::support::{self, Held};
 use crate::verify::Report;
 use crate::view::{self, ViewDeviation};
 use crate::voxelize::Placement;
@@ -37,6 +38,8 @@ pub struct Card {
     pub triangles: usize,
     /// Patches narrower than the minimum feature width that were merged away.
     pub slivers_merged: usize,
+    /// Steps held by supports (DESIGN §3.5.1).
+    pub held: Vec<Held>,
     /// The openings cut automatically (DESIGN §3.8).
     pub openings: Vec<Opening>,
     /// What the card costs to make (DESIGN §3.9).
@@ -49,6 +52,9 @@ pub struct Card {
     /// (flattened xyz), for drawing a translucent ghost over the card.
     pub ghost: Vec<f32>,
 }
+
+/// The narrowest support of held steps on the sheet, mm (DESIGN §3.5.1).
+pub const SUPPORT_MIN_MM: f64 = 3.0;
 
 /// Up to this resolution every path weight is tried at full resolution (`realize_best`); above
 /// it the weight is chosen on a grid of this resolution.
@@ -186,12 +192,22 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
     let mpc = layout::mm_per_cell(s.dims, sheet, options.margin_mm);
     let min_cells = (options.min_feature_mm / mpc).ceil().max(0.0) as usize;
-    let (mut s, slivers_merged) =
-        refine::merge_slivers(&s0, s, min_cells, weight, &mut memo, |t| {
-            verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm))
-                .ok
-        });
+    let (s, slivers_merged) = refine::merge_slivers(&s0, s, min_cells, weight, &mut memo, |t| {
+        verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
+    });
     clock.lap("refine");
+    // Steps across the width held by supports at one end (DESIGN §3.5.1).
+    progress("support", 0.705);
+    let width = min_cells.max((SUPPORT_MIN_MM / mpc).ceil() as usize).max(2);
+    let (mut s, held) = if options.supports {
+        support::hold_steps(&s0, s, width, |t| {
+            let l = layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
+            verify::verify(&l).ok
+        })
+    } else {
+        (s, Vec::new())
+    };
+    clock.lap("support");
     let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
     // Automatic openings (DESIGN §3.8), kept only if the card then looks more like the model:
     // the view deviation no worse and the silhouette no smaller.
@@ -272,6 +288,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         timings: std::mem::take(&mut clock.laps),
         triangles: vox.triangles,
         slivers_merged,
+        held,
         openings,
         cost,
         budget: None,

@@ -67,6 +67,8 @@ export interface GenerateOptions {
   minFeatureMm?: number;
   /** Cut automatic openings where the model is open behind the card (default true). */
   openings?: boolean;
+  /** Hold stairs and stepped roofs across the width by supports at one end (default true). */
+  supports?: boolean;
   /** Fold budget: the minimum feature is raised, then the resolution lowered, until the card
    * has at most this many fold segments (null: none). The presets set it. */
   maxFolds?: number | null;
@@ -111,6 +113,18 @@ export interface Opening {
   /** A point inside it, mm: put it in `edits.closedOpenings` to keep it closed. */
   anchorMm: [number, number];
   areaMm2: number;
+}
+
+/** Steps across the width held by supports at one end (DESIGN §3.5.1). */
+export interface Held {
+  /** The columns of the lattice it spans: first and one past the last. */
+  columns: [number, number];
+  /** Treads kept. */
+  steps: number;
+  /** Supports (coarser copies of the steps), the columns of each, and their end. */
+  supports: number;
+  supportCols: number;
+  atLeft: boolean;
 }
 
 /** What a card costs to make (DESIGN §3.9). */
@@ -294,6 +308,8 @@ export interface CardResult {
   view: ViewDeviation;
   /** The openings cut automatically. */
   openings: Opening[];
+  /** Steps held by supports. */
+  held: Held[];
   /** What the card costs to make: folds, cuts, cut length, narrowest feature, hand time. */
   cost: Cost;
   /** How the fold budget was met, or null when there is none. */
@@ -561,6 +577,7 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     set(&out, "fidelity", to_js(&card.fidelity));
     set(&out, "view", to_js(&card.view));
     set(&out, "openings", to_js(&card.openings));
+    set(&out, "held", to_js(&card.held));
     set(&out, "cost", to_js(&card.cost));
     set(&out, "budget", to_js(&card.budget));
     set(&out, "report", to_js(&card.report));

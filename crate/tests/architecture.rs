@@ -105,6 +105,35 @@ fn the_house_keeps_its_roof_as_steps() {
 }
 
 #[test]
+fn the_stair_keeps_its_six_steps_held_by_supports() {
+    let mesh = building("stair");
+    let plain = Options::default();
+    let with = card(&mesh, &plain);
+    let without = card(&mesh, &Options { supports: false, ..plain.clone() });
+    assert_eq!(with.held.len(), 1, "{:?}", with.held);
+    assert_eq!(with.held[0].steps, 6);
+    assert!(without.held.is_empty());
+    // Six treads, each at the height of one of the model's (S0's), all standing.
+    let treads = |d: &popup::card::Depths| {
+        let col = d.column(d.cols() / 2);
+        let mut z: Vec<i32> =
+            col.iter().filter(|q| **q > 0 && **q % 2 == 0).map(|q| q / 2).collect();
+        z.dedup();
+        z
+    };
+    assert_eq!(treads(&with.realized), treads(&with.visible));
+    assert_eq!(treads(&with.realized).len(), 6, "{:?}", treads(&with.realized));
+    // What a person sees: at least 40 % closer; and closer along the 45° view too.
+    assert!(
+        with.view.mean_mm <= 0.6 * without.view.mean_mm,
+        "{:?} vs {:?}",
+        with.view,
+        without.view
+    );
+    assert!(with.fidelity.error < without.fidelity.error);
+}
+
+#[test]
 fn the_pyramid_stands() {
     let mesh = building("pyramid");
     let plain = Options::default();

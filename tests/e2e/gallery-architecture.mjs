@@ -1,7 +1,7 @@
 // The "before / after" gallery of the hard buildings (docs/gallery/architecture/): for each
 // procedural building of tests/fixtures/buildings/, the card as the method gave it before
-// automatic openings and the placement search (placement at the model's foot and back, up Y,
-// no openings: NAME-before-3d.png, NAME-before-layout.png) and as the page now gives it by
+// automatic openings, supports and the placement search (placement at the model's foot and
+// back, up Y, no openings, no supports: NAME-before-3d.png, NAME-before-layout.png) and as the page now gives it by
 // itself (NAME-after-…), at resolution 128 on A4, with the view deviation of each printed.
 //
 //   bash scripts/build-web.sh && UPDATE_DOCS=1 node tests/e2e/gallery-architecture.mjs
@@ -73,12 +73,14 @@ try {
     await page.setInputFiles('#file-input', join(ROOT, 'tests/fixtures/buildings', `${b}.glb`));
     await h.waitForCard(n);
     const after = await shoot(`${b}-after`);
-    // Before: the plain placement, up Y, no openings.
+    // Before: the plain placement, up Y, no openings, no supports.
     await set('openings', false);
+    await set('supports', false);
     await set('up-axis', 'y');
     for (const id of ['rotate', 'ground', 'backdrop']) await set(id, 0);
     const before = await shoot(`${b}-before`);
     await set('openings', true);
+    await set('supports', true);
     await set('up-axis', 'auto');
     if (!before.ok || !after.ok) throw new Error(`${b}: a card failed the verifier`);
     rows.push({ b, before, after });

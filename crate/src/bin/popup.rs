@@ -29,6 +29,7 @@ options:
   --max-folds N      fold budget: raise the minimum feature, then lower N, until the card has
                      at most N folds (none: no budget)
   --no-openings      do not cut automatic openings (arches, gaps between columns)
+  --no-supports      do not hold stairs and stepped roofs by supports at one end
   --svg PATH         write the layout as SVG
   --style S          SVG style: print, cutter or simulator (default print)
   --fold PATH        write the card as FOLD 1.2 (crease pattern + folded form)
@@ -146,6 +147,7 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--svg" => a.svg = Some(val(&mut it, &arg)?.into()),
             "--fold" => a.fold = Some(val(&mut it, &arg)?.into()),
             "--no-openings" => a.opts.openings = false,
+            "--no-supports" => a.opts.supports = false,
             "--write-glb" => a.glb = Some(val(&mut it, &arg)?.into()),
             "--pdf" => a.pdf = Some(val(&mut it, &arg)?.into()),
             "--view-images" => a.view_images = Some(val(&mut it, &arg)?),
@@ -274,6 +276,17 @@ fn run(mut a: Args) -> Result<(), String> {
     println!("patches     {}", l.patches.len());
     println!("folds       {} mountain, {} valley", l.mountains.len(), l.valleys.len());
     println!("cuts        {}", l.cuts.len());
+    for h in &card.held {
+        println!(
+            "supports    {} steps held across columns {}..{} by {} supports {} columns wide at the {} end",
+            h.steps,
+            h.columns.0,
+            h.columns.1,
+            h.supports,
+            h.support_cols,
+            if h.at_left { "left" } else { "right" }
+        );
+    }
     let area: f64 = card.openings.iter().map(|o| o.area_mm2).sum::<f64>() + 0.0;
     println!("openings    {} cut automatically ({:.0} mm² in all)", card.openings.len(), area);
     let k = &card.cost;
