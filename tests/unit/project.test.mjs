@@ -68,6 +68,7 @@ test('readProject says what is wrong with a file that is not a project it can re
   bad(project({ options: { edits: { moves: 'none' } } }), /"options.edits" must be/);
   bad(project({ options: { edits: { closedOpenings: { x: 1 } } } }), /"options.edits" must be/);
   bad(project({ options: { openings: 'yes' } }), /"options.openings" must be true or false/);
+  bad(project({ options: { supports: 1 } }), /"options.supports" must be true or false/);
   assert.doesNotThrow(() => readProject(project({ options: { edits: {} } })));
 });
 
@@ -75,11 +76,11 @@ test('readProject says what is wrong with a file that is not a project it can re
 const START = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', openings: 'true', 'max-folds': '', preset: 'custom',
+  'min-feature': '1', openings: 'true', supports: 'true', 'max-folds': '', preset: 'custom',
 });
 
 test('a project keeps the automatic-openings setting and the closed openings, both ways', () => {
-  const controls = { ...START, openings: 'false', rotate: '-15', ground: '0.15' };
+  const controls = { ...START, openings: 'false', supports: 'false', rotate: '-15', ground: '0.15' };
   const edits = { cutouts: [[[1, 2], [3, 2], [3, 4]]], moves: [], closedOpenings: [[46.429, 157.786], [105, 157.786]] };
   const options = runOptions(controls, edits, null, 'z');
   const files = [{ name: 'bridge.glb', bytes: new Uint8Array([1, 2, 3]) }];
@@ -89,6 +90,7 @@ test('a project keeps the automatic-openings setting and the closed openings, bo
   assert.deepEqual(editsOf(back.options), edits, 'the closed openings come back as edits');
   const c = controlsFromOptions(back.options, toOptions(START));
   assert.equal(c.openings, 'false', 'the checkbox comes back unchecked');
+  assert.equal(c.supports, 'false', 'and the supports checkbox');
   assert.equal(c['up-axis'], 'z', 'the axis that made the card');
   assert.equal(c.rotate, '-15');
   assert.equal(c.ground, '0.15');

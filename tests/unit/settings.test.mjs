@@ -13,7 +13,7 @@ import {
 const DEFAULT_CONTROLS = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', openings: 'true', 'max-folds': '', preset: 'custom',
+  'min-feature': '1', openings: 'true', supports: 'true', 'max-folds': '', preset: 'custom',
 });
 const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
 
@@ -38,15 +38,17 @@ test('toOptions converts every control to the option the generator takes', () =>
   const o = toOptions(controls({
     resolution: '200', rotate: '-45', ground: '0.25', backdrop: '0.5', smoothing: '3',
     'up-axis': 'z', orientation: 'landscape', margin: '7.5', 'min-feature': '0.4', openings: 'false',
+    supports: 'false',
   }));
   assert.deepEqual(o, {
     resolution: 200, rotateDeg: -45, ground: 0.25, backdrop: 0.5, smoothing: 3, upAxis: 'z',
     sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, openings: false,
-    maxFolds: null,
+    supports: false, maxFolds: null,
   });
-  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'maxFolds'].includes(k)) assert.equal(typeof v, 'number', k);
+  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'maxFolds'].includes(k)) assert.equal(typeof v, 'number', k);
   assert.equal(toOptions(controls({ 'max-folds': '150' })).maxFolds, 150, 'a fold budget');
   assert.equal(toOptions(controls()).openings, true, 'automatic openings are on by default');
+  assert.equal(toOptions(controls()).supports, true, 'supports are on by default');
 });
 
 test('the up axis: auto is the detected axis, else Y; Y and Z are themselves', () => {
@@ -95,6 +97,8 @@ test('controlsFromOptions finds presets (either way round, within 0.05 mm) and f
   assert.equal(controlsFromOptions({}, { ...defaults, upAxis: 'y' })['up-axis'], 'auto', 'no axis given: auto');
   // Options written before automatic openings: the default, on.
   assert.equal(controlsFromOptions({ resolution: 64 }, {})['openings'], 'true');
+  assert.equal(controlsFromOptions({ resolution: 64 }, {}).supports, 'true', 'and before supports');
+  assert.equal(controlsFromOptions({ supports: false }, {}).supports, 'false');
   assert.equal(controlsFromOptions({ resolution: 64 }, { ...defaults, openings: true }).openings, 'true');
   assert.equal(c['min-feature'], '2');
   assert.equal(c.margin, '10', 'from the defaults');
