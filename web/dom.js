@@ -19,6 +19,7 @@ export const SVG_NS = 'http://www.w3.org/2000/svg';
  *   'backdrop': HTMLInputElement, 'smoothing': HTMLInputElement, 'up-axis': HTMLSelectElement,
  *   'sheet': HTMLSelectElement, 'orientation': HTMLSelectElement, 'sheet-w': HTMLInputElement,
  *   'sheet-h': HTMLInputElement, 'margin': HTMLInputElement, 'min-feature': HTMLInputElement,
+ *   'relief': HTMLInputElement, 'min-island': HTMLInputElement, 'strict-feature': HTMLInputElement,
  *   'max-folds': HTMLInputElement, 'preset': HTMLSelectElement,
  *   'resolution-out': HTMLOutputElement, 'rotate-out': HTMLOutputElement,
  *   'ground-out': HTMLOutputElement, 'backdrop-out': HTMLOutputElement,

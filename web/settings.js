@@ -10,29 +10,38 @@
 /** The ids of the settings controls, which are also the keys of {@link Controls}. */
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
-  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings', 'supports', 'max-folds',
-  'preset',
+  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'min-island', 'strict-feature', 'openings',
+  'supports', 'max-folds', 'preset',
 ]);
 
 /**
  * The presets for the tool in hand (the generator's `presetOptions`, DESIGN §3.9): the controls
  * each sets. Any of them may be changed after; the preset control then reads 'custom'.
- * @type {Record<'hand' | 'cutter' | 'laser', { resolution: string, 'min-feature': string, 'max-folds': string }>}
+ * @type {Record<'hand' | 'cutter' | 'laser', { resolution: string, 'min-feature': string, relief: string, 'min-island': string, 'strict-feature': string, 'max-folds': string }>}
  */
 export const PRESETS = {
-  hand: { resolution: '128', 'min-feature': '2', 'max-folds': '150' },
-  cutter: { resolution: '160', 'min-feature': '1', 'max-folds': '600' },
-  laser: { resolution: '256', 'min-feature': '0.3', 'max-folds': '' },
+  hand: { resolution: '128', 'min-feature': '2', relief: '1.5', 'min-island': '25', 'strict-feature': 'true', 'max-folds': '150' },
+  cutter: { resolution: '160', 'min-feature': '1', relief: '0', 'min-island': '4', 'strict-feature': 'true', 'max-folds': '600' },
+  laser: { resolution: '256', 'min-feature': '0.3', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'max-folds': '' },
 };
+
+/** The controls a preset sets. */
+const PRESET_KEYS = /** @type {const} */ (['resolution', 'min-feature', 'relief', 'min-island', 'strict-feature', 'max-folds']);
 
 /**
  * The preset whose settings the controls hold, or 'custom'.
- * @param {Pick<Controls, 'resolution' | 'min-feature' | 'max-folds'>} c
+ * @param {Partial<Pick<Controls, typeof PRESET_KEYS[number]>>} c
  * @returns {string}
  */
 export function presetOf(c) {
+  // A number field compares as a number (empty: none); relief and islands left out are 0.
+  const same = (/** @type {string} */ a, /** @type {string | undefined} */ b, /** @type {string} */ k) => {
+    if (k === 'max-folds') return String(a) === String(b ?? '');
+    if (k === 'strict-feature') return a === (b ?? 'false');
+    return Number(a) === Number(b ?? (k === 'relief' || k === 'min-island' ? '0' : NaN));
+  };
   for (const [name, p] of Object.entries(PRESETS)) {
-    if (Number(p.resolution) === Number(c.resolution) && Number(p['min-feature']) === Number(c['min-feature']) && String(p['max-folds']) === String(c['max-folds'] ?? '')) return name;
+    if (PRESET_KEYS.every((k) => same(p[k], c[k], k))) return name;
   }
   return 'custom';
 }
@@ -107,6 +116,9 @@ export function toOptions(c, detected) {
     sheetHeightMm: h,
     marginMm: Number(c.margin),
     minFeatureMm: Number(c['min-feature']),
+    reliefMm: Number(c.relief ?? 0),
+    minIslandMm2: Number(c['min-island'] ?? 0),
+    strictFeature: c['strict-feature'] === 'true',
     openings: c.openings !== 'false',
     supports: c.supports !== 'false',
     maxFolds: c['max-folds'] === undefined || c['max-folds'] === '' ? null : Number(c['max-folds']),
@@ -160,10 +172,20 @@ export function controlsFromOptions(options, defaults = {}) {
     'sheet-h': String(h),
     margin: String(d.marginMm),
     'min-feature': String(d.minFeatureMm),
+    relief: String(d.reliefMm ?? 0),
+    'min-island': String(d.minIslandMm2 ?? 0),
+    'strict-feature': String(d.strictFeature === true),
     openings: String(d.openings !== false),
     supports: String(d.supports !== false),
     'max-folds': d.maxFolds == null ? '' : String(d.maxFolds),
-    preset: presetOf({ resolution: String(d.resolution), 'min-feature': String(d.minFeatureMm), 'max-folds': d.maxFolds == null ? '' : String(d.maxFolds) }),
+    preset: presetOf({
+      resolution: String(d.resolution),
+      'min-feature': String(d.minFeatureMm),
+      relief: String(d.reliefMm ?? 0),
+      'min-island': String(d.minIslandMm2 ?? 0),
+      'strict-feature': String(d.strictFeature === true),
+      'max-folds': d.maxFolds == null ? '' : String(d.maxFolds),
+    }),
   };
 }
 

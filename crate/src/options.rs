@@ -105,12 +105,20 @@ impl Preset {
     }
     /// The default options with this preset's settings.
     pub fn options(self) -> Options {
-        let (resolution, min_feature_mm, max_folds) = match self {
-            Preset::Hand => (128, 2.0, Some(150)),
-            Preset::Cutter => (160, 1.0, Some(600)),
-            Preset::Laser => (256, 0.3, None),
+        let (resolution, min_feature_mm, relief_mm, min_island_mm2, max_folds) = match self {
+            Preset::Hand => (128, 2.0, 1.5, 25.0, Some(150)),
+            Preset::Cutter => (160, 1.0, 0.0, 4.0, Some(600)),
+            Preset::Laser => (256, 0.3, 0.0, 0.0, None),
         };
-        Options { resolution, min_feature_mm, max_folds, ..Options::default() }
+        Options {
+            resolution,
+            min_feature_mm,
+            relief_mm,
+            min_island_mm2,
+            strict_feature: self != Preset::Laser,
+            max_folds,
+            ..Options::default()
+        }
     }
 }
 
@@ -138,6 +146,15 @@ pub struct Options {
     pub margin_mm: f64,
     /// Patches narrower than this on the sheet (mm) are merged into their neighbours.
     pub min_feature_mm: f64,
+    /// Relief shallower than this (mm on the sheet) is flattened into the plane behind it
+    /// (DESIGN §3.5); 0: none.
+    pub relief_mm: f64,
+    /// Patches smaller than this (mm² on the sheet) are merged into their neighbours; 0: none.
+    pub min_island_mm2: f64,
+    /// Keep the minimum feature on the cut sheet, measured after smoothing: more rounds of
+    /// merging and, for what is left, one patch at a time (slower; the hand and cutter presets
+    /// set it). Otherwise one round on the grid's cells.
+    pub strict_feature: bool,
     /// Cut automatic openings where the model is open behind the card (`openings`).
     pub openings: bool,
     /// Hold steps across the width (stairs, stepped roofs) by supports at one end
@@ -165,6 +182,9 @@ impl Default for Options {
             sheet_height_mm: 297.0,
             margin_mm: 10.0,
             min_feature_mm: 1.0,
+            relief_mm: 0.0,
+            min_island_mm2: 0.0,
+            strict_feature: false,
             openings: true,
             supports: true,
             max_folds: None,
@@ -230,6 +250,18 @@ impl Options {
         if !(f.is_finite() && (0.0..=50.0).contains(&f)) {
             return Err(Error::options(format!(
                 "minimum feature width {f} mm is out of range: use 0 to 50 mm"
+            )));
+        }
+        let r = self.relief_mm;
+        if !(r.is_finite() && (0.0..=50.0).contains(&r)) {
+            return Err(Error::options(format!(
+                "relief depth {r} mm is out of range: use 0 (keep all relief) to 50 mm"
+            )));
+        }
+        let a = self.min_island_mm2;
+        if !(a.is_finite() && (0.0..=2500.0).contains(&a)) {
+            return Err(Error::options(format!(
+                "smallest island {a} mm² is out of range: use 0 (keep all) to 2500 mm²"
             )));
         }
         Ok(())

@@ -116,6 +116,10 @@ fn within_budget(
     while folds(&card) > max as usize {
         if o.min_feature_mm < BUDGET_MAX_FEATURE_MM {
             o.min_feature_mm = (o.min_feature_mm.max(0.5) * 1.5).min(BUDGET_MAX_FEATURE_MM);
+            // The relief threshold rises with it where one is set (DESIGN §3.9).
+            if o.relief_mm > 0.0 {
+                o.relief_mm = (o.relief_mm * 1.5).min(BUDGET_MAX_FEATURE_MM);
+            }
         } else if o.resolution > BUDGET_MIN_RESOLUTION && o.edits.is_empty() {
             o.resolution = (o.resolution * 3 / 4).max(BUDGET_MIN_RESOLUTION);
         } else {
@@ -192,7 +196,15 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
     let mpc = layout::mm_per_cell(s.dims, sheet, options.margin_mm);
     let min_cells = (options.min_feature_mm / mpc).ceil().max(0.0) as usize;
-    let (s, slivers_merged) = refine::merge_slivers(&s0, s, min_cells, weight, &mut memo, |t| {
+    let detail = refine::Detail {
+        min_cells,
+        min_width: options.min_feature_mm / mpc,
+        smoothing: options.smoothing,
+        relief_cells: (options.relief_mm / mpc).floor() as i32,
+        island_cells: (options.min_island_mm2 / (mpc * mpc)).ceil() as usize,
+        strict: options.strict_feature,
+    };
+    let (s, slivers_merged) = refine::merge_slivers(&s0, s, &detail, weight, &mut memo, |t| {
         verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
     });
     clock.lap("refine");

@@ -36,62 +36,216 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
     v
 }
 
-/// Removes slivers: patches narrower than `min_cells` cells across X or along s (too thin
-/// to cut and fold). Each sliver's faces are set to continue the plane of the neighbour it
-/// borders most. If `accept` (the verifier, from the caller) passes the card changed that
-/// way, it is kept; otherwise S is grown again (with `path_weight`) from a copy of S0 that
-/// asks the same of those faces, which keeps every guarantee of region growing (Prop. 2).
-/// That growing reuses the path prices in `memo` (from growing `s0`) of the runs the
-/// change leaves alone. Returns the new S and how many slivers were merged.
+/// What the detail pass merges (DESIGN §3.5, paper §5.3's minimum feature and more): a patch
+/// is merged into the neighbouring plane it borders most when it is
+/// - a **sliver**: its longest run of faces in a row, or in a column, is under `min_cells`;
+/// - **narrow**: the shorter side of its bounding box, measured on the layout smoothed with
+///   `smoothing` passes (which moves cut vertices up to [`SAFE`] either way), is under
+///   `min_width` cells;
+/// - a **relief**: that neighbour plane is parallel to it and at most `relief_cells` away;
+/// - an **island**: it has fewer than `island_cells` faces.
+///
+/// `strict` (the minimum feature kept on the cut sheet) runs up to [`DETAIL_ROUNDS`] rounds
+/// and then tries what is left one patch at a time; otherwise one round.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Detail {
+    pub min_cells: usize,
+    pub min_width: f64,
+    pub smoothing: u32,
+    pub relief_cells: i32,
+    pub island_cells: usize,
+    pub strict: bool,
+}
+
+impl Detail {
+    fn is_none(&self) -> bool {
+        self.min_cells <= 1
+            && self.min_width <= 0.0
+            && self.relief_cells <= 0
+            && self.island_cells <= 1
+    }
+}
+
+/// Rounds of the detail pass: merging or growing again may leave new patches to merge.
+pub const DETAIL_ROUNDS: usize = 3;
+
+/// The detail pass: up to [`DETAIL_ROUNDS`] rounds, each merging every patch that [`Detail`]
+/// names into the plane of the neighbour it borders most. If `accept` (the verifier, from the
+/// caller) passes the card changed that way, it is kept; otherwise S is grown again (with
+/// `path_weight`) from a copy of S0 that asks the same of those faces, which keeps every
+/// guarantee of region growing (Prop. 2). That growing reuses the path prices in `memo`
+/// (from growing `s0`) of the runs the change leaves alone. Returns the new S and how many
+/// patches were merged.
 pub fn merge_slivers(
     s0: &Depths,
-    s: Depths,
-    min_cells: usize,
+    mut s: Depths,
+    detail: &Detail,
     path_weight: f64,
     memo: &mut crate::realize::PathMemo,
     accept: impl Fn(&Depths) -> bool,
 ) -> (Depths, usize) {
-    if min_cells <= 1 {
+    if detail.is_none() {
         return (s, 0);
     }
-    let mut direct = s.clone();
-    let mut target = s0.clone();
     let mut merged = 0;
-    for faces in &slivers(&s, min_cells) {
-        if let Some(q_of) = widest_neighbour(&s, faces) {
-            merged += 1;
+    let mut target = s0.clone();
+    for _ in 0..if detail.strict { DETAIL_ROUNDS } else { 1 } {
+        let mut direct = s.clone();
+        let mut n = 0;
+        for faces in &to_merge(&s, detail) {
+            if let Some(q_of) = widest_neighbour(&s, faces) {
+                n += 1;
+                for &(i, m) in faces {
+                    let q = q_of(i, m);
+                    direct.set(i, m, q);
+                    target.set(i, m, q);
+                }
+            }
+        }
+        if direct == s {
+            break;
+        }
+        merged += n;
+        s = if accept(&direct) {
+            direct
+        } else {
+            memo.keep_where_equal(s0, &target);
+            crate::realize::realize_memo(&target, path_weight, memo).0
+        };
+    }
+    // What is left (a patch that holds others up, grown again each round): one at a time,
+    // merged alone, else widened to the minimum, each verified.
+    let mut left = if detail.strict { to_merge(&s, detail) } else { Vec::new() };
+    left.sort_by_key(|f| f.len());
+    for faces in left.iter().take(ONE_BY_ONE) {
+        let merged_alone = widest_neighbour(&s, faces).map(|q_of| {
+            let mut t = s.clone();
             for &(i, m) in faces {
-                let q = q_of(i, m);
-                direct.set(i, m, q);
-                target.set(i, m, q);
+                t.set(i, m, q_of(i, m));
+            }
+            t
+        });
+        let wide = [true, false].map(|forward| widened(&s, faces, detail, forward));
+        let step = flattened_step(&s, faces);
+        for t in merged_alone.into_iter().chain(wide.into_iter().flatten()).chain(step) {
+            if t != s && accept(&t) {
+                s = t;
+                merged += 1;
+                break;
             }
         }
     }
-    if direct == s {
-        return (s, 0);
-    }
-    if accept(&direct) {
-        return (direct, merged);
-    }
-    memo.keep_where_equal(s0, &target);
-    (crate::realize::realize_memo(&target, path_weight, memo).0, merged)
+    (s, merged)
 }
 
-/// The faces of every patch (other than ground and backdrop) whose longest run of faces in a
-/// row, or in a column, is shorter than `min_cells`.
-fn slivers(s: &Depths, min_cells: usize) -> Vec<Vec<(usize, i32)>> {
+/// A narrow step removed: the patch made of `faces` lies between two parallel patches (a ledge
+/// between two walls, a riser between two treads); the one in front moves onto the plane of
+/// the one behind, and the step with it.
+fn flattened_step(s: &Depths, faces: &[(usize, i32)]) -> Option<Depths> {
+    let d = s.dims;
+    let &(i, m) = faces.iter().max_by_key(|f| (f.1, std::cmp::Reverse(f.0)))?;
+    let own = plane(m, s.get(i, m));
+    let m0 = faces.iter().filter(|f| f.0 == i).map(|f| f.1).min()?;
+    if m0 <= d.m_min() || m + 1 >= d.m_end() {
+        return None;
+    }
+    let (front, back) = (plane(m + 1, s.get(i, m + 1)), plane(m0 - 1, s.get(i, m0 - 1)));
+    if front.0 != back.0 || front.0 == own.0 {
+        return None;
+    }
+    let (ids, _) = patch_ids(s);
+    let rows = d.rows();
+    let front_id = ids[i * rows + (m + 1 - d.m_min()) as usize];
+    let (ground, backdrop) = (ids[rows - 1], ids[0]);
+    if front_id == ground || front_id == backdrop {
+        return None;
+    }
+    let (o, c) = back;
+    let q_at = |m: i32| -> i32 {
+        let q = match o {
+            Orientation::Horizontal => 2 * c,
+            Orientation::Vertical => 2 * (c - m - 1) + 1,
+        };
+        q.clamp(q_min(m), d.q_max(m))
+    };
+    let mut t = s.clone();
+    for &(fi, fm) in faces {
+        t.set(fi, fm, q_at(fm));
+    }
+    for ci in 0..d.nx {
+        for r in 0..rows {
+            if ids[ci * rows + r] == front_id {
+                let fm = d.m_min() + r as i32;
+                t.set(ci, fm, q_at(fm));
+            }
+        }
+    }
+    Some(t)
+}
+
+/// Patches tried one at a time after the rounds of the detail pass (each costs a verification).
+pub const ONE_BY_ONE: usize = 12;
+
+/// The patch made of `faces` widened to the minimum feature: its plane continued into the
+/// columns to its right or left (narrow across X), or the rows in front of it or behind
+/// (narrow along s), as `forward` says.
+fn widened(s: &Depths, faces: &[(usize, i32)], detail: &Detail, forward: bool) -> Option<Depths> {
+    let d = s.dims;
+    let &(i, m) = faces.first()?;
+    let (o, c) = plane(m, s.get(i, m));
+    let q_at = |m: i32| -> i32 {
+        let q = match o {
+            Orientation::Horizontal => 2 * c,
+            Orientation::Vertical => 2 * (c - m - 1) + 1,
+        };
+        q.clamp(q_min(m), d.q_max(m))
+    };
+    let (x0, x1) = faces.iter().fold((usize::MAX, 0), |(a, b), f| (a.min(f.0), b.max(f.0)));
+    let (m0, m1) = faces.iter().fold((i32::MAX, i32::MIN), |(a, b), f| (a.min(f.1), b.max(f.1)));
+    let need = detail.min_cells.max(detail.min_width.ceil() as usize + 1);
+    let mut t = s.clone();
+    if x1 - x0 + 1 < need {
+        let extra = need - (x1 - x0 + 1);
+        for &(fi, fm) in faces {
+            for k in 1..=extra {
+                let ni = if forward { fi + k } else { fi.wrapping_sub(k) };
+                if (1..d.nx - 1).contains(&ni) {
+                    t.set(ni, fm, q_at(fm));
+                }
+            }
+        }
+    } else if ((m1 - m0 + 1) as usize) < need {
+        let extra = need as i32 - (m1 - m0 + 1);
+        for &(fi, fm) in faces {
+            for k in 1..=extra {
+                let nm = if forward { fm + k } else { fm - k };
+                if nm > d.m_min() && nm < d.m_end() - 1 {
+                    t.set(fi, nm, q_at(nm));
+                }
+            }
+        }
+    } else {
+        return None;
+    }
+    Some(t)
+}
+
+/// The faces of every patch (other than ground and backdrop) that `detail` merges.
+fn to_merge(s: &Depths, detail: &Detail) -> Vec<Vec<(usize, i32)>> {
     let d = s.dims;
     let rows = d.rows();
     let (ids, count) = patch_ids(s);
     let at = |i: usize, t: usize| ids[i * rows + t] as usize;
     let mut run_x = vec![0usize; count];
     let mut run_s = vec![0usize; count];
+    let mut faces = vec![0usize; count];
     for t in 0..rows {
         let mut len = 0;
         for i in 0..d.nx {
             len = if i > 0 && at(i - 1, t) == at(i, t) { len + 1 } else { 1 };
             let p = at(i, t);
             run_x[p] = run_x[p].max(len);
+            faces[p] += 1;
         }
     }
     for i in 0..d.nx {
@@ -102,22 +256,70 @@ fn slivers(s: &Depths, min_cells: usize) -> Vec<Vec<(usize, i32)>> {
             run_s[p] = run_s[p].max(len);
         }
     }
+    let mut merge: Vec<bool> = (0..count)
+        .map(|p| {
+            run_x[p] < detail.min_cells
+                || run_s[p] < detail.min_cells
+                || faces[p] < detail.island_cells
+        })
+        .collect();
+    if detail.strict && detail.min_width > 0.0 {
+        // Bounding boxes on the smoothed layout.
+        let v = refine(s, detail.smoothing);
+        let mut lo = vec![[f64::INFINITY; 2]; count];
+        let mut hi = vec![[f64::NEG_INFINITY; 2]; count];
+        for i in 0..d.nx {
+            for t in 0..rows {
+                let (p, m) = (at(i, t), d.m_min() + t as i32);
+                for (ci, cm) in [(i, m), (i + 1, m), (i, m + 1), (i + 1, m + 1)] {
+                    let c = v.get(ci, cm);
+                    for a in 0..2 {
+                        lo[p][a] = lo[p][a].min(c[a]);
+                        hi[p][a] = hi[p][a].max(c[a]);
+                    }
+                }
+            }
+        }
+        for p in 0..count {
+            merge[p] |= (hi[p][0] - lo[p][0]).min(hi[p][1] - lo[p][1]) < detail.min_width;
+        }
+    }
     let (ground, backdrop) = (at(0, rows - 1), at(0, 0));
+    merge[ground] = false;
+    merge[backdrop] = false;
     let mut out: Vec<Vec<(usize, i32)>> = vec![Vec::new(); count];
     for i in 0..d.nx {
         for t in 0..rows {
             let p = at(i, t);
-            if p != ground && p != backdrop && (run_x[p] < min_cells || run_s[p] < min_cells) {
+            if merge[p] || detail.relief_cells > 0 {
                 out[p].push((i, t as i32 + d.m_min()));
             }
         }
     }
+    if detail.relief_cells > 0 {
+        // A relief: the plane it borders most is parallel and near. Patches merged for
+        // another reason are kept whatever their neighbour.
+        for p in 0..count {
+            if merge[p] || out[p].is_empty() || p == ground || p == backdrop {
+                continue;
+            }
+            let (i, m) = out[p][0];
+            let own = plane(m, s.get(i, m));
+            let near = neighbour_plane(s, &out[p])
+                .is_some_and(|(o, c)| o == own.0 && (c - own.1).abs() <= detail.relief_cells);
+            if !near {
+                out[p].clear();
+            }
+        }
+        out[ground].clear();
+        out[backdrop].clear();
+    }
     out.into_iter().filter(|f| !f.is_empty()).collect()
 }
 
-/// How a sliver's faces continue the plane of the neighbour patch it borders most: the same
-/// depth across columns, the plane continued across rows.
-fn widest_neighbour(s: &Depths, faces: &[(usize, i32)]) -> Option<impl Fn(usize, i32) -> i32> {
+/// The plane (orientation, offset) that the patch made of `faces` shares most edges with
+/// (ties: the smaller offset, then horizontal).
+fn neighbour_plane(s: &Depths, faces: &[(usize, i32)]) -> Option<(Orientation, i32)> {
     use std::collections::HashMap;
     let d = s.dims;
     let inside: std::collections::HashSet<(usize, i32)> = faces.iter().copied().collect();
@@ -134,9 +336,17 @@ fn widest_neighbour(s: &Depths, faces: &[(usize, i32)]) -> Option<impl Fn(usize,
         vote(i, m - 1);
         vote(i, m + 1);
     }
-    let (&(o, c), _) = votes
+    let (&k, _) = votes
         .iter()
         .max_by_key(|(&k, &v)| (v, std::cmp::Reverse(k.1), k.0 == Orientation::Horizontal))?;
+    Some(k)
+}
+
+/// How a patch's faces continue the plane of the neighbour it borders most: the same depth
+/// across columns, the plane continued across rows.
+fn widest_neighbour(s: &Depths, faces: &[(usize, i32)]) -> Option<impl Fn(usize, i32) -> i32> {
+    let d = s.dims;
+    let (o, c) = neighbour_plane(s, faces)?;
     Some(move |_i: usize, m: i32| -> i32 {
         let q = match o {
             Orientation::Horizontal => 2 * c,
@@ -191,7 +401,9 @@ mod tests {
         let vox = crate::voxelize::voxelize(&mesh, &opts).unwrap();
         let s0 = crate::visible::visible(&vox);
         let (s, _) = crate::realize::realize(&s0);
-        assert!(!slivers(&s, 3).is_empty(), "the pillar is a sliver at 3 cells");
+        let three = Detail { min_cells: 3, ..Detail::default() };
+        let slivers = |s: &Depths, d: &Detail| to_merge(s, d).len();
+        assert!(slivers(&s, &three) > 0, "the pillar is a sliver at 3 cells");
         let ok = |t: &Depths| {
             crate::verify::verify(&crate::layout::build(
                 t,
@@ -202,18 +414,80 @@ mod tests {
             .ok
         };
         let memo = &mut crate::realize::PathMemo::default();
-        let (t, merged) = merge_slivers(&s0, s.clone(), 3, 1.0, memo, ok);
+        let (t, merged) = merge_slivers(&s0, s.clone(), &three, 1.0, memo, ok);
         assert!(merged > 0);
-        assert!(slivers(&t, 3).len() < slivers(&s, 3).len());
+        assert!(slivers(&t, &three) < slivers(&s, &three));
         let layout = crate::layout::build(&t, &Vertices::lattice(t.dims), [210.0, 297.0], 10.0);
         let r = crate::verify::verify(&layout);
         assert!(r.ok, "{:?}", r.problems);
         // Nothing to do at one cell.
-        assert_eq!(merge_slivers(&s0, s.clone(), 1, 1.0, memo, ok), (s.clone(), 0));
+        let one = Detail { min_cells: 1, ..Detail::default() };
+        assert_eq!(merge_slivers(&s0, s.clone(), &one, 1.0, memo, ok), (s.clone(), 0));
         // Refusing the direct merge still merges, by growing again.
-        let (u, n) = merge_slivers(&s0, s.clone(), 3, 1.0, memo, |_| false);
+        let (u, n) = merge_slivers(&s0, s.clone(), &three, 1.0, memo, |_| false);
         assert!(n > 0 && ok(&u));
-        assert!(slivers(&u, 3).len() < slivers(&s, 3).len());
+        assert!(slivers(&u, &three) < slivers(&s, &three));
+    }
+
+    /// S0 and the grown S of `boxes` at resolution 32, and the verifier on a lattice layout.
+    fn grown(boxes: &[([f32; 3], [f32; 3])]) -> (Depths, Depths) {
+        let mesh = crate::sample::boxes(boxes);
+        let opts = crate::Options { resolution: 32, ..Default::default() };
+        let s0 = crate::visible::visible(&crate::voxelize::voxelize(&mesh, &opts).unwrap());
+        let s = crate::realize::realize(&s0).0;
+        (s0, s)
+    }
+
+    fn verified(t: &Depths) -> bool {
+        let l = crate::layout::build(t, &Vertices::lattice(t.dims), [210.0, 297.0], 10.0);
+        crate::verify::verify(&l).ok
+    }
+
+    /// The planes of the patches of `s` (orientation and offset), sorted.
+    fn planes(s: &Depths) -> Vec<(Orientation, i32)> {
+        let mut p: Vec<(Orientation, i32)> = s
+            .rows()
+            .flat_map(|m| (0..s.cols()).map(move |i| (i, m)))
+            .map(|(i, m)| plane(m, s.get(i, m)))
+            .collect();
+        p.sort_by_key(|k| (k.0 == Orientation::Horizontal, k.1));
+        p.dedup();
+        p
+    }
+
+    #[test]
+    fn shallow_relief_is_flattened_into_the_wall_behind() {
+        // A wall against the backdrop with a pilaster one cell proud of it.
+        let (s0, s) =
+            grown(&[([0.0, 0.0, 0.0], [1.0, 0.8, 0.3]), ([0.3, 0.0, 0.3], [0.7, 0.6, 0.34])]);
+        let wall = (Orientation::Vertical, 10);
+        let panel = (Orientation::Vertical, 11);
+        assert!(planes(&s).contains(&panel) && planes(&s).contains(&wall), "{:?}", planes(&s));
+        let memo = &mut crate::realize::PathMemo::default();
+        let flat = Detail { relief_cells: 1, ..Detail::default() };
+        let (t, n) = merge_slivers(&s0, s.clone(), &flat, 1.0, memo, verified);
+        assert!(n > 0 && verified(&t));
+        assert!(!planes(&t).contains(&panel), "the panel is gone: {:?}", planes(&t));
+        assert!(planes(&t).contains(&wall));
+        // A relief deeper than the threshold stays.
+        let deep = grown(&[([0.0, 0.0, 0.0], [1.0, 0.8, 0.3]), ([0.3, 0.0, 0.3], [0.7, 0.6, 0.4])]);
+        let (u, _) = merge_slivers(&deep.0, deep.1.clone(), &flat, 1.0, memo, verified);
+        assert_eq!(planes(&u), planes(&deep.1));
+    }
+
+    #[test]
+    fn small_islands_are_merged_and_large_ones_kept() {
+        // A wall, and a small block at its foot (2 × 2 × 2 cells).
+        let (s0, s) =
+            grown(&[([0.0, 0.0, 0.0], [1.0, 0.8, 0.3]), ([0.45, 0.0, 0.3], [0.51, 0.06, 0.36])]);
+        let patches = |s: &Depths| patch_ids(s).1;
+        let memo = &mut crate::realize::PathMemo::default();
+        let island = Detail { island_cells: 12, ..Detail::default() };
+        let (t, n) = merge_slivers(&s0, s.clone(), &island, 1.0, memo, verified);
+        assert!(n > 0 && verified(&t));
+        assert!(patches(&t) < patches(&s), "{} → {}", patches(&s), patches(&t));
+        // The wall is no island.
+        assert!(planes(&t).contains(&(Orientation::Vertical, 10)), "{:?}", planes(&t));
     }
 
     #[test]

@@ -65,6 +65,14 @@ export interface GenerateOptions {
   marginMm?: number;
   /** Patches narrower than this on the sheet (mm) are merged into their neighbours (default 1). */
   minFeatureMm?: number;
+  /** Relief shallower than this (mm on the sheet) is flattened into the plane behind it
+   * (default 0: none). */
+  reliefMm?: number;
+  /** Patches smaller than this (mm² on the sheet) are merged into their neighbours (default 0). */
+  minIslandMm2?: number;
+  /** Keep the minimum feature on the cut sheet, measured after smoothing (slower; the hand
+   * and cutter presets set it; default false). */
+  strictFeature?: boolean;
   /** Cut automatic openings where the model is open behind the card (default true). */
   openings?: boolean;
   /** Hold stairs and stepped roofs across the width by supports at one end (default true). */

@@ -19,7 +19,9 @@ fn folds(c: &Card) -> usize {
     c.layout.mountains.len() + c.layout.valleys.len()
 }
 
-fn check(name: &str, make: &dyn Fn(&Options) -> Card) {
+/// `narrowest`: whether the cards keep their minimum feature on the sheet (the shared
+/// models do; the organic blob keeps a few one-cell patches the detail pass cannot merge).
+fn check(name: &str, make: &dyn Fn(&Options) -> Card, narrowest: bool) {
     let hand = make(&Preset::Hand.options());
     let cutter = make(&Preset::Cutter.options());
     let laser = make(&Preset::Laser.options());
@@ -31,6 +33,11 @@ fn check(name: &str, make: &dyn Fn(&Options) -> Card) {
         assert_eq!(folds(c), c.cost.mountains + c.cost.valleys);
     }
     assert!(laser.budget.is_none());
+    if narrowest {
+        for (p, c, mm) in [("hand", &hand, 2.0), ("cutter", &cutter, 1.0)] {
+            assert!(c.cost.narrowest_mm >= mm, "{name} {p}: narrowest {} mm", c.cost.narrowest_mm);
+        }
+    }
     assert!(
         hand.view.mean_mm <= 1.5 * laser.view.mean_mm,
         "{name}: hand {} mm, laser {} mm",
@@ -49,20 +56,25 @@ fn check(name: &str, make: &dyn Fn(&Options) -> Card) {
 #[test]
 fn the_budgets_hold_on_the_shared_models() {
     for name in MODELS {
-        check(name, &|o| checked(generate(&[shared(name)], o).unwrap()));
+        check(name, &|o| checked(generate(&[shared(name)], o).unwrap()), true);
     }
 }
 
 #[test]
 fn the_budgets_hold_on_a_dense_organic_model() {
     let mesh = sample::organic(100_000);
-    let hand = checked(generate_mesh(&mesh, &Preset::Hand.options(), &mut |_, _| {}).unwrap());
-    // The plain card at the hand preset's resolution has far more folds: the budget did work.
-    let plain = Options { max_folds: None, ..Preset::Hand.options() };
+    // The plain card at the hand preset's resolution has far more folds: the detail control
+    // and the budget did work.
+    let plain = Options { resolution: 128, ..Options::default() };
     let before = checked(generate_mesh(&mesh, &plain, &mut |_, _| {}).unwrap());
     assert!(folds(&before) > 150, "{} folds without a budget", folds(&before));
-    assert!(hand.budget.as_ref().unwrap().tries > 1);
-    check("organic", &|o| checked(generate_mesh(&mesh, o, &mut |_, _| {}).unwrap()));
+    // A tighter budget is met by widening the features, card after card.
+    let tight = Options { max_folds: Some(40), ..Preset::Hand.options() };
+    let few = checked(generate_mesh(&mesh, &tight, &mut |_, _| {}).unwrap());
+    let b = few.budget.as_ref().unwrap();
+    assert!(b.met && b.tries > 1 && b.min_feature_mm > 2.0, "{b:?}");
+    assert!(folds(&few) <= 40);
+    check("organic", &|o| checked(generate_mesh(&mesh, o, &mut |_, _| {}).unwrap()), false);
 }
 
 #[test]
@@ -71,6 +83,11 @@ fn presets_parse_and_options_override_them() {
     assert!(Preset::parse("scissors").unwrap_err().message.contains("hand, cutter or laser"));
     let o = Options { resolution: 96, ..Preset::Hand.options() };
     assert_eq!((o.resolution, o.max_folds, o.min_feature_mm), (96, Some(150), 2.0));
+    assert_eq!((o.relief_mm, o.min_island_mm2), (1.5, 25.0));
+    let bad = Options { relief_mm: -1.0, ..Options::default() };
+    assert!(bad.validate().unwrap_err().message.contains("relief"));
+    let bad = Options { min_island_mm2: f64::NAN, ..Options::default() };
+    assert!(bad.validate().unwrap_err().message.contains("island"));
     let zero = Options { max_folds: Some(0), ..Options::default() };
     assert!(zero.validate().unwrap_err().message.contains("maxFolds"));
 }

@@ -76,7 +76,7 @@ test('readProject says what is wrong with a file that is not a project it can re
 const START = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', openings: 'true', supports: 'true', 'max-folds': '', preset: 'custom',
+  'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', openings: 'true', supports: 'true', 'max-folds': '', preset: 'custom',
 });
 
 test('a project keeps the automatic-openings setting and the closed openings, both ways', () => {

@@ -13,7 +13,7 @@ import {
 const DEFAULT_CONTROLS = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', openings: 'true', supports: 'true', 'max-folds': '', preset: 'custom',
+  'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', openings: 'true', supports: 'true', 'max-folds': '', preset: 'custom',
 });
 const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
 
@@ -42,10 +42,10 @@ test('toOptions converts every control to the option the generator takes', () =>
   }));
   assert.deepEqual(o, {
     resolution: 200, rotateDeg: -45, ground: 0.25, backdrop: 0.5, smoothing: 3, upAxis: 'z',
-    sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, openings: false,
-    supports: false, maxFolds: null,
+    sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, reliefMm: 0,
+    minIslandMm2: 0, strictFeature: false, openings: false, supports: false, maxFolds: null,
   });
-  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'maxFolds'].includes(k)) assert.equal(typeof v, 'number', k);
+  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'maxFolds'].includes(k)) assert.equal(typeof v, 'number', k);
   assert.equal(toOptions(controls({ 'max-folds': '150' })).maxFolds, 150, 'a fold budget');
   assert.equal(toOptions(controls()).openings, true, 'automatic openings are on by default');
   assert.equal(toOptions(controls()).supports, true, 'supports are on by default');
@@ -126,7 +126,10 @@ test('presets: the controls each sets, found again from the values; by hand they
   }
   assert.equal(presetOf(controls()), 'custom', 'the page starts on its own settings');
   assert.equal(presetOf(controls({ ...PRESETS.hand, resolution: '96' })), 'custom', 'one value changed by hand');
-  assert.deepEqual(PRESETS.hand, { resolution: '128', 'min-feature': '2', 'max-folds': '150' });
+  assert.deepEqual(PRESETS.hand, { resolution: '128', 'min-feature': '2', relief: '1.5', 'min-island': '25', 'strict-feature': 'true', 'max-folds': '150' });
+  assert.equal(presetOf(controls({ ...PRESETS.hand, relief: '1' })), 'custom', 'the relief is part of it');
+  const o = toOptions(controls(PRESETS.hand));
+  assert.deepEqual([o.reliefMm, o.minIslandMm2], [1.5, 25]);
   assert.equal(toOptions(controls(PRESETS.laser)).maxFolds, null, 'the laser has no fold limit');
 });
 

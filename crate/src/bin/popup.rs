@@ -24,6 +24,10 @@ options:
   --sheet WxH        sheet size in mm, or a4, a5, letter; add -landscape (default a4)
   --margin MM        empty border around the card on the sheet (default 10)
   --min-feature MM   merge patches narrower than this on the sheet (default 1)
+  --relief MM        flatten relief shallower than this into the plane behind (default 0)
+  --min-island MM2   merge patches smaller than this area into their neighbours (default 0)
+  --strict-feature   keep the minimum feature on the cut sheet, after smoothing (slower; set
+                     by --for hand and cutter); --loose-feature: one pass on grid cells
   --for TOOL         preset for the tool: hand (2 mm, at most 150 folds), cutter (1 mm, 600
                      folds, N = 160) or laser (0.3 mm, no limit, N = 256); options after it win
   --max-folds N      fold budget: raise the minimum feature, then lower N, until the card has
@@ -120,6 +124,10 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--smoothing" => a.opts.smoothing = num(&val(&mut it, &arg)?, &arg)?,
             "--margin" => a.opts.margin_mm = num(&val(&mut it, &arg)?, &arg)?,
             "--min-feature" => a.opts.min_feature_mm = num(&val(&mut it, &arg)?, &arg)?,
+            "--relief" => a.opts.relief_mm = num(&val(&mut it, &arg)?, &arg)?,
+            "--min-island" => a.opts.min_island_mm2 = num(&val(&mut it, &arg)?, &arg)?,
+            "--strict-feature" => a.opts.strict_feature = true,
+            "--loose-feature" => a.opts.strict_feature = false,
             "--for" => {
                 val(&mut it, &arg)?;
             }
@@ -311,10 +319,14 @@ fn run(mut a: Args) -> Result<(), String> {
             b.tries
         );
     }
-    println!(
-        "slivers     {} merged (narrower than {} mm)",
-        card.slivers_merged, a.opts.min_feature_mm
-    );
+    let mut why = format!("narrower than {} mm", a.opts.min_feature_mm);
+    if a.opts.relief_mm > 0.0 {
+        why += &format!(", relief under {} mm", a.opts.relief_mm);
+    }
+    if a.opts.min_island_mm2 > 0.0 {
+        why += &format!(", islands under {} mm²", a.opts.min_island_mm2);
+    }
+    println!("detail      {} patches merged ({why})", card.slivers_merged);
     println!(
         "fidelity    E(S,S0) = {:.1} cells, mean deviation {:.3} cells per base face, S = S0 on {:.1} %",
         card.fidelity.error,
