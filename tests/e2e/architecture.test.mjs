@@ -338,10 +338,17 @@ test('"Made for": a preset sets resolution, minimum feature and fold budget; the
   assert.equal(await page.inputValue('#resolution'), '128');
   assert.equal(await page.inputValue('#min-feature'), '2');
   assert.equal(await page.inputValue('#max-folds'), '150');
+  assert.equal(await page.inputValue('#relief'), '1.5');
+  assert.equal(await page.isChecked('#strict-feature'), true);
   const card = await page.evaluate(() => {
     const c = window.__popup.card;
-    return { folds: c.stats.folds, budget: c.budget, cost: c.cost, ok: c.report.ok, maxFolds: c.options.maxFolds };
+    return { folds: c.stats.folds, budget: c.budget, cost: c.cost, ok: c.report.ok, maxFolds: c.options.maxFolds, options: c.options };
   });
+  // The page's preset is the generator's (`presetOptions`), field by field.
+  const generator = await page.evaluate(async () => (await import('./web/pkg/popup.js')).presetOptions('hand'));
+  for (const k of ['resolution', 'minFeatureMm', 'reliefMm', 'minIslandMm2', 'strictFeature', 'maxFolds']) {
+    assert.deepEqual(card.options[k], generator[k], k);
+  }
   assert.ok(card.ok);
   assert.equal(card.maxFolds, 150);
   assert.ok(card.folds <= 150, `${card.folds} folds`);
