@@ -19,6 +19,7 @@ import { SAMPLE, exposeState, state } from './state.js';
 import { attachMessages, showError } from './messages.js';
 import { attachControls, syncControlLabels } from './controls.js';
 import { Generator } from './generator.js';
+import { generatorModule, renderModule } from './wasm.js';
 import { attachRunner, scheduleRun, showProgress } from './run.js';
 import { attachUndo } from './undo.js';
 import { showCard } from './card.js';
@@ -45,27 +46,36 @@ async function main() {
   attachPlacement();
 
   syncControlLabels();
-  let popup;
+  // The generator (for the worker) and the renderer load in parallel; the first card is asked
+  // for as soon as the generator is compiled, before the renderer is ready.
+  const popupLoad = renderModule();
   let module;
   try {
-    popup = await import('./pkg/popup.js');
-    const wasmUrl = new URL('./pkg/popup_bg.wasm', import.meta.url);
-    module = await WebAssembly.compileStreaming(fetch(wasmUrl));
-    await popup.default({ module_or_path: module });
+    module = await generatorModule();
+    performance.mark('popup:generator-compiled');
   } catch (err) {
     showError(`Could not load the generator (web/pkg): ${/** @type {Error} */ (err).message}. Build it with scripts/build-web.sh.`);
     $('backend').textContent = '3D view unavailable';
     return;
   }
-  state.popup = popup;
-  $('version').textContent = popup.version();
   state.generator = new Generator(module, { onProgress: showProgress, onFatal: showError });
   state.model = SAMPLE;
+  const firstCard = loadModel(SAMPLE);
+  let popup;
+  try {
+    popup = await popupLoad;
+  } catch (err) {
+    showError(`Could not load the renderer (web/pkg-render): ${/** @type {Error} */ (err).message}. Build it with scripts/build-web.sh.`);
+    $('backend').textContent = '3D view unavailable';
+    return;
+  }
+  state.popup = popup;
+  $('version').textContent = popup.version();
   attachViewControls({ onHover: setHighlight });
   const prefer = new URLSearchParams(location.search).get('backend') ?? undefined;
   if (prefer === 'webgl2') state.triedWebGl2 = true;
   const rendererReady = startRenderer(prefer);
-  await loadModel(SAMPLE);
+  await firstCard;
   await rendererReady;
   document.body.classList.add('ready');
 }

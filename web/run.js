@@ -103,6 +103,7 @@ export async function runGenerator(model, how = {}) {
   showBusy(true);
   try {
     const { card, ms } = await state.generator.run(model.files, options);
+    if (!performance.getEntriesByName('popup:card-received').length) performance.mark('popup:card-received');
     if (seq !== state.runSeq) return false;
     /** @type {Shown} */
     const shown = { model, controls, edits, options, card, ms };

@@ -6,8 +6,9 @@ import { $ } from './dom.js';
 import { state } from './state.js';
 import { syncControlLabels } from './controls.js';
 import { runGenerator } from './run.js';
+import { orbitGestures } from './orbit.js';
 
-/** @typedef {import('./pkg/popup.js').Renderer} Renderer */
+/** @typedef {import('./pkg-render/popup_render.js').Renderer} Renderer */
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./state.js').Model} Model */
 
@@ -94,6 +95,13 @@ export function show3d(card, model) {
     if (model !== viewedModel) r.resetView();
     viewedModel = model;
   });
+  // For the first-card measurement (tests/bench/first-card.mjs): the frame that draws the
+  // first card, queued after the render request, marks the time.
+  if (state.renderer && !performance.getEntriesByName('popup:first-card').length) {
+    requestAnimationFrame(() => {
+      if (!performance.getEntriesByName('popup:first-card').length) performance.mark('popup:first-card');
+    });
+  }
 }
 
 /** The card's opening angle, degrees (0 closed, 90 standing, 180 flat). @param {number} deg */
@@ -162,27 +170,17 @@ export function attachView3d() {
 }
 
 /**
- * The pointer on the 3D view. Mouse: left drag orbits, right or shift drag pans, the wheel
- * zooms. Touch: one finger orbits, two pinch and pan. Hovering picks the patch under the
- * pointer (`onHover`, -1: none). Also keeps the drawing buffer at the view's size.
+ * The pointer on the 3D view: the camera (orbit.js), moving the planes, and hovering, which
+ * picks the patch under the pointer (`onHover`, -1: none). Also keeps the drawing buffer at
+ * the view's size.
  * @param {{ onHover: (patch: number) => void }} hooks
  */
 export function attachViewControls({ onHover }) {
   const wrap = $('view3d-wrap');
-  /** @type {Map<number, { x: number, y: number }>} */
-  const pointers = new Map(); // id → {x, y}
-  /** @type {'orbit' | 'pan' | 'touch' | null} */
-  let mode = null;
-  /** @type {{ cx: number, cy: number, d: number } | null} */
-  let lastPinch = null;
-
-  const pinchOf = () => {
-    const [a, b] = [...pointers.values()];
-    return { cx: (a.x + b.x) / 2, cy: (a.y + b.y) / 2, d: Math.hypot(a.x - b.x, a.y - b.y) };
-  };
 
   // Moving the ground (lower half of the view) or the backdrop (upper half) by dragging up or
   // down, in "Move planes" mode or with Alt: the slider follows, the card is made on release.
+  // Added before the camera's listeners: a pointer taken here does not reach them.
   /** @type {{ id: number, which: 'ground' | 'backdrop', start: number, y: number, h: number } | null} */
   let planes = null;
   const badge = $('plane-badge');
@@ -191,27 +189,16 @@ export function attachViewControls({ onHover }) {
     if (planes) badge.textContent = `${planes.which === 'ground' ? 'Ground height' : 'Backdrop depth'} ${Number($(planes.which).value).toFixed(2)}`;
   };
 
-  wrap.addEventListener('contextmenu', (e) => e.preventDefault());
   wrap.addEventListener('pointerdown', (e) => {
-    if ((state.planesMode || e.altKey) && e.button === 0 && !planes && pointers.size === 0 && state.shown) {
+    if ((state.planesMode || e.altKey) && e.button === 0 && !planes && !orbit.dragging() && state.shown) {
       const rect = wrap.getBoundingClientRect();
       const which = e.clientY - rect.top > rect.height / 2 ? 'ground' : 'backdrop';
       planes = { id: e.pointerId, which, start: Number($(which).value), y: e.clientY, h: Math.max(1, rect.height) };
       wrap.setPointerCapture(e.pointerId);
       showBadge();
       e.preventDefault();
-      return;
+      e.stopImmediatePropagation();
     }
-    if (!state.renderer) return;
-    wrap.setPointerCapture(e.pointerId);
-    pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
-    if (e.pointerType === 'touch') {
-      mode = 'touch';
-      lastPinch = pointers.size === 2 ? pinchOf() : null;
-    } else {
-      mode = e.button === 2 || e.button === 1 || e.shiftKey ? 'pan' : 'orbit';
-    }
-    e.preventDefault();
   });
   wrap.addEventListener('pointermove', (e) => {
     if (planes && e.pointerId === planes.id) {
@@ -221,64 +208,30 @@ export function attachViewControls({ onHover }) {
       $(planes.which).value = String(Math.round(Math.max(0, Math.min(0.9, v)) * 100) / 100);
       syncControlLabels();
       showBadge();
-      return;
+      e.stopImmediatePropagation();
+    } else if (state.renderer && !orbit.dragging() && e.pointerType === 'mouse') {
+      hoverPick(e);
     }
-    if (!state.renderer) return;
-    const p = pointers.get(e.pointerId);
-    if (!p) {
-      if (e.pointerType === 'mouse') hoverPick(e);
-      return;
-    }
-    const dx = e.clientX - p.x;
-    const dy = e.clientY - p.y;
-    p.x = e.clientX;
-    p.y = e.clientY;
-    withRenderer((r) => {
-      if (mode === 'touch') {
-        if (pointers.size === 1) r.orbit(dx, dy);
-        else if (pointers.size === 2) {
-          const now = pinchOf();
-          if (lastPinch) {
-            r.pan((now.cx - lastPinch.cx) * dpr(), (now.cy - lastPinch.cy) * dpr());
-            if (lastPinch.d > 0 && now.d > 0) r.zoom(now.d / lastPinch.d);
-          }
-          lastPinch = now;
-        }
-      } else if (mode === 'pan') {
-        r.pan(dx * dpr(), dy * dpr());
-      } else {
-        r.orbit(dx, dy);
-      }
-    });
   });
   /** @param {PointerEvent} e */
   const end = (e) => {
-    if (planes && e.pointerId === planes.id) {
-      const { which, start } = planes;
-      planes = null;
-      showBadge();
-      if (e.type === 'pointerup' && Number($(which).value) !== start) runGenerator(state.model);
-      else if (e.type !== 'pointerup') {
-        $(which).value = String(start);
-        syncControlLabels();
-      }
-      return;
+    if (!planes || e.pointerId !== planes.id) return;
+    const { which, start } = planes;
+    planes = null;
+    showBadge();
+    if (e.type === 'pointerup' && Number($(which).value) !== start) runGenerator(state.model);
+    else if (e.type !== 'pointerup') {
+      $(which).value = String(start);
+      syncControlLabels();
     }
-    pointers.delete(e.pointerId);
-    lastPinch = pointers.size === 2 ? pinchOf() : null;
-    if (pointers.size === 0) mode = null;
+    e.stopImmediatePropagation();
   };
   wrap.addEventListener('pointerup', end);
   wrap.addEventListener('pointercancel', end);
+  const orbit = orbitGestures(wrap, (fn) => withRenderer(fn), () => state.renderer !== null);
   wrap.addEventListener('pointerleave', (e) => {
-    if (!pointers.size && e.pointerType === 'mouse') onHover(-1);
+    if (!orbit.dragging() && e.pointerType === 'mouse') onHover(-1);
   });
-  wrap.addEventListener('wheel', (e) => {
-    if (!state.renderer) return;
-    e.preventDefault();
-    const unit = e.deltaMode === 1 ? 16 : e.deltaMode === 2 ? 400 : 1;
-    withRenderer((r) => r.zoom(Math.exp(-e.deltaY * unit * 0.0015)));
-  }, { passive: false });
 
   /** @type {[number, number] | null} */
   let pickAt = null;
@@ -333,6 +286,7 @@ export async function startRenderer(prefer) {
     }
     state.renderer = r;
     state.backendName = r.backend();
+    performance.mark('popup:renderer-ready');
     backend.textContent = state.backendName;
     backend.title = '';
     document.body.classList.remove('no3d');

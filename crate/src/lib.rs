@@ -7,7 +7,9 @@
 //!
 //! The algorithm is plain Rust. The wasm boundary ([`wasm`]) and the wgpu renderer
 //! ([`render`]) are thin outer layers compiled for the browser only (but for the render
-//! camera, which builds and is tested natively).
+//! camera, which builds and is tested natively). On wasm the feature `generator` adds the
+//! pipeline's exports (`generate`, …) and `render` the wgpu renderer: the page builds one
+//! module of each (DESIGN §5).
 
 #![forbid(unsafe_code)]
 
@@ -37,7 +39,7 @@ pub mod placement;
 pub mod render;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", feature = "generator"))]
 pub mod bench_wasm;
 
 #[cfg(test)]

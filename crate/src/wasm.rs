@@ -10,6 +10,10 @@
 //! (`input`, `unsupported`, `limit`, `options`, `internal`). Large arrays (the render mesh and
 //! the ghost) are typed arrays built with `js_sys`, ready to be transferred between threads.
 
+// Without `generator` (the renderer's module) only the small helpers are exported; the
+// conversions they do not use are left for the linker to drop.
+#![cfg_attr(not(feature = "generator"), allow(dead_code, unused_imports))]
+
 use crate::error::{Error, ErrorKind};
 use crate::export;
 use crate::folded::{folded_mesh, FoldedMesh};
@@ -24,6 +28,12 @@ use js_sys::{
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
+
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(js_namespace = console, js_name = error)]
+    fn console_error(message: &str);
+}
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS_TYPES: &'static str = r#"
@@ -338,7 +348,7 @@ fn install_panic_hook() {
             let msg = info.to_string();
             let _ =
                 Reflect::set(&js_sys::global(), &"__popupPanic".into(), &JsValue::from_str(&msg));
-            web_sys::console::error_1(&JsValue::from_str(&format!("popup panicked: {msg}")));
+            console_error(&format!("popup panicked: {msg}"));
         }));
     });
 }
@@ -636,6 +646,7 @@ fn progress_fn(on_progress: &Option<Function>) -> impl FnMut(&'static str, f64) 
 // ---------------------------------------------------------------------------------------------
 // Exports
 
+#[cfg(feature = "generator")]
 /// Makes a pop-up card from a glTF model: one `.glb`, or one `.gltf` with its `.bin` files.
 /// Throws a `PopupError` (with `kind`) if the files cannot be read or an option is invalid.
 #[allow(non_snake_case)]
@@ -656,6 +667,7 @@ pub fn generate(
     card_to_js(&card, &options, &title)
 }
 
+#[cfg(feature = "generator")]
 /// Makes the card of the built-in sample, a procedural temple (no file involved).
 #[allow(non_snake_case)]
 #[wasm_bindgen(js_name = generateSample, unchecked_return_type = "CardResult")]
@@ -672,6 +684,7 @@ pub fn generate_sample(
     card_to_js(&card, &options, "temple")
 }
 
+#[cfg(feature = "generator")]
 /// Searches placements (up axis, rotation, backdrop depth, ground height) for the card closest
 /// to the model (DESIGN §1.1): `files` as for `generate`, or `null` for the built-in sample.
 /// Slower than one card (tens of coarse cards and a few at full resolution): call it after
