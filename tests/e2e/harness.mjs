@@ -15,10 +15,11 @@ export const GEN_TIMEOUT = 90_000;
 
 /**
  * Starts the server and a browser. Collects console errors and requests outside the page's
- * origin. `viewport` sets the window size.
+ * origin. `viewport` sets the window size, `mobile` makes it a phone's (isMobile, hasTouch,
+ * device scale 3); `root` and `blocked` go to the server (default: this repository).
  */
-export async function launch({ viewport = { width: 1360, height: 860 } } = {}) {
-  for (const f of ['web/pkg/popup.js', 'web/pkg/popup_bg.wasm']) {
+export async function launch({ viewport = { width: 1360, height: 860 }, mobile = false, root = ROOT, blocked } = {}) {
+  for (const f of ['web/pkg/popup.js', 'web/pkg/popup_bg.wasm', 'web/pkg-render/popup_render.js', 'web/pkg-render/popup_render_bg.wasm']) {
     if (!existsSync(join(ROOT, f))) {
       throw new Error(`${f} is missing: build the page first with scripts/build-web.sh (scripts/test.sh does)`);
     }
@@ -26,7 +27,7 @@ export async function launch({ viewport = { width: 1360, height: 860 } } = {}) {
   if (!existsSync(MODELS)) throw new Error(`${MODELS} is missing: the test models live in tests/models of this repository`);
   if (!existsSync(CHROMIUM)) throw new Error(`${CHROMIUM} is missing: run scripts/setup.sh (it installs Debian's chromium)`);
 
-  const server = await startServer({ root: ROOT, port: 0 });
+  const server = await startServer({ root, port: 0, ...(blocked ? { blocked } : {}) });
   const origin = new URL(server.url).origin;
   const userDataDir = mkdtempSync(join(tmpdir(), 'popup-e2e-'));
   const context = await chromium.launchPersistentContext(userDataDir, {
@@ -45,6 +46,7 @@ export async function launch({ viewport = { width: 1360, height: 860 } } = {}) {
       '--use-vulkan=swiftshader',
     ],
     viewport,
+    ...(mobile ? { isMobile: true, hasTouch: true, deviceScaleFactor: 3 } : {}),
     acceptDownloads: true,
   });
   const consoleErrors = [];
