@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Builds the two wasm packages the page loads (DESIGN §5):
+# Builds the wasm packages the page loads (DESIGN §5):
 #   web/pkg         popup.js, popup_bg.wasm, popup.d.ts: the generator (`generate`, …), the
 #                   module the worker runs (cargo feature `generator`, profile wasm-generator);
-#   web/pkg-render  popup_render.js, …: the wgpu renderer and the small helpers the page's main
-#                   thread uses (feature `render`, profile wasm-render, optimised for size).
+#   web/pkg-webgpu  popup_webgpu.js, …: the wgpu renderer on WebGPU and the small helpers the
+#                   page's main thread uses (feature `webgpu`, profile wasm-render, for size);
+#   web/pkg-webgl   popup_webgl.js, …: the same on WebGL2 (feature `webgl`), loaded instead
+#                   where WebGPU is missing or fails.
 # Never downloads anything: wasm-pack runs with --mode no-install and --no-opt, and
 # wasm-bindgen-cli (the exact version in Cargo.lock) must be on PATH (scripts/setup.sh
 # installs it). Prints the sizes, raw and gzip -9.
@@ -33,8 +35,10 @@ build() { # out-dir out-name profile feature
 
 t0=$(date +%s)
 build pkg popup wasm-generator generator
-build pkg-render popup_render wasm-render render
-for f in web/pkg/popup_bg.wasm web/pkg-render/popup_render_bg.wasm; do
+build pkg-webgpu popup_webgpu wasm-render webgpu
+build pkg-webgl popup_webgl wasm-render webgl
+rm -rf web/pkg-render # the single renderer module of earlier builds
+for f in web/pkg/popup_bg.wasm web/pkg-webgpu/popup_webgpu_bg.wasm web/pkg-webgl/popup_webgl_bg.wasm; do
   echo "    $f: $(( $(stat -c %s "$f") / 1024 )) KiB, gzip -9 $(( $(gzip -9c "$f" | wc -c) / 1024 )) KiB"
 done
 echo "    built in $(( $(date +%s) - t0 ))s"

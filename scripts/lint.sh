@@ -24,5 +24,6 @@ step cargo clippy --all-targets --locked -- -D warnings
 step cargo clippy --target wasm32-unknown-unknown --all-targets --locked -- -D warnings
 # The page's two wasm modules (scripts/build-web.sh): each feature alone.
 step cargo clippy --target wasm32-unknown-unknown --lib --locked --no-default-features --features generator -- -D warnings
-step cargo clippy --target wasm32-unknown-unknown --lib --locked --no-default-features --features render -- -D warnings
+step cargo clippy --target wasm32-unknown-unknown --lib --locked --no-default-features --features webgpu -- -D warnings
+step cargo clippy --target wasm32-unknown-unknown --lib --locked --no-default-features --features webgl -- -D warnings
 step cargo check --manifest-path fuzz/Cargo.toml --locked

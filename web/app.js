@@ -19,7 +19,7 @@ import { SAMPLE, exposeState, state } from './state.js';
 import { attachMessages, showError } from './messages.js';
 import { attachControls, syncControlLabels } from './controls.js';
 import { Generator } from './generator.js';
-import { generatorModule, renderModule } from './wasm.js';
+import { generatorModule, renderBuild, renderModule } from './wasm.js';
 import { attachRunner, scheduleRun, showProgress } from './run.js';
 import { attachUndo } from './undo.js';
 import { showCard } from './card.js';
@@ -47,32 +47,33 @@ async function main() {
 
   syncControlLabels();
   // The generator (for the worker) and the renderer load in parallel; the first card is asked
-  // for as soon as the generator is compiled, before the renderer is ready.
-  const popupLoad = renderModule();
-  let module;
+  // for at once (the worker runs it when the module is compiled), before the renderer is ready.
+  const prefer = new URLSearchParams(location.search).get('backend') ?? undefined;
+  const popupLoad = renderModule(renderBuild(prefer));
+  const moduleLoad = generatorModule();
+  // The worker starts now and gets the module once it is compiled.
+  state.generator = new Generator(moduleLoad, { onProgress: showProgress, onFatal: showError });
+  state.model = SAMPLE;
+  const firstCard = loadModel(SAMPLE);
   try {
-    module = await generatorModule();
+    await moduleLoad;
     performance.mark('popup:generator-compiled');
   } catch (err) {
     showError(`Could not load the generator (web/pkg): ${/** @type {Error} */ (err).message}. Build it with scripts/build-web.sh.`);
     $('backend').textContent = '3D view unavailable';
     return;
   }
-  state.generator = new Generator(module, { onProgress: showProgress, onFatal: showError });
-  state.model = SAMPLE;
-  const firstCard = loadModel(SAMPLE);
   let popup;
   try {
     popup = await popupLoad;
   } catch (err) {
-    showError(`Could not load the renderer (web/pkg-render): ${/** @type {Error} */ (err).message}. Build it with scripts/build-web.sh.`);
+    showError(`Could not load the renderer (web/pkg-webgpu, web/pkg-webgl): ${/** @type {Error} */ (err).message}. Build it with scripts/build-web.sh.`);
     $('backend').textContent = '3D view unavailable';
     return;
   }
   state.popup = popup;
   $('version').textContent = popup.version();
   attachViewControls({ onHover: setHighlight });
-  const prefer = new URLSearchParams(location.search).get('backend') ?? undefined;
   if (prefer === 'webgl2') state.triedWebGl2 = true;
   const rendererReady = startRenderer(prefer);
   await firstCard;

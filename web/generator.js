@@ -28,8 +28,10 @@
 
 export class Generator {
   /**
-   * Starts the worker at once.
-   * @param {WebAssembly.Module | undefined} module the compiled wasm, shared with the worker
+   * Starts the worker at once; messages wait until the module is there to hand over.
+   * @param {WebAssembly.Module | Promise<WebAssembly.Module> | undefined} module the compiled
+   *   wasm, shared with the worker (a promise that fails stops the generator: `dead`, its jobs
+   *   rejected as `reported`; the caller says why)
    * @param {{
    *   onProgress: (stage: string, fraction: number) => void,
    *   onFatal: (message: string) => void,
@@ -50,6 +52,8 @@ export class Generator {
     /** Set once the worker could not be started three times in a row. */
     this.dead = false;
     this.readyOnce = false;
+    /** Messages posted before `init` was (the module still compiling). @type {ToWorker[] | null} */
+    this.waiting = null;
     /** @type {Worker} */
     this.worker = this.start();
   }
@@ -64,13 +68,39 @@ export class Generator {
       this.died(`the generator stopped unexpectedly${e.message ? `: ${e.message}` : ''}`);
     };
     this.worker.onmessageerror = () => this.died('the generator sent a message that could not be read');
-    this.post({ type: 'init', module: this.module });
-    return this.worker;
+    const worker = this.worker;
+    if (this.module instanceof Promise) {
+      const waiting = /** @type {ToWorker[]} */ ([]);
+      this.waiting = waiting;
+      this.module.then(
+        (module) => {
+          if (this.worker !== worker) return; // restarted meanwhile
+          this.waiting = null;
+          worker.postMessage({ type: 'init', module });
+          for (const msg of waiting) worker.postMessage(msg);
+        },
+        (err) => {
+          if (this.worker !== worker) return;
+          this.waiting = null;
+          this.dead = true;
+          worker.terminate();
+          const message = `could not load the generator: ${err?.message ?? err}`;
+          for (const job of [this.job, this.searchJob]) job?.reject(Object.assign(new Error(message), { reported: true }));
+          this.job = null;
+          this.searchJob = null;
+        },
+      );
+    } else {
+      this.waiting = null;
+      this.post({ type: 'init', module: this.module });
+    }
+    return worker;
   }
 
   /** @param {ToWorker} msg */
   post(msg) {
-    this.worker.postMessage(msg);
+    if (this.waiting) this.waiting.push(msg);
+    else this.worker.postMessage(msg);
   }
 
   restart() {

@@ -4,7 +4,7 @@
 // one finger orbits, two pinch and pan. Listeners added to `el` before these run first and
 // may take a pointer for themselves with `stopImmediatePropagation()`.
 
-/** @typedef {import('./pkg-render/popup_render.js').Renderer} Renderer */
+/** @typedef {import('./pkg-webgl/popup_webgl.js').Renderer} Renderer */
 
 /**
  * @param {HTMLElement} el the element under the pointer (the canvas's container)

@@ -20,14 +20,14 @@
 // `error` {message, kind} (a failed card keeps the previous one on screen).
 
 import { Generator } from './generator.js';
-import { generatorModule, renderModule } from './wasm.js';
+import { createRenderer, generatorModule, renderBuild, renderModule } from './wasm.js';
 import { orbitGestures } from './orbit.js';
 import { download } from './save.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
-/** @typedef {import('./pkg-render/popup_render.js').Renderer} Renderer */
+/** @typedef {import('./wasm.js').Renderer} Renderer */
 /** @typedef {import('./generator.js').RunError} RunError */
 /** @typedef {'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold'} DownloadKind */
 /** @typedef {string | File | Blob | ArrayBuffer | Uint8Array | File[] | InputFile[] | null} Source */
@@ -287,8 +287,7 @@ export class PopupCard extends HTMLElement {
   /** @returns {Promise<Generator>} */
   async _generator() {
     if (this._gen && !this._gen.dead) return this._gen;
-    const module = await generatorModule();
-    this._gen = new Generator(module, {
+    this._gen = new Generator(generatorModule(), {
       onProgress: (stage, fraction) => {
         this._status(stage, fraction);
         this.dispatchEvent(new CustomEvent('progress', { detail: { stage, fraction } }));
@@ -302,7 +301,7 @@ export class PopupCard extends HTMLElement {
     const preset = this.getAttribute('preset');
     const own = this.options;
     if (!preset) return own;
-    const popup = await renderModule();
+    const popup = await renderModule(renderBuild(this.getAttribute('backend')));
     return { ...popup.presetOptions(/** @type {import('./pkg/popup.js').Preset} */ (preset.trim())), ...own };
   }
 
@@ -326,8 +325,7 @@ export class PopupCard extends HTMLElement {
     if (this._renderer || this._rendererStart) return;
     this._rendererStart = (async () => {
       try {
-        const popup = await renderModule();
-        const r = await popup.Renderer.create(this.ui.canvas, this.getAttribute('backend') ?? undefined);
+        const r = await createRenderer(this.ui.canvas, this.getAttribute('backend'));
         const used = r.canvas();
         if (used !== this.ui.canvas) {
           if (!used.isConnected) this.ui.canvas.replaceWith(used);

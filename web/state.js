@@ -4,8 +4,8 @@
 
 import { createHistory } from './history.js';
 
-/** @typedef {typeof import('./pkg-render/popup_render.js')} PopupModule */
-/** @typedef {import('./pkg-render/popup_render.js').Renderer} Renderer */
+/** @typedef {typeof import('./pkg-webgl/popup_webgl.js')} PopupModule */
+/** @typedef {import('./pkg-webgl/popup_webgl.js').Renderer} Renderer */
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */

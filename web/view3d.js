@@ -7,8 +7,9 @@ import { state } from './state.js';
 import { syncControlLabels } from './controls.js';
 import { runGenerator } from './run.js';
 import { orbitGestures } from './orbit.js';
+import { createRenderer } from './wasm.js';
 
-/** @typedef {import('./pkg-render/popup_render.js').Renderer} Renderer */
+/** @typedef {import('./pkg-webgl/popup_webgl.js').Renderer} Renderer */
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./state.js').Model} Model */
 
@@ -269,15 +270,10 @@ function resizeRenderer() {
  * @param {string} [prefer]
  */
 export async function startRenderer(prefer) {
-  const popup = /** @type {import('./state.js').PopupModule} */ (state.popup);
   const backend = $('backend');
-  if (typeof popup.Renderer?.create !== 'function') {
-    rendererUnavailable();
-    return;
-  }
   try {
     const canvas = $('view3d');
-    const r = await popup.Renderer.create(canvas, prefer);
+    const r = await createRenderer(canvas, prefer);
     const used = r.canvas();
     if (used !== canvas) {
       used.id = 'view3d';

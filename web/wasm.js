@@ -1,15 +1,19 @@
 // @ts-check
-// The two wasm modules (DESIGN §5), each fetched and compiled once per page however many
-// views use them: the generator (web/pkg, compiled here and handed to every worker, which
-// instantiates it) and the renderer with the small helpers (web/pkg-render, instantiated
-// here, on the main thread).
+// The wasm modules (DESIGN §5), each fetched and compiled once per page however many views
+// use them: the generator (web/pkg, compiled here and handed to every worker, which
+// instantiates it) and a renderer with the small helpers, instantiated here on the main
+// thread: WebGPU's (web/pkg-webgpu, no wgpu-core and no shader translator, a third of the
+// size) where the browser has `navigator.gpu`, else, or when it fails, WebGL2's
+// (web/pkg-webgl).
 
-/** @typedef {typeof import('./pkg-render/popup_render.js')} RenderModule */
+/** @typedef {typeof import('./pkg-webgl/popup_webgl.js')} RenderModule */
+/** @typedef {import('./pkg-webgl/popup_webgl.js').Renderer} Renderer */
+/** @typedef {'webgpu' | 'webgl'} RenderBuild */
 
 /** @type {Promise<WebAssembly.Module> | null} */
 let generator = null;
-/** @type {Promise<RenderModule> | null} */
-let renderer = null;
+/** @type {Partial<Record<RenderBuild, Promise<RenderModule>>>} */
+const renderers = {};
 
 /**
  * The generator's compiled module, for `new Generator(module, …)`.
@@ -21,13 +25,53 @@ export function generatorModule() {
 }
 
 /**
- * The renderer's module, ready to use (`Renderer.create`, `defaultOptions`, `sheetFrame`, …).
+ * Which renderer module `prefer` ("webgpu", "webgl2", or nothing: automatic) asks for.
+ * @param {string | null | undefined} prefer
+ * @returns {RenderBuild}
+ */
+export function renderBuild(prefer) {
+  const p = (prefer ?? '').trim().toLowerCase();
+  if (p === 'webgl2' || p === 'webgl') return 'webgl';
+  if (p === 'webgpu') return 'webgpu';
+  return typeof navigator !== 'undefined' && 'gpu' in navigator ? 'webgpu' : 'webgl';
+}
+
+/**
+ * A renderer module, ready to use (`Renderer.create`, `defaultOptions`, `sheetFrame`, …).
+ * @param {RenderBuild} build
  * @returns {Promise<RenderModule>}
  */
-export function renderModule() {
-  renderer ??= import('./pkg-render/popup_render.js').then(async (m) => {
-    await m.default({ module_or_path: new URL('./pkg-render/popup_render_bg.wasm', import.meta.url) });
-    return m;
-  });
-  return renderer;
+export function renderModule(build) {
+  renderers[build] ??= (build === 'webgpu'
+    ? import('./pkg-webgpu/popup_webgpu.js').then(async (m) => {
+      await m.default({ module_or_path: new URL('./pkg-webgpu/popup_webgpu_bg.wasm', import.meta.url) });
+      return /** @type {RenderModule} */ (/** @type {unknown} */ (m));
+    })
+    : import('./pkg-webgl/popup_webgl.js').then(async (m) => {
+      await m.default({ module_or_path: new URL('./pkg-webgl/popup_webgl_bg.wasm', import.meta.url) });
+      return m;
+    }));
+  return renderers[build];
+}
+
+/**
+ * A Renderer on `canvas` (`prefer` as for `renderBuild`): automatic tries WebGPU's module and,
+ * if it fails, WebGL2's. The renderer may have put a fresh canvas in the old one's place
+ * (`r.canvas()`).
+ * @param {HTMLCanvasElement} canvas
+ * @param {string | null | undefined} prefer
+ * @returns {Promise<Renderer>}
+ */
+export async function createRenderer(canvas, prefer) {
+  const build = renderBuild(prefer);
+  const auto = !prefer || prefer === 'auto';
+  const m = await renderModule(build);
+  try {
+    return await m.Renderer.create(canvas, auto ? undefined : prefer ?? undefined);
+  } catch (err) {
+    if (!auto || build !== 'webgpu') throw err;
+    console.warn('WebGPU unavailable, trying WebGL2:', /** @type {Error} */ (err)?.message ?? err);
+    const gl = await renderModule('webgl');
+    return gl.Renderer.create(canvas, 'webgl2');
+  }
 }

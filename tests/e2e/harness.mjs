@@ -19,7 +19,7 @@ export const GEN_TIMEOUT = 90_000;
  * device scale 3); `root` and `blocked` go to the server (default: this repository).
  */
 export async function launch({ viewport = { width: 1360, height: 860 }, mobile = false, root = ROOT, blocked } = {}) {
-  for (const f of ['web/pkg/popup.js', 'web/pkg/popup_bg.wasm', 'web/pkg-render/popup_render.js', 'web/pkg-render/popup_render_bg.wasm']) {
+  for (const f of ['web/pkg/popup.js', 'web/pkg/popup_bg.wasm', 'web/pkg-webgpu/popup_webgpu_bg.wasm', 'web/pkg-webgl/popup_webgl_bg.wasm']) {
     if (!existsSync(join(ROOT, f))) {
       throw new Error(`${f} is missing: build the page first with scripts/build-web.sh (scripts/test.sh does)`);
     }

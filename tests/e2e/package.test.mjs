@@ -39,7 +39,8 @@ after(() => {
 test('the tarball holds the element, the worker and both wasm modules, and a package.json with exports, types and files', () => {
   const files = packed.files.map((f) => f.path);
   for (const f of ['package.json', 'popup-card.js', 'popup-card.d.ts', 'generator.js', 'worker.js', 'wasm.js', 'orbit.js', 'save.js',
-    'pkg/popup.js', 'pkg/popup.d.ts', 'pkg/popup_bg.wasm', 'pkg-render/popup_render.js', 'pkg-render/popup_render_bg.wasm']) {
+    'pkg/popup.js', 'pkg/popup.d.ts', 'pkg/popup_bg.wasm', 'pkg-webgpu/popup_webgpu.js', 'pkg-webgpu/popup_webgpu_bg.wasm',
+    'pkg-webgl/popup_webgl.js', 'pkg-webgl/popup_webgl_bg.wasm']) {
     assert.ok(files.includes(f), `${f} is in the tarball (${files.join(', ')})`);
   }
   for (const f of ['app.js', 'serve.mjs', 'style.css', 'bench.html']) assert.ok(!files.includes(f), `the page's ${f} is not in the tarball`);
@@ -91,7 +92,11 @@ test('the example shop page shows two working cards, loading each wasm module on
     }
     assert.equal(cards[0].title, 'building-small-b');
     assert.equal(cards[1].title, 'temple');
-    assert.deepEqual(wasmRequests.sort(), ['/node_modules/popup-card/pkg-render/popup_render_bg.wasm', '/node_modules/popup-card/pkg/popup_bg.wasm'], 'each module fetched once for two cards');
+    // The generator once, and the renderer of the backend in use once (WebGL2's also if WebGPU's failed).
+    const renderWasm = cards[0].backend === 'WebGPU' ? ['/node_modules/popup-card/pkg-webgpu/popup_webgpu_bg.wasm'] : ['/node_modules/popup-card/pkg-webgl/popup_webgl_bg.wasm'];
+    const expected = ['/node_modules/popup-card/pkg/popup_bg.wasm', ...renderWasm];
+    assert.deepEqual(wasmRequests.filter((u) => expected.includes(u)).sort(), expected.sort(), `each module fetched once for two cards: ${wasmRequests.join(', ')}`);
+    assert.equal(new Set(wasmRequests).size, wasmRequests.length, 'no module fetched twice');
 
     // The 3D view draws the card, and the opening slider moves it.
     const view = page.locator('#townhouse');

@@ -28,6 +28,14 @@ impl Api {
         }
     }
 
+    /// Whether this module was built with the API (features `webgpu`, `webgl`).
+    pub fn built(self) -> bool {
+        match self {
+            Api::WebGpu => cfg!(feature = "webgpu"),
+            Api::WebGl2 => cfg!(feature = "webgl"),
+        }
+    }
+
     fn backends(self) -> wgpu::Backends {
         match self {
             Api::WebGpu => wgpu::Backends::BROWSER_WEBGPU,

@@ -199,7 +199,8 @@ fn js_err(msg: impl AsRef<str>) -> JsError {
 
 #[wasm_bindgen]
 impl Renderer {
-    /// Tries WebGPU, then WebGL2 (`prefer`: "webgpu", "webgl2" or nothing for automatic).
+    /// Tries WebGPU, then WebGL2 (`prefer`: "webgpu", "webgl2" or nothing for automatic),
+    /// those of them this module was built with (features `webgpu`, `webgl`).
     /// Before an attempt on a canvas that an earlier attempt asked for a context, the canvas is
     /// replaced in the DOM by a fresh one (same id, class, style, width, height); `canvas()`
     /// gives the one in use.
@@ -220,10 +221,17 @@ impl Renderer {
                 }
             },
         };
+        let order: Vec<Api> = order.iter().copied().filter(|a| a.built()).collect();
+        if order.is_empty() {
+            return Err(js_err(format!(
+                "this module has no {} backend: load the one built with it (web/pkg-webgpu or web/pkg-webgl)",
+                prefer.as_deref().unwrap_or("graphics")
+            )));
+        }
         let mut canvas = canvas;
         let mut dirty = false;
         let mut errors = Vec::new();
-        for &api in order {
+        for api in order {
             // A failure on a canvas that already has another context type is worth one retry
             // on a fresh canvas.
             for retry in [false, true] {
