@@ -14,6 +14,20 @@
 let generator = null;
 /** @type {Partial<Record<RenderBuild, Promise<RenderModule>>>} */
 const renderers = {};
+/** @type {Promise<unknown> | null} */
+let adapter = null;
+
+/**
+ * WebGPU's adapter, or null where there is none. Asked once, as early as possible: the first
+ * request starts the browser's GPU process (a quarter of a second in headless Chromium), which
+ * the renderer's own request, later, then finds ready.
+ * @returns {Promise<unknown>}
+ */
+export function webgpuAdapter() {
+  const gpu = typeof navigator === 'undefined' ? undefined : /** @type {{ gpu?: { requestAdapter(): Promise<unknown> } }} */ (/** @type {unknown} */ (navigator)).gpu;
+  adapter ??= gpu ? gpu.requestAdapter().catch(() => null) : Promise.resolve(null);
+  return adapter;
+}
 
 /**
  * The generator's compiled module, for `new Generator(module, …)`.
@@ -42,6 +56,7 @@ export function renderBuild(prefer) {
  * @returns {Promise<RenderModule>}
  */
 export function renderModule(build) {
+  if (build === 'webgpu') webgpuAdapter();
   renderers[build] ??= (build === 'webgpu'
     ? import('./pkg-webgpu/popup_webgpu.js').then(async (m) => {
       await m.default({ module_or_path: new URL('./pkg-webgpu/popup_webgpu_bg.wasm', import.meta.url) });
@@ -55,16 +70,17 @@ export function renderModule(build) {
 }
 
 /**
- * A Renderer on `canvas` (`prefer` as for `renderBuild`): automatic tries WebGPU's module and,
- * if it fails, WebGL2's. The renderer may have put a fresh canvas in the old one's place
- * (`r.canvas()`).
+ * A Renderer on `canvas` (`prefer` as for `renderBuild`): automatic tries WebGPU's module where
+ * there is an adapter and, if it fails, WebGL2's. The renderer may have put a fresh canvas in
+ * the old one's place (`r.canvas()`).
  * @param {HTMLCanvasElement} canvas
  * @param {string | null | undefined} prefer
  * @returns {Promise<Renderer>}
  */
 export async function createRenderer(canvas, prefer) {
-  const build = renderBuild(prefer);
   const auto = !prefer || prefer === 'auto';
+  let build = renderBuild(prefer);
+  if (auto && build === 'webgpu' && !(await webgpuAdapter())) build = 'webgl';
   const m = await renderModule(build);
   try {
     return await m.Renderer.create(canvas, auto ? undefined : prefer ?? undefined);

@@ -8,9 +8,10 @@ import { readdirSync, readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 
 const WEB = fileURLToPath(new URL('../../web/', import.meta.url));
-// app.js runs main() when imported; worker.js is a worker's script; popup-card.js defines the
-// <popup-card> element when imported (what a site's one script tag is for).
-const ENTRY = new Set(['app.js', 'worker.js', 'popup-card.js']);
+// app.js runs main() when imported, and boot.js starts loading the wasm before it; worker.js
+// is a worker's script; popup-card.js defines the <popup-card> element when imported (what a
+// site's one script tag is for).
+const ENTRY = new Set(['app.js', 'boot.js', 'worker.js', 'popup-card.js']);
 const modules = readdirSync(WEB).filter((f) => f.endsWith('.js')).sort();
 
 /** The page modules a module imports (`import … from './name.js'`; not the wasm package in pkg/). */
