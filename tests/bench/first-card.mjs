@@ -4,7 +4,8 @@
 // `popup:card-received`, when the card arrives and its layout is drawn), in headless Chromium.
 // A measurement, not a test: it prints figures and fails only if the page does not load.
 //
-//   bash scripts/build-web.sh && node tests/bench/first-card.mjs [RUNS]   (default 7)
+//   bash scripts/build-web.sh && node tests/bench/first-card.mjs [RUNS [BACKEND]]
+//   (default 7 loads after one to warm up; BACKEND webgl2 measures the WebGL2 module's page)
 
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -12,6 +13,7 @@ import { gzipSync } from 'node:zlib';
 import { launch, ROOT } from '../e2e/harness.mjs';
 
 const runs = Number(process.argv[2] ?? 7);
+const backend = process.argv[3] ? `&backend=${encodeURIComponent(process.argv[3])}` : '';
 const h = await launch();
 const kb = (n) => `${(n / 1024).toFixed(0)} KiB`;
 const mb = (n) => `${(n / 1e6).toFixed(2)} MB`;
@@ -30,7 +32,7 @@ try {
   let marks = [];
   for (let i = 0; i <= runs; i++) {
     sentBy = new Map();
-    await page.goto(`${h.url}?run=${i}`);
+    await page.goto(`${h.url}?run=${i}${backend}`);
     const t = await page.waitForFunction(() => performance.getEntriesByName('popup:first-card')[0]?.startTime, null, { timeout: 60_000 });
     const ms = await t.jsonValue();
     await page.waitForLoadState('networkidle');
