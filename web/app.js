@@ -19,6 +19,7 @@ import { SAMPLE, exposeState, state } from './state.js';
 import { attachMessages, showError } from './messages.js';
 import { attachControls, syncControlLabels } from './controls.js';
 import { Generator } from './generator.js';
+import { generatorModule, renderBuild, renderModule } from './wasm.js';
 import { attachRunner, scheduleRun, showProgress } from './run.js';
 import { attachUndo } from './undo.js';
 import { showCard } from './card.js';
@@ -45,27 +46,37 @@ async function main() {
   attachPlacement();
 
   syncControlLabels();
-  let popup;
-  let module;
+  // The generator (for the worker) and the renderer load in parallel; the first card is asked
+  // for at once (the worker runs it when the module is compiled), before the renderer is ready.
+  const prefer = new URLSearchParams(location.search).get('backend') ?? undefined;
+  const popupLoad = renderModule(renderBuild(prefer));
+  const moduleLoad = generatorModule();
+  // The worker starts now and gets the module once it is compiled.
+  state.generator = new Generator(moduleLoad, { onProgress: showProgress, onFatal: showError });
+  state.model = SAMPLE;
+  const firstCard = loadModel(SAMPLE);
   try {
-    popup = await import('./pkg/popup.js');
-    const wasmUrl = new URL('./pkg/popup_bg.wasm', import.meta.url);
-    module = await WebAssembly.compileStreaming(fetch(wasmUrl));
-    await popup.default({ module_or_path: module });
+    await moduleLoad;
+    performance.mark('popup:generator-compiled');
   } catch (err) {
     showError(`Could not load the generator (web/pkg): ${/** @type {Error} */ (err).message}. Build it with scripts/build-web.sh.`);
     $('backend').textContent = '3D view unavailable';
     return;
   }
+  let popup;
+  try {
+    popup = await popupLoad;
+  } catch (err) {
+    showError(`Could not load the renderer (web/pkg-webgpu, web/pkg-webgl): ${/** @type {Error} */ (err).message}. Build it with scripts/build-web.sh.`);
+    $('backend').textContent = '3D view unavailable';
+    return;
+  }
   state.popup = popup;
   $('version').textContent = popup.version();
-  state.generator = new Generator(module, { onProgress: showProgress, onFatal: showError });
-  state.model = SAMPLE;
   attachViewControls({ onHover: setHighlight });
-  const prefer = new URLSearchParams(location.search).get('backend') ?? undefined;
   if (prefer === 'webgl2') state.triedWebGl2 = true;
   const rendererReady = startRenderer(prefer);
-  await loadModel(SAMPLE);
+  await firstCard;
   await rendererReady;
   document.body.classList.add('ready');
 }
