@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The benchmark: every stage of the pipeline, natively and in wasm (headless Chromium), on
-# building-small-c.glb and a 200,000-triangle procedural organic model at N = 64, 128, 256 and
-# 512; medians of RUNS runs (default 5), peak memory and output sizes, and the wasm/native
-# ratio measured in the same run on the same machine; then the time after voxelization at
-# eleven sizes against N² log N, as a table and a chart (target/growth.svg).
+# building-small-c.glb, a 200,000-triangle procedural organic model, the deep building
+# (sample:deep) and the path programme's worst cases (sample:stair, sample:wedge: long runs in
+# every column) at N = 64, 128, 256 and 512; medians of RUNS runs (default 5), peak memory,
+# output sizes, the placement search apart from the card, and the wasm/native ratio measured
+# in the same run on the same machine; then the time after voxelization at eleven sizes
+# against N² log N, as a table and a chart (target/growth.svg).
 #   bash scripts/bench.sh [RUNS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,8 +21,8 @@ json=$(mktemp)
 echo
 echo "## wasm in headless Chromium (release build of web/pkg)"
 bash scripts/build-web.sh >/dev/null
-echo "| model | N | import | voxelize | visible | realize | refine | openings | layout | verify | view | outputs | wasm total | native total | wasm/native | outputs wasm/native | wasm memory MB | native peak MB |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| model | N | import | voxelize | visible | realize | refine | openings | layout | verify | view | outputs | wasm total | native total | wasm/native | outputs wasm/native | wasm memory MB | native peak MB | search wasm | search native |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 node tests/bench/wasm-bench.mjs "$json" --runs "$RUNS"
 rm -f "$json"
 echo

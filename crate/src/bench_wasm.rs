@@ -16,20 +16,28 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 /// Runs the pipeline `runs` times at resolution `n` on a GLB (`model`) or, when `model` is
-/// null, on the procedural organic blob of `organic_triangles` triangles. Returns medians per
-/// stage and in total (ms), the wasm memory size after the runs (bytes: wasm memory never
-/// shrinks, so this is the peak so far), output sizes and the patch count.
+/// null, on the procedural model `sample` (`organic`: the 200,000-triangle blob; `deep`,
+/// `wedge`, `stair`: as in `popup-bench`). Returns medians per stage and in total (ms), the
+/// placement search's median (`search`, ms; 0 unless `search`), the wasm memory size after
+/// the runs (bytes: wasm memory never shrinks, so this is the peak so far), output sizes and
+/// the patch count.
 #[wasm_bindgen(js_name = benchmark)]
 pub fn benchmark(
     model: Option<Vec<u8>>,
-    organic_triangles: u32,
+    sample: &str,
     n: u32,
     runs: u32,
+    search: bool,
 ) -> Result<JsValue, JsError> {
     let opts = Options { resolution: n, ..Options::default() };
     let files = model.map(|bytes| vec![InputFile { name: "model.glb".into(), bytes }]);
-    let mesh: Mesh =
-        if files.is_none() { sample::organic(organic_triangles as usize) } else { Mesh::default() };
+    let mesh: Mesh = match &files {
+        Some(f) => crate::import::load(f, &opts.limits).map_err(|e| JsError::new(&e.message))?,
+        None if sample == "organic" => sample::organic(200_000),
+        None => sample::bench_model(sample)
+            .or_else(|| sample::hard_building(sample))
+            .ok_or_else(|| JsError::new("unknown benchmark model"))?,
+    };
     let names = [
         "import", "voxelize", "visible", "realize", "refine", "openings", "layout", "verify",
         "view",
@@ -68,6 +76,19 @@ pub fn benchmark(
         stage[names.len()].push(pipeline::now_ms() - t);
         sizes = (out.svg_print, out.fold, card.layout.patches.len());
     }
+    // The placement search, as the page's worker runs it after the plain card.
+    let mut searches = Vec::new();
+    for run in 0..=runs.max(1) {
+        if !search {
+            break;
+        }
+        let t = pipeline::now_ms();
+        crate::placement::search(&mesh, &opts, None).map_err(|e| JsError::new(&e.message))?;
+        if run > 0 {
+            searches.push(pipeline::now_ms() - t);
+        }
+    }
+    let search_ms = if search { median(&mut searches) } else { 0.0 };
     let out = js_sys::Object::new();
     let set = |k: &str, v: JsValue| js_sys::Reflect::set(&out, &k.into(), &v).map(|_| ());
     let st = js_sys::Object::new();
@@ -79,14 +100,12 @@ pub fn benchmark(
     let bytes = memory.buffer().unchecked_into::<js_sys::ArrayBuffer>().byte_length();
     let ok = set("stages", st.into())
         .and(set("total", median(&mut stage[total]).into()))
+        .and(set("search", search_ms.into()))
         .and(set("memoryBytes", (bytes as f64).into()))
         .and(set("svgBytes", (sizes.0 as f64).into()))
         .and(set("foldBytes", (sizes.1 as f64).into()))
         .and(set("patches", (sizes.2 as f64).into()))
-        .and(set(
-            "triangles",
-            (if files.is_some() { 0.0 } else { mesh.triangles.len() as f64 }).into(),
-        ));
+        .and(set("triangles", (mesh.triangles.len() as f64).into()));
     ok.map_err(|_| JsError::new("could not build the result object"))?;
     Ok(out.into())
 }

@@ -287,6 +287,70 @@ pub fn stepped_pyramid(k: usize) -> Mesh {
     m
 }
 
+/// The benchmark's models beyond the shared GLBs (`popup-bench`, `sample:NAME` on the command
+/// line): `deep`, a building whose grid is as deep as it is wide ([`deep_building`]), and
+/// `wedge`, the worst case of the path programme ([`wedge`]).
+pub fn bench_model(name: &str) -> Option<Mesh> {
+    Some(match name {
+        "deep" => deep_building(),
+        "wedge" => wedge(),
+        _ => return None,
+    })
+}
+
+/// The names [`bench_model`] knows.
+pub const BENCH_MODELS: [&str; 2] = ["deep", "wedge"];
+
+/// A deep building: a square footprint (1 × 1) with walls the full depth on both sides and
+/// at the back, four storeys behind a front of piers and lintels with window openings (the
+/// floors seen through them), a parapet, and a stepped roof house set back on the flat roof.
+/// About 0.95 high, so at N = 128 the grid is about 133 × 130 × 123 cells: long runs in
+/// most columns, front to back and bottom to top.
+pub fn deep_building() -> Mesh {
+    let mut m = Mesh::default();
+    let (w, d, h) = (1.0f32, 1.0f32, 0.78f32);
+    let t = 0.05f32;
+    // Side walls the full depth, the back wall, and the roof slab.
+    push_box(&mut m, [0.0, 0.0, 0.0], [t, h, d]);
+    push_box(&mut m, [w - t, 0.0, 0.0], [w, h, d]);
+    push_box(&mut m, [0.0, 0.0, 0.0], [w, h, t]);
+    push_box(&mut m, [0.0, h - 0.04, 0.0], [w, h, d]);
+    // Floors inside, seen through the windows, and an inner wall halfway back.
+    let storeys = 4;
+    let sh = h / storeys as f32;
+    for s in 0..storeys {
+        push_box(&mut m, [t, s as f32 * sh, t], [w - t, s as f32 * sh + 0.02, d - t]);
+    }
+    push_box(&mut m, [t, 0.0, 0.45], [w - t, h, 0.5]);
+    // The front: a band under each storey's windows, piers between them.
+    let windows = 5;
+    let pier = 0.07f32;
+    let ww = (w - 2.0 * t - (windows + 1) as f32 * pier) / windows as f32;
+    for s in 0..storeys {
+        let y0 = s as f32 * sh;
+        push_box(&mut m, [0.0, y0, d - t], [w, y0 + 0.07, d]);
+        push_box(&mut m, [0.0, y0 + sh - 0.04, d - t], [w, y0 + sh, d]);
+        for p in 0..=windows {
+            let x = t + p as f32 * (pier + ww);
+            push_box(&mut m, [x, y0, d - t], [x + pier, y0 + sh, d]);
+        }
+    }
+    // Parapet and a roof house in two steps, set back.
+    push_box(&mut m, [0.0, h, d - 0.03], [w, h + 0.05, d]);
+    push_box(&mut m, [0.2, h, 0.1], [0.8, h + 0.1, 0.7]);
+    push_box(&mut m, [0.35, h + 0.1, 0.15], [0.65, h + 0.17, 0.5]);
+    m
+}
+
+/// A wedge across the whole width: a ramp from the ground at the front up to the top of the
+/// backdrop, so every column of the card is one long run whose levels change at every row —
+/// the worst case of the path programme (O(rows × levels) per run, DESIGN §3.4).
+pub fn wedge() -> Mesh {
+    let mut m = Mesh::default();
+    push_prism(&mut m, &[[0.0, 0.0], [1.0, 0.0], [0.0, 0.8]], [2, 1, 0], 0.0, 1.0);
+    m
+}
+
 /// The same model written Z-up, facing −Y (as exporters without the Y-up conversion do):
 /// file (x, y, z) ↦ (x, −z, y).
 pub fn z_up(mesh: &Mesh) -> Mesh {

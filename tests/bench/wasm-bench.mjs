@@ -4,6 +4,7 @@
 // `popup-bench --json`). Run by scripts/bench.sh.
 //
 //   node tests/bench/wasm-bench.mjs NATIVE.json [--runs 5] [--sizes 64,128,256,512]
+//     [--models building-small-c,organic,deep,stair,wedge] [--no-search]
 
 import { readFileSync, existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
@@ -15,9 +16,13 @@ const args = process.argv.slice(2);
 const nativePath = args[0];
 let runs = 5;
 let sizes = [64, 128, 256, 512];
+let models = ['building-small-c', 'organic', 'deep', 'stair', 'wedge'];
+let search = true;
 for (let i = 1; i < args.length; i += 2) {
-  if (args[i] === '--runs') runs = Number(args[i + 1]);
+  if (args[i] === '--no-search') { search = false; i -= 1; }
+  else if (args[i] === '--runs') runs = Number(args[i + 1]);
   else if (args[i] === '--sizes') sizes = args[i + 1].split(',').map(Number);
+  else if (args[i] === '--models') models = args[i + 1].split(',');
 }
 const native = nativePath && existsSync(nativePath) ? JSON.parse(readFileSync(nativePath, 'utf8')) : [];
 if (!existsSync(join(REPO_ROOT, 'web/pkg/popup_bg.wasm'))) {
@@ -35,22 +40,24 @@ const context = await chromium.launchPersistentContext(userDataDir, {
 });
 const rows = [];
 try {
-  for (const [name, bytes] of [['building-small-c', [...model]], ['organic', null]]) {
+  for (const name of models) {
+    // building-small-c is the shared GLB; the others are built in memory by name.
+    const bytes = name === 'building-small-c' ? [...model] : null;
     for (const n of sizes) {
       // A fresh page per row: wasm memory only grows, so its size after the row is the row's peak.
       const page = await context.newPage();
       await page.goto(new URL('web/bench.html', server.url).href);
-      const r = await page.evaluate(async ({ bytes, n, runs }) => {
+      const r = await page.evaluate(async ({ bytes, name, n, runs, search }) => {
         const m = await import('./pkg/popup.js');
         await m.default();
-        return m.benchmark(bytes ? new Uint8Array(bytes) : null, 200000, n, runs);
-      }, { bytes, n, runs });
+        return m.benchmark(bytes ? new Uint8Array(bytes) : null, name, n, runs, search);
+      }, { bytes, name, n, runs, search });
       await page.close();
       const nat = native.find((x) => x.model === name && x.n === n);
       rows.push({ name, n, r, nat });
       const ratio = nat ? (r.total / nat.total).toFixed(2) : '-';
       const outRatio = nat ? (r.stages.outputs / nat.outputs).toFixed(2) : '-';
-      console.log(`| ${name} | ${n} | ${Object.values(r.stages).map((v) => v.toFixed(1)).join(' | ')} | ${r.total.toFixed(1)} | ${nat ? nat.total.toFixed(1) : '-'} | ${ratio} | ${outRatio} | ${(r.memoryBytes / 1048576).toFixed(0)} | ${nat ? nat.peakMb.toFixed(1) : '-'} |`);
+      console.log(`| ${name} | ${n} | ${Object.values(r.stages).map((v) => v.toFixed(1)).join(' | ')} | ${r.total.toFixed(1)} | ${nat ? nat.total.toFixed(1) : '-'} | ${ratio} | ${outRatio} | ${(r.memoryBytes / 1048576).toFixed(0)} | ${nat ? nat.peakMb.toFixed(1) : '-'} | ${search ? r.search.toFixed(0) : '-'} | ${nat && nat.search != null ? nat.search.toFixed(0) : '-'} |`);
     }
   }
 } finally {

@@ -1,8 +1,11 @@
-//! `popup-bench`: times every stage of the pipeline on building-small-c.glb and a dense
-//! procedural organic model at N = 64, 128, 256 and 512, and prints a table of medians,
-//! peak memory and output sizes.
+//! `popup-bench`: times every stage of the pipeline on building-small-c.glb, a dense
+//! procedural organic model, the deep building and the worst cases of the path programme
+//! (the full-width stair and the wedge: long runs in every column) at N = 64, 128, 256 and
+//! 512, and prints a table of medians, peak memory and output sizes; the last column is the
+//! placement search (`placement::search`, what the command line runs unless a placement is
+//! given), timed apart from the card.
 //!
-//! `cargo run --release -p popup --bin popup-bench [-- --runs 5] [--sizes 64,128] [--models c,organic] [--json out.json]`
+//! `cargo run --release -p popup --bin popup-bench [-- --runs 5] [--sizes 64,128] [--models building-small-c,organic,deep,stair,wedge] [--json out.json] [--no-search]`
 //!
 //! With `--growth FILE.svg` it instead times everything after voxelization at eleven sizes
 //! from 64 to 512, prints the table against N² log N and draws it as a log-log chart.
@@ -47,12 +50,18 @@ fn median(v: &mut [f64]) -> f64 {
 fn main() {
     let mut runs = 5usize;
     let mut sizes = vec![64u32, 128, 256, 512];
-    let mut models = vec!["building-small-c".to_string(), "organic".to_string()];
+    let mut models: Vec<String> =
+        ["building-small-c", "organic", "deep", "stair", "wedge"].map(String::from).to_vec();
+    let mut search = true;
     let mut json_out: Option<String> = None;
     let mut growth_svg: Option<String> = None;
     let mut json_rows: Vec<String> = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
+        if a == "--no-search" {
+            search = false;
+            continue;
+        }
         let v = args.next().unwrap_or_default();
         match a.as_str() {
             "--runs" => runs = v.parse().expect("--runs N"),
@@ -61,7 +70,7 @@ fn main() {
             "--json" => json_out = Some(v),
             "--growth" => growth_svg = Some(v),
             _ => {
-                eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic] [--json FILE] [--growth FILE.svg]");
+                eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic] [--json FILE] [--growth FILE.svg] [--no-search]");
                 std::process::exit(2);
             }
         }
@@ -73,9 +82,9 @@ fn main() {
     }
     println!("runs per row: {runs} (median); one thread; times in ms");
     println!(
-        "| model | triangles | N | import | voxelize | visible | realize | refine | openings | layout | verify | view | total | outputs | peak MB | SVG KB | FOLD KB | patches |"
+        "| model | triangles | grid | N | import | voxelize | visible | realize | refine | openings | layout | verify | view | total | outputs | peak MB | SVG KB | FOLD KB | patches | search |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for model in &models {
         let (files, mesh) = load(&shared, model);
         for &n in &sizes {
@@ -89,6 +98,7 @@ fn main() {
             let mut stage: Vec<Vec<f64>> = vec![Vec::new(); names.len() + 2];
             let mut peak = 0usize;
             let mut out = (0usize, 0usize, 0usize);
+            let mut grid = String::new();
             // Untimed runs first, for at least a second (one at least, 20 at most), as in the
             // wasm benchmark, where they let the engine's optimizing tier compile the hot code.
             let warm = std::time::Instant::now();
@@ -123,19 +133,37 @@ fn main() {
                 }
                 stage[total_at].push(total);
                 out = (sizes.svg_print, sizes.fold, card.layout.patches.len());
+                let d = card.layout.dims;
+                grid = format!("{}×{}×{}", d.nx, d.ny, d.nz);
             }
+            // The placement search (coarse cards, then up to three at full resolution), as
+            // the command line runs it when no placement is given; after one untimed run.
+            let mut searches = Vec::new();
+            for run in 0..=runs {
+                if !search {
+                    break;
+                }
+                let t = std::time::Instant::now();
+                popup::placement::search(&mesh, &opts, None).expect("placement search");
+                if run > 0 {
+                    searches.push(t.elapsed().as_secs_f64() * 1e3);
+                }
+            }
+            let search_ms =
+                if search { format!("{:.0}", median(&mut searches)) } else { "-".into() };
             let tris = mesh.triangles.len();
             let med: Vec<f64> = stage.iter_mut().map(|v| median(v)).collect();
+            let m: Vec<String> = stage.iter_mut().map(|v| format!("{:.1}", median(v))).collect();
             json_rows.push(format!(
-                "{{\"model\":\"{model}\",\"n\":{n},\"total\":{:.3},\"realize\":{:.3},\"outputs\":{:.3},\"peakMb\":{:.3}}}",
+                "{{\"model\":\"{model}\",\"n\":{n},\"total\":{:.3},\"realize\":{:.3},\"outputs\":{:.3},\"peakMb\":{:.3},\"search\":{}}}",
                 med[total_at],
                 med[3],
                 med[outputs_at],
-                peak as f64 / 1048576.0
+                peak as f64 / 1048576.0,
+                if search_ms == "-" { "null" } else { &search_ms }
             ));
-            let m: Vec<String> = stage.iter_mut().map(|v| format!("{:.1}", median(v))).collect();
             println!(
-                "| {model} | {tris} | {n} | {} | {:.1} | {:.0} | {:.0} | {} |",
+                "| {model} | {tris} | {grid} | {n} | {} | {:.1} | {:.0} | {:.0} | {} | {search_ms} |",
                 m.join(" | "),
                 peak as f64 / 1048576.0,
                 out.0 as f64 / 1024.0,
@@ -149,10 +177,14 @@ fn main() {
     }
 }
 
-/// The model of a benchmark row: a shared GLB by name, or the 200,000-triangle organic blob.
+/// The model of a benchmark row: a shared GLB by name, the 200,000-triangle organic blob, a
+/// benchmark model (`deep`, `wedge`) or a hard building (`stair`, …), all in memory.
 fn load(shared: &str, model: &str) -> (Option<Vec<InputFile>>, Mesh) {
     if model == "organic" {
         return (None, sample::organic(200_000));
+    }
+    if let Some(mesh) = sample::bench_model(model).or_else(|| sample::hard_building(model)) {
+        return (None, mesh);
     }
     let path = format!("{shared}/{model}.glb");
     let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));

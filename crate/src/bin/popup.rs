@@ -11,7 +11,8 @@ usage: popup MODEL [MORE FILES...] [options]
 
 MODEL is a .glb, or a .gltf with its .bin files given as MORE FILES (or found beside it), or
 sample:NAME for a built-in procedural model (temple, organic — the benchmark's 200,000-triangle
-blob —, colonnade, bridge, house, stair, pyramid, house-z).
+blob —, colonnade, bridge, house, stair, pyramid, house-z, or the benchmark's deep
+building and wedge: deep, wedge).
 
 options:
   --resolution N     cells along the model's largest extent, 16 to 512 (default 128)
@@ -194,12 +195,16 @@ fn sample_model(path: &Path) -> Result<Option<popup::import::Mesh>, String> {
     match name {
         "temple" => Ok(Some(popup::sample::temple())),
         "organic" => Ok(Some(popup::sample::organic(200_000))),
-        _ => popup::sample::hard_building(name).map(Some).ok_or_else(|| {
-            format!(
-                "unknown sample '{name}': use temple, organic or one of {}",
-                popup::sample::HARD_BUILDINGS.join(", ")
-            )
-        }),
+        _ => popup::sample::hard_building(name)
+            .or_else(|| popup::sample::bench_model(name))
+            .map(Some)
+            .ok_or_else(|| {
+                format!(
+                    "unknown sample '{name}': use temple, organic or one of {}, {}",
+                    popup::sample::HARD_BUILDINGS.join(", "),
+                    popup::sample::BENCH_MODELS.join(", ")
+                )
+            }),
     }
 }
 
