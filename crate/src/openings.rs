@@ -171,43 +171,47 @@ fn flat_neighbours(s: &Depths, i: usize, m: i32) -> impl Iterator<Item = (usize,
 
 /// Would cutting `r` split the patch it lies in? A piece cut off from the rest of its patch
 /// hangs on fewer folds and usually moves (the verifier would refuse the card): such a
-/// region is not tried.
-fn splits_patch(s: &Depths, r: &Region) -> bool {
+/// region is not tried. `mark` is scratch space, one byte per base face, all 0 on entry and
+/// left so on return.
+fn splits_patch(s: &Depths, r: &Region, mark: &mut [u8]) -> bool {
     let d = s.dims;
     let rows = d.rows();
     let idx = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
     // 0 = not in the patch, 1 = in the patch, 2 = in the region, 3 = reached.
-    let mut mark = std::collections::HashMap::new();
     for &(i, m) in &r.faces {
-        mark.insert(idx(i, m), 2u8);
+        mark[idx(i, m)] = 2;
     }
     let mut stack: Vec<(usize, i32)> = r.faces.clone();
     let mut rest = Vec::new();
     while let Some((i, m)) = stack.pop() {
         for (a, b) in flat_neighbours(s, i, m) {
-            if let std::collections::hash_map::Entry::Vacant(e) = mark.entry(idx(a, b)) {
-                e.insert(1);
+            let e = &mut mark[idx(a, b)];
+            if *e == 0 {
+                *e = 1;
                 rest.push((a, b));
                 stack.push((a, b));
             }
         }
     }
-    let Some(&first) = rest.first() else {
-        return false;
-    };
-    // Is what is left of the patch one piece?
-    let mut reached = 1;
-    mark.insert(idx(first.0, first.1), 3);
-    let mut stack = vec![first];
-    while let Some((i, m)) = stack.pop() {
-        for (a, b) in flat_neighbours(s, i, m) {
-            let e = mark.get_mut(&idx(a, b)).expect("a face of the patch");
-            if *e == 1 {
-                *e = 3;
-                reached += 1;
-                stack.push((a, b));
+    let mut reached = 0;
+    if let Some(&first) = rest.first() {
+        // Is what is left of the patch one piece?
+        reached = 1;
+        mark[idx(first.0, first.1)] = 3;
+        let mut stack = vec![first];
+        while let Some((i, m)) = stack.pop() {
+            for (a, b) in flat_neighbours(s, i, m) {
+                let e = &mut mark[idx(a, b)];
+                if *e == 1 {
+                    *e = 3;
+                    reached += 1;
+                    stack.push((a, b));
+                }
             }
         }
+    }
+    for &(i, m) in r.faces.iter().chain(&rest) {
+        mark[idx(i, m)] = 0;
     }
     reached < rest.len()
 }
@@ -264,7 +268,8 @@ pub fn open(
     let min_cells = ((min_feature_mm.max(MIN_OPENING_MM)) / k).ceil().max(2.0) as usize;
     let mut regs = regions(s, vox, setback, min_cells);
     regs.retain(|r| !r.faces.iter().any(|&(i, m)| closed.iter().any(|p| covers(frame, i, m, *p))));
-    regs.retain(|r| !splits_patch(s, r));
+    let mut mark = vec![0u8; s.dims.nx * s.dims.rows()];
+    regs.retain(|r| !splits_patch(s, r, &mut mark));
     if regs.is_empty() {
         return Vec::new();
     }

@@ -94,11 +94,19 @@ impl Voxels {
         let b = self.bit(i, j, k);
         self.bits[b >> 6] |= 1 << (b & 63);
     }
-    /// Marks the cells k in [k0, k1] of column (i, j).
+    /// Marks the cells k in [k0, k1] of column (i, j): consecutive bits, set a word at a time.
     #[inline]
     fn set_run(&mut self, i: usize, j: usize, k0: usize, k1: usize) {
-        for k in k0..=k1 {
-            self.set(i, j, k);
+        let (b0, b1) = (self.bit(i, j, k0), self.bit(i, j, k1) + 1);
+        let (w0, w1) = (b0 >> 6, (b1 - 1) >> 6);
+        let lo = u64::MAX << (b0 & 63);
+        let hi = u64::MAX >> (63 - ((b1 - 1) & 63));
+        if w0 == w1 {
+            self.bits[w0] |= lo & hi;
+        } else {
+            self.bits[w0] |= lo;
+            self.bits[w0 + 1..w1].fill(u64::MAX);
+            self.bits[w1] |= hi;
         }
     }
     /// The grid coarsened by `f`: a coarse cell is marked when any of its f³ fine cells is.
@@ -127,18 +135,28 @@ impl Voxels {
     pub fn count(&self) -> usize {
         self.bits.iter().map(|w| w.count_ones() as usize).sum()
     }
-    /// Calls `f(i, j, k)` for every marked cell, in index order.
+    /// Calls `f(i, j, k)` for every marked cell, in index order. The column (i, j) is
+    /// followed as the bits go, without a division per cell.
     pub fn for_each(&self, mut f: impl FnMut(usize, usize, usize)) {
         let (ny, nz) = (self.dims.ny, self.dims.nz);
+        // The column holding the current bit, and where it starts.
+        let (mut i, mut j, mut start) = (0usize, 0usize, 0usize);
         for (w, &word) in self.bits.iter().enumerate() {
             let mut bits = word;
             while bits != 0 {
                 let b = w * 64 + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                let k = b % nz;
-                let j = (b / nz) % ny;
-                let i = b / (nz * ny);
-                f(i, j, k);
+                if b >= start + nz {
+                    // Skip whole columns at once: (b − start) / nz of them.
+                    let skip = (b - start) / nz;
+                    start += skip * nz;
+                    j += skip;
+                    if j >= ny {
+                        i += j / ny;
+                        j %= ny;
+                    }
+                }
+                f(i, j, b - start);
             }
         }
     }
@@ -260,16 +278,84 @@ fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
-/// Clips a convex polygon to lo ≤ p[axis] ≤ hi (closed), Sutherland–Hodgman.
-fn clip(poly: &[[f64; 3]], axis: usize, lo: f64, hi: f64, out: &mut Vec<[f64; 3]>) {
-    let mut tmp: Vec<[f64; 3]> = Vec::with_capacity(poly.len() + 2);
-    clip_half(poly, axis, lo, 1.0, &mut tmp);
-    out.clear();
-    clip_half(&tmp, axis, hi, -1.0, out);
+/// Where clipping writes a polygon: a small one on the stack ([`Poly`]), or a `Vec`.
+trait Polygon: Default {
+    fn clear(&mut self);
+    fn push(&mut self, v: [f64; 3]);
+    fn points(&self) -> &[[f64; 3]];
+    /// Some vertices did not fit: the polygon is a subset of the true one's vertices.
+    fn overflowed(&self) -> bool;
+}
+
+/// A polygon of at most [`Poly::CAP`] vertices on the stack: a triangle clipped to a column
+/// has at most seven. Pushing more sets `over` (floating point can make a clipped polygon
+/// a little non-convex); the caller then clips again into `Vec`s.
+#[derive(Clone, Copy)]
+struct Poly {
+    p: [[f64; 3]; Poly::CAP],
+    n: usize,
+    over: bool,
+}
+
+impl Poly {
+    const CAP: usize = 8;
+}
+
+impl Default for Poly {
+    fn default() -> Self {
+        Poly { p: [[0.0; 3]; Poly::CAP], n: 0, over: false }
+    }
+}
+
+impl Polygon for Poly {
+    #[inline]
+    fn clear(&mut self) {
+        self.n = 0;
+    }
+    #[inline]
+    fn push(&mut self, v: [f64; 3]) {
+        if self.n < Poly::CAP {
+            self.p[self.n] = v;
+            self.n += 1;
+        } else {
+            self.over = true;
+        }
+    }
+    #[inline]
+    fn points(&self) -> &[[f64; 3]] {
+        &self.p[..self.n]
+    }
+    fn overflowed(&self) -> bool {
+        self.over
+    }
+}
+
+impl Polygon for Vec<[f64; 3]> {
+    fn clear(&mut self) {
+        Vec::clear(self);
+    }
+    fn push(&mut self, v: [f64; 3]) {
+        Vec::push(self, v);
+    }
+    fn points(&self) -> &[[f64; 3]] {
+        self
+    }
+    fn overflowed(&self) -> bool {
+        false
+    }
+}
+
+/// Clips a convex polygon to lo ≤ p[axis] ≤ hi (closed), Sutherland–Hodgman; `tmp` is
+/// scratch.
+#[inline]
+fn clip<P: Polygon>(poly: &[[f64; 3]], axis: usize, lo: f64, hi: f64, tmp: &mut P, out: &mut P) {
+    clip_half(poly, axis, lo, 1.0, tmp);
+    clip_half(tmp.points(), axis, hi, -1.0, out);
 }
 
 /// Keeps the part of `poly` with sign·(p[axis] − at) ≥ 0.
-fn clip_half(poly: &[[f64; 3]], axis: usize, at: f64, sign: f64, out: &mut Vec<[f64; 3]>) {
+#[inline]
+fn clip_half<P: Polygon>(poly: &[[f64; 3]], axis: usize, at: f64, sign: f64, out: &mut P) {
     out.clear();
     let n = poly.len();
     if n == 0 {
@@ -277,7 +363,7 @@ fn clip_half(poly: &[[f64; 3]], axis: usize, at: f64, sign: f64, out: &mut Vec<[
     }
     for idx in 0..n {
         let a = poly[idx];
-        let b = poly[(idx + 1) % n];
+        let b = poly[if idx + 1 == n { 0 } else { idx + 1 }];
         let da = sign * (a[axis] - at);
         let db = sign * (b[axis] - at);
         if da >= 0.0 {
@@ -313,29 +399,55 @@ fn bounds(poly: &[[f64; 3]], axis: usize) -> (f64, f64) {
 /// Marks every cell the triangle touches; exact for closed cells: the triangle's part inside
 /// a column is convex and connected, so it meets exactly the cells its z-range spans.
 fn mark_triangle(vox: &mut Voxels, t: &[[f64; 3]; 3]) -> bool {
+    match mark_triangle_in::<Poly, true>(vox, t) {
+        // A polygon overflowed: what was marked is a subset of the true cells (bounds of a
+        // subset of the vertices), and clipping into `Vec`s marks the rest.
+        None => mark_triangle_in::<Vec<[f64; 3]>, true>(vox, t).unwrap_or(false),
+        Some(any) => any,
+    }
+}
+
+/// [`mark_triangle`] with polygons of type P; None if one of them overflowed. `FLAT`: mark a
+/// slab lying inside one layer of cells without clipping it column by column.
+fn mark_triangle_in<P: Polygon, const FLAT: bool>(
+    vox: &mut Voxels,
+    t: &[[f64; 3]; 3],
+) -> Option<bool> {
     let d = vox.dims;
     let (x0, x1) = bounds(t, 0);
-    let Some((i0, i1)) = cell_range(x0, x1, d.nx) else { return false };
+    let Some((i0, i1)) = cell_range(x0, x1, d.nx) else { return Some(false) };
     let mut any = false;
-    let mut slab = Vec::with_capacity(8);
-    let mut col = Vec::with_capacity(10);
+    let (mut slab, mut col, mut tmp) = (P::default(), P::default(), P::default());
     for i in i0..=i1 {
-        clip(t, 0, i as f64, i as f64 + 1.0, &mut slab);
-        if slab.is_empty() {
+        clip(t, 0, i as f64, i as f64 + 1.0, &mut tmp, &mut slab);
+        if slab.points().is_empty() {
             continue;
         }
-        let (y0, y1) = bounds(&slab, 1);
+        let (y0, y1) = bounds(slab.points(), 1);
         // A surface lying in the backdrop plane (or behind it) is the backdrop itself.
         if y1 <= 0.0 {
             continue;
         }
         let Some((j0, j1)) = cell_range(y0, y1, d.ny) else { continue };
+        // The slab's z-range well inside one cell (a horizontal surface): every column of
+        // the slab's y-range meets the slab, and the part in it lies inside that cell, so
+        // clipping each column would mark exactly this. The slack keeps a rounding error of
+        // a clipped vertex from mattering.
+        let (z0, z1) = bounds(slab.points(), 2);
+        let k = z0.floor();
+        if FLAT && z0 >= k + 1e-6 && z1 <= k + 1.0 - 1e-6 && k >= 0.0 && (k as usize) < d.nz {
+            for j in j0..=j1 {
+                vox.set(i, j, k as usize);
+            }
+            any = true;
+            continue;
+        }
         for j in j0..=j1 {
-            clip(&slab, 1, j as f64, j as f64 + 1.0, &mut col);
-            if col.is_empty() {
+            clip(slab.points(), 1, j as f64, j as f64 + 1.0, &mut tmp, &mut col);
+            if col.points().is_empty() {
                 continue;
             }
-            let (z0, z1) = bounds(&col, 2);
+            let (z0, z1) = bounds(col.points(), 2);
             // Likewise a surface in the ground plane is the ground, not a slab on it.
             if z1 <= 0.0 {
                 continue;
@@ -345,8 +457,11 @@ fn mark_triangle(vox: &mut Voxels, t: &[[f64; 3]; 3]) -> bool {
                 any = true;
             }
         }
+        if tmp.overflowed() || slab.overflowed() || col.overflowed() {
+            return None;
+        }
     }
-    any
+    Some(any)
 }
 
 #[cfg(test)]
@@ -356,6 +471,85 @@ mod tests {
 
     fn opts(n: u32) -> Options {
         Options { resolution: n, ..Options::default() }
+    }
+
+    #[test]
+    fn runs_set_a_word_at_a_time_mark_what_cells_one_by_one_do() {
+        let dims = GridDims { nx: 3, ny: 5, nz: 150 };
+        let mut seed = 3u64;
+        for _ in 0..300 {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let (i, j) = ((seed >> 20) as usize % 3, (seed >> 30) as usize % 5);
+            let k0 = (seed >> 40) as usize % 150;
+            let k1 = k0 + (seed >> 50) as usize % (150 - k0);
+            let (mut a, mut b) = (Voxels::empty(dims), Voxels::empty(dims));
+            a.set_run(i, j, k0, k1);
+            for k in k0..=k1 {
+                b.set(i, j, k);
+            }
+            assert_eq!(a.bits, b.bits, "({i}, {j}) {k0}..={k1}");
+        }
+    }
+
+    #[test]
+    fn clipping_on_the_stack_and_into_vecs_agree() {
+        let mut seed = 11u64;
+        let mut r = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 6.0
+        };
+        for _ in 0..2000 {
+            let t = [[r(), r(), r()], [r(), r(), r()], [r(), r(), r()]];
+            let dims = GridDims { nx: 7, ny: 7, nz: 7 };
+            let (mut a, mut b) = (Voxels::empty(dims), Voxels::empty(dims));
+            let fast = mark_triangle_in::<Poly, true>(&mut a, &t);
+            let slow = mark_triangle_in::<Vec<[f64; 3]>, false>(&mut b, &t);
+            assert_eq!(fast, slow);
+            assert_eq!(a.bits, b.bits);
+        }
+    }
+
+    #[test]
+    fn flat_slabs_are_marked_as_clipping_each_column_would() {
+        let mut seed = 5u64;
+        let mut r = |scale: f64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * scale
+        };
+        let dims = GridDims { nx: 9, ny: 9, nz: 6 };
+        for n in 0..3000 {
+            // Horizontal or nearly so, at heights on and off the cell boundaries.
+            let z = if n % 3 == 0 { (r(5.0) as i32) as f64 } else { r(5.0) };
+            let tilt = if n % 2 == 0 { 0.0 } else { r(0.3) };
+            let t = [[r(8.0), r(8.0), z], [r(8.0), r(8.0), z + tilt], [r(8.0), r(8.0), z]];
+            let (mut a, mut b) = (Voxels::empty(dims), Voxels::empty(dims));
+            let fast = mark_triangle_in::<Poly, true>(&mut a, &t);
+            let slow = mark_triangle_in::<Vec<[f64; 3]>, false>(&mut b, &t);
+            assert_eq!(fast, slow, "{t:?}");
+            assert_eq!(a.bits, b.bits, "{t:?}");
+        }
+    }
+
+    #[test]
+    fn for_each_visits_every_marked_cell_in_order() {
+        let dims = GridDims { nx: 4, ny: 7, nz: 23 };
+        let mut v = Voxels::empty(dims);
+        let mut want = Vec::new();
+        let mut seed = 9u64;
+        for i in 0..dims.nx {
+            for j in 0..dims.ny {
+                for k in 0..dims.nz {
+                    seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    if (seed >> 33) % 11 == 0 || (i, j) == (3, 6) {
+                        v.set(i, j, k);
+                        want.push((i, j, k));
+                    }
+                }
+            }
+        }
+        let mut got = Vec::new();
+        v.for_each(|i, j, k| got.push((i, j, k)));
+        assert_eq!(got, want);
     }
 
     #[test]
