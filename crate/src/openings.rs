@@ -171,49 +171,62 @@ fn flat_neighbours(s: &Depths, i: usize, m: i32) -> impl Iterator<Item = (usize,
 
 /// Would cutting `r` split the patch it lies in? A piece cut off from the rest of its patch
 /// hangs on fewer folds and usually moves (the verifier would refuse the card): such a
-/// region is not tried. `mark` is scratch space, one byte per base face, all 0 on entry and
-/// left so on return.
+/// region is not tried. Every face of the patch outside `r` is joined to one of `r`'s
+/// neighbours outside it (its way into `r` passes one), so the rest is one piece exactly when
+/// those neighbours are joined without `r`: a breadth-first search from one of them stops as
+/// soon as it has met them all (around a window, after a ring about it), else it runs out.
+/// `mark` is scratch space, one byte per base face, all 0 on entry and left so on return.
 fn splits_patch(s: &Depths, r: &Region, mark: &mut [u8]) -> bool {
+    const REGION: u8 = 1;
+    const BORDER: u8 = 2;
+    const REACHED: u8 = 4;
     let d = s.dims;
     let rows = d.rows();
     let idx = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
-    // 0 = not in the patch, 1 = in the patch, 2 = in the region, 3 = reached.
     for &(i, m) in &r.faces {
-        mark[idx(i, m)] = 2;
+        mark[idx(i, m)] = REGION;
     }
-    let mut stack: Vec<(usize, i32)> = r.faces.clone();
-    let mut rest = Vec::new();
-    while let Some((i, m)) = stack.pop() {
+    // The region's neighbours in its patch.
+    let mut border = Vec::new();
+    for &(i, m) in &r.faces {
         for (a, b) in flat_neighbours(s, i, m) {
             let e = &mut mark[idx(a, b)];
             if *e == 0 {
-                *e = 1;
-                rest.push((a, b));
-                stack.push((a, b));
+                *e = BORDER;
+                border.push((a, b));
             }
         }
     }
-    let mut reached = 0;
-    if let Some(&first) = rest.first() {
-        // Is what is left of the patch one piece?
-        reached = 1;
-        mark[idx(first.0, first.1)] = 3;
-        let mut stack = vec![first];
-        while let Some((i, m)) = stack.pop() {
+    let mut touched = border.clone();
+    let mut split = false;
+    if border.len() > 1 {
+        let mut left = border.len() - 1;
+        mark[idx(border[0].0, border[0].1)] |= REACHED;
+        let mut queue = std::collections::VecDeque::from([border[0]]);
+        while left > 0 {
+            let Some((i, m)) = queue.pop_front() else {
+                split = true;
+                break;
+            };
             for (a, b) in flat_neighbours(s, i, m) {
                 let e = &mut mark[idx(a, b)];
-                if *e == 1 {
-                    *e = 3;
-                    reached += 1;
-                    stack.push((a, b));
+                if *e & (REGION | REACHED) != 0 {
+                    continue;
                 }
+                if *e == BORDER {
+                    left -= 1;
+                } else {
+                    touched.push((a, b));
+                }
+                *e |= REACHED;
+                queue.push_back((a, b));
             }
         }
     }
-    for &(i, m) in r.faces.iter().chain(&rest) {
+    for &(i, m) in r.faces.iter().chain(&touched) {
         mark[idx(i, m)] = 0;
     }
-    reached < rest.len()
+    split
 }
 
 fn describe(r: &Region, frame: &SheetFrame) -> Opening {
@@ -296,4 +309,61 @@ pub fn open(
         }
     }
     kept
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::card::patch_ids;
+
+    /// `splits_patch` against the patches of the card with the region cut away, on
+    /// rectangles of one patch of real cards, from windows to strips across a wall.
+    #[test]
+    fn a_region_splits_its_patch_exactly_when_the_cut_card_has_more_pieces() {
+        let mut seed = 1u64;
+        let mut r = |n: usize| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 33) as usize % n.max(1)
+        };
+        let (mut splits, mut whole) = (0, 0);
+        for mesh in [crate::sample::deep_building(), crate::sample::colonnade(6)] {
+            let o = crate::Options { resolution: 48, openings: false, ..Default::default() };
+            let s = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap().realized;
+            let d = s.dims;
+            let (ids, _) = patch_ids(&s);
+            let id = |i: usize, m: i32| ids[i * d.rows() + (m - d.m_min()) as usize];
+            let mut mark = vec![0u8; d.nx * d.rows()];
+            for _ in 0..400 {
+                let (i0, m0) = (r(d.nx), d.m_min() + r(d.rows()) as i32);
+                let (i1, m1) = ((i0 + 1 + r(20)).min(d.nx), (m0 + 1 + r(20) as i32).min(d.m_end()));
+                let p = id(i0, m0);
+                let faces: Vec<(usize, i32)> = (i0..i1)
+                    .flat_map(|i| (m0..m1).map(move |m| (i, m)))
+                    .filter(|&(i, m)| id(i, m) == p)
+                    .collect();
+                let mut cut = s.clone();
+                for &(i, m) in &faces {
+                    cut.set(i, m, HOLE);
+                }
+                let (after, _) = patch_ids(&cut);
+                let mut pieces: Vec<u32> = (0..d.nx)
+                    .flat_map(|i| s.rows().map(move |m| (i, m)))
+                    .filter(|&(i, m)| id(i, m) == p && cut.get(i, m) != HOLE)
+                    .map(|(i, m)| after[i * d.rows() + (m - d.m_min()) as usize])
+                    .collect();
+                pieces.sort_unstable();
+                pieces.dedup();
+                let want = pieces.len() > 1;
+                let got = splits_patch(&s, &Region { faces }, &mut mark);
+                assert_eq!(got, want, "rectangle {i0}..{i1} × {m0}..{m1}");
+                assert!(mark.iter().all(|&x| x == 0));
+                if want {
+                    splits += 1;
+                } else {
+                    whole += 1;
+                }
+            }
+        }
+        assert!(splits > 20 && whole > 20, "{splits} splits, {whole} not");
+    }
 }

@@ -203,16 +203,25 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         let lattice =
             |t: &Depths| layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
         let mut t = s.clone();
+        // The last card verified and its lattice layout: the openings' card, when kept.
+        let mut checked: Option<(Depths, layout::Layout)> = None;
         let o = openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, |t| {
-            verify::verify(&lattice(t)).ok
+            let l = lattice(t);
+            let ok = verify::verify(&l).ok;
+            checked = Some((t.clone(), l));
+            ok
         });
         if !o.is_empty() {
-            let quick = |t: &Depths| {
-                let l = lattice(t);
-                let stage = view::Stage::of_card(&l);
-                view::view_deviation_on(&l, &placed, &stage, view::PIXELS_ACROSS_QUICK)
+            let quick = |l: &layout::Layout| {
+                let stage = view::Stage::of_card(l);
+                view::view_deviation_on(l, &placed, &stage, view::PIXELS_ACROSS_QUICK)
             };
-            let (before, after) = (quick(&s), quick(&t));
+            // One layout alive at a time: the one already built for t, then s's.
+            let after = match checked.take() {
+                Some((c, l)) if c == t => quick(&l),
+                _ => quick(&lattice(&t)),
+            };
+            let before = quick(&lattice(&s));
             if after.mean_mm <= before.mean_mm && after.iou >= before.iou - 0.002 {
                 s = t;
                 openings = o;

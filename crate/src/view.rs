@@ -65,10 +65,12 @@ type Tri = ([[f64; 3]; 3], bool);
 /// The card's faces at 90° (cells) off the table and the wall, holes left out. The faces on
 /// the two planes are left out too: the planes' own rectangles cover them at the same depth.
 /// Neighbours in a row with the same depth whose shared corners lie on the straight sides of
-/// their union are drawn as one quadrilateral (the same surface, fewer triangles).
+/// their union are drawn as one quadrilateral (the same surface, fewer triangles). Row by
+/// row from the back, left to right in each; the faces are read in their own (column)
+/// order, each row's open run kept aside, so the large layout is walked once in memory order.
 fn card_triangles(layout: &Layout) -> Vec<Tri> {
     let d = layout.dims;
-    let mut out = Vec::new();
+    let rows = d.rows();
     let on_plane = |c: &[[f64; 3]; 4]| {
         c.iter().all(|p| p[2].abs() < 1e-9) || c.iter().all(|p| p[1].abs() < 1e-9)
     };
@@ -78,38 +80,42 @@ fn card_triangles(layout: &Layout) -> Vec<Tri> {
         let c = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
         c.iter().all(|x| x.abs() < 1e-9)
     };
-    for m in d.m_min()..d.m_end() {
-        let mut i = 0;
-        while i < d.nx {
-            let f = layout.face(i, m);
-            if f.q == HOLE || on_plane(&f.corners3d) {
-                i += 1;
+    // Per row: its quads so far, and its open run (first corners, depth, last corners).
+    let mut quads: Vec<Vec<Tri>> = vec![Vec::new(); rows];
+    let mut open: Vec<Option<([[f64; 3]; 4], i32, [[f64; 3]; 4])>> = vec![None; rows];
+    let close = |quads: &mut Vec<Tri>, (start, _, end): ([[f64; 3]; 4], i32, [[f64; 3]; 4])| {
+        let quad = [start[0], end[1], end[2], start[3]];
+        quads.push(([quad[0], quad[1], quad[2]], true));
+        quads.push(([quad[0], quad[2], quad[3]], true));
+    };
+    for (k, f) in layout.faces.iter().enumerate() {
+        let t = k % rows;
+        let c = f.corners3d;
+        if let Some((start, q, end)) = open[t] {
+            // The shared corners so far lie on the line from the start to the old end; if the
+            // old end lies on the line to the new end, all of them do.
+            if f.q == q
+                && c[0] == end[1]
+                && c[3] == end[2]
+                && on_line(start[0], c[1], end[1])
+                && on_line(start[3], c[2], end[2])
+            {
+                open[t] = Some((start, q, c));
                 continue;
             }
-            let (start, q) = (f.corners3d, f.q);
-            let mut end = f.corners3d;
-            let mut j = i + 1;
-            while j < d.nx {
-                let g = layout.face(j, m);
-                let c = g.corners3d;
-                if g.q != q || c[0] != end[1] || c[3] != end[2] {
-                    break;
-                }
-                // The shared corners so far lie on the line from the start to the old end; if
-                // the old end lies on the line to the new end, all of them do.
-                if !(on_line(start[0], c[1], end[1]) && on_line(start[3], c[2], end[2])) {
-                    break;
-                }
-                end = c;
-                j += 1;
-            }
-            let quad = [start[0], end[1], end[2], start[3]];
-            out.push(([quad[0], quad[1], quad[2]], true));
-            out.push(([quad[0], quad[2], quad[3]], true));
-            i = j;
+            close(&mut quads[t], (start, q, end));
+            open[t] = None;
+        }
+        if f.q != HOLE && !on_plane(&c) {
+            open[t] = Some((c, f.q, c));
         }
     }
-    out
+    for (t, run) in open.into_iter().enumerate() {
+        if let Some(run) = run {
+            close(&mut quads[t], run);
+        }
+    }
+    quads.concat()
 }
 
 /// An orthographic depth map: first depth and whether it is a pop-up surface, per pixel.
@@ -333,6 +339,7 @@ impl Stage {
 /// its own stage, the model on `stage`.
 fn maps(
     layout: &Layout,
+    card_tris: &[Tri],
     model: &[Tri],
     stage: &Stage,
     elevation_deg: f64,
@@ -343,8 +350,7 @@ fn maps(
     let ys = [stage.planes[0].min(0.0), own.depth.max(stage.depth)];
     let zs = [stage.planes[1].min(0.0), own.height.max(stage.height)];
     let (cam, w, h) = Camera::new(elevation_deg, nx, ys, zs, across);
-    let card =
-        rasterize(&cam, w, h, &card_triangles(layout), None, plane_map(&cam, w, h, nx, &own));
+    let card = rasterize(&cam, w, h, card_tris, None, plane_map(&cam, w, h, nx, &own));
     let scene = rasterize(&cam, w, h, model, Some(stage.planes), plane_map(&cam, w, h, nx, stage));
     (w, h, card, scene)
 }
@@ -369,10 +375,11 @@ pub fn view_deviation_on(
     across: f64,
 ) -> ViewDeviation {
     let model = model_tris(model);
+    let card = card_triangles(layout);
     let k = layout.sheet.mm_per_cell;
     let mut views = Vec::new();
     for (name, elev) in VIEWS {
-        let (w, h, a, b) = maps(layout, &model, stage, elev, across);
+        let (w, h, a, b) = maps(layout, &card, &model, stage, elev, across);
         let (mut sum, mut union, mut inter) = (0.0, 0usize, 0usize);
         for p in 0..w * h {
             if !(a.pop[p] || b.pop[p]) {
@@ -416,7 +423,9 @@ pub struct DepthMaps {
 /// [`DepthMaps`] of the card and its placed model from `elevation_deg` above the front.
 pub fn depth_maps(layout: &Layout, model: &[[[f64; 3]; 3]], elevation_deg: f64) -> DepthMaps {
     let stage = Stage::of_card(layout);
-    let (w, h, a, b) = maps(layout, &model_tris(model), &stage, elevation_deg, PIXELS_ACROSS);
+    let card = card_triangles(layout);
+    let (w, h, a, b) =
+        maps(layout, &card, &model_tris(model), &stage, elevation_deg, PIXELS_ACROSS);
     DepthMaps { w, h, card_depth: a.depth, card_pop: a.pop, model_depth: b.depth, model_pop: b.pop }
 }
 
@@ -495,6 +504,65 @@ mod tests {
         );
         // The box helper is in glTF's frame (Y up, front +Z): map to the card frame.
         m.triangles.iter().map(|t| t.map(|p| [p[0] as f64, p[2] as f64, p[1] as f64])).collect()
+    }
+
+    /// The card's quads as drawn row by row (the layout read across its columns): the
+    /// order and the merging [`card_triangles`] must keep.
+    fn card_triangles_by_rows(layout: &Layout) -> Vec<Tri> {
+        let d = layout.dims;
+        let mut out = Vec::new();
+        let on_plane = |c: &[[f64; 3]; 4]| {
+            c.iter().all(|p| p[2].abs() < 1e-9) || c.iter().all(|p| p[1].abs() < 1e-9)
+        };
+        let on_line = |a: [f64; 3], b: [f64; 3], p: [f64; 3]| {
+            let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+            let v = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
+            let c =
+                [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+            c.iter().all(|x| x.abs() < 1e-9)
+        };
+        for m in d.m_min()..d.m_end() {
+            let mut i = 0;
+            while i < d.nx {
+                let f = layout.face(i, m);
+                if f.q == HOLE || on_plane(&f.corners3d) {
+                    i += 1;
+                    continue;
+                }
+                let (start, q, mut end) = (f.corners3d, f.q, f.corners3d);
+                let mut j = i + 1;
+                while j < d.nx {
+                    let c = layout.face(j, m).corners3d;
+                    if layout.face(j, m).q != q || c[0] != end[1] || c[3] != end[2] {
+                        break;
+                    }
+                    if !(on_line(start[0], c[1], end[1]) && on_line(start[3], c[2], end[2])) {
+                        break;
+                    }
+                    end = c;
+                    j += 1;
+                }
+                out.push(([start[0], end[1], end[2]], true));
+                out.push(([start[0], end[2], start[3]], true));
+                i = j;
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn card_triangles_are_those_drawn_row_by_row() {
+        for (name, mesh) in [
+            ("temple", crate::sample::temple()),
+            ("colonnade", crate::sample::colonnade(6)),
+            ("wedge", crate::sample::wedge()),
+        ] {
+            let o = crate::Options { resolution: 48, ..Default::default() };
+            let card = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap();
+            let (a, b) = (card_triangles(&card.layout), card_triangles_by_rows(&card.layout));
+            assert!(!a.is_empty(), "{name}");
+            assert_eq!(a, b, "{name}");
+        }
     }
 
     #[test]

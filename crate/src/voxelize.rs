@@ -124,10 +124,13 @@ impl Voxels {
         let mut out = Voxels::empty(dims);
         out.placement = Placement { cell: self.placement.cell * f as f64, ..self.placement };
         out.triangles = self.triangles;
-        self.for_each(|i, j, k| {
-            let ci = if i < mx { i } else { mx + (i - mx) / f };
-            out.set(ci.min(dims.nx - 2), (j / f).min(dims.ny - 2), (k / f).min(dims.nz - 2));
-        });
+        // The coarse index of each fine one, per axis (no division per cell).
+        let ci: Vec<usize> = (0..d.nx)
+            .map(|i| if i < mx { i } else { mx + (i - mx) / f }.min(dims.nx - 2))
+            .collect();
+        let cj: Vec<usize> = (0..d.ny).map(|j| (j / f).min(dims.ny - 2)).collect();
+        let ck: Vec<usize> = (0..d.nz).map(|k| (k / f).min(dims.nz - 2)).collect();
+        self.for_each(|i, j, k| out.set(ci[i], cj[j], ck[k]));
         out
     }
 
