@@ -16,6 +16,7 @@ use crate::card::{
 };
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap, VecDeque};
+use std::hash::BuildHasherDefault;
 
 /// What the growing did, for reports and tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -82,7 +83,33 @@ pub const PATH_WEIGHTS: [f64; 3] = [1.0, 0.75, 0.5];
 #[derive(Debug, Default)]
 pub struct PathMemo {
     /// (column, first row, last row, end face before, end face after) → total error, or `NONE`.
-    costs: HashMap<(u32, i32, i32, i32, i32), u32>,
+    costs: HashMap<(u32, i32, i32, i32, i32), u32, BuildHasherDefault<KeyHasher>>,
+}
+
+/// A multiplicative hash for the memo's five small integers (the standard SipHash costs more
+/// than the lookup; nothing here needs resistance to chosen keys).
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl std::hash::Hasher for KeyHasher {
+    #[inline]
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u32(b as u32);
+        }
+    }
+    #[inline]
+    fn write_u32(&mut self, v: u32) {
+        self.0 = (self.0.rotate_left(5) ^ v as u64).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+    #[inline]
+    fn write_i32(&mut self, v: i32) {
+        self.write_u32(v as u32);
+    }
+    #[inline]
+    fn finish(&self) -> u64 {
+        self.0
+    }
 }
 
 impl PathMemo {
@@ -316,8 +343,29 @@ impl Grower<'_> {
     fn push_run(&mut self, i: usize, a: i32, b: i32) {
         let k = self.key(i, a);
         self.run_ver[k] += 1;
-        let sum = self.solve_run(i, a, b);
-        self.queue_run(i, a, b, sum.unwrap_or(NONE), false);
+        // Priced if the memo knows it, else queued at a lower bound and priced only if it
+        // reaches the top of the queue (as [`Self::shrink_run`] does): the same commits.
+        match self.bound_run(i, a, b) {
+            Some((sum, exact)) => self.queue_run(i, a, b, sum, !exact),
+            None => self.queue_run(i, a, b, NONE, false),
+        }
+    }
+
+    /// The memo's total error of run a..=b of column i (`true`), or a lower bound of it from
+    /// [`PathCost::lower_bound`] (`false`); None when the run has no path.
+    fn bound_run(&mut self, i: usize, a: i32, b: i32) -> Option<(u32, bool)> {
+        let d = self.s.dims;
+        if a <= d.m_min() || b + 1 >= d.m_end() {
+            return None;
+        }
+        let (qa, qb) = (self.s.get(i, a - 1), self.s.get(i, b + 1));
+        if let Some(&v) = self.memo.costs.get(&(i as u32, a, b, qa, qb)) {
+            return (v != NONE).then_some((v, true));
+        }
+        let s0 = self.s0.column(i);
+        let off = d.m_min();
+        PathCost::lower_bound(qa, qb, a, b, |m| s0[(m - off) as usize], |m| d.q_max(m))
+            .map(|lb| (lb, false))
     }
 
     /// Queues run a..=b of column i at mean cost `sum / len` (exact, or a lower bound).
@@ -732,6 +780,69 @@ impl PathCost {
         (l0 <= l1).then(|| ((l0 - lb) as usize, (l1 - lb) as usize + 1))
     }
 
+    /// A lower bound of [`Self::solve`] in O(rows): the same programme over (row, runs so
+    /// far) with the level let free in each row — any level the row could hold, from the
+    /// run's start and towards its end — so each row costs the least error a face of that
+    /// orientation could have there. Every path of the programme is a path of this one at no
+    /// smaller cost. None when even this one has no path (then neither has the programme).
+    fn lower_bound(
+        qa: i32,
+        qb: i32,
+        a: i32,
+        b: i32,
+        q0: impl Fn(i32) -> i32,
+        q_max: impl Fn(i32) -> i32,
+    ) -> Option<u32> {
+        let Shape { r, la, lb, oa, ob, .. } = Shape::of(qa, qb, a, b)?;
+        let mut cur = [BIG; MAX_RUNS];
+        cur[0] = 0;
+        for t in 0..r {
+            let m = a + t as i32;
+            let (lo, hi, base) = (q_min(m), q_max(m), q0(m));
+            // Levels before this row's face: at most t drops so far, the rest still to come.
+            let (l0, l1) = ((la - t as i32).max(lb), la.min(lb + (r - t) as i32));
+            let after = (r - t - 1) as i32;
+            // Least |q − q0| over the faces of one orientation: H keeps level l (q = 2l) and
+            // V drops it (q = 2l − 1), within the row's depths and still able to reach lb.
+            let least = |o: i32| -> u32 {
+                let (mut k0, mut k1) = if o == 0 {
+                    (l0, l1.min(lb + after))
+                } else {
+                    (l0.max(lb + 1), l1.min(lb + 1 + after))
+                };
+                // Depths q = 2l − o within [lo, hi].
+                k0 = k0.max((lo + o + 1).div_euclid(2));
+                k1 = k1.min((hi + o).div_euclid(2));
+                if k0 > k1 {
+                    return BIG;
+                }
+                let near = (base + o).div_euclid(2);
+                [near, near + 1]
+                    .iter()
+                    .map(|&l| (2 * l.clamp(k0, k1) - o - base).unsigned_abs())
+                    .min()
+                    .unwrap_or(BIG)
+            };
+            let e = [least(0), least(1)];
+            let mut nxt = [BIG; MAX_RUNS];
+            for (c, n) in nxt.iter_mut().enumerate() {
+                let o = oa ^ (c & 1);
+                // A fourth run of the wrong orientation needs a fifth to close.
+                if c == MAX_RUNS - 1 && o != ob {
+                    continue;
+                }
+                let from = if c > 0 { cur[c].min(cur[c - 1]) } else { cur[0] };
+                *n = (from + e[o]).min(BIG);
+            }
+            cur = nxt;
+        }
+        (0..MAX_RUNS)
+            .filter(|&c| c + (((oa ^ (c & 1)) != ob) as usize) < MAX_RUNS)
+            .map(|c| cur[c])
+            .min()
+            .filter(|&v| v < BIG)
+    }
+
     fn solve(
         &mut self,
         qa: i32,
@@ -881,9 +992,12 @@ mod tests {
         assert_eq!(memo.len(), priced);
         // Another weight shares the prices and still matches growing from scratch.
         assert_eq!(realize_memo(&s0, 0.5, memo).0, realize_weighted(&s0, 0.5).0);
-        // An S0 changed in one column keeps only the prices of runs that avoid the change.
+        // An S0 changed in one row of a priced run keeps only the prices of runs that avoid
+        // the change (runs are priced only when they reach the top of the queue: take one).
         let mut t0 = s0.clone();
-        t0.set(3, -1, q_min(-1));
+        let (ci, row) = memo.costs.keys().map(|k| (k.0 as usize, k.1)).min().unwrap();
+        let q = s0.get(ci, row);
+        t0.set(ci, row, if q == q_min(row) { q + 1 } else { q_min(row) });
         let before = memo.len();
         memo.keep_where_equal(&s0, &t0);
         assert!(memo.len() < before && !memo.is_empty());
@@ -979,7 +1093,7 @@ mod tests {
             seed ^= seed << 17;
             (seed % n as u64) as i32
         };
-        let (mut found, mut none) = (0, 0);
+        let (mut found, mut none, mut tight) = (0, 0, 0);
         for _ in 0..20_000 {
             let a = rnd(12) - 6;
             let r = 1 + rnd(14);
@@ -993,6 +1107,16 @@ mod tests {
             let want = dp.solve(qa, qb, a, b, q0, qmax);
             let got = pc.solve(qa, qb, a, b, q0, qmax);
             assert_eq!(got, want, "qa {qa} qb {qb} rows {a}..={b} s0 {s0:?} max {cap:?}");
+            // The bound region growing queues a run at: never above, and None only if so.
+            let bound = PathCost::lower_bound(qa, qb, a, b, q0, qmax);
+            match (bound, want) {
+                (Some(lb), Some(v)) => {
+                    assert!(lb <= v, "bound {lb} > {v}: qa {qa} qb {qb} {a}..={b} {s0:?}");
+                    tight += (lb == v) as usize;
+                }
+                (None, Some(v)) => panic!("no bound for a path of {v}: qa {qa} qb {qb} {s0:?}"),
+                _ => {}
+            }
             if want.is_some() {
                 found += 1;
             } else {
@@ -1000,5 +1124,6 @@ mod tests {
             }
         }
         assert!(found > 2_000 && none > 2_000, "{found} with a path, {none} without");
+        assert!(tight > found / 10, "the bound is the price for only {tight} of {found}");
     }
 }
