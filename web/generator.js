@@ -2,7 +2,8 @@
 // The generator worker, seen from the page: one card at a time, and one placement search
 // after it, each cancelled by restarting the worker (which stops both); a worker that dies is
 // restarted (three failed starts in a row give up). A new card stops a search in progress: the
-// card comes first.
+// card comes first. WebAssembly memory never shrinks, so a worker whose memory has grown past
+// MEMORY_RECYCLE_BYTES (after an N = 512 card, say) is replaced by a fresh one once it is idle.
 
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
@@ -25,6 +26,9 @@
 /**
  * @typedef {{ id: number, resolve: (result: { search: PlacementSearch, ms: number }) => void, reject: (err: RunError) => void }} SearchJob
  */
+
+/** A worker idle with more wasm memory than this is restarted (its memory given back), bytes. */
+export const MEMORY_RECYCLE_BYTES = 256 * 1024 * 1024;
 
 export class Generator {
   /**
@@ -50,6 +54,8 @@ export class Generator {
     /** Set once the worker could not be started three times in a row. */
     this.dead = false;
     this.readyOnce = false;
+    /** The wasm memory of the current worker after its last job, its largest of any worker, bytes. */
+    this.memory = { bytes: 0, peak: 0, recycled: 0 };
     /** @type {Worker} */
     this.worker = this.start();
   }
@@ -57,6 +63,7 @@ export class Generator {
   /** @returns {Worker} */
   start() {
     this.readyOnce = false;
+    this.memory.bytes = 0;
     this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
     this.worker.onmessage = (e) => this.message(e.data);
     this.worker.onerror = (e) => {
@@ -101,6 +108,24 @@ export class Generator {
 
   /** @param {FromWorker} msg */
   message(msg) {
+    this.handle(msg);
+    if ('memoryBytes' in msg && typeof msg.memoryBytes === 'number') {
+      this.memory.bytes = msg.memoryBytes;
+      this.memory.peak = Math.max(this.memory.peak, msg.memoryBytes);
+      this.recycleIfLarge();
+    }
+  }
+
+  /** Restarts an idle worker whose memory has grown past {@link MEMORY_RECYCLE_BYTES}. */
+  recycleIfLarge() {
+    if (this.memory.bytes > MEMORY_RECYCLE_BYTES && !this.job && !this.searchJob && !this.dead) {
+      this.memory.recycled++;
+      this.restart();
+    }
+  }
+
+  /** @param {FromWorker} msg */
+  handle(msg) {
     if (msg.type === 'ready') {
       this.readyOnce = true;
       this.failedStarts = 0;

@@ -7,9 +7,11 @@
 //               {type: 'search', id, files?: InputFile[], options}  (the placement search)
 // Messages out: {type: 'ready', version}
 //               {type: 'progress', id, stage, fraction}
-//               {type: 'result', id, card, ms}
-//               {type: 'placement', id, search, ms}
-//               {type: 'error', id, message, kind, fatal}
+//               {type: 'result', id, card, ms, memoryBytes}
+//               {type: 'placement', id, search, ms, memoryBytes}
+//               {type: 'error', id, message, kind, fatal, memoryBytes?}
+// `memoryBytes` is the size of the worker's wasm memory after the job (it never shrinks; the
+// page restarts a worker that has grown past a bound, between jobs).
 // The worker takes one message at a time, in order: a search posted after a run starts when
 // the run's card is made.
 // `fatal` means this worker cannot be used again (the module failed to load, or the wasm
@@ -29,9 +31,9 @@
 /**
  * @typedef {{ type: 'ready', version: string }
  *   | { type: 'progress', id: number, stage: string, fraction: number }
- *   | { type: 'result', id: number, card: CardResult, ms: number }
- *   | { type: 'placement', id: number, search: PlacementSearch, ms: number }
- *   | { type: 'error', id: number | null, message: string, kind: string, fatal: boolean }} FromWorker
+ *   | { type: 'result', id: number, card: CardResult, ms: number, memoryBytes: number }
+ *   | { type: 'placement', id: number, search: PlacementSearch, ms: number, memoryBytes: number }
+ *   | { type: 'error', id: number | null, message: string, kind: string, fatal: boolean, memoryBytes?: number }} FromWorker
  */
 
 export {};

@@ -98,5 +98,9 @@ export function exposeState() {
     get history() {
       return { index: state.history.index, length: state.history.entries.length };
     },
+    /** The worker's wasm memory: after its last job, the peak of all workers, restarts for size. */
+    get worker() {
+      return state.generator ? { ...state.generator.memory } : null;
+    },
   };
 }

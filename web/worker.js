@@ -13,6 +13,10 @@ import init, { generate, generateSample, searchPlacement, version } from './pkg/
 
 /** @type {Promise<void> | null} */
 let ready = null;
+/** The module's memory, once loaded (it only grows: its size is this worker's peak). @type {WebAssembly.Memory | null} */
+let memory = null;
+/** The size of the wasm memory now, bytes (0 before it is loaded). */
+const memoryBytes = () => memory?.buffer.byteLength ?? 0;
 /** @type {string | null} */
 let broken = null;
 
@@ -24,7 +28,10 @@ function start(module) {
   if (!ready) {
     const source = module ?? new URL('./pkg/popup_bg.wasm', import.meta.url);
     ready = init({ module_or_path: source }).then(
-      () => post({ type: 'ready', version: version() }),
+      (wasm) => {
+        memory = wasm.memory;
+        post({ type: 'ready', version: version() });
+      },
       (err) => {
         broken = `could not load the generator (web/pkg/popup_bg.wasm): ${err?.message ?? err}`;
         post({ type: 'error', id: null, message: broken, kind: 'internal', fatal: true });
@@ -68,7 +75,7 @@ async function run({ id, files, options }) {
   const t0 = performance.now();
   try {
     const card = files ? generate(files, options, progress) : generateSample(options, progress);
-    post({ type: 'result', id, card, ms: performance.now() - t0 }, transferables(card));
+    post({ type: 'result', id, card, ms: performance.now() - t0, memoryBytes: memoryBytes() }, transferables(card));
   } catch (e) {
     failed(id, e);
   }
@@ -84,7 +91,7 @@ async function search({ id, files, options }) {
   const t0 = performance.now();
   try {
     const found = searchPlacement(files ?? null, options);
-    post({ type: 'placement', id, search: found, ms: performance.now() - t0 });
+    post({ type: 'placement', id, search: found, ms: performance.now() - t0, memoryBytes: memoryBytes() });
   } catch (e) {
     failed(id, e);
   }
@@ -101,7 +108,7 @@ function failed(id, e) {
   } else {
     const message = err?.message ?? String(e);
     const kind = err?.kind ?? (e instanceof RangeError ? 'limit' : 'internal');
-    post({ type: 'error', id, message, kind, fatal: false });
+    post({ type: 'error', id, message, kind, fatal: false, memoryBytes: memoryBytes() });
   }
 }
 
