@@ -23,6 +23,7 @@ pub mod lattice;
 pub mod refine;
 pub mod layout;
 pub mod verify;
+pub mod colour;
 pub mod folded;
 pub mod export;
 pub mod edit;

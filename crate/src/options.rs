@@ -62,6 +62,10 @@ pub struct Limits {
     /// Grid columns spanned by the triangles' bounding boxes, summed: the work of
     /// voxelization.
     pub max_voxel_work: u64,
+    /// Encoded bytes of one texture image (a larger one is not decoded: no colour from it).
+    pub max_image_bytes: u64,
+    /// Pixels (width × height) of one texture image, read from its header before decoding.
+    pub max_image_pixels: u64,
 }
 
 impl Default for Limits {
@@ -72,6 +76,8 @@ impl Default for Limits {
             max_resolution: 512,
             max_grid_cells: 160_000_000,
             max_voxel_work: 200_000_000,
+            max_image_bytes: 64 << 20,
+            max_image_pixels: 1 << 26,
         }
     }
 }
@@ -144,6 +150,11 @@ pub struct Options {
     /// the minimum feature width step by step, then, if that is not enough, the resolution
     /// (DESIGN §3.9). `None`: no budget.
     pub max_folds: Option<u32>,
+    /// Print the card in the model's colours where it has any (DESIGN §3.10).
+    pub colour: bool,
+    /// The paper's colour, "#rrggbb": the ground, the backdrop and what the model does not
+    /// colour.
+    pub paper: String,
     pub limits: Limits,
     /// Cut-outs and moved cut-line vertices (paper §6), re-verified with the card.
     pub edits: Edits,
@@ -164,6 +175,8 @@ impl Default for Options {
             min_feature_mm: 1.0,
             openings: true,
             max_folds: None,
+            colour: true,
+            paper: "#ffffff".into(),
             limits: Limits::default(),
             edits: Default::default(),
         }
@@ -222,6 +235,7 @@ impl Options {
                 "a fold budget (maxFolds) of 0 leaves no card: give at least 1, or none",
             ));
         }
+        self.paper_rgb()?;
         let f = self.min_feature_mm;
         if !(f.is_finite() && (0.0..=50.0).contains(&f)) {
             return Err(Error::options(format!(
@@ -230,6 +244,28 @@ impl Options {
         }
         Ok(())
     }
+}
+
+impl Options {
+    /// The paper colour as sRGB bytes.
+    pub fn paper_rgb(&self) -> Result<[u8; 3]> {
+        parse_hex_colour(&self.paper).ok_or_else(|| {
+            Error::options(format!(
+                "paper colour '{}' is not a colour: give it as #rrggbb, e.g. #ffffff for white",
+                self.paper
+            ))
+        })
+    }
+}
+
+/// "#rrggbb" → sRGB bytes.
+pub fn parse_hex_colour(s: &str) -> Option<[u8; 3]> {
+    let h = s.strip_prefix('#')?;
+    if h.len() != 6 || !h.is_ascii() {
+        return None;
+    }
+    let b = |i: usize| u8::from_str_radix(&h[i..i + 2], 16).ok();
+    Some([b(0)?, b(2)?, b(4)?])
 }
 
 /// All edits of a card (paper §6), applied by `edit`.

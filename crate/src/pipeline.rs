@@ -1,6 +1,7 @@
 //! The whole pipeline, stage by stage (DESIGN §3), with the time of each stage.
 
 use crate::card::Depths;
+use crate::colour::{self, Colours};
 use crate::cost::{self, Cost};
 use crate::error::{Error, Result};
 use crate::fidelity::Fidelity;
@@ -48,6 +49,10 @@ pub struct Card {
     /// The placed input model as a triangle soup in the card frame at 90°, mm on the sheet
     /// (flattened xyz), for drawing a translucent ghost over the card.
     pub ghost: Vec<f32>,
+    /// The card's colours (DESIGN §3.10), when `options.colour` and the model has colour.
+    pub colours: Option<Colours>,
+    /// What the reader read liberally or left out (a missing image, say): the card was made.
+    pub warnings: Vec<String>,
 }
 
 /// Up to this resolution every path weight is tried at full resolution (`realize_best`); above
@@ -253,6 +258,14 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
             report.problems.iter().take(3).cloned().collect::<Vec<_>>().join("; ")
         )));
     }
+    let colours = if options.colour && mesh.surface.has_colour() {
+        progress("colour", 0.9);
+        let c = colour::colour(&layout, &s0, &placed, &mesh.surface, options.paper_rgb()?);
+        clock.lap("colour");
+        Some(c)
+    } else {
+        None
+    };
     let fidelity = fidelity::fidelity(&s, &s0);
     let view = view::view_deviation(&layout, &placed);
     clock.lap("view");
@@ -277,6 +290,8 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         budget: None,
         path_weight: weight,
         ghost,
+        colours,
+        warnings: mesh.warnings.clone(),
     })
 }
 

@@ -290,7 +290,11 @@ pub fn stepped_pyramid(k: usize) -> Mesh {
 /// The same model written Z-up, facing −Y (as exporters without the Y-up conversion do):
 /// file (x, y, z) ↦ (x, −z, y).
 pub fn z_up(mesh: &Mesh) -> Mesh {
-    Mesh { triangles: mesh.triangles.iter().map(|t| t.map(|p| [p[0], -p[2], p[1]])).collect() }
+    Mesh {
+        triangles: mesh.triangles.iter().map(|t| t.map(|p| [p[0], -p[2], p[1]])).collect(),
+        surface: mesh.surface.clone(),
+        warnings: mesh.warnings.clone(),
+    }
 }
 
 /// A mesh as a binary glTF (GLB): one indexed triangle list, positions only, vertices shared
@@ -337,6 +341,128 @@ pub fn glb(mesh: &Mesh) -> Vec<u8> {
         ]
     });
     glb_container(&serde_json::to_vec(&json).expect("JSON of a mesh"), &bin)
+}
+
+/// The sRGB colours of [`checker_png`]'s quadrants: top-left, top-right, bottom-left,
+/// bottom-right.
+pub const CHECKER: [[u8; 3]; 4] = [[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 0]];
+/// The base colour factor of the coloured model's other faces of the large box (sRGB bytes
+/// of the linear factor (1, 0, 1)).
+pub const COLOURED_FACTOR: [u8; 3] = [255, 0, 255];
+/// The vertex colour of the coloured model's small box.
+pub const COLOURED_VERTEX: [u8; 3] = [0, 255, 255];
+
+/// An 8 × 8 PNG of four 4 × 4 quadrants in the [`CHECKER`] colours.
+pub fn checker_png() -> Vec<u8> {
+    let mut px = Vec::with_capacity(8 * 8 * 3);
+    for y in 0..8 {
+        for x in 0..8 {
+            px.extend_from_slice(&CHECKER[(y / 4) * 2 + x / 4]);
+        }
+    }
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, 8, 8);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut w = enc.write_header().expect("PNG header into memory");
+    w.write_image_data(&px).expect("PNG data into memory");
+    w.finish().expect("PNG into memory");
+    out
+}
+
+/// A model in glTF's three colour paths, for the colour tests: a box 2 wide, 1 high, 1 deep
+/// against the back (x ∈ [0, 2]) whose front face carries a base colour texture (the 2 × 2
+/// checker: uv (0, 0) at its top-left corner, nearest filtering) and whose other faces a base
+/// colour factor ([`COLOURED_FACTOR`]); and a box 1 × 0.5 × 0.5 at x ∈ [3, 4] with
+/// normalized UNSIGNED_BYTE vertex colours ([`COLOURED_VERTEX`]). Returns the glTF JSON (its
+/// image named by `image_uri`, or stored in the buffer when `None`) and the buffer.
+pub fn coloured_gltf(image_uri: Option<&str>) -> (serde_json::Value, Vec<u8>) {
+    let mut a = Mesh::default();
+    push_box(&mut a, [0.0, 0.0, 0.0], [2.0, 1.0, 1.0]);
+    let mut b = Mesh::default();
+    push_box(&mut b, [3.0, 0.0, 0.0], [4.0, 0.5, 0.5]);
+    let front = |t: &[[f32; 3]; 3]| t.iter().all(|p| p[2] == 1.0);
+    let (fa, other): (Vec<_>, Vec<_>) = a.triangles.iter().partition(|t| front(t));
+    let mut bin: Vec<u8> = Vec::new();
+    let mut views = Vec::new();
+    let mut accessors = Vec::new();
+    let mut view = |bin: &mut Vec<u8>, data: &[u8]| {
+        while !bin.len().is_multiple_of(4) {
+            bin.push(0);
+        }
+        views.push(
+            serde_json::json!({"buffer": 0, "byteOffset": bin.len(), "byteLength": data.len()}),
+        );
+        bin.extend_from_slice(data);
+        views.len() - 1
+    };
+    let floats = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+    let mut positions = |bin: &mut Vec<u8>,
+                         tris: &[&[[f32; 3]; 3]],
+                         accessors: &mut Vec<serde_json::Value>| {
+        let flat: Vec<f32> = tris.iter().flat_map(|t| t.iter().flatten().copied()).collect();
+        let (mut lo, mut hi) = ([f32::MAX; 3], [f32::MIN; 3]);
+        for p in tris.iter().flat_map(|t| t.iter()) {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let v = view(bin, &floats(&flat));
+        accessors.push(serde_json::json!({"bufferView": v, "componentType": 5126, "type": "VEC3",
+            "count": tris.len() * 3, "min": lo, "max": hi}));
+        accessors.len() - 1
+    };
+    let pos_front = positions(&mut bin, &fa, &mut accessors);
+    let pos_other = positions(&mut bin, &other, &mut accessors);
+    let b_tris: Vec<&[[f32; 3]; 3]> = b.triangles.iter().collect();
+    let pos_b = positions(&mut bin, &b_tris, &mut accessors);
+    let uv: Vec<f32> =
+        fa.iter().flat_map(|t| t.iter().flat_map(|p| [p[0] / 2.0, 1.0 - p[1]])).collect();
+    let v = view(&mut bin, &floats(&uv));
+    accessors.push(serde_json::json!({"bufferView": v, "componentType": 5126, "type": "VEC2", "count": fa.len() * 3}));
+    let uv_acc = accessors.len() - 1;
+    let rgba = [COLOURED_VERTEX[0], COLOURED_VERTEX[1], COLOURED_VERTEX[2], 255];
+    let colours: Vec<u8> = (0..b_tris.len() * 3).flat_map(|_| rgba).collect();
+    let v = view(&mut bin, &colours);
+    accessors.push(serde_json::json!({"bufferView": v, "componentType": 5121, "normalized": true,
+        "type": "VEC4", "count": b_tris.len() * 3}));
+    let col_acc = accessors.len() - 1;
+    let image = match image_uri {
+        Some(uri) => serde_json::json!({"uri": uri, "name": "checker"}),
+        None => {
+            let v = view(&mut bin, &checker_png());
+            serde_json::json!({"bufferView": v, "mimeType": "image/png", "name": "checker"})
+        }
+    };
+    let json = serde_json::json!({
+        "asset": {"version": "2.0", "generator": "popup sample"},
+        "extensionsUsed": ["KHR_texture_transform"],
+        "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [
+            {"attributes": {"POSITION": pos_front, "TEXCOORD_0": uv_acc}, "material": 0},
+            {"attributes": {"POSITION": pos_other}, "material": 1},
+            {"attributes": {"POSITION": pos_b, "COLOR_0": col_acc}}
+        ]}],
+        "materials": [
+            {"name": "checker", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0,
+                "extensions": {"KHR_texture_transform": {"offset": [0.0, 0.0], "scale": [1.0, 1.0]}}}}},
+            {"name": "magenta", "pbrMetallicRoughness": {"baseColorFactor": [1.0, 0.0, 1.0, 1.0]}}
+        ],
+        "textures": [{"source": 0, "sampler": 0}],
+        "samplers": [{"magFilter": 9728, "minFilter": 9728, "wrapS": 33071, "wrapT": 33071}],
+        "images": [image],
+        "buffers": [{"byteLength": bin.len()}],
+        "bufferViews": views,
+        "accessors": accessors,
+    });
+    (json, bin)
+}
+
+/// [`coloured_gltf`] as one GLB, the image inside.
+pub fn coloured_glb() -> Vec<u8> {
+    let (json, bin) = coloured_gltf(None);
+    glb_container(&serde_json::to_vec(&json).expect("JSON of a model"), &bin)
 }
 
 /// The GLB container (glTF §4.4) around a JSON text and a binary buffer: the 12-byte header,

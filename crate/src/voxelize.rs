@@ -476,9 +476,9 @@ mod tests {
         m.triangles.push([[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]);
         let e = voxelize(&m, &opts(16)).unwrap_err();
         assert!(e.message.contains("degenerate"), "{e}");
-        let m = Mesh { triangles: vec![[[f32::NAN, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]] };
+        let m = Mesh::plain(vec![[[f32::NAN, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]]);
         assert!(voxelize(&m, &opts(16)).unwrap_err().message.contains("finite"));
-        let m = Mesh { triangles: vec![[[-1e30, 0.0, 0.0], [1e30, 0.0, 0.0], [0.0, 1e30, 1e30]]] };
+        let m = Mesh::plain(vec![[[-1e30, 0.0, 0.0], [1e30, 0.0, 0.0], [0.0, 1e30, 1e30]]]);
         // Huge but finite coordinates still place.
         assert!(voxelize(&m, &opts(16)).is_ok());
         assert!(voxelize(&Mesh::default(), &opts(16)).is_err());

@@ -224,7 +224,7 @@ fn mesh_glb(mesh: &Mesh) -> Vec<u8> {
 }
 
 fn triangles_glb(tris: &[[[f32; 3]; 3]]) -> Vec<u8> {
-    mesh_glb(&Mesh { triangles: tris.to_vec() })
+    mesh_glb(&Mesh::plain(tris.to_vec()))
 }
 
 // ---- not glTF at all ----
@@ -486,13 +486,19 @@ fn position_accessor_of_the_wrong_component_type() {
         ErrorKind::Input,
         &["POSITION", "UNSIGNED_INT", "must be FLOAT"],
     );
+    // SHORT positions without KHR_mesh_quantization are read as that extension defines them
+    // (three.js's GLTFExporter writes such files), with a warning: the float bytes become
+    // other integers, so a verified card or a clear error.
     let short = cube_glb_with(|d, _| d["accessors"][0]["componentType"] = json!(5122));
-    expect_error(
-        vec![file("c.glb", short)],
-        &opts(32),
-        ErrorKind::Input,
-        &["POSITION", "SHORT", "KHR_mesh_quantization"],
-    );
+    if let Ok(c) =
+        card_or_clear_error("SHORT positions", generate(&[file("c.glb", short)], &opts(32)))
+    {
+        assert!(
+            c.warnings.iter().any(|w| w.contains("SHORT") && w.contains("KHR_mesh_quantization")),
+            "{:?}",
+            c.warnings
+        );
+    }
     let unknown = cube_glb_with(|d, _| d["accessors"][0]["componentType"] = json!(1234));
     expect_error(
         vec![file("c.glb", unknown)],

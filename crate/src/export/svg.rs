@@ -2,6 +2,7 @@
 //! styles.
 
 use super::{card_rect_mm, round3};
+use crate::colour::{self, Colours};
 use crate::layout::Layout;
 use crate::options::SvgStyle;
 use std::fmt::Write;
@@ -13,6 +14,11 @@ const SVG_NS: &str = "http://www.w3.org/2000/svg";
 /// finest) stay apart. `width` and `height` stay in mm, so the sheet prints at its size.
 pub const SIMULATOR_UNITS_PER_MM: f64 = 100.0;
 const INKSCAPE_NS: &str = "http://www.inkscape.org/namespaces/inkscape";
+const SODIPODI_NS: &str = "http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd";
+const XLINK_NS: &str = "http://www.w3.org/1999/xlink";
+
+/// Resolution of the print style's colour layer, dots per inch.
+pub const COLOUR_DPI: f64 = 300.0;
 
 /// Print style: stroke width of every line, mm.
 pub const PRINT_WIDTH_MM: f64 = 0.25;
@@ -87,14 +93,30 @@ fn strokes(style: SvgStyle) -> [Stroke; 4] {
 ///   with `stroke-opacity="0.5"` (90°); coordinates in hundredths of a mm
 ///   ([`SIMULATOR_UNITS_PER_MM`]) so that the importer's merge tolerance keeps them apart.
 pub fn svg(layout: &Layout, style: SvgStyle, title: &str) -> String {
+    svg_coloured(layout, style, title, None)
+}
+
+/// [`svg`]; in the print style with `colours`, a locked `colour` layer beneath the lines: the
+/// faces' colours as one PNG at [`COLOUR_DPI`] over the card's rectangle (DESIGN §3.10, §6).
+/// The cutter and simulator styles stay line-only.
+pub fn svg_coloured(
+    layout: &Layout,
+    style: SvgStyle,
+    title: &str,
+    colours: Option<&Colours>,
+) -> String {
     let sheet = &layout.sheet;
     let (w, h) = (sheet.width_mm, sheet.height_mm);
     let mut out =
         String::with_capacity(4096 + 64 * (layout.mountains.len() + layout.valleys.len()));
     out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = write!(out, r#"<svg xmlns="{SVG_NS}""#);
+    let colours = colours.filter(|_| style == SvgStyle::Print);
     if style != SvgStyle::Simulator {
         let _ = write!(out, r#" xmlns:inkscape="{INKSCAPE_NS}""#);
+    }
+    if colours.is_some() {
+        let _ = write!(out, r#" xmlns:sodipodi="{SODIPODI_NS}" xmlns:xlink="{XLINK_NS}""#);
     }
     let u = if style == SvgStyle::Simulator { SIMULATOR_UNITS_PER_MM } else { 1.0 };
     let _ = writeln!(
@@ -110,6 +132,9 @@ pub fn svg(layout: &Layout, style: SvgStyle, title: &str) -> String {
     } else {
         let _ = writeln!(out, "<title>{}</title>", xml_escape(title));
         let [outline, cut, mountain, valley] = strokes(style);
+        if let Some(c) = colours {
+            colour_layer(&mut out, layout, c);
+        }
         let (x0, y0, x1, y1) = card_rect_mm(layout);
         open_layer(&mut out, "outline", &outline);
         let _ = writeln!(
@@ -185,6 +210,26 @@ fn simulator_body(out: &mut String, layout: &Layout) {
             line(out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), cut);
         }
     }
+}
+
+/// The locked `colour` layer: one PNG of the card's rectangle at [`COLOUR_DPI`], as a data URI.
+fn colour_layer(out: &mut String, layout: &Layout, c: &Colours) {
+    use base64::Engine as _;
+    let (png, r) = colour::png(layout, c, COLOUR_DPI / 25.4);
+    let _ = writeln!(
+        out,
+        r#"<g id="colour" inkscape:groupmode="layer" inkscape:label="colour" sodipodi:insensitive="true">"#
+    );
+    let _ = writeln!(
+        out,
+        r#"<image x="{}" y="{}" width="{}" height="{}" preserveAspectRatio="none" image-rendering="optimizeSpeed" xlink:href="data:image/png;base64,{}"/>"#,
+        num(r[0]),
+        num(r[1]),
+        num(r[2] - r[0]),
+        num(r[3] - r[1]),
+        base64::engine::general_purpose::STANDARD.encode(&png)
+    );
+    out.push_str("</g>\n");
 }
 
 fn open_layer(out: &mut String, id: &str, stroke: &Stroke) {

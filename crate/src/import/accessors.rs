@@ -72,9 +72,21 @@ impl<'a> Elements<'a> {
         let Checked::Valid(ty) = acc.type_ else {
             return Err(Error::input(format!("{what} has an unknown type")));
         };
+        let mut normalized = acc.normalized;
         match role {
-            Role::Position => check_position_type(&what, ty, comp, doc.quantized)?,
+            Role::Position => {
+                check_position_type(&what, ty, comp)?;
+                if comp != ComponentType::F32 && !doc.quantized {
+                    doc.warn(format!(
+                        "POSITION is read from {} components (as KHR_mesh_quantization defines \
+                         them) though the model does not declare that extension",
+                        comp_name(comp)
+                    ));
+                }
+            }
             Role::Indices => check_index_type(&what, ty, comp)?,
+            Role::Colour => normalized |= check_colour_type(doc, &what, ty, comp, normalized)?,
+            Role::TexCoord => check_texcoord_type(doc, &what, ty, comp, normalized)?,
         }
         let count = to_usize(acc.count.0, || format!("{what}'s count"))?;
         let elem = comp.size() * ty.multiplicity();
@@ -120,7 +132,7 @@ impl<'a> Elements<'a> {
             count,
             comp,
             ty,
-            normalized: acc.normalized,
+            normalized,
             sparse: Vec::new(),
             sparse_values: &[],
         };
@@ -227,14 +239,28 @@ impl<'a> Elements<'a> {
 
     /// Vertex `i`, dequantized when normalized (§3.11 of the spec, KHR_mesh_quantization).
     pub(super) fn position(&self, i: usize) -> Result<[f32; 3]> {
+        let mut p = [0f32; 3];
+        self.read(i, &mut p)?;
+        if let Some(c) = p.iter().find(|c| !c.is_finite()) {
+            return Err(Error::input(format!(
+                "{} has a non-finite coordinate ({c}) at vertex {i}: the file is damaged",
+                self.what
+            )));
+        }
+        Ok(p)
+    }
+
+    /// The components of element `i` (up to `out.len()`; the rest are left as they are),
+    /// dequantized when normalized.
+    pub(super) fn read(&self, i: usize, out: &mut [f32]) -> Result<()> {
         let Some(b) = self.element(i)? else {
-            return Ok([0.0; 3]);
+            out.iter_mut().take(self.ty.multiplicity()).for_each(|o| *o = 0.0);
+            return Ok(());
         };
         let s = self.comp.size();
-        let mut p = [0f32; 3];
-        for (c, out) in p.iter_mut().enumerate() {
+        for (c, out) in out.iter_mut().enumerate().take(self.ty.multiplicity()) {
             let x = b.get(c * s..(c + 1) * s).ok_or_else(|| {
-                Error::input(format!("{}: vertex {i} lies outside its data", self.what))
+                Error::input(format!("{}: element {i} lies outside its data", self.what))
             })?;
             *out = match (self.comp, self.normalized) {
                 (ComponentType::F32, _) => f32::from_le_bytes([x[0], x[1], x[2], x[3]]),
@@ -250,14 +276,8 @@ impl<'a> Elements<'a> {
                 (ComponentType::U16, false) => u16::from_le_bytes([x[0], x[1]]) as f32,
                 (ComponentType::U32, _) => u32::from_le_bytes([x[0], x[1], x[2], x[3]]) as f32,
             };
-            if !out.is_finite() {
-                return Err(Error::input(format!(
-                    "{} has a non-finite coordinate ({out}) at vertex {i}: the file is damaged",
-                    self.what
-                )));
-            }
         }
-        Ok(p)
+        Ok(())
     }
 }
 
@@ -266,6 +286,10 @@ impl<'a> Elements<'a> {
 pub(super) enum Role {
     Position,
     Indices,
+    /// COLOR_n (read for the card's colours; a wrong one is a warning, not an error).
+    Colour,
+    /// TEXCOORD_n (likewise).
+    TexCoord,
 }
 
 impl Role {
@@ -273,11 +297,17 @@ impl Role {
         match self {
             Role::Position => "POSITION",
             Role::Indices => "indices",
+            Role::Colour => "COLOR_0",
+            Role::TexCoord => "TEXCOORD",
         }
     }
 }
 
-fn check_position_type(what: &str, ty: Type, comp: ComponentType, quantized: bool) -> Result<()> {
+/// POSITION is VEC3 of FLOAT, or (KHR_mesh_quantization) of BYTE, UNSIGNED_BYTE, SHORT or
+/// UNSIGNED_SHORT, normalized or not. The integer forms are read whether or not the model
+/// declares the extension (three.js's GLTFExporter writes them without it): their meaning is
+/// the extension's either way. UNSIGNED_INT has no defined meaning and is refused.
+fn check_position_type(what: &str, ty: Type, comp: ComponentType) -> Result<()> {
     if ty != Type::Vec3 {
         return Err(Error::input(format!(
             "{what} has type {}: POSITION must be VEC3",
@@ -287,14 +317,78 @@ fn check_position_type(what: &str, ty: Type, comp: ComponentType, quantized: boo
     match comp {
         ComponentType::F32 => Ok(()),
         ComponentType::U32 => Err(Error::input(format!(
-            "{what} has component type UNSIGNED_INT: POSITION must be FLOAT"
+            "{what} has component type UNSIGNED_INT: POSITION must be FLOAT (or BYTE, \
+             UNSIGNED_BYTE, SHORT, UNSIGNED_SHORT under KHR_mesh_quantization)"
         ))),
-        _ if quantized => Ok(()),
+        _ => Ok(()),
+    }
+}
+
+/// COLOR_n (§3.7.2.1): VEC3 or VEC4 of FLOAT, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT.
+/// An integer one not marked normalized can only mean the same (0..255 or 0..65535 is full
+/// colour), so it is read normalized with a warning; returns whether to force that.
+fn check_colour_type(
+    doc: &Doc,
+    what: &str,
+    ty: Type,
+    comp: ComponentType,
+    normalized: bool,
+) -> Result<bool> {
+    if !matches!(ty, Type::Vec3 | Type::Vec4) {
+        return Err(Error::input(format!(
+            "{what} has type {}: COLOR_0 must be VEC3 or VEC4",
+            type_name(ty)
+        )));
+    }
+    match comp {
+        ComponentType::F32 => Ok(false),
+        ComponentType::U8 | ComponentType::U16 => {
+            if !normalized {
+                doc.warn(format!(
+                    "COLOR_0 of {} is not marked normalized; it is read as normalized colour",
+                    comp_name(comp)
+                ));
+            }
+            Ok(!normalized)
+        }
         c => Err(Error::input(format!(
-            "{what} has component type {}: POSITION must be FLOAT, unless the model declares \
-             KHR_mesh_quantization",
+            "{what} has component type {}: COLOR_0 must be FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT",
             comp_name(c)
         ))),
+    }
+}
+
+/// TEXCOORD_n: VEC2 of FLOAT or normalized UNSIGNED_BYTE/SHORT, and under
+/// KHR_mesh_quantization also BYTE/SHORT and the integer forms not normalized — read as the
+/// extension defines them whether or not it is declared (with a warning when it is not).
+fn check_texcoord_type(
+    doc: &Doc,
+    what: &str,
+    ty: Type,
+    comp: ComponentType,
+    normalized: bool,
+) -> Result<()> {
+    if ty != Type::Vec2 {
+        return Err(Error::input(format!(
+            "{what} has type {}: TEXCOORD must be VEC2",
+            type_name(ty)
+        )));
+    }
+    match (comp, normalized) {
+        (ComponentType::F32, _) | (ComponentType::U8 | ComponentType::U16, true) => Ok(()),
+        (ComponentType::U32, _) => Err(Error::input(format!(
+            "{what} has component type UNSIGNED_INT: TEXCOORD must be FLOAT or a normalized integer"
+        ))),
+        (c, _) => {
+            if !doc.quantized {
+                doc.warn(format!(
+                    "TEXCOORD is read from {} components (as KHR_mesh_quantization defines them) \
+                     though the model does not declare that extension",
+                    comp_name(c)
+                ));
+            }
+            Ok(())
+        }
     }
 }
 
@@ -326,7 +420,7 @@ fn read_uint(b: &[u8], at: usize, comp: ComponentType) -> Option<u32> {
 }
 
 /// A buffer view's bytes, checked against its buffer, and its byteStride.
-fn view_bytes<'a>(
+pub(super) fn view_bytes<'a>(
     doc: &Doc,
     buffers: &'a Buffers<'_>,
     v: usize,

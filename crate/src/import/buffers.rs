@@ -105,7 +105,7 @@ impl<'a> Buffers<'a> {
                 )))
                 }
             },
-            Some(uri) => self.resolve_uri(b, uri)?,
+            Some(uri) => self.resolve_uri(&format!("buffer {b}"), "buffer", uri)?,
         };
         if data.len() < declared {
             return Err(Error::input(format!(
@@ -122,21 +122,25 @@ impl<'a> Buffers<'a> {
         })
     }
 
-    /// §2.8: a data URI, or a relative path matched against the dropped files by name.
-    fn resolve_uri(&self, b: usize, uri: &str) -> Result<(Cow<'a, [u8]>, String)> {
+    /// §2.8: a data URI, or a relative path matched against the dropped files by name; `what`
+    /// names the buffer or image in messages, `kind` is "buffer" or "image".
+    pub(super) fn resolve_uri(
+        &self,
+        what: &str,
+        kind: &str,
+        uri: &str,
+    ) -> Result<(Cow<'a, [u8]>, String)> {
         let shown: String = uri.chars().take(80).collect();
         let shown = if shown.len() < uri.len() { format!("{shown}…") } else { shown };
         if uri.len() >= 5 && uri[..5].eq_ignore_ascii_case("data:") {
             let rest = &uri[5..];
             let Some((header, payload)) = rest.split_once(',') else {
-                return Err(Error::input(format!(
-                    "buffer {b}'s data URI has no ',' before its data"
-                )));
+                return Err(Error::input(format!("{what}'s data URI has no ',' before its data")));
             };
             let data = if header.to_ascii_lowercase().ends_with(";base64") {
-                BASE64.decode(payload.trim()).map_err(|e| {
-                    Error::input(format!("buffer {b}'s data URI holds bad base64: {e}"))
-                })?
+                BASE64
+                    .decode(payload.trim())
+                    .map_err(|e| Error::input(format!("{what}'s data URI holds bad base64: {e}")))?
             } else {
                 percent_decode(payload)
             };
@@ -146,7 +150,7 @@ impl<'a> Buffers<'a> {
             "Popup never fetches or reads files by itself: drop the file together with the .gltf";
         if uri.starts_with("//") || uri.starts_with("\\\\") || has_scheme(uri) {
             return Err(Error::input(format!(
-                "buffer {b}'s URI '{shown}' points to another host or scheme and is never fetched \
+                "{what}'s URI '{shown}' points to another host or scheme and is never fetched \
                  ({never}, and make the .gltf name it by a relative path)"
             )));
         }
@@ -155,11 +159,11 @@ impl<'a> Buffers<'a> {
         let parts = file_components(&decoded);
         if decoded.starts_with('/') || decoded.starts_with('\\') || parts.contains(&"..") {
             return Err(Error::input(format!(
-                "buffer {b}'s URI '{shown}' points outside the model's folder and is never fetched: {never}"
+                "{what}'s URI '{shown}' points outside the model's folder and is never fetched: {never}"
             )));
         }
         let Some(&base) = parts.last() else {
-            return Err(Error::input(format!("buffer {b} has an empty URI")));
+            return Err(Error::input(format!("{what} has an empty URI")));
         };
         let matches = |f: &&InputFile| file_components(&f.name).last() == Some(&base);
         let exact = |f: &&InputFile| file_components(&f.name).ends_with(&parts);
@@ -173,7 +177,7 @@ impl<'a> Buffers<'a> {
         match found {
             Some(f) => Ok((Cow::Borrowed(&f.bytes[..]), format!("'{}'", f.name))),
             None => Err(Error::input(format!(
-                "the model needs the external buffer '{decoded}' (buffer {b}), which was not given: \
+                "the model needs the external {kind} '{decoded}' ({what}), which was not given: \
                  drop it together with '{}' (it is never fetched)",
                 self.model_name
             ))),

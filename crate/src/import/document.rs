@@ -3,19 +3,23 @@
 
 use super::accessors::{Elements, Role};
 use super::buffers::Buffers;
-use super::HINT;
+use super::surface::{Material, Texture, Wrap, NO_MATERIAL};
+use super::{Mesh, HINT};
 use crate::error::{Error, Result};
 use gj::mesh::{Mode, Semantic};
 use gj::validation::Checked;
 use glam::{DMat3, DMat4, DQuat, DVec3};
 use gltf::json as gj;
 use serde_json::Value;
+use std::cell::RefCell;
 
 /// The parsed JSON: typed, and as a value tree for the extension objects.
 pub(super) struct Doc {
     pub(super) root: gj::Root,
     pub(super) value: Value,
     pub(super) quantized: bool,
+    /// What was read liberally or left out (colour only), each said once.
+    pub(super) warnings: RefCell<Vec<String>>,
 }
 
 /// One primitive to draw under one node.
@@ -84,7 +88,90 @@ impl Doc {
             .iter()
             .chain(&root.extensions_required)
             .any(|e| e == "KHR_mesh_quantization");
-        Ok(Doc { root, value, quantized })
+        Ok(Doc { root, value, quantized, warnings: RefCell::new(Vec::new()) })
+    }
+
+    /// Records a warning (once).
+    pub(super) fn warn(&self, w: String) {
+        let mut v = self.warnings.borrow_mut();
+        if !v.contains(&w) {
+            v.push(w);
+        }
+    }
+
+    /// The base colour of every material (§3.9.2), read from the JSON; what cannot be read
+    /// is left at glTF's default (white, no texture) with a warning.
+    pub(super) fn materials(&self) -> Vec<Material> {
+        let n = self.value.pointer("/materials").and_then(Value::as_array).map_or(0, Vec::len);
+        (0..n).map(|m| self.material(m)).collect()
+    }
+
+    fn material(&self, m: usize) -> Material {
+        let pbr = self.value.pointer(&format!("/materials/{m}/pbrMetallicRoughness"));
+        let label = with_name(
+            "material",
+            m,
+            self.value.pointer(&format!("/materials/{m}/name")).and_then(Value::as_str),
+        );
+        let mut factor = [1.0f32; 4];
+        if let Some(f) = pbr.and_then(|p| p.get("baseColorFactor")) {
+            let nums: Option<Vec<f64>> =
+                f.as_array().map(|a| a.iter().filter_map(Value::as_f64).collect());
+            match nums {
+                Some(v) if v.len() == 4 && v.iter().all(|c| c.is_finite()) => {
+                    for (o, c) in factor.iter_mut().zip(v) {
+                        *o = c.clamp(0.0, 1.0) as f32;
+                    }
+                }
+                _ => self.warn(format!(
+                    "{label} has a baseColorFactor that is not four numbers; it is read as white"
+                )),
+            }
+        }
+        let texture = pbr.and_then(|p| p.get("baseColorTexture")).and_then(|t| {
+            let t_index = t.get("index").and_then(Value::as_u64)? as usize;
+            let tex = self.value.pointer(&format!("/textures/{t_index}"));
+            let Some(source) = tex.and_then(|x| x.get("source")).and_then(Value::as_u64) else {
+                self.warn(format!(
+                    "{label}'s base colour texture {t_index} has no PNG or JPEG source; the \
+                     card has no colour from it"
+                ));
+                return None;
+            };
+            let sampler = tex
+                .and_then(|x| x.get("sampler"))
+                .and_then(Value::as_u64)
+                .and_then(|s| self.value.pointer(&format!("/samplers/{s}")));
+            let code = |k: &str| sampler.and_then(|s| s.get(k)).and_then(Value::as_u64);
+            let mut tex_coord = t.get("texCoord").and_then(Value::as_u64).unwrap_or(0);
+            let mut transform = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+            if let Some(x) = t.pointer("/extensions/KHR_texture_transform") {
+                let pair = |k: &str, d: f64| -> [f64; 2] {
+                    let a = x.get(k).and_then(Value::as_array);
+                    let g = |i: usize| {
+                        a.and_then(|a| a.get(i)).and_then(Value::as_f64).filter(|v| v.is_finite())
+                    };
+                    [g(0).unwrap_or(d), g(1).unwrap_or(d)]
+                };
+                let [ox, oy] = pair("offset", 0.0);
+                let [sx, sy] = pair("scale", 1.0);
+                let r = x.get("rotation").and_then(Value::as_f64).filter(|v| v.is_finite());
+                let (sin, cos) = r.unwrap_or(0.0).sin_cos();
+                // T · R · S with R = [cos sin; −sin cos] (the extension's matrices).
+                transform = [cos * sx, sin * sy, ox, -sin * sx, cos * sy, oy].map(|v| v as f32);
+                if let Some(c) = x.get("texCoord").and_then(Value::as_u64) {
+                    tex_coord = c;
+                }
+            }
+            Some(Texture {
+                image: source as usize,
+                tex_coord: tex_coord.min(u32::MAX as u64) as u32,
+                wrap: [Wrap::from_gl(code("wrapS")), Wrap::from_gl(code("wrapT"))],
+                nearest: code("magFilter") == Some(9728),
+                transform,
+            })
+        });
+        Material { factor, texture }
     }
 
     /// §3.12: a client must refuse a model that requires an extension it does not implement.
@@ -299,12 +386,13 @@ impl Doc {
     }
 
     /// Appends the triangles of one primitive (§3.7.2.1 topology), flipping the winding under
-    /// a mirroring transform.
+    /// a mirroring transform, with their material, vertex colours and texture coordinates.
     pub(super) fn emit(
         &self,
         buffers: &Buffers<'_>,
         draw: &Draw,
-        out: &mut Vec<[[f32; 3]; 3]>,
+        materials: &[super::surface::Material],
+        out: &mut Mesh,
     ) -> Result<()> {
         let root = &self.root;
         let Some(mesh) = root.meshes.get(draw.mesh) else {
@@ -323,11 +411,53 @@ impl Doc {
             None => None,
         };
         let n = indices.as_ref().map_or(pos.count, |e| e.count);
+        let material = match prim.material.map(|m| m.value()) {
+            Some(m) if m < materials.len() => m as u32,
+            Some(m) => {
+                self.warn(format!(
+                    "{label} uses material {m}, which does not exist; it is drawn white"
+                ));
+                NO_MATERIAL
+            }
+            None => NO_MATERIAL,
+        };
+        // Colour attributes: a wrong one is left out with a warning, never an error.
+        let attribute = |sem: Semantic, role: Role| -> Option<Elements<'_>> {
+            let a = prim.attributes.get(&Checked::Valid(sem))?;
+            match Elements::new(self, buffers, a.value(), role, &label) {
+                Ok(e) if e.count >= pos.count => Some(e),
+                Ok(e) => {
+                    self.warn(format!(
+                        "{}: {} elements for {} vertices; left out",
+                        e.what, e.count, pos.count
+                    ));
+                    None
+                }
+                Err(e) => {
+                    self.warn(format!("{}; left out", e.message));
+                    None
+                }
+            }
+        };
+        let colours = attribute(Semantic::Colors(0), Role::Colour);
+        let tex_coord =
+            materials.get(material as usize).and_then(|m| m.texture.as_ref()).map(|t| t.tex_coord);
+        let uvs = tex_coord.and_then(|c| attribute(Semantic::TexCoords(c), Role::TexCoord));
         // Reserved only now that the counts are checked against the bytes (or are zero-fill).
-        out.reserve(usize::try_from(draw.triangles).unwrap_or(0));
+        let reserve = usize::try_from(draw.triangles).unwrap_or(0);
+        out.triangles.reserve(reserve);
+        let base = out.triangles.len();
+        let surface = &mut out.surface;
+        surface.material.resize(base, NO_MATERIAL);
+        if colours.is_some() || !surface.vertex_colour.is_empty() {
+            surface.vertex_colour.resize(base, [[1.0; 4]; 3]);
+        }
+        if uvs.is_some() || !surface.uv.is_empty() {
+            surface.uv.resize(base, [[0.0; 2]; 3]);
+        }
         let world = draw.world;
         let flip = DMat3::from_mat4(world).determinant() < 0.0;
-        let vertex = |k: usize| -> Result<[f32; 3]> {
+        let vertex = |k: usize| -> Result<(usize, [f32; 3])> {
             let i = match &indices {
                 Some(ix) => {
                     let i = ix.index(k)?;
@@ -352,11 +482,34 @@ impl Doc {
                     self.node_label(draw.node)
                 )));
             }
-            Ok(w)
+            Ok((i, w))
         };
         let mut push = |a: usize, b: usize, c: usize| -> Result<()> {
             let (a, b, c) = (vertex(a)?, vertex(b)?, vertex(c)?);
-            out.push(if flip { [a, c, b] } else { [a, b, c] });
+            let v = if flip { [a, c, b] } else { [a, b, c] };
+            out.triangles.push(v.map(|x| x.1));
+            let surface = &mut out.surface;
+            surface.material.push(material);
+            if !surface.vertex_colour.is_empty() || colours.is_some() {
+                let c = v.map(|(i, _)| {
+                    let mut c = [1.0f32; 4];
+                    if let Some(e) = &colours {
+                        let _ = e.read(i, &mut c);
+                    }
+                    c.map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 })
+                });
+                surface.vertex_colour.push(c);
+            }
+            if !surface.uv.is_empty() || uvs.is_some() {
+                let t = v.map(|(i, _)| {
+                    let mut t = [0.0f32; 2];
+                    if let Some(e) = &uvs {
+                        let _ = e.read(i, &mut t);
+                    }
+                    t
+                });
+                surface.uv.push(t);
+            }
             Ok(())
         };
         match prim.mode {

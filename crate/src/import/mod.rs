@@ -12,10 +12,14 @@ mod accessors;
 mod buffers;
 mod container;
 mod document;
+mod images;
+pub mod surface;
 
 use buffers::Buffers;
 use container::{choose_model, split_container};
 use document::Doc;
+pub use images::decode as decode_image;
+pub use surface::Surface;
 
 /// One input file: its name (used to match external buffers of a `.gltf`) and its bytes.
 #[derive(Debug, Clone)]
@@ -25,10 +29,23 @@ pub struct InputFile {
 }
 
 /// Triangles in the file's own world space (glTF: Y up, metres), node transforms applied,
-/// wound counter-clockwise seen from the front (mirroring transforms flipped back).
+/// wound counter-clockwise seen from the front (mirroring transforms flipped back), with what
+/// colours them.
 #[derive(Debug, Clone, Default)]
 pub struct Mesh {
     pub triangles: Vec<[[f32; 3]; 3]>,
+    /// Per triangle, what colours it (empty: the model is uncoloured).
+    pub surface: Surface,
+    /// What the reader read liberally or left out, each a sentence naming it (the card is
+    /// made anyway).
+    pub warnings: Vec<String>,
+}
+
+impl Mesh {
+    /// A mesh of these triangles, without colour.
+    pub fn plain(triangles: Vec<[[f32; 3]; 3]>) -> Mesh {
+        Mesh { triangles, ..Mesh::default() }
+    }
 }
 
 /// Loads the model among `files`: one `.glb`, or one `.gltf` with its external `.bin` files
@@ -58,14 +75,47 @@ pub fn load(files: &[InputFile], limits: &Limits) -> Result<Mesh> {
         return Err(Error::input("the model has no triangles: its scene holds no triangle mesh"));
     }
     let buffers = Buffers::new(&doc, bin, files, &model.name);
-    let mut triangles = Vec::new();
+    let materials = doc.materials();
+    let mut mesh = Mesh::default();
     for draw in &draws {
-        doc.emit(&buffers, draw, &mut triangles)?;
+        doc.emit(&buffers, draw, &materials, &mut mesh)?;
     }
-    if triangles.is_empty() {
+    if mesh.triangles.is_empty() {
         return Err(Error::input("the model has no triangles"));
     }
-    Ok(Mesh { triangles })
+    // The images of the materials drawn, each decoded once; one that fails is a warning.
+    let n_images = doc.value.pointer("/images").and_then(|v| v.as_array()).map_or(0, Vec::len);
+    let mut used = vec![false; materials.len()];
+    for &m in &mesh.surface.material {
+        if let Some(u) = used.get_mut(m as usize) {
+            *u = true;
+        }
+    }
+    let mut images: Vec<Option<surface::Image>> = vec![None; n_images];
+    let mut tried = vec![false; n_images];
+    for (m, mat) in materials.iter().enumerate() {
+        let Some(t) = mat.texture.as_ref().filter(|_| used[m]) else { continue };
+        match tried.get_mut(t.image) {
+            Some(true) => continue,
+            Some(flag) => *flag = true,
+            None => {
+                doc.warn(format!(
+                    "material {m}'s texture uses image {}, which does not exist; the card has \
+                     no colour from it",
+                    t.image
+                ));
+                continue;
+            }
+        }
+        match images::load_image(&buffers, t.image, limits) {
+            Ok(img) => images[t.image] = Some(img),
+            Err(w) => doc.warn(w),
+        }
+    }
+    mesh.surface.materials = materials;
+    mesh.surface.images = images;
+    mesh.warnings = doc.warnings.take();
+    Ok(mesh)
 }
 
 pub(super) const HINT: &str = "drop a .glb, or a .gltf with its .bin files";

@@ -463,12 +463,37 @@ fn quantized_positions() {
         json!([{"mesh": 0, "scale": [2.0, 2.0, 2.0]}]),
         json!([0]),
     );
-    let e = load_err(vec![file("q.glb", glb(&doc, &b.bytes))]);
-    assert_err(&e, ErrorKind::Input, &["UNSIGNED_SHORT", "KHR_mesh_quantization", "accessor 0"]);
+    // Undeclared (three.js's GLTFExporter writes such files): read as the extension defines
+    // the integers, with a warning.
+    let m = load(&[file("q.glb", glb(&doc, &b.bytes))], &Limits::default()).unwrap();
+    assert_eq!(m.triangles, vec![[[0.0; 3], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]]]);
+    assert!(
+        m.warnings
+            .iter()
+            .any(|w| w.contains("UNSIGNED_SHORT") && w.contains("KHR_mesh_quantization")),
+        "{:?}",
+        m.warnings
+    );
     doc["extensionsUsed"] = json!(["KHR_mesh_quantization"]);
     doc["extensionsRequired"] = json!(["KHR_mesh_quantization"]);
-    let t = load_ok(vec![file("q.glb", glb(&doc, &b.bytes))]);
-    assert_eq!(t, vec![[[0.0; 3], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]]]);
+    let m = load(&[file("q.glb", glb(&doc, &b.bytes))], &Limits::default()).unwrap();
+    assert_eq!(m.triangles, vec![[[0.0; 3], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]]]);
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    // Not normalized UNSIGNED_BYTE, undeclared: the integers themselves.
+    let mut b = Bin::default();
+    let q: Vec<u8> =
+        [[0u8, 0, 0, 0], [3, 0, 0, 0], [0, 5, 0, 0]].iter().flatten().copied().collect();
+    let view = b.view(&q, Some(4));
+    let pos =
+        b.accessor(json!({"bufferView": view, "componentType": 5121, "type": "VEC3", "count": 3}));
+    let doc = b.doc(
+        json!([{"primitives": [{"attributes": {"POSITION": pos}}]}]),
+        json!([{"mesh": 0}]),
+        json!([0]),
+    );
+    let m = load(&[file("three.glb", glb(&doc, &b.bytes))], &Limits::default()).unwrap();
+    assert_eq!(m.triangles, vec![[[0.0; 3], [3.0, 0.0, 0.0], [0.0, 5.0, 0.0]]]);
+    assert!(m.warnings.iter().any(|w| w.contains("UNSIGNED_BYTE")), "{:?}", m.warnings);
 }
 
 #[test]
@@ -761,4 +786,147 @@ fn no_mesh() {
     assert_err(&e, ErrorKind::Input, &["no triangles"]);
     let e = cube_err(|d| d["meshes"][0]["primitives"][0]["mode"] = json!(0));
     assert_err(&e, ErrorKind::Input, &["no triangles"]);
+}
+
+// ---- colour (DESIGN §3.10) ----
+
+fn coloured_files(image: &str, png: Vec<u8>) -> Vec<InputFile> {
+    let (mut json, bin) = crate::sample::coloured_gltf(Some(image));
+    json["buffers"][0]["uri"] = json!("coloured.bin");
+    vec![
+        file("coloured.gltf", serde_json::to_vec(&json).unwrap()),
+        file("coloured.bin", bin),
+        file("Textures/checker.png", png),
+    ]
+}
+
+fn warned(m: &Mesh, words: &[&str]) -> bool {
+    m.warnings.iter().any(|w| words.iter().all(|x| w.contains(x)))
+}
+
+#[test]
+fn colour_is_read() {
+    use crate::sample::{CHECKER, COLOURED_VERTEX};
+    use surface::linear_to_srgb;
+    let m =
+        load(&[file("coloured.glb", crate::sample::coloured_glb())], &Limits::default()).unwrap();
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    let s = &m.surface;
+    assert!(s.has_colour());
+    let n = m.triangles.len();
+    assert_eq!((s.material.len(), s.vertex_colour.len(), s.uv.len()), (n, n, n));
+    assert_eq!(s.materials.len(), 2);
+    let img = s.images[0].as_ref().expect("the embedded PNG is decoded");
+    assert_eq!((img.width, img.height), (8, 8));
+    let srgb = |c: [f32; 4]| [0, 1, 2].map(|k| linear_to_srgb(c[k]));
+    let centre = [1.0 / 3.0; 3];
+    for (t, tri) in m.triangles.iter().enumerate() {
+        let c = srgb(s.colour_at(t, centre));
+        let p = [0, 1, 2].map(|k| tri.iter().map(|v| v[k]).sum::<f32>() / 3.0);
+        if tri.iter().all(|v| v[2] == 1.0) {
+            // The checker's quadrant under the triangle's centre (uv = (x / 2, 1 − y)).
+            let (u, v) = (p[0] / 2.0, 1.0 - p[1]);
+            let q = CHECKER[(v >= 0.5) as usize * 2 + (u >= 0.5) as usize];
+            assert_eq!(c, q, "front triangle {t} at {p:?}");
+        } else if p[0] < 2.5 {
+            assert_eq!(c, crate::sample::COLOURED_FACTOR, "triangle {t}");
+        } else {
+            assert_eq!(c, COLOURED_VERTEX, "triangle {t}");
+        }
+    }
+}
+
+#[test]
+fn texture_beside_a_gltf_is_found_by_name() {
+    let m = load(
+        &coloured_files("Textures/checker.png", crate::sample::checker_png()),
+        &Limits::default(),
+    )
+    .unwrap();
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    assert!(m.surface.images[0].is_some());
+    // Not given: a warning naming it, the model still loads.
+    let mut files = coloured_files("Textures/checker.png", vec![]);
+    files.pop();
+    let m = load(&files, &Limits::default()).unwrap();
+    assert!(m.surface.images[0].is_none());
+    assert!(
+        warned(&m, &["image 0 ('checker')", "Textures/checker.png", "never fetched"]),
+        "{:?}",
+        m.warnings
+    );
+    // A data URI.
+    let uri = format!(
+        "data:image/png;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(crate::sample::checker_png())
+    );
+    let m = load(&coloured_files(&uri, vec![]), &Limits::default()).unwrap();
+    assert!(m.surface.images[0].is_some(), "{:?}", m.warnings);
+    // The shared models name 'Textures/colormap.png' from a GLB.
+    let name = crate::test_util::MODELS[0];
+    let files = vec![
+        file(name, crate::test_util::model_bytes(name)),
+        file("Textures/colormap.png", crate::test_util::model_bytes("Textures/colormap.png")),
+    ];
+    let m = load(&files, &Limits::default()).unwrap();
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    assert!(m.surface.has_colour() && m.surface.images[0].is_some());
+}
+
+#[test]
+fn broken_or_oversized_images_are_warnings() {
+    let mut png = crate::sample::checker_png();
+    let l = png.len();
+    png[40..l - 12].iter_mut().for_each(|b| *b = 0x5a);
+    let m = load(&coloured_files("checker.png", png), &Limits::default()).unwrap();
+    assert!(m.surface.images[0].is_none());
+    assert!(!m.surface.has_colour() || m.surface.materials[1].factor != [1.0; 4]);
+    assert!(warned(&m, &["image 0 ('checker')", "PNG", "broken"]), "{:?}", m.warnings);
+    let m =
+        load(&coloured_files("checker.png", b"GIF89a....".to_vec()), &Limits::default()).unwrap();
+    assert!(warned(&m, &["image 0", "neither PNG nor JPEG"]), "{:?}", m.warnings);
+    // Over the pixel limit: refused from the header, before decoding — the data after the
+    // header is garbage, so a decoder would have said "broken".
+    let mut huge = crate::sample::checker_png()[..33].to_vec();
+    huge[16..24].copy_from_slice(&[0, 1, 0, 0, 0, 1, 0, 0]); // 65536 × 65536
+    let crc = crc32(&huge[12..29]);
+    huge[29..33].copy_from_slice(&crc.to_be_bytes());
+    huge.extend_from_slice(&[0x5a; 64]);
+    let m = load(&coloured_files("checker.png", huge), &Limits::default()).unwrap();
+    assert!(warned(&m, &["65536 × 65536", "maxImagePixels"]), "{:?}", m.warnings);
+    let limits = Limits { max_image_bytes: 10, ..Limits::default() };
+    let m = load(&coloured_files("checker.png", crate::sample::checker_png()), &limits).unwrap();
+    assert!(m.surface.images[0].is_none());
+    assert!(warned(&m, &["maxImageBytes"]), "{:?}", m.warnings);
+}
+
+#[test]
+fn colour_attribute_rules() {
+    let (mut json, bin) = crate::sample::coloured_gltf(None);
+    // COLOR_0 not marked normalized: read as normalized, with a warning.
+    json["accessors"][4]["normalized"] = json!(false);
+    let m = load(&[file("c.glb", glb(&json, &bin))], &Limits::default()).unwrap();
+    assert!(warned(&m, &["COLOR_0", "normalized"]), "{:?}", m.warnings);
+    assert!(m.surface.vertex_colour.iter().flatten().all(|c| c[3] == 1.0));
+    // A COLOR_0 of the wrong type is left out; the geometry is read.
+    json["accessors"][4]["type"] = json!("VEC2");
+    let m = load(&[file("c.glb", glb(&json, &bin))], &Limits::default()).unwrap();
+    assert!(warned(&m, &["COLOR_0", "VEC2", "left out"]), "{:?}", m.warnings);
+    assert!(m.surface.vertex_colour.is_empty());
+    // A missing material is white, with a warning.
+    json["meshes"][0]["primitives"][1]["material"] = json!(7);
+    let m = load(&[file("c.glb", glb(&json, &bin))], &Limits::default()).unwrap();
+    assert!(warned(&m, &["material 7"]), "{:?}", m.warnings);
+}
+
+/// CRC-32 of PNG chunks (ISO 3309), bit by bit.
+fn crc32(b: &[u8]) -> u32 {
+    let mut c = !0u32;
+    for &x in b {
+        c ^= x as u32;
+        for _ in 0..8 {
+            c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+        }
+    }
+    !c
 }

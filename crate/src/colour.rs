@@ -1,0 +1,317 @@
+//! The card's colours (DESIGN §3.10): each base face takes the model's colour where the
+//! viewer's line of sight through it meets the model. It changes no geometry.
+//!
+//! Every candidate of a base face lies on one line of sight along (0, −1, −1) (DESIGN §2), so
+//! the question is 2D: which model triangles cover the face's point (x, s = y − z) in the
+//! layout plane, and at which height z along the line. Where the card keeps S0 (q = q0) the
+//! first surface the viewer meets there is taken (largest z); where the card differs from S0
+//! (a filled overhang, a pushed patch) the model surface nearest to the card's face along the
+//! line. Faces of the ground and backdrop patches, and holes, are paper.
+
+use crate::card::{Depths, HOLE};
+use crate::import::surface::{linear_to_srgb, srgb_to_linear};
+use crate::import::Surface;
+use crate::layout::Layout;
+
+/// One colour per layout face (sRGB), and the paper colour.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Colours {
+    /// Per face of `Layout::faces` (same index): sRGB.
+    pub faces: Vec<[u8; 3]>,
+    pub paper: [u8; 3],
+    /// Faces whose colour came from the model (the others are paper or a neighbour's).
+    pub hits: usize,
+}
+
+/// The triangles bucketed by the base faces their projection's bounding box covers.
+struct Buckets {
+    rows: usize,
+    m_min: i32,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Buckets {
+    fn new(layout: &Layout, tris: &[[[f64; 3]; 3]]) -> Buckets {
+        let d = layout.dims;
+        let (nx, rows, m_min) = (d.nx, d.rows(), d.m_min());
+        let cell = |t: &[[f64; 3]; 3]| -> Option<[usize; 4]> {
+            let xs = t.map(|p| p[0]);
+            let ss = t.map(|p| p[1] - p[2]);
+            let lo = |v: [f64; 3]| v[0].min(v[1]).min(v[2]);
+            let hi = |v: [f64; 3]| v[0].max(v[1]).max(v[2]);
+            let (x0, x1, s0, s1) = (lo(xs), hi(xs), lo(ss), hi(ss));
+            if !(x0.is_finite() && x1.is_finite() && s0.is_finite() && s1.is_finite()) {
+                return None;
+            }
+            if x1 < 0.0 || x0 > nx as f64 || s1 < m_min as f64 || s0 > (m_min as f64 + rows as f64)
+            {
+                return None;
+            }
+            let i0 = (x0.floor().max(0.0) as usize).min(nx - 1);
+            let i1 = (x1.floor().max(0.0) as usize).min(nx - 1);
+            let r0 = ((s0 - m_min as f64).floor().max(0.0) as usize).min(rows - 1);
+            let r1 = ((s1 - m_min as f64).floor().max(0.0) as usize).min(rows - 1);
+            Some([i0, i1, r0, r1])
+        };
+        let mut count = vec![0u32; nx * rows + 1];
+        let boxes: Vec<Option<[usize; 4]>> = tris.iter().map(cell).collect();
+        for [i0, i1, r0, r1] in boxes.iter().flatten().copied() {
+            for i in i0..=i1 {
+                for r in r0..=r1 {
+                    count[i * rows + r + 1] += 1;
+                }
+            }
+        }
+        for k in 1..count.len() {
+            count[k] += count[k - 1];
+        }
+        let mut fill = count.clone();
+        let mut items = vec![0u32; *count.last().unwrap_or(&0) as usize];
+        for (t, b) in boxes.iter().enumerate() {
+            let Some([i0, i1, r0, r1]) = *b else { continue };
+            for i in i0..=i1 {
+                for r in r0..=r1 {
+                    let k = i * rows + r;
+                    items[fill[k] as usize] = t as u32;
+                    fill[k] += 1;
+                }
+            }
+        }
+        Buckets { rows, m_min, start: count, items }
+    }
+
+    fn at(&self, x: f64, s: f64, nx: usize) -> &[u32] {
+        let i = (x.floor().max(0.0) as usize).min(nx - 1);
+        let r = ((s - self.m_min as f64).floor().max(0.0) as usize).min(self.rows - 1);
+        let k = i * self.rows + r;
+        &self.items[self.start[k] as usize..self.start[k + 1] as usize]
+    }
+}
+
+/// Where the line of sight through layout point (x, s) meets triangle `t`: its height z and
+/// the barycentric weights, if it meets it in front of the backdrop and above the ground.
+fn hit(t: &[[f64; 3]; 3], x: f64, s: f64) -> Option<(f64, [f32; 3])> {
+    let p = t.map(|v| [v[0], v[1] - v[2]]);
+    let (e1, e2) = ([p[1][0] - p[0][0], p[1][1] - p[0][1]], [p[2][0] - p[0][0], p[2][1] - p[0][1]]);
+    let d = e1[0] * e2[1] - e2[0] * e1[1];
+    if d.abs() < 1e-12 {
+        return None; // Seen edge-on: no area in the view.
+    }
+    let (dx, ds) = (x - p[0][0], s - p[0][1]);
+    let b1 = (dx * e2[1] - e2[0] * ds) / d;
+    let b2 = (e1[0] * ds - dx * e1[1]) / d;
+    let b0 = 1.0 - b1 - b2;
+    const EPS: f64 = -1e-9;
+    if b0 < EPS || b1 < EPS || b2 < EPS {
+        return None;
+    }
+    let z = b0 * t[0][2] + b1 * t[1][2] + b2 * t[2][2];
+    if z < -1e-9 || s + z < -1e-9 {
+        return None; // Below the ground or behind the backdrop: clipped away.
+    }
+    Some((z, [b0 as f32, b1 as f32, b2 as f32]))
+}
+
+/// The colour of every face of `layout` from the placed model (`tris`, in cells, the same
+/// triangles and order as the mesh `surface` describes), S0 `s0` of the same grid, and the
+/// paper colour for the ground, the backdrop, holes and faces no model surface covers.
+pub fn colour(
+    layout: &Layout,
+    s0: &Depths,
+    tris: &[[[f64; 3]; 3]],
+    surface: &Surface,
+    paper: [u8; 3],
+) -> Colours {
+    let nx = layout.dims.nx;
+    let buckets = Buckets::new(layout, tris);
+    let paper_lin = paper.map(srgb_to_linear);
+    let n = layout.faces.len();
+    let mut faces: Vec<Option<[u8; 3]>> = vec![None; n];
+    let mut hits = 0;
+    for (k, f) in layout.faces.iter().enumerate() {
+        if f.q == HOLE || f.patch == layout.ground || f.patch == layout.backdrop {
+            faces[k] = Some(paper);
+            continue;
+        }
+        let seen = s0.get(f.col as usize, f.row) == f.q;
+        let centre = mean(&f.corners);
+        let centre3 = [0, 1, 2].map(|a| f.corners3d.iter().map(|c| c[a]).sum::<f64>() / 4.0);
+        let z_card = centre3[2];
+        // The centre, then points halfway to the corners.
+        let points = std::iter::once(centre)
+            .chain(f.corners.iter().map(|c| [(c[0] + centre[0]) / 2.0, (c[1] + centre[1]) / 2.0]));
+        for [x, s] in points {
+            let mut best: Option<(f64, u32, [f32; 3])> = None;
+            for &t in buckets.at(x, s, nx) {
+                let Some((z, b)) = hit(&tris[t as usize], x, s) else { continue };
+                let key = if seen { -z } else { (z - z_card).abs() };
+                if best.is_none_or(|(k, _, _)| key < k) {
+                    best = Some((key, t, b));
+                }
+            }
+            if let Some((_, t, b)) = best {
+                let c = surface.colour_at(t as usize, b);
+                let a = c[3].clamp(0.0, 1.0);
+                let rgb = [0, 1, 2].map(|i| linear_to_srgb(c[i] * a + paper_lin[i] * (1.0 - a)));
+                faces[k] = Some(rgb);
+                hits += 1;
+                break;
+            }
+        }
+    }
+    // A pop-up face no model surface covers (a filler under an overhang seen edge-on, say)
+    // takes a neighbour's colour in its patch, breadth first.
+    let rows = layout.dims.rows();
+    let mut queue: std::collections::VecDeque<usize> =
+        (0..n).filter(|&k| faces[k].is_some()).collect();
+    while let Some(k) = queue.pop_front() {
+        let (i, r) = (k / rows, k % rows);
+        let mut nb = Vec::with_capacity(4);
+        if i > 0 {
+            nb.push(k - rows);
+        }
+        if i + 1 < nx {
+            nb.push(k + rows);
+        }
+        if r > 0 {
+            nb.push(k - 1);
+        }
+        if r + 1 < rows {
+            nb.push(k + 1);
+        }
+        for j in nb {
+            if faces[j].is_none() && layout.faces[j].patch == layout.faces[k].patch {
+                faces[j] = faces[k];
+                queue.push_back(j);
+            }
+        }
+    }
+    Colours { faces: faces.into_iter().map(|c| c.unwrap_or(paper)).collect(), paper, hits }
+}
+
+fn mean(c: &[[f64; 2]; 4]) -> [f64; 2] {
+    [(c[0][0] + c[1][0] + c[2][0] + c[3][0]) / 4.0, (c[0][1] + c[1][1] + c[2][1] + c[3][1]) / 4.0]
+}
+
+/// An RGB raster of the card's rectangle on the sheet at `px_per_mm`: each face's quad filled
+/// with its colour (pixel centres inside, even–odd), the rest paper. Returns (width, height,
+/// RGB bytes) and the rectangle in mm (left, top, right, bottom).
+pub fn raster(
+    layout: &Layout,
+    colours: &Colours,
+    px_per_mm: f64,
+) -> (usize, usize, Vec<u8>, [f64; 4]) {
+    let (lo, hi) = layout.bounds();
+    let sheet = &layout.sheet;
+    let (a, b) = (sheet.to_mm(lo), sheet.to_mm(hi));
+    let rect = [a[0].min(b[0]), a[1].min(b[1]), a[0].max(b[0]), a[1].max(b[1])];
+    let w = ((rect[2] - rect[0]) * px_per_mm).ceil().max(1.0) as usize;
+    let h = ((rect[3] - rect[1]) * px_per_mm).ceil().max(1.0) as usize;
+    let mut px: Vec<u8> = colours.paper.iter().copied().cycle().take(w * h * 3).collect();
+    let to_px = |p: [f64; 2]| {
+        let m = sheet.to_mm(p);
+        [(m[0] - rect[0]) * px_per_mm, (m[1] - rect[1]) * px_per_mm]
+    };
+    for (f, c) in layout.faces.iter().zip(&colours.faces) {
+        if *c == colours.paper {
+            continue;
+        }
+        let q = f.corners.map(to_px);
+        let y0 = q.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+        let y1 = q.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
+        if !(y0.is_finite() && y1.is_finite()) {
+            continue;
+        }
+        let r0 = (y0 - 0.5).ceil().max(0.0) as usize;
+        let r1 = ((y1 - 0.5).floor().min(h as f64 - 1.0)).max(-1.0);
+        if r1 < 0.0 {
+            continue;
+        }
+        for row in r0..=(r1 as usize) {
+            let y = row as f64 + 0.5;
+            let mut xs = [0f64; 4];
+            let mut nxs = 0;
+            for e in 0..4 {
+                let (p, q2) = (q[e], q[(e + 1) % 4]);
+                if (p[1] <= y) != (q2[1] <= y) {
+                    xs[nxs] = p[0] + (y - p[1]) * (q2[0] - p[0]) / (q2[1] - p[1]);
+                    nxs += 1;
+                }
+            }
+            let xs = &mut xs[..nxs];
+            xs.sort_by(f64::total_cmp);
+            for pair in xs.chunks_exact(2) {
+                let c0 = (pair[0] - 0.5).ceil().max(0.0) as usize;
+                let c1 = (pair[1] - 0.5).floor().min(w as f64 - 1.0);
+                if c1 < 0.0 {
+                    continue;
+                }
+                for col in c0..=(c1 as usize) {
+                    let at = 3 * (row * w + col);
+                    px[at..at + 3].copy_from_slice(c);
+                }
+            }
+        }
+    }
+    (w, h, px, rect)
+}
+
+/// [`raster`] as a PNG: indexed when the card has at most 256 colours, else RGB.
+pub fn png(layout: &Layout, colours: &Colours, px_per_mm: f64) -> (Vec<u8>, [f64; 4]) {
+    let (w, h, px, rect) = raster(layout, colours, px_per_mm);
+    (encode_png(w, h, &px), rect)
+}
+
+/// Encodes RGB pixels as a PNG (indexed when there are at most 256 colours).
+pub fn encode_png(w: usize, h: usize, px: &[u8]) -> Vec<u8> {
+    let mut palette: Vec<[u8; 3]> = Vec::new();
+    let mut index = std::collections::HashMap::new();
+    let mut indexed = Vec::with_capacity(w * h);
+    let mut last: Option<([u8; 3], u8)> = None;
+    for p in px.chunks_exact(3) {
+        let c = [p[0], p[1], p[2]];
+        let i = match last {
+            Some((l, i)) if l == c => i,
+            _ => {
+                let i = match index.get(&c) {
+                    Some(&i) => i,
+                    None => {
+                        if palette.len() == 256 {
+                            indexed.clear();
+                            break;
+                        }
+                        palette.push(c);
+                        index.insert(c, (palette.len() - 1) as u8);
+                        (palette.len() - 1) as u8
+                    }
+                };
+                last = Some((c, i));
+                i
+            }
+        };
+        indexed.push(i);
+    }
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, w as u32, h as u32);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    let data: &[u8] = if indexed.len() == w * h {
+        enc.set_color(png::ColorType::Indexed);
+        enc.set_palette(palette.iter().flatten().copied().collect::<Vec<u8>>());
+        &indexed
+    } else {
+        enc.set_color(png::ColorType::Rgb);
+        px
+    };
+    // Writing to memory cannot fail but for sizes PNG cannot hold; then no image.
+    let ok =
+        enc.write_header().and_then(|mut wr| wr.write_image_data(data).and_then(|_| wr.finish()));
+    if ok.is_err() {
+        return Vec::new();
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;
