@@ -49,7 +49,7 @@ pub fn benchmark(
             None => pipeline::generate_mesh(&mesh, &opts, &mut |_, _| {}),
         }
         .map_err(|e| JsError::new(&e.message))?;
-        let _ = export::page_outputs(&card.layout, "bench");
+        let _ = export::page_outputs(&card.layout, card.colours.as_ref(), "bench");
         warmups += 1;
     }
     for _ in 0..runs.max(1) {
@@ -64,7 +64,7 @@ pub fn benchmark(
             stage[k].push(card.timings.iter().find(|x| x.stage == *name).map_or(0.0, |x| x.ms));
         }
         let t = pipeline::now_ms();
-        let out = export::page_outputs(&card.layout, "bench");
+        let out = export::page_outputs(&card.layout, card.colours.as_ref(), "bench");
         stage[names.len()].push(pipeline::now_ms() - t);
         sizes = (out.svg_print, out.fold, card.layout.patches.len());
     }

@@ -313,5 +313,54 @@ pub fn encode_png(w: usize, h: usize, px: &[u8]) -> Vec<u8> {
     out
 }
 
+/// The alternative to [`raster`]: vector fills, one `<path>` per colour whose subpaths are the
+/// maximal runs of one colour along each row (the faces' refined corners, collinear points
+/// dropped). Kept to measure against the raster (DESIGN §3.10).
+pub fn vector_fills(layout: &Layout, colours: &Colours) -> String {
+    use std::fmt::Write;
+    let d = layout.dims;
+    let rows = d.rows();
+    let sheet = &layout.sheet;
+    let mut by_colour: std::collections::BTreeMap<[u8; 3], String> = Default::default();
+    let r3 = |v: f64| (v * 1000.0).round() / 1000.0;
+    for r in 0..rows {
+        let mut i = 0;
+        while i < d.nx {
+            let c = colours.faces[i * rows + r];
+            let mut j = i + 1;
+            while j < d.nx && colours.faces[j * rows + r] == c {
+                j += 1;
+            }
+            if c != colours.paper {
+                let f = |k: usize| &layout.faces[k * rows + r];
+                let mut pts: Vec<[f64; 2]> = (i..j).map(|k| f(k).corners[0]).collect();
+                pts.push(f(j - 1).corners[1]);
+                pts.push(f(j - 1).corners[2]);
+                pts.extend((i..j).rev().map(|k| f(k).corners[3]));
+                let pts: Vec<[f64; 2]> = pts.iter().map(|p| sheet.to_mm(*p)).collect();
+                let n = pts.len();
+                let d = by_colour.entry(c).or_default();
+                let mut first = true;
+                for k in 0..n {
+                    let (a, b, e) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
+                    let cross = (b[0] - a[0]) * (e[1] - b[1]) - (b[1] - a[1]) * (e[0] - b[0]);
+                    if cross.abs() < 1e-9 {
+                        continue;
+                    }
+                    let _ = write!(d, "{}{},{}", if first { "M" } else { " " }, r3(b[0]), r3(b[1]));
+                    first = false;
+                }
+                d.push('Z');
+            }
+            i = j;
+        }
+    }
+    let mut out = String::new();
+    for (c, d) in by_colour {
+        let _ = writeln!(out, r##"<path fill="#{:02x}{:02x}{:02x}" d="{d}"/>"##, c[0], c[1], c[2]);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests;

@@ -50,6 +50,7 @@ fn main() {
     let mut models = vec!["building-small-c".to_string(), "organic".to_string()];
     let mut json_out: Option<String> = None;
     let mut growth_svg: Option<String> = None;
+    let mut colour_models: Option<Vec<String>> = None;
     let mut json_rows: Vec<String> = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -60,6 +61,7 @@ fn main() {
             "--models" => models = v.split(',').map(String::from).collect(),
             "--json" => json_out = Some(v),
             "--growth" => growth_svg = Some(v),
+            "--colour" => colour_models = Some(v.split(',').map(String::from).collect()),
             _ => {
                 eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic] [--json FILE] [--growth FILE.svg]");
                 std::process::exit(2);
@@ -71,18 +73,22 @@ fn main() {
         growth(&shared, runs, &path);
         return;
     }
+    if let Some(m) = colour_models {
+        colour(&shared, runs, &m, &sizes);
+        return;
+    }
     println!("runs per row: {runs} (median); one thread; times in ms");
     println!(
-        "| model | triangles | N | import | voxelize | visible | realize | refine | openings | layout | verify | view | total | outputs | peak MB | SVG KB | FOLD KB | patches |"
+        "| model | triangles | N | import | voxelize | visible | realize | refine | openings | layout | verify | colour | view | total | outputs | peak MB | SVG KB | FOLD KB | patches |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for model in &models {
         let (files, mesh) = load(&shared, model);
         for &n in &sizes {
             let opts = Options { resolution: n, ..Options::default() };
             let names = [
                 "import", "voxelize", "visible", "realize", "refine", "openings", "layout",
-                "verify", "view",
+                "verify", "colour", "view",
             ];
             // The stages, the pipeline's total, then the outputs.
             let (total_at, outputs_at) = (names.len(), names.len() + 1);
@@ -99,7 +105,7 @@ fn main() {
                     None => pipeline::generate_mesh(&mesh, &opts, &mut |_, _| {}),
                 }
                 .expect("generate");
-                let _ = export::page_outputs(&card.layout, model);
+                let _ = export::page_outputs(&card.layout, card.colours.as_ref(), model);
                 warmups += 1;
             }
             for _ in 0..runs {
@@ -114,7 +120,7 @@ fn main() {
                 let total = t.elapsed().as_secs_f64() * 1e3;
                 // What the page builds from the card: three SVGs, the FOLD file, the 3D mesh.
                 let t = std::time::Instant::now();
-                let sizes = export::page_outputs(&card.layout, model);
+                let sizes = export::page_outputs(&card.layout, card.colours.as_ref(), model);
                 stage[outputs_at].push(t.elapsed().as_secs_f64() * 1e3);
                 peak = peak.max(PEAK.load(Ordering::Relaxed) - base);
                 for (k, name) in names.iter().enumerate() {
@@ -156,9 +162,69 @@ fn load(shared: &str, model: &str) -> (Option<Vec<InputFile>>, Mesh) {
     }
     let path = format!("{shared}/{model}.glb");
     let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let files = vec![InputFile { name: format!("{model}.glb"), bytes }];
+    let mut files = vec![InputFile { name: format!("{model}.glb"), bytes }];
+    // The shared models' texture, so that the card is coloured (DESIGN §3.10).
+    let tex = format!("{shared}/Textures/colormap.png");
+    if let Ok(bytes) = std::fs::read(&tex) {
+        files.push(InputFile { name: "Textures/colormap.png".into(), bytes });
+    }
     let mesh = import::load(&files, &Default::default()).expect("import");
     (Some(files), mesh)
+}
+
+/// The pipeline with colour off and on, alternating run by run (DESIGN §3.10), and the size of
+/// the colour layer as a raster and as vector fills.
+fn colour(shared: &str, runs: usize, models: &[String], sizes: &[u32]) {
+    println!(
+        "colour off and on, alternating, median of {runs}; times in ms; sizes of the print SVG"
+    );
+    println!("| model | N | total, colour off | total, colour on | ratio | colour stage | SVG KB (raster 300 dpi) | SVG KB (vector fills) | SVG KB (no colour) |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for model in models {
+        let (files, _) = load(shared, model);
+        let files = files.expect("a shared model");
+        for &n in sizes {
+            let on = Options { resolution: n, ..Options::default() };
+            let off = Options { colour: false, ..on.clone() };
+            let (mut t_off, mut t_on, mut stage) = (Vec::new(), Vec::new(), Vec::new());
+            let mut last = None;
+            for _ in 0..runs + 1 {
+                let t = std::time::Instant::now();
+                let _ = pipeline::generate(&files, &off).expect("generate");
+                t_off.push(t.elapsed().as_secs_f64() * 1e3);
+                let t = std::time::Instant::now();
+                let c = pipeline::generate(&files, &on).expect("generate");
+                t_on.push(t.elapsed().as_secs_f64() * 1e3);
+                stage.push(c.timings.iter().find(|x| x.stage == "colour").map_or(0.0, |x| x.ms));
+                last = Some(c);
+            }
+            // The first pair warms up.
+            let (a, b, s) =
+                (median(&mut t_off[1..]), median(&mut t_on[1..]), median(&mut stage[1..]));
+            let c = last.expect("a card");
+            let plain = export::svg(&c.layout, popup::options::SvgStyle::Print, model).len();
+            let (raster, vector) = match &c.colours {
+                Some(col) => (
+                    export::svg_coloured(
+                        &c.layout,
+                        popup::options::SvgStyle::Print,
+                        model,
+                        Some(col),
+                    )
+                    .len(),
+                    plain + popup::colour::vector_fills(&c.layout, col).len(),
+                ),
+                None => (plain, plain),
+            };
+            println!(
+                "| {model} | {n} | {a:.1} | {b:.1} | {:.2} | {s:.1} | {:.0} | {:.0} | {:.0} |",
+                b / a,
+                raster as f64 / 1024.0,
+                vector as f64 / 1024.0,
+                plain as f64 / 1024.0
+            );
+        }
+    }
 }
 
 /// Median time after voxelization (visible to verify) at each size, per series; prints the

@@ -54,10 +54,14 @@ pub struct OutputSizes {
 
 /// Builds everything the page builds from a card — the SVG in all three styles, the FOLD
 /// file and the folded 3D mesh — and drops it again, returning the sizes (for the benchmarks).
-pub fn page_outputs(layout: &Layout, title: &str) -> OutputSizes {
+pub fn page_outputs(
+    layout: &Layout,
+    colours: Option<&crate::colour::Colours>,
+    title: &str,
+) -> OutputSizes {
     let mut out = OutputSizes::default();
     for style in SvgStyle::ALL {
-        let svg = svg(layout, style, title);
+        let svg = svg_coloured(layout, style, title, colours);
         if style == SvgStyle::Print {
             out.svg_print = svg.len();
         }
