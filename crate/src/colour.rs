@@ -257,10 +257,21 @@ pub fn raster(
     (w, h, px, rect)
 }
 
-/// [`raster`] as a PNG: indexed when the card has at most 256 colours, else RGB.
-pub fn png(layout: &Layout, colours: &Colours, px_per_mm: f64) -> (Vec<u8>, [f64; 4]) {
-    let (w, h, px, rect) = raster(layout, colours, px_per_mm);
-    (encode_png(w, h, &px), rect)
+/// The colour layer of the outputs: [`raster`] as a PNG (indexed when the card has at most
+/// 256 colours, else RGB) and where it lies on the sheet.
+#[derive(Debug, Clone)]
+pub struct ColourImage {
+    pub png: Vec<u8>,
+    /// (left, top, right, bottom) on the sheet, mm.
+    pub rect_mm: [f64; 4],
+    pub width: usize,
+    pub height: usize,
+}
+
+/// [`raster`] at `dpi` as a [`ColourImage`].
+pub fn image(layout: &Layout, colours: &Colours, dpi: f64) -> ColourImage {
+    let (width, height, px, rect_mm) = raster(layout, colours, dpi / 25.4);
+    ColourImage { png: encode_png(width, height, &px), rect_mm, width, height }
 }
 
 /// Encodes RGB pixels as a PNG (indexed when there are at most 256 colours).
@@ -362,5 +373,5 @@ pub fn vector_fills(layout: &Layout, colours: &Colours) -> String {
     out
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests;

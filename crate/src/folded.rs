@@ -43,10 +43,13 @@ pub struct FoldedMesh {
     pub line_kind: Vec<u8>,
     /// Bounding box of the card at 90°, mm: min xyz then max xyz.
     pub bounds: [f32; 6],
+    /// Per vertex: sRGB RGBA of its face (DESIGN §3.10); empty for a card without colours.
+    /// A coloured mesh gives each face its own four vertices, so colours do not blend.
+    pub colour: Vec<u8>,
 }
 
-/// Builds the render mesh of a finished layout.
-pub fn folded_mesh(layout: &Layout) -> FoldedMesh {
+/// Builds the render mesh of a finished layout, in its colours when given.
+pub fn folded_mesh(layout: &Layout, colours: Option<&crate::colour::Colours>) -> FoldedMesh {
     let d = layout.dims;
     let k = layout.sheet.mm_per_cell;
     let mut out = FoldedMesh::default();
@@ -59,7 +62,11 @@ pub fn folded_mesh(layout: &Layout) -> FoldedMesh {
     let lrows = d.rows() + 1;
     let mut first = vec![(u32::MAX, 0u32); (d.nx + 1) * lrows];
     let mut others: std::collections::HashMap<(usize, u32), u32> = std::collections::HashMap::new();
-    for face in layout.faces.iter().filter(|f| f.q != HOLE) {
+    for (k, face) in layout.faces.iter().enumerate().filter(|(_, f)| f.q != HOLE) {
+        let rgba = colours.map(|c| {
+            let [r, g, b] = c.faces.get(k).copied().unwrap_or(c.paper);
+            [r, g, b, 255]
+        });
         let o = match crate::card::orientation(face.q) {
             Orientation::Horizontal => 0,
             Orientation::Vertical => 1,
@@ -70,6 +77,7 @@ pub fn folded_mesh(layout: &Layout) -> FoldedMesh {
             let lv = (i + di) * lrows + (m + dm - d.m_min()) as usize;
             let next = (out.positions.len() / 3) as u32;
             let id = match first[lv] {
+                _ if rgba.is_some() => next,
                 (p, id) if p == face.patch => id,
                 (u32::MAX, _) => {
                     first[lv] = (face.patch, next);
@@ -86,6 +94,9 @@ pub fn folded_mesh(layout: &Layout) -> FoldedMesh {
                 out.positions.extend_from_slice(&p);
                 out.orientation.push(o);
                 out.patch.push(face.patch);
+                if let Some(c) = rgba {
+                    out.colour.extend_from_slice(&c);
+                }
             }
             ids[c] = id;
         }
@@ -129,7 +140,7 @@ mod tests {
         let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &opts, &mut |_, _| {})
             .unwrap();
         let l = &card.layout;
-        let m = folded_mesh(l);
+        let m = folded_mesh(l, None);
         let k = l.sheet.mm_per_cell;
         let faces: Vec<_> = l.faces.iter().filter(|f| f.q != HOLE).collect();
         assert_eq!(m.indices.len(), 6 * faces.len());

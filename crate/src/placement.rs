@@ -259,6 +259,8 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
         edits: Default::default(),
         // The coarse rounds compare placements as they come; a fold budget is met at the end.
         max_folds: None,
+        // Colour changes no geometry: only the confirmed cards are coloured.
+        colour: false,
         ground: 0.0,
         backdrop: 0.0,
         ..options.clone()
@@ -338,8 +340,12 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
     // The coarse grid does not always foretell the fine one (region growing can lay a short
     // building flat at one resolution and not at another): the best [`CONFIRMED`] and the
     // plain placement are grown at the full resolution and ranked again.
-    let plain =
-        Options { resolution: options.resolution, max_folds: options.max_folds, ..base.clone() };
+    let plain = Options {
+        resolution: options.resolution,
+        max_folds: options.max_folds,
+        colour: options.colour,
+        ..base.clone()
+    };
     let mut confirmed: Vec<Candidate> = Vec::new();
     let picks: Vec<Options> = out
         .iter()

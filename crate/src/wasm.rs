@@ -41,6 +41,10 @@ export interface GenerateLimits {
   maxGridCells?: number;
   /** Grid columns spanned by the triangles' bounding boxes, summed: the work of voxelization. */
   maxVoxelWork?: number;
+  /** Encoded bytes of one texture image; a larger one gives no colour (and a warning). */
+  maxImageBytes?: number;
+  /** Pixels of one texture image, read from its header before decoding. */
+  maxImagePixels?: number;
 }
 
 /** Options of the generator (all optional; see `defaultOptions()`). */
@@ -70,6 +74,11 @@ export interface GenerateOptions {
   /** Fold budget: the minimum feature is raised, then the resolution lowered, until the card
    * has at most this many fold segments (null: none). The presets set it. */
   maxFolds?: number | null;
+  /** Print the card in the model's colours where it has any (default true). */
+  colour?: boolean;
+  /** The paper's colour as #rrggbb (default #ffffff, white): ground, backdrop and what the
+   * model does not colour. */
+  paper?: string;
   limits?: GenerateLimits;
   /** Hand edits, re-verified with the card; a cut-out that would break it is refused. */
   edits?: Edits;
@@ -190,6 +199,9 @@ export interface CardMesh {
   lineKind: Uint8Array;
   /** Bounding box at 90°, mm: min xyz then max xyz. */
   bounds: Float32Array;
+  /** Per vertex: sRGB RGBA of its face, when the card is coloured (each face then has its own
+   * four vertices). */
+  colour?: Uint8Array;
 }
 
 /** One patch of the layout, for the 2D view. */
@@ -272,6 +284,20 @@ export interface CutVertices {
   onFold: Uint8Array;
 }
 
+/** The card's colours (DESIGN §3.10). */
+export interface CardColour {
+  /** sRGB per layout face, flattened rgb: face (col, row) at index col · rows + (row − mMin),
+   * rows = ny + nz, mMin = −nz (the order of `mesh` faces too). */
+  faces: Uint8Array;
+  /** The paper colour, sRGB. */
+  paper: [number, number, number];
+  /** The colour layer of the print SVG: a PNG at `dpi` over `rectMm` on the sheet. */
+  png: Uint8Array;
+  /** [left, top, right, bottom] on the sheet, mm. */
+  rectMm: [number, number, number, number];
+  dpi: number;
+}
+
 /** A finished, verified card. */
 export interface CardResult {
   /** The model's name without extension ("temple" for the sample). */
@@ -303,6 +329,10 @@ export interface CardResult {
   stats: CardStats;
   /** The options the card was made with, defaults filled in. */
   options: Required<Omit<GenerateOptions, "limits">> & { limits: Required<GenerateLimits> };
+  /** The card's colours, or null (colour off, or a model without colour). */
+  colour: CardColour | null;
+  /** What the reader read liberally or left out (a missing texture, say): the card was made. */
+  warnings: string[];
 }
 
 /** Errors thrown by `generate`: a JS `Error` with the Rust message and its kind. */
@@ -495,20 +525,38 @@ fn mesh_to_js(m: &FoldedMesh) -> Object {
     set(&o, "lines", Float32Array::from(&m.lines[..]));
     set(&o, "lineKind", Uint8Array::from(&m.line_kind[..]));
     set(&o, "bounds", Float32Array::from(&m.bounds[..]));
+    if !m.colour.is_empty() {
+        set(&o, "colour", Uint8Array::from(&m.colour[..]));
+    }
     o
 }
 
 fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, JsValue> {
     let layout = &card.layout;
-    let mesh = folded_mesh(layout);
+    let mesh = folded_mesh(layout, card.colours.as_ref());
     let out = Object::new();
     set(&out, "title", title);
 
+    let image = card.colours.as_ref().map(|c| crate::colour::image(layout, c, export::COLOUR_DPI));
     let svg = Object::new();
     for style in SvgStyle::ALL {
-        set(&svg, style.name(), export::svg(layout, style, title));
+        set(&svg, style.name(), export::svg_coloured(layout, style, title, image.as_ref()));
     }
     set(&out, "svg", svg);
+    match (&card.colours, &image) {
+        (Some(c), Some(img)) => {
+            let o = Object::new();
+            let flat: Vec<u8> = c.faces.iter().flatten().copied().collect();
+            set(&o, "faces", Uint8Array::from(&flat[..]));
+            set(&o, "paper", to_js(&c.paper));
+            set(&o, "png", Uint8Array::from(&img.png[..]));
+            set(&o, "rectMm", to_js(&img.rect_mm));
+            set(&o, "dpi", export::COLOUR_DPI);
+            set(&out, "colour", o);
+        }
+        _ => set(&out, "colour", JsValue::NULL),
+    }
+    set(&out, "warnings", to_js(&card.warnings));
     set(&out, "fold", export::fold_file_placed(layout, title, &card.placement));
     set(&out, "pdf", Uint8Array::from(&export::pdf(layout, title)[..]));
 

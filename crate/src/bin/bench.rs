@@ -209,7 +209,7 @@ fn colour(shared: &str, runs: usize, models: &[String], sizes: &[u32]) {
                         &c.layout,
                         popup::options::SvgStyle::Print,
                         model,
-                        Some(col),
+                        Some(&popup::colour::image(&c.layout, col, export::COLOUR_DPI)),
                     )
                     .len(),
                     plain + popup::colour::vector_fills(&c.layout, col).len(),

@@ -29,6 +29,8 @@ options:
   --max-folds N      fold budget: raise the minimum feature, then lower N, until the card has
                      at most N folds (none: no budget)
   --no-openings      do not cut automatic openings (arches, gaps between columns)
+  --no-colour        print the card without the model's colours
+  --paper #RRGGBB    the paper's colour: ground, backdrop, what the model leaves (default #ffffff)
   --svg PATH         write the layout as SVG
   --style S          SVG style: print, cutter or simulator (default print)
   --fold PATH        write the card as FOLD 1.2 (crease pattern + folded form)
@@ -38,6 +40,8 @@ options:
   --max-resolution N raise the resolution limit (default 512)
   --max-grid-cells N raise the voxel grid limit (default 160000000)
   --max-voxel-work N raise the voxelization work limit (default 200000000)
+  --max-image-bytes N   raise the limit on one texture's bytes (default 67108864)
+  --max-image-pixels N  raise the limit on one texture's pixels (default 67108864)
   --view-images P    write the depth maps of the view deviation as P-front-card.ppm, …
   --write-glb PATH   also write the input model as GLB (e.g. to open a sample on the page)
   -h, --help         this text";
@@ -146,6 +150,12 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--svg" => a.svg = Some(val(&mut it, &arg)?.into()),
             "--fold" => a.fold = Some(val(&mut it, &arg)?.into()),
             "--no-openings" => a.opts.openings = false,
+            "--no-colour" => a.opts.colour = false,
+            "--paper" => a.opts.paper = val(&mut it, &arg)?,
+            "--max-image-bytes" => a.opts.limits.max_image_bytes = num(&val(&mut it, &arg)?, &arg)?,
+            "--max-image-pixels" => {
+                a.opts.limits.max_image_pixels = num(&val(&mut it, &arg)?, &arg)?
+            }
             "--write-glb" => a.glb = Some(val(&mut it, &arg)?.into()),
             "--pdf" => a.pdf = Some(val(&mut it, &arg)?.into()),
             "--view-images" => a.view_images = Some(val(&mut it, &arg)?),
@@ -337,6 +347,20 @@ fn run(mut a: Args) -> Result<(), String> {
         "sheet       {:.0} × {:.0} mm, {:.3} mm per cell",
         l.sheet.width_mm, l.sheet.height_mm, l.sheet.mm_per_cell
     );
+    match &card.colours {
+        Some(c) => println!(
+            "colour      {} of {} faces from the model, paper #{:02x}{:02x}{:02x}",
+            c.hits,
+            c.faces.len(),
+            c.paper[0],
+            c.paper[1],
+            c.paper[2]
+        ),
+        None => println!("colour      none"),
+    }
+    for w in &card.warnings {
+        println!("warning     {w}");
+    }
     let stages: Vec<String> =
         card.timings.iter().map(|t| format!("{} {:.1}", t.stage, t.ms)).collect();
     println!("time (ms)   {} | total {:.1}", stages.join(", "), total);
@@ -359,7 +383,8 @@ fn run(mut a: Args) -> Result<(), String> {
         println!("wrote       {}", p.display());
     }
     if let Some(p) = &a.svg {
-        std::fs::write(p, export::svg(l, a.style, &title))
+        let image = card.colours.as_ref().map(|c| popup::colour::image(l, c, export::COLOUR_DPI));
+        std::fs::write(p, export::svg_coloured(l, a.style, &title, image.as_ref()))
             .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote       {} ({} style)", p.display(), a.style.name());
     }

@@ -97,7 +97,8 @@ fn known_faces_carry_the_models_colours_in_the_card_and_the_svg() {
         assert!(seen.get(e).copied().unwrap_or(0) >= 4, "colour {e:?} on too few faces: {seen:?}");
     }
     // The print SVG's raster: each face's centre pixel is its colour; ≥ 300 dpi.
-    let svg = crate::export::svg_coloured(&c.layout, SvgStyle::Print, "coloured", Some(cols));
+    let image = image(&c.layout, cols, crate::export::COLOUR_DPI);
+    let svg = crate::export::svg_coloured(&c.layout, SvgStyle::Print, "coloured", Some(&image));
     let (img, r) = svg_raster(&svg);
     let ppmm = img.width as f64 / r[2];
     assert!(ppmm >= 300.0 / 25.4 - 1e-6, "{ppmm} px/mm");
@@ -108,9 +109,24 @@ fn known_faces_carry_the_models_colours_in_the_card_and_the_svg() {
         let at = 4 * (py * img.width + px);
         assert_eq!(img.rgba[at..at + 3], cols.faces[k], "face {k} in the raster");
     }
+    // The 3D card: each face's four vertices carry its colour.
+    let mesh = crate::folded::folded_mesh(&c.layout, Some(cols));
+    let faces: Vec<usize> =
+        (0..c.layout.faces.len()).filter(|&k| c.layout.faces[k].q != crate::card::HOLE).collect();
+    assert_eq!(mesh.colour.len(), 4 * mesh.positions.len() / 3);
+    assert_eq!(mesh.positions.len() / 3, 4 * faces.len());
+    for (j, &k) in faces.iter().enumerate() {
+        for v in 4 * j..4 * j + 4 {
+            assert_eq!(mesh.colour[4 * v..4 * v + 3], cols.faces[k], "face {k}, vertex {v}");
+        }
+        for (idx, t) in [(6 * j, 0), (6 * j + 5, 3)] {
+            assert_eq!(mesh.indices[idx] as usize, 4 * j + t);
+        }
+    }
+    assert!(crate::folded::folded_mesh(&c.layout, None).colour.is_empty());
     // The other styles stay line-only.
     for style in [SvgStyle::Cutter, SvgStyle::Simulator] {
-        let s = crate::export::svg_coloured(&c.layout, style, "coloured", Some(cols));
+        let s = crate::export::svg_coloured(&c.layout, style, "coloured", Some(&image));
         assert!(!s.contains("<image"), "{style:?}");
     }
     // Colour changes no geometry.

@@ -60,18 +60,20 @@ pub fn page_outputs(
     title: &str,
 ) -> OutputSizes {
     let mut out = OutputSizes::default();
+    let image = colours.map(|c| crate::colour::image(layout, c, COLOUR_DPI));
     for style in SvgStyle::ALL {
-        let svg = svg_coloured(layout, style, title, colours);
+        let svg = svg_coloured(layout, style, title, image.as_ref());
         if style == SvgStyle::Print {
             out.svg_print = svg.len();
         }
     }
     out.fold = fold_file(layout, title).len();
-    let m = crate::folded::folded_mesh(layout);
+    let m = crate::folded::folded_mesh(layout, colours);
     out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len())
         + m.orientation.len()
         + 4 * m.patch.len()
-        + m.line_kind.len();
+        + m.line_kind.len()
+        + m.colour.len();
     out
 }
 

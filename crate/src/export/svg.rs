@@ -2,7 +2,7 @@
 //! styles.
 
 use super::{card_rect_mm, round3};
-use crate::colour::{self, Colours};
+use crate::colour::ColourImage;
 use crate::layout::Layout;
 use crate::options::SvgStyle;
 use std::fmt::Write;
@@ -97,13 +97,13 @@ pub fn svg(layout: &Layout, style: SvgStyle, title: &str) -> String {
 }
 
 /// [`svg`]; in the print style with `colours`, a locked `colour` layer beneath the lines: the
-/// faces' colours as one PNG at [`COLOUR_DPI`] over the card's rectangle (DESIGN §3.10, §6).
-/// The cutter and simulator styles stay line-only.
+/// faces' colours as one PNG (made at [`COLOUR_DPI`] by `colour::image`) over the card's
+/// rectangle (DESIGN §3.10, §6). The cutter and simulator styles stay line-only.
 pub fn svg_coloured(
     layout: &Layout,
     style: SvgStyle,
     title: &str,
-    colours: Option<&Colours>,
+    colours: Option<&ColourImage>,
 ) -> String {
     let sheet = &layout.sheet;
     let (w, h) = (sheet.width_mm, sheet.height_mm);
@@ -133,7 +133,7 @@ pub fn svg_coloured(
         let _ = writeln!(out, "<title>{}</title>", xml_escape(title));
         let [outline, cut, mountain, valley] = strokes(style);
         if let Some(c) = colours {
-            colour_layer(&mut out, layout, c);
+            colour_layer(&mut out, c);
         }
         let (x0, y0, x1, y1) = card_rect_mm(layout);
         open_layer(&mut out, "outline", &outline);
@@ -212,10 +212,10 @@ fn simulator_body(out: &mut String, layout: &Layout) {
     }
 }
 
-/// The locked `colour` layer: one PNG of the card's rectangle at [`COLOUR_DPI`], as a data URI.
-fn colour_layer(out: &mut String, layout: &Layout, c: &Colours) {
+/// The locked `colour` layer: one PNG of the card's rectangle, as a data URI.
+fn colour_layer(out: &mut String, c: &ColourImage) {
     use base64::Engine as _;
-    let (png, r) = colour::png(layout, c, COLOUR_DPI / 25.4);
+    let (png, r) = (&c.png, c.rect_mm);
     let _ = writeln!(
         out,
         r#"<g id="colour" inkscape:groupmode="layer" inkscape:label="colour" sodipodi:insensitive="true">"#
@@ -227,7 +227,7 @@ fn colour_layer(out: &mut String, layout: &Layout, c: &Colours) {
         num(r[1]),
         num(r[2] - r[0]),
         num(r[3] - r[1]),
-        base64::engine::general_purpose::STANDARD.encode(&png)
+        base64::engine::general_purpose::STANDARD.encode(png)
     );
     out.push_str("</g>\n");
 }

@@ -65,7 +65,7 @@ impl Pipelines {
             immediate_size: 0,
         });
 
-        let face_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x2];
+        let face_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x2, 2 => Float32x4];
         let line_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32];
         let ghost_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
         let depth = |write: bool, compare: wgpu::CompareFunction| {
@@ -118,7 +118,7 @@ impl Pipelines {
             "vs_face",
             "fs_face",
             wgpu::VertexBufferLayout {
-                array_stride: 20,
+                array_stride: 36,
                 step_mode: wgpu::VertexStepMode::Vertex,
                 attributes: &face_attrs,
             },

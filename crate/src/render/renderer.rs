@@ -161,6 +161,7 @@ pub fn mesh_from_js(v: &JsValue) -> Result<FoldedMesh, String> {
             None => u8_field(v, "line_kind")?.unwrap_or_default(),
         },
         bounds: [0.0; 6],
+        colour: u8_field(v, "colour")?.unwrap_or_default(),
     };
     if let Some(b) = f32_field(v, "bounds")? {
         if b.len() != 6 {

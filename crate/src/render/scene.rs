@@ -65,6 +65,12 @@ pub fn validate_mesh(m: &FoldedMesh) -> Result<(), String> {
     if m.patch.len() != n {
         return Err(format!("patch: {} entries for {n} vertices", m.patch.len()));
     }
+    if !m.colour.is_empty() && m.colour.len() != 4 * n {
+        return Err(format!(
+            "colour: {} bytes for {n} vertices (expected 4 each, or none)",
+            m.colour.len()
+        ));
+    }
     if !m.indices.len().is_multiple_of(3) {
         return Err(format!("indices: length {} is not a multiple of 3", m.indices.len()));
     }
@@ -150,11 +156,16 @@ impl Scene {
         validate_mesh(&mesh)?;
         let device = &self.gpu.device;
         let n = mesh.positions.len() / 3;
-        let mut verts = Vec::with_capacity(n * 5);
+        let mut verts = Vec::with_capacity(n * 9);
         for i in 0..n {
             verts.extend_from_slice(&mesh.positions[3 * i..3 * i + 3]);
             verts.push(if mesh.orientation[i] == 0 { 0.0 } else { 1.0 });
             verts.push(mesh.patch[i] as f32);
+            // The face's colour (sRGB, alpha 1), or alpha 0: the paper tints.
+            match mesh.colour.get(4 * i..4 * i + 4) {
+                Some(c) => verts.extend(c[..3].iter().map(|&v| v as f32 / 255.0).chain([1.0])),
+                None => verts.extend_from_slice(&[0.0; 4]),
+            }
         }
         let mut segs = Vec::with_capacity(mesh.line_kind.len() * 7);
         for (k, seg) in mesh.line_kind.iter().zip(mesh.lines.chunks_exact(6)) {

@@ -44,6 +44,8 @@ struct FaceIn {
     @location(0) pos: vec3<f32>,
     // x: 0 horizontal / 1 vertical; y: patch index
     @location(1) attr: vec2<f32>,
+    // The face's colour (sRGB) when a = 1; a = 0: the paper tints.
+    @location(2) colour: vec4<f32>,
 };
 
 struct FaceOut {
@@ -62,6 +64,9 @@ fn vs_face(v: FaceIn) -> FaceOut {
     if (v.attr.x > 0.5) {
         n = vec3<f32>(0.0, u.fold.y, -u.fold.x);
         base = u.paper_v.rgb;
+    }
+    if (v.colour.a > 0.5) {
+        base = v.colour.rgb;
     }
     if (u.fold.z >= 0.0 && abs(v.attr.y - u.fold.z) < 0.5) {
         base = mix(base, vec3<f32>(1.0, 0.62, 0.22), 0.5);
