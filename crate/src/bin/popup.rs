@@ -154,7 +154,7 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--paper" => a.opts.paper = val(&mut it, &arg)?,
             "--max-image-bytes" => a.opts.limits.max_image_bytes = num(&val(&mut it, &arg)?, &arg)?,
             "--max-image-pixels" => {
-                a.opts.limits.max_image_pixels = num(&val(&mut it, &arg)?, &arg)?
+                a.opts.limits.max_image_pixels = num(&val(&mut it, &arg)?, &arg)?;
             }
             "--write-glb" => a.glb = Some(val(&mut it, &arg)?.into()),
             "--pdf" => a.pdf = Some(val(&mut it, &arg)?.into()),
