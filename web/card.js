@@ -61,6 +61,16 @@ export function showCard(card, model) {
   }
   $('stat-openings').textContent = String(card.openings?.length ?? 0);
   $('stat-openings').title = 'openings cut automatically where the model is open behind a face (arches, gaps)';
+  const colourOn = state.shown?.options?.colour !== false;
+  $('stat-colour').textContent = card.colour ? 'from the model' : colourOn ? 'none in the model' : 'off';
+  $('stat-colour').title = card.colour ? `the print SVG carries a ${card.colour.dpi} dpi colour layer under the lines` : '';
+  const warnings = card.warnings ?? [];
+  $('warnings').replaceChildren(...warnings.slice(0, 20).map((w) => {
+    const li = document.createElement('li');
+    li.textContent = `warning: ${w}`;
+    return li;
+  }));
+  $('warnings').hidden = warnings.length === 0;
   $('stat-slivers').textContent = String(st.sliversMerged ?? 0);
   $('stat-slivers').title = `patches narrower than ${state.shown?.options?.minFeatureMm ?? 1} mm merged into their neighbours; path weight ${st.pathWeight ?? '—'}`;
   const report = /** @type {Partial<CardResult['report']>} */ (card.report ?? {});

@@ -60,7 +60,7 @@ export function attachControls({ onChange }) {
       onChange();
     });
   }
-  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings', 'max-folds'])) {
+  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings', 'max-folds', 'model-colours', 'paper'])) {
     // Number fields recompute on 'change' (Enter or leaving the field), not on every keystroke.
     $(id).addEventListener('change', () => {
       syncControlLabels();

@@ -124,5 +124,11 @@ export function readProject(text) {
   if (options.openings !== undefined && typeof options.openings !== 'boolean') {
     throw new Error('the project\'s "options.openings" must be true or false');
   }
+  if (options.colour !== undefined && typeof options.colour !== 'boolean') {
+    throw new Error('the project\'s "options.colour" must be true or false');
+  }
+  if (options.paper !== undefined && (typeof options.paper !== 'string' || !/^#[0-9a-fA-F]{6}$/.test(options.paper))) {
+    throw new Error('the project\'s "options.paper" must be a colour such as "#ffffff"');
+  }
   return { model, options: /** @type {GenerateOptions} */ (options) };
 }

@@ -11,7 +11,11 @@
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
   'sheet-w', 'sheet-h', 'margin', 'min-feature', 'openings', 'max-folds', 'preset',
+  'model-colours', 'paper',
 ]);
+
+/** The paper colour when none is given: white. */
+export const WHITE = '#ffffff';
 
 /**
  * The presets for the tool in hand (the generator's `presetOptions`, DESIGN §3.9): the controls
@@ -108,6 +112,8 @@ export function toOptions(c, detected) {
     minFeatureMm: Number(c['min-feature']),
     openings: c.openings !== 'false',
     maxFolds: c['max-folds'] === undefined || c['max-folds'] === '' ? null : Number(c['max-folds']),
+    colour: c['model-colours'] !== 'false',
+    paper: /^#[0-9a-fA-F]{6}$/.test(c.paper ?? '') ? c.paper.toLowerCase() : WHITE,
   };
 }
 
@@ -161,6 +167,8 @@ export function controlsFromOptions(options, defaults = {}) {
     openings: String(d.openings !== false),
     'max-folds': d.maxFolds == null ? '' : String(d.maxFolds),
     preset: presetOf({ resolution: String(d.resolution), 'min-feature': String(d.minFeatureMm), 'max-folds': d.maxFolds == null ? '' : String(d.maxFolds) }),
+    'model-colours': String(d.colour !== false),
+    paper: typeof d.paper === 'string' && /^#[0-9a-fA-F]{6}$/.test(d.paper) ? d.paper.toLowerCase() : WHITE,
   };
 }
 

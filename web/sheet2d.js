@@ -25,12 +25,18 @@ export function parseSvg(text) {
   if (doc.getElementsByTagName('parsererror').length || root.localName !== 'svg') {
     throw new Error('the card SVG could not be parsed');
   }
-  for (const el of [...root.querySelectorAll('script, foreignObject, iframe, image, use')]) el.remove();
+  // An embedded PNG (the colour layer, DESIGN §3.10) is inert; any other image is not kept.
+  const PNG = 'data:image/png;base64,';
+  const inert = (/** @type {Element} */ el) => el.localName === 'image'
+    && [...el.attributes].some((a) => /^(xlink:)?href$/i.test(a.name) && a.value.startsWith(PNG));
+  for (const el of [...root.querySelectorAll('script, foreignObject, iframe, image, use')]) if (!inert(el)) el.remove();
   for (const el of [root, ...root.querySelectorAll('*')]) {
     for (const attr of [...el.attributes]) {
       const name = attr.name.toLowerCase();
       const value = attr.value.trim().toLowerCase();
-      if (name.startsWith('on') || name === 'style' || ((name === 'href' || name === 'xlink:href') && !value.startsWith('#'))) {
+      const href = name === 'href' || name === 'xlink:href';
+      if (href && el.localName === 'image' && attr.value.startsWith(PNG)) continue;
+      if (name.startsWith('on') || name === 'style' || (href && !value.startsWith('#'))) {
         el.removeAttribute(attr.name);
       }
     }
@@ -113,9 +119,10 @@ export function show2d(card) {
     overlay.append(path);
     return path;
   });
-  // Under the lines, so that the lines stay visible over a highlighted patch.
-  const paper = [...svg.children].find((c) => c.localName === 'rect');
-  if (paper) paper.after(overlay);
+  // Under the lines, so that the lines stay visible over a highlighted patch; over the colour
+  // layer (the model's colours), so that the highlight shows on it.
+  const under = [...svg.children].find((c) => c.localName === 'rect' || (c.localName === 'g' && c.id === 'colour'));
+  if (under) under.after(overlay);
   else svg.prepend(overlay);
   // Edits and the tools' feedback go over the lines.
   const edits = document.createElementNS(SVG_NS, 'g');

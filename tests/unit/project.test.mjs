@@ -68,6 +68,8 @@ test('readProject says what is wrong with a file that is not a project it can re
   bad(project({ options: { edits: { moves: 'none' } } }), /"options.edits" must be/);
   bad(project({ options: { edits: { closedOpenings: { x: 1 } } } }), /"options.edits" must be/);
   bad(project({ options: { openings: 'yes' } }), /"options.openings" must be true or false/);
+  bad(project({ options: { colour: 1 } }), /"options.colour" must be true or false/);
+  bad(project({ options: { paper: 'white' } }), /"options.paper" must be a colour/);
   assert.doesNotThrow(() => readProject(project({ options: { edits: {} } })));
 });
 
@@ -75,7 +77,23 @@ test('readProject says what is wrong with a file that is not a project it can re
 const START = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', openings: 'true', 'max-folds': '', preset: 'custom',
+  'min-feature': '1', openings: 'true', 'max-folds': '', preset: 'custom', 'model-colours': 'true',
+  paper: '#ffffff',
+});
+
+test('a project keeps the colour choice and the paper colour, both ways', () => {
+  const controls = { ...START, 'model-colours': 'false', paper: '#ffd0d0' };
+  const options = runOptions(controls, NO_EDITS, null, 'y');
+  const back = readProject(JSON.stringify(projectOf({ model: SAMPLE, options })));
+  assert.equal(back.options.colour, false);
+  assert.equal(back.options.paper, '#ffd0d0');
+  const c = controlsFromOptions(back.options, toOptions(START));
+  assert.equal(c['model-colours'], 'false', 'the checkbox comes back unchecked');
+  assert.equal(c.paper, '#ffd0d0');
+  // A project written before colour: on, white.
+  const old = controlsFromOptions({ resolution: 64 }, {});
+  assert.equal(old['model-colours'], 'true');
+  assert.equal(old.paper, '#ffffff');
 });
 
 test('a project keeps the automatic-openings setting and the closed openings, both ways', () => {

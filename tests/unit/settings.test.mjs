@@ -13,7 +13,8 @@ import {
 const DEFAULT_CONTROLS = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', openings: 'true', 'max-folds': '', preset: 'custom',
+  'min-feature': '1', openings: 'true', 'max-folds': '', preset: 'custom', 'model-colours': 'true',
+  paper: '#ffffff',
 });
 const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
 
@@ -38,13 +39,16 @@ test('toOptions converts every control to the option the generator takes', () =>
   const o = toOptions(controls({
     resolution: '200', rotate: '-45', ground: '0.25', backdrop: '0.5', smoothing: '3',
     'up-axis': 'z', orientation: 'landscape', margin: '7.5', 'min-feature': '0.4', openings: 'false',
+    'model-colours': 'false', paper: '#FFEEDD',
   }));
   assert.deepEqual(o, {
     resolution: 200, rotateDeg: -45, ground: 0.25, backdrop: 0.5, smoothing: 3, upAxis: 'z',
     sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, openings: false,
-    maxFolds: null,
+    maxFolds: null, colour: false, paper: '#ffeedd',
   });
-  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'maxFolds'].includes(k)) assert.equal(typeof v, 'number', k);
+  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'maxFolds', 'colour', 'paper'].includes(k)) assert.equal(typeof v, 'number', k);
+  assert.equal(toOptions(controls()).colour, true, 'the model\'s colours are on by default');
+  assert.equal(toOptions(controls({ paper: 'red' })).paper, '#ffffff', 'a colour the generator cannot read is white');
   assert.equal(toOptions(controls({ 'max-folds': '150' })).maxFolds, 150, 'a fold budget');
   assert.equal(toOptions(controls()).openings, true, 'automatic openings are on by default');
 });

@@ -1,0 +1,126 @@
+// End-to-end: a coloured model on the page (DESIGN §3.10). A shared model dropped with its
+// texture gives a card in the model's colours — in the 3D view (pixels read from the canvas),
+// in the 2D sheet (the print SVG's colour layer) — and the "Model colours" toggle takes them
+// away again; a model dropped without its texture still makes a card, with a warning.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { join } from 'node:path';
+import { launch, MODELS, GEN_TIMEOUT } from './harness.mjs';
+
+const MODEL = join(MODELS, 'building-small-b.glb');
+const TEXTURE = join(MODELS, 'Textures/colormap.png');
+
+let h;
+let page;
+
+before(async () => {
+  h = await launch();
+  page = h.page;
+  await page.goto(h.url);
+  await h.waitForCard(0);
+});
+
+after(async () => {
+  await h?.close();
+});
+
+/**
+ * The 3D canvas's pixels, read back through a screenshot decoded in the page: the share of
+ * saturated pixels (max − min channel > 60; the paper tints and the background are near grey)
+ * and the most common saturated colour (5 bits per channel).
+ */
+async function canvasColours() {
+  await h.frames();
+  const shot = (await page.locator('#view3d').screenshot()).toString('base64');
+  return page.evaluate(async (b64) => {
+    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+    const c = new OffscreenCanvas(bmp.width, bmp.height);
+    const g = c.getContext('2d');
+    g.drawImage(bmp, 0, 0);
+    const d = g.getImageData(0, 0, bmp.width, bmp.height).data;
+    let saturated = 0;
+    const counts = new Map();
+    for (let i = 0; i < d.length; i += 4) {
+      const [r, gr, b] = [d[i], d[i + 1], d[i + 2]];
+      if (Math.max(r, gr, b) - Math.min(r, gr, b) > 60) {
+        saturated++;
+        const k = `${r >> 3},${gr >> 3},${b >> 3}`;
+        counts.set(k, (counts.get(k) ?? 0) + 1);
+      }
+    }
+    let top = null;
+    let best = 0;
+    for (const [k, v] of counts) if (v > best) [top, best] = [k, v];
+    return { share: saturated / (d.length / 4), top };
+  }, shot);
+}
+
+/** The 2D sheet's colour layer: whether there is one, and its image's size in bytes. */
+const sheetColourLayer = () =>
+  page.evaluate(() => {
+    const g = document.querySelector('#sheet2d svg g#colour');
+    const img = g?.querySelector('image');
+    const href = img?.getAttribute('xlink:href') ?? img?.getAttributeNS('http://www.w3.org/1999/xlink', 'href') ?? '';
+    return { layer: !!g, png: href.startsWith('data:image/png;base64,'), chars: href.length };
+  });
+
+test('a textured model dropped with its texture is coloured in 3D and on the sheet', { timeout: GEN_TIMEOUT * 2 }, async () => {
+  const plain = await canvasColours();
+  // The uncoloured sample: paper tints, but for the red and blue fold lines.
+  assert.ok(plain.share < 0.05, `the uncoloured sample is near grey: ${JSON.stringify(plain)}`);
+  const n = await h.cardsShown();
+  await page.setInputFiles('#file-input', [MODEL, TEXTURE]);
+  await h.waitForCard(n);
+  assert.equal(await page.isVisible('#error'), false);
+  const s = await h.stats();
+  assert.equal(s.verdict, 'passed');
+  assert.equal(s.colour, 'from the model');
+  assert.equal(await page.isVisible('#warnings'), false, 'no warnings');
+  const coloured = await canvasColours();
+  assert.ok(coloured.share > plain.share + 0.05, `the 3D card shows the model's colours: ${JSON.stringify(coloured)} vs the sample's ${JSON.stringify(plain)}`);
+  const layer = await sheetColourLayer();
+  assert.ok(layer.layer && layer.png, `the 2D sheet has the colour layer: ${JSON.stringify(layer)}`);
+  // The print download carries it; the cutter style does not.
+  await page.selectOption('#svg-style', 'print');
+  const print = await h.download(() => page.click('#download-svg'));
+  assert.ok(print.text.includes('id="colour"') && print.text.includes('sodipodi:insensitive="true"'));
+  assert.ok(print.text.length < 3 * 1024 * 1024, `an A4 print SVG under 3 MB: ${print.text.length} bytes`);
+  await page.selectOption('#svg-style', 'cutter');
+  const cutter = await h.download(() => page.click('#download-svg'));
+  assert.ok(!cutter.text.includes('<image'));
+  await page.selectOption('#svg-style', 'print');
+
+  // The toggle: off gives the paper tints again, on brings the colours back.
+  let k = await h.cardsShown();
+  await page.locator('#model-colours').uncheck();
+  await h.waitForCard(k);
+  assert.equal((await h.stats()).colour, 'off');
+  const off = await canvasColours();
+  assert.ok(off.share < coloured.share / 3, `colour off: ${JSON.stringify(off)} vs ${JSON.stringify(coloured)}`);
+  assert.equal((await sheetColourLayer()).layer, false);
+  k = await h.cardsShown();
+  await page.locator('#model-colours').check();
+  await h.waitForCard(k);
+  assert.ok((await canvasColours()).share > plain.share + 0.05);
+  // The paper colour: the ground and backdrop take it.
+  k = await h.cardsShown();
+  await page.locator('#paper').fill('#ffd0d0');
+  await page.locator('#paper').dispatchEvent('change');
+  await h.waitForCard(k);
+  assert.equal(await page.evaluate(() => document.getElementById('paper').value), '#ffd0d0');
+});
+
+test('the same model without its texture is made with a warning naming it', { timeout: GEN_TIMEOUT * 2 }, async () => {
+  const n = await h.cardsShown();
+  await page.setInputFiles('#file-input', [MODEL]);
+  await h.waitForCard(n);
+  assert.equal(await page.isVisible('#error'), false);
+  assert.equal((await h.stats()).verdict, 'passed');
+  assert.equal(await page.isVisible('#warnings'), true);
+  const text = await page.textContent('#warnings');
+  assert.match(text, /Textures\/colormap\.png/);
+  assert.deepEqual(h.consoleErrors, []);
+  assert.deepEqual(h.foreignRequests, []);
+});
