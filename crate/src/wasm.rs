@@ -558,7 +558,7 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     }
     set(&out, "warnings", to_js(&card.warnings));
     set(&out, "fold", export::fold_file_placed(layout, title, &card.placement));
-    set(&out, "pdf", Uint8Array::from(&export::pdf(layout, title)[..]));
+    set(&out, "pdf", Uint8Array::from(&export::pdf_coloured(layout, title, image.as_ref())[..]));
 
     let mesh_triangles = mesh.indices.len() / 3;
     set(&out, "mesh", mesh_to_js(&mesh));

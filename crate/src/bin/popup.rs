@@ -377,13 +377,13 @@ fn run(mut a: Args) -> Result<(), String> {
             }
         }
     }
+    let image = card.colours.as_ref().map(|c| popup::colour::image(l, c, export::COLOUR_DPI));
     if let Some(p) = &a.pdf {
-        std::fs::write(p, export::pdf(l, &title))
+        std::fs::write(p, export::pdf_coloured(l, &title, image.as_ref()))
             .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote       {}", p.display());
     }
     if let Some(p) = &a.svg {
-        let image = card.colours.as_ref().map(|c| popup::colour::image(l, c, export::COLOUR_DPI));
         std::fs::write(p, export::svg_coloured(l, a.style, &title, image.as_ref()))
             .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote       {} ({} style)", p.display(), a.style.name());

@@ -35,7 +35,7 @@ mod svg;
 mod test_layouts;
 
 pub use fold_file::{fold_file, fold_file_placed, model_to_folded};
-pub use pdf::{pdf, PT_PER_MM, SCALE_BAR_MM};
+pub use pdf::{pdf, pdf_coloured, PT_PER_MM, SCALE_BAR_MM};
 pub use svg::{
     svg, svg_coloured, COLOUR_DPI, CUTTER_CUT, CUTTER_MOUNTAIN, CUTTER_VALLEY, CUTTER_WIDTH_MM,
     PRINT_MOUNTAIN_DASH, PRINT_VALLEY_DASH, PRINT_WIDTH_MM,

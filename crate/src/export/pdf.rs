@@ -5,8 +5,9 @@
 
 use super::card_rect_mm;
 use super::svg::{PRINT_MOUNTAIN_DASH, PRINT_VALLEY_DASH, PRINT_WIDTH_MM};
+use crate::colour::ColourImage;
 use crate::layout::Layout;
-use pdf_writer::{Content, Name, Pdf, Rect, Ref, Str};
+use pdf_writer::{Content, Filter, Name, Pdf, Rect, Ref, Str};
 
 /// Points per millimetre (PDF user space is 1/72 inch).
 pub const PT_PER_MM: f64 = 72.0 / 25.4;
@@ -25,6 +26,39 @@ fn dash(pattern: &str) -> Vec<f32> {
 
 /// The PDF of `layout`.
 pub fn pdf(layout: &Layout, title: &str) -> Vec<u8> {
+    pdf_coloured(layout, title, None)
+}
+
+/// A PNG's pieces that PDF reads as they are: (width, height, indexed, palette, the zlib
+/// stream of the IDAT chunks). PDF's FlateDecode with PNG predictors decodes that stream.
+fn png_parts(png: &[u8]) -> Option<(u32, u32, bool, Vec<u8>, Vec<u8>)> {
+    let be = |b: &[u8]| u32::from_be_bytes([b[0], b[1], b[2], b[3]]);
+    let mut at = 8;
+    let (mut w, mut h, mut indexed, mut palette, mut idat) = (0, 0, false, Vec::new(), Vec::new());
+    while at + 8 <= png.len() {
+        let len = be(&png[at..]) as usize;
+        let kind = &png[at + 4..at + 8];
+        let body = png.get(at + 8..at + 8 + len)?;
+        match kind {
+            b"IHDR" => {
+                (w, h) = (be(body), be(&body[4..]));
+                // 8 bits, RGB (2) or indexed (3), no interlace: what `colour::encode_png` writes.
+                if body[8] != 8 || !matches!(body[9], 2 | 3) || body[12] != 0 {
+                    return None;
+                }
+                indexed = body[9] == 3;
+            }
+            b"PLTE" => palette = body.to_vec(),
+            b"IDAT" => idat.extend_from_slice(body),
+            _ => {}
+        }
+        at += 12 + len;
+    }
+    (w > 0 && h > 0).then_some((w, h, indexed, palette, idat))
+}
+
+/// [`pdf`], with the colour layer (`colour::image`) beneath the lines when given.
+pub fn pdf_coloured(layout: &Layout, title: &str, colour: Option<&ColourImage>) -> Vec<u8> {
     let sheet = &layout.sheet;
     let (w, h) = (sheet.width_mm, sheet.height_mm);
     let (catalog, tree, page, font, content_id) =
@@ -37,11 +71,49 @@ pub fn pdf(layout: &Layout, title: &str) -> Vec<u8> {
         p.media_box(Rect::new(0.0, 0.0, (w * PT_PER_MM) as f32, (h * PT_PER_MM) as f32));
         p.parent(tree);
         p.contents(content_id);
-        p.resources().fonts().pair(Name(b"F1"), font);
+        let mut res = p.resources();
+        res.fonts().pair(Name(b"F1"), font);
+        if colour.is_some() {
+            res.x_objects().pair(Name(b"Colour"), Ref::new(6));
+        }
     }
     pdf.type1_font(font).base_font(Name(b"Helvetica"));
 
     let mut c = Content::new();
+    if let Some((img, (pw, ph, indexed, palette, idat))) =
+        colour.and_then(|i| png_parts(&i.png).map(|p| (i, p)))
+    {
+        let mut x = pdf.image_xobject(Ref::new(6), &idat);
+        x.filter(Filter::FlateDecode);
+        x.width(pw as i32);
+        x.height(ph as i32);
+        x.bits_per_component(8);
+        if indexed {
+            x.color_space().indexed(Name(b"DeviceRGB"), (palette.len() / 3) as i32 - 1, &palette);
+        } else {
+            x.color_space().device_rgb();
+        }
+        x.decode_parms()
+            .predictor(pdf_writer::types::Predictor::PngOptimum)
+            .colors(if indexed { 1 } else { 3 })
+            .bits_per_component(8)
+            .columns(pw as i32);
+        drop(x);
+        // The image's unit square onto its rectangle (PDF points, y up).
+        let r = img.rect_mm;
+        let k = PT_PER_MM as f32;
+        c.save_state();
+        c.transform([
+            (r[2] - r[0]) as f32 * k,
+            0.0,
+            0.0,
+            (r[3] - r[1]) as f32 * k,
+            r[0] as f32 * k,
+            (h - r[3]) as f32 * k,
+        ]);
+        c.x_object(Name(b"Colour"));
+        c.restore_state();
+    }
     // Lines in sheet millimetres, y down, as the SVG: scale by points per mm, flip y.
     c.save_state();
     let k = PT_PER_MM as f32;
@@ -136,7 +208,8 @@ mod tests {
                 .collect();
             assert!((v[2] / PT_PER_MM - l.sheet.width_mm).abs() < 0.01, "{name}: {v:?}");
             assert!((v[3] / PT_PER_MM - l.sheet.height_mm).abs() < 0.01, "{name}: {v:?}");
-            // Drawing in mm: one transform of PT_PER_MM, y flipped.
+            // Drawing in mm: one transform of PT_PER_MM, y flipped; no colour layer.
+            assert!(!text.contains("/Colour"));
             let cm = ops(&text, "cm");
             assert_eq!(cm.len(), 1, "{name}");
             assert!((cm[0][0] - PT_PER_MM).abs() < 1e-4 && (cm[0][3] + PT_PER_MM).abs() < 1e-4);
@@ -158,5 +231,30 @@ mod tests {
             assert!(text.contains("print at 100 %"));
             assert!(text.contains("a card ? with a dash"), "non-ASCII replaced");
         }
+    }
+
+    #[test]
+    fn the_colour_layer_is_the_png_beneath_the_lines() {
+        let files =
+            [crate::InputFile { name: "c.glb".into(), bytes: crate::sample::coloured_glb() }];
+        let o = crate::Options { resolution: 48, ..Default::default() };
+        let card = crate::generate(&files, &o).unwrap();
+        let img = crate::colour::image(&card.layout, card.colours.as_ref().unwrap(), 300.0);
+        let (w, h, indexed, palette, idat) = png_parts(&img.png).expect("our PNG");
+        assert_eq!((w as usize, h as usize, indexed), (img.width, img.height, true));
+        assert!(!palette.is_empty() && !idat.is_empty());
+        let bytes = pdf_coloured(&card.layout, "c", Some(&img));
+        let text = String::from_utf8_lossy(&bytes);
+        assert!(text.contains("/Subtype /Image") && text.contains("/Predictor 15"));
+        assert!(text.contains(&format!("/Width {w}")) && text.contains(&format!("/Height {h}")));
+        // Drawn first (beneath the lines), placed on its rectangle in points.
+        let content = text.split("/Colour Do").next().unwrap();
+        let cm = ops(content, "cm");
+        let r = img.rect_mm;
+        let want = [(r[2] - r[0]) * PT_PER_MM, (r[3] - r[1]) * PT_PER_MM, r[0] * PT_PER_MM];
+        let got = cm.last().unwrap();
+        assert!((got[0] - want[0]).abs() < 0.01 && (got[3] - want[1]).abs() < 0.01);
+        assert!((got[4] - want[2]).abs() < 0.01, "{got:?} {want:?}");
+        assert!(!content.contains(" re\n"), "no line before the colour layer");
     }
 }
