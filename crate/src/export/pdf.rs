@@ -31,7 +31,9 @@ pub fn pdf(layout: &Layout, title: &str) -> Vec<u8> {
 
 /// A PNG's pieces that PDF reads as they are: (width, height, indexed, palette, the zlib
 /// stream of the IDAT chunks). PDF's FlateDecode with PNG predictors decodes that stream.
-fn png_parts(png: &[u8]) -> Option<(u32, u32, bool, Vec<u8>, Vec<u8>)> {
+type PngParts = (u32, u32, bool, Vec<u8>, Vec<u8>);
+
+fn png_parts(png: &[u8]) -> Option<PngParts> {
     let be = |b: &[u8]| u32::from_be_bytes([b[0], b[1], b[2], b[3]]);
     let mut at = 8;
     let (mut w, mut h, mut indexed, mut palette, mut idat) = (0, 0, false, Vec::new(), Vec::new());
