@@ -297,20 +297,32 @@ pub fn z_up(mesh: &Mesh) -> Mesh {
     }
 }
 
-/// A mesh as a binary glTF (GLB): one indexed triangle list, positions only, vertices shared
-/// by exact position. For writing the procedural models to files (`popup --write-sample`).
+/// A mesh as a binary glTF (GLB): indexed triangle lists, positions only, vertices shared
+/// by exact position; one primitive per material when the mesh's surface has materials (their
+/// base colour factors are written; textures and vertex colours are not). For writing the
+/// procedural models to files (`popup --write-glb`).
 pub fn glb(mesh: &Mesh) -> Vec<u8> {
+    use crate::import::surface::NO_MATERIAL;
     let mut at = std::collections::HashMap::new();
     let mut verts: Vec<[f32; 3]> = Vec::new();
-    let mut ix: Vec<u32> = Vec::with_capacity(mesh.triangles.len() * 3);
-    for t in &mesh.triangles {
-        for p in t {
+    // Triangles grouped by material, in the order the materials first appear.
+    let mut groups: Vec<(u32, Vec<u32>)> = Vec::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let mat = mesh.surface.material.get(t).copied().unwrap_or(NO_MATERIAL);
+        let g = match groups.iter().position(|g| g.0 == mat) {
+            Some(g) => g,
+            None => {
+                groups.push((mat, Vec::new()));
+                groups.len() - 1
+            }
+        };
+        for p in tri {
             let key = p.map(f32::to_bits);
             let id = *at.entry(key).or_insert_with(|| {
                 verts.push(*p);
                 verts.len() as u32 - 1
             });
-            ix.push(id);
+            groups[g].1.push(id);
         }
     }
     let mut lo = [f32::INFINITY; 3];
@@ -321,26 +333,70 @@ pub fn glb(mesh: &Mesh) -> Vec<u8> {
             hi[a] = hi[a].max(v[a]);
         }
     }
-    let mut bin: Vec<u8> = Vec::with_capacity(verts.len() * 12 + ix.len() * 4);
+    let mut bin: Vec<u8> = Vec::with_capacity(verts.len() * 12);
     verts.iter().flatten().for_each(|c| bin.extend_from_slice(&c.to_le_bytes()));
-    let vlen = bin.len();
-    ix.iter().for_each(|i| bin.extend_from_slice(&i.to_le_bytes()));
-    let json = serde_json::json!({
+    let mut views =
+        vec![serde_json::json!({"buffer": 0, "byteOffset": 0, "byteLength": bin.len()})];
+    let mut accessors = vec![serde_json::json!({"bufferView": 0, "componentType": 5126,
+        "count": verts.len(), "type": "VEC3", "min": lo, "max": hi})];
+    let mut primitives = Vec::new();
+    for (mat, ix) in &groups {
+        let start = bin.len();
+        ix.iter().for_each(|i| bin.extend_from_slice(&i.to_le_bytes()));
+        views.push(
+            serde_json::json!({"buffer": 0, "byteOffset": start, "byteLength": bin.len() - start}),
+        );
+        accessors.push(serde_json::json!({"bufferView": views.len() - 1, "componentType": 5125,
+            "count": ix.len(), "type": "SCALAR"}));
+        let mut prim =
+            serde_json::json!({"attributes": {"POSITION": 0}, "indices": accessors.len() - 1});
+        if (*mat as usize) < mesh.surface.materials.len() {
+            prim["material"] = serde_json::json!(mat);
+        }
+        primitives.push(prim);
+    }
+    let mut json = serde_json::json!({
         "asset": {"version": "2.0", "generator": "popup sample"},
         "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+        "meshes": [{"primitives": primitives}],
         "buffers": [{"byteLength": bin.len()}],
-        "bufferViews": [
-            {"buffer": 0, "byteOffset": 0, "byteLength": vlen},
-            {"buffer": 0, "byteOffset": vlen, "byteLength": bin.len() - vlen}
-        ],
-        "accessors": [
-            {"bufferView": 0, "componentType": 5126, "count": verts.len(), "type": "VEC3",
-             "min": lo, "max": hi},
-            {"bufferView": 1, "componentType": 5125, "count": ix.len(), "type": "SCALAR"}
-        ]
+        "bufferViews": views,
+        "accessors": accessors,
     });
+    if !mesh.surface.materials.is_empty() {
+        let mats: Vec<serde_json::Value> = mesh
+            .surface
+            .materials
+            .iter()
+            .map(|m| serde_json::json!({"pbrMetallicRoughness": {"baseColorFactor": m.factor}}))
+            .collect();
+        json["materials"] = serde_json::json!(mats);
+    }
     glb_container(&serde_json::to_vec(&json).expect("JSON of a mesh"), &bin)
+}
+
+/// The temple of [`temple`] in material colours (base colour factors only, the usual way of
+/// low-poly packs): a grey stone plinth, a cream cella and columns, a terracotta roof.
+pub fn temple_coloured() -> Mesh {
+    use crate::import::surface::{srgb_to_linear, Material};
+    let mut m = temple();
+    let n = m.triangles.len();
+    // temple(): 3 plinth boxes, the cella and its entablature, 4 roof steps, 18 column boxes.
+    let part = |t: usize| match t / 12 {
+        0..=2 => 0,
+        3 | 4 => 1,
+        5..=8 => 2,
+        _ => 1,
+    };
+    m.surface.material = (0..n).map(|t| part(t) as u32).collect();
+    let factor = |c: [u8; 3]| {
+        let l = c.map(srgb_to_linear);
+        [l[0], l[1], l[2], 1.0]
+    };
+    m.surface.materials = [[150, 150, 145], [236, 226, 200], [190, 80, 50]]
+        .map(|c| Material { factor: factor(c), texture: None })
+        .to_vec();
+    m
 }
 
 /// The sRGB colours of [`checker_png`]'s quadrants: top-left, top-right, bottom-left,
@@ -494,6 +550,25 @@ pub fn glb_container(json: &[u8], bin: &[u8]) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_coloured_temple_reads_back_with_its_materials() {
+        let t = temple_coloured();
+        let files = [crate::InputFile { name: "t.glb".into(), bytes: glb(&t) }];
+        let m = crate::import::load(&files, &Default::default()).unwrap();
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        assert_eq!(m.surface.materials, t.surface.materials);
+        assert!(m.surface.has_colour());
+        // Triangles are regrouped by material: the same triangles with the same materials.
+        let key = |tri: &[[f32; 3]; 3], mat: u32| (tri.map(|p| p.map(f32::to_bits)), mat);
+        let mut a: Vec<_> =
+            t.triangles.iter().zip(&t.surface.material).map(|(x, &k)| key(x, k)).collect();
+        let mut b: Vec<_> =
+            m.triangles.iter().zip(&m.surface.material).map(|(x, &k)| key(x, k)).collect();
+        a.sort();
+        b.sort();
+        assert_eq!(a, b);
+    }
 
     #[test]
     fn temple_is_a_closed_box_soup() {

@@ -203,10 +203,11 @@ fn sample_model(path: &Path) -> Result<Option<popup::import::Mesh>, String> {
     };
     match name {
         "temple" => Ok(Some(popup::sample::temple())),
+        "temple-colour" => Ok(Some(popup::sample::temple_coloured())),
         "organic" => Ok(Some(popup::sample::organic(200_000))),
         _ => popup::sample::hard_building(name).map(Some).ok_or_else(|| {
             format!(
-                "unknown sample '{name}': use temple, organic or one of {}",
+                "unknown sample '{name}': use temple, temple-colour, organic or one of {}",
                 popup::sample::HARD_BUILDINGS.join(", ")
             )
         }),
