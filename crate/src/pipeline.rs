@@ -155,7 +155,8 @@ pub fn generate_with(
     options.validate()?;
     let mut clock = Clock::new();
     progress("import", 0.0);
-    let mesh = import::load(files, &options.limits)?;
+    // Texture images are decoded only for a coloured card.
+    let mesh = import::load_with(files, &options.limits, options.colour)?;
     clock.lap("import");
     within_budget(&mesh, options, progress, &mut clock)
 }

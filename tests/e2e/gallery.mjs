@@ -1,5 +1,7 @@
-// The gallery of docs/gallery/: for the sample temple and every model in tests/models/*.glb
-// (resolution 128, A4), the 3D view at 90° in its default view (NAME-3d.png) and the 2D layout
+// The gallery of docs/gallery/: for the sample temple, every model in tests/models/*.glb
+// dropped with its texture (tests/models/Textures/colormap.png: the card in the model's
+// colours) and the temple in material colours (tests/fixtures/temple-colour.glb) (resolution
+// 128, A4), the 3D view at 90° in its default view (NAME-3d.png) and the 2D layout
 // (NAME-layout.png), each about 600 px wide, taken from the page with the WebGL2 backend.
 //
 //   bash scripts/build-web.sh && UPDATE_DOCS=1 node tests/e2e/gallery.mjs
@@ -49,9 +51,11 @@ try {
   await page.click('#reset-view');
   await shoot('temple');
 
-  for (const file of models) {
+  const inputs = models.map((f) => [f, [join(MODELS, f), join(MODELS, 'Textures/colormap.png')]]);
+  inputs.push(['temple-colour.glb', [join(ROOT, 'tests/fixtures/temple-colour.glb')]]);
+  for (const [file, paths] of inputs) {
     const n = await h.cardsShown();
-    await page.setInputFiles('#file-input', join(MODELS, file));
+    await page.setInputFiles('#file-input', paths);
     await h.waitForCard(n);
     const err = await page.isVisible('#error');
     if (err) throw new Error(`${file}: ${await page.textContent('#error-text')}`);

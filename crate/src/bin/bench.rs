@@ -178,8 +178,8 @@ fn colour(shared: &str, runs: usize, models: &[String], sizes: &[u32]) {
     println!(
         "colour off and on, alternating, median of {runs}; times in ms; sizes of the print SVG"
     );
-    println!("| model | N | total, colour off | total, colour on | ratio | colour stage | SVG KB (raster 300 dpi) | SVG KB (vector fills) | SVG KB (no colour) |");
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("| model | N | total, colour off | total, colour on | ratio | colour stage | colour / total | SVG KB (raster 300 dpi) | SVG KB (vector fills) | SVG KB (no colour) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for model in models {
         let (files, _) = load(shared, model);
         let files = files.expect("a shared model");
@@ -187,6 +187,7 @@ fn colour(shared: &str, runs: usize, models: &[String], sizes: &[u32]) {
             let on = Options { resolution: n, ..Options::default() };
             let off = Options { colour: false, ..on.clone() };
             let (mut t_off, mut t_on, mut stage) = (Vec::new(), Vec::new(), Vec::new());
+            let mut share = Vec::new();
             let mut last = None;
             for _ in 0..runs + 1 {
                 let t = std::time::Instant::now();
@@ -195,12 +196,16 @@ fn colour(shared: &str, runs: usize, models: &[String], sizes: &[u32]) {
                 let t = std::time::Instant::now();
                 let c = pipeline::generate(&files, &on).expect("generate");
                 t_on.push(t.elapsed().as_secs_f64() * 1e3);
-                stage.push(c.timings.iter().find(|x| x.stage == "colour").map_or(0.0, |x| x.ms));
+                let st = c.timings.iter().find(|x| x.stage == "colour").map_or(0.0, |x| x.ms);
+                let all: f64 = c.timings.iter().map(|x| x.ms).sum();
+                stage.push(st);
+                share.push(st / all);
                 last = Some(c);
             }
             // The first pair warms up.
             let (a, b, s) =
                 (median(&mut t_off[1..]), median(&mut t_on[1..]), median(&mut stage[1..]));
+            let sh = median(&mut share[1..]);
             let c = last.expect("a card");
             let plain = export::svg(&c.layout, popup::options::SvgStyle::Print, model).len();
             let (raster, vector) = match &c.colours {
@@ -217,8 +222,9 @@ fn colour(shared: &str, runs: usize, models: &[String], sizes: &[u32]) {
                 None => (plain, plain),
             };
             println!(
-                "| {model} | {n} | {a:.1} | {b:.1} | {:.2} | {s:.1} | {:.0} | {:.0} | {:.0} |",
+                "| {model} | {n} | {a:.1} | {b:.1} | {:.2} | {s:.1} | {:.0} % | {:.0} | {:.0} | {:.0} |",
                 b / a,
+                100.0 * sh,
                 raster as f64 / 1024.0,
                 vector as f64 / 1024.0,
                 plain as f64 / 1024.0

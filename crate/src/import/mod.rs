@@ -49,8 +49,13 @@ impl Mesh {
 }
 
 /// Loads the model among `files`: one `.glb`, or one `.gltf` with its external `.bin` files
-/// matched by name. Never touches the file system or the network.
+/// (and texture images) matched by name. Never touches the file system or the network.
 pub fn load(files: &[InputFile], limits: &Limits) -> Result<Mesh> {
+    load_with(files, limits, true)
+}
+
+/// [`load`]; without `decode` no texture is decoded (the card will not be coloured).
+pub fn load_with(files: &[InputFile], limits: &Limits, decode: bool) -> Result<Mesh> {
     let total: u64 = files.iter().map(|f| f.bytes.len() as u64).fold(0, u64::saturating_add);
     if total > limits.max_input_bytes {
         return Err(Error::limit(format!(
@@ -94,7 +99,7 @@ pub fn load(files: &[InputFile], limits: &Limits) -> Result<Mesh> {
     let mut images: Vec<Option<surface::Image>> = vec![None; n_images];
     let mut tried = vec![false; n_images];
     for (m, mat) in materials.iter().enumerate() {
-        let Some(t) = mat.texture.as_ref().filter(|_| used[m]) else { continue };
+        let Some(t) = mat.texture.as_ref().filter(|_| used[m] && decode) else { continue };
         match tried.get_mut(t.image) {
             Some(true) => continue,
             Some(flag) => *flag = true,
