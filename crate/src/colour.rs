@@ -194,27 +194,49 @@ fn mean(c: &[[f64; 2]; 4]) -> [f64; 2] {
     [(c[0][0] + c[1][0] + c[2][0] + c[3][0]) / 4.0, (c[0][1] + c[1][1] + c[2][1] + c[3][1]) / 4.0]
 }
 
-/// An RGB raster of the card's rectangle on the sheet at `px_per_mm`: each face's quad filled
-/// with its colour (pixel centres inside, even–odd), the rest paper. Returns (width, height,
-/// RGB bytes) and the rectangle in mm (left, top, right, bottom).
+/// The most pixels the colour layer has: 300 dpi up to about A2; a larger sheet gets a lower
+/// resolution (`ColourImage::dpi` says which), so that the raster stays a few tens of MB.
+pub const MAX_COLOUR_PIXELS: f64 = 36e6;
+
+/// A raster of the card's rectangle on the sheet at `px_per_mm`: each face's quad filled
+/// (pixel centres inside, even–odd) with the index of its colour in `palette`, index 0 (the
+/// paper) elsewhere. Returns (width, height, one index per pixel, palette) and the rectangle
+/// in mm (left, top, right, bottom). `palette` holds the paper first, then each colour once;
+/// with more than 65 536 colours the rest take the nearest earlier one's index (never met by
+/// per-face colours of a card below N = 256 and unlikely above).
+#[allow(clippy::type_complexity)]
 pub fn raster(
     layout: &Layout,
     colours: &Colours,
     px_per_mm: f64,
-) -> (usize, usize, Vec<u8>, [f64; 4]) {
+) -> (usize, usize, Vec<u16>, Vec<[u8; 3]>, [f64; 4]) {
     let (lo, hi) = layout.bounds();
     let sheet = &layout.sheet;
     let (a, b) = (sheet.to_mm(lo), sheet.to_mm(hi));
     let rect = [a[0].min(b[0]), a[1].min(b[1]), a[0].max(b[0]), a[1].max(b[1])];
     let w = ((rect[2] - rect[0]) * px_per_mm).ceil().max(1.0) as usize;
     let h = ((rect[3] - rect[1]) * px_per_mm).ceil().max(1.0) as usize;
-    let mut px: Vec<u8> = colours.paper.iter().copied().cycle().take(w * h * 3).collect();
+    let mut palette = vec![colours.paper];
+    let mut index: std::collections::HashMap<[u8; 3], u16> = [(colours.paper, 0)].into();
+    let face_index: Vec<u16> = colours
+        .faces
+        .iter()
+        .map(|c| {
+            *index.entry(*c).or_insert_with(|| {
+                if palette.len() < 1 << 16 {
+                    palette.push(*c);
+                }
+                (palette.len() - 1) as u16
+            })
+        })
+        .collect();
+    let mut px = vec![0u16; w * h];
     let to_px = |p: [f64; 2]| {
         let m = sheet.to_mm(p);
         [(m[0] - rect[0]) * px_per_mm, (m[1] - rect[1]) * px_per_mm]
     };
-    for (f, c) in layout.faces.iter().zip(&colours.faces) {
-        if *c == colours.paper {
+    for (f, &ci) in layout.faces.iter().zip(&face_index) {
+        if ci == 0 {
             continue;
         }
         let q = f.corners.map(to_px);
@@ -244,17 +266,14 @@ pub fn raster(
             for pair in xs.chunks_exact(2) {
                 let c0 = (pair[0] - 0.5).ceil().max(0.0) as usize;
                 let c1 = (pair[1] - 0.5).floor().min(w as f64 - 1.0);
-                if c1 < 0.0 {
+                if c1 < 0.0 || c0 > c1 as usize {
                     continue;
                 }
-                for col in c0..=(c1 as usize) {
-                    let at = 3 * (row * w + col);
-                    px[at..at + 3].copy_from_slice(c);
-                }
+                px[row * w + c0..=row * w + c1 as usize].fill(ci);
             }
         }
     }
-    (w, h, px, rect)
+    (w, h, px, palette, rect)
 }
 
 /// The colour layer of the outputs: [`raster`] as a PNG (indexed when the card has at most
@@ -266,58 +285,38 @@ pub struct ColourImage {
     pub rect_mm: [f64; 4],
     pub width: usize,
     pub height: usize,
+    /// The resolution: the one asked for, or lower on a sheet that would pass
+    /// [`MAX_COLOUR_PIXELS`].
+    pub dpi: f64,
 }
 
-/// [`raster`] at `dpi` as a [`ColourImage`].
+/// [`raster`] at `dpi` (at most [`MAX_COLOUR_PIXELS`]) as a [`ColourImage`].
 pub fn image(layout: &Layout, colours: &Colours, dpi: f64) -> ColourImage {
-    let (width, height, px, rect_mm) = raster(layout, colours, dpi / 25.4);
-    ColourImage { png: encode_png(width, height, &px), rect_mm, width, height }
+    let (lo, hi) = layout.bounds();
+    let k = layout.sheet.mm_per_cell;
+    let area_in2 = (hi[0] - lo[0]) * k * (hi[1] - lo[1]) * k / (25.4 * 25.4);
+    let dpi = dpi.min((MAX_COLOUR_PIXELS / area_in2.max(1e-9)).sqrt()).max(1.0);
+    let (width, height, px, palette, rect_mm) = raster(layout, colours, dpi / 25.4);
+    ColourImage { png: encode_png(width, height, &px, &palette), rect_mm, width, height, dpi }
 }
 
-/// Encodes RGB pixels as a PNG (indexed when there are at most 256 colours).
-pub fn encode_png(w: usize, h: usize, px: &[u8]) -> Vec<u8> {
-    let mut palette: Vec<[u8; 3]> = Vec::new();
-    let mut index = std::collections::HashMap::new();
-    let mut indexed = Vec::with_capacity(w * h);
-    let mut last: Option<([u8; 3], u8)> = None;
-    for p in px.chunks_exact(3) {
-        let c = [p[0], p[1], p[2]];
-        let i = match last {
-            Some((l, i)) if l == c => i,
-            _ => {
-                let i = match index.get(&c) {
-                    Some(&i) => i,
-                    None => {
-                        if palette.len() == 256 {
-                            indexed.clear();
-                            break;
-                        }
-                        palette.push(c);
-                        index.insert(c, (palette.len() - 1) as u8);
-                        (palette.len() - 1) as u8
-                    }
-                };
-                last = Some((c, i));
-                i
-            }
-        };
-        indexed.push(i);
-    }
+/// Encodes a palette raster as a PNG: indexed when there are at most 256 colours, else RGB.
+pub fn encode_png(w: usize, h: usize, px: &[u16], palette: &[[u8; 3]]) -> Vec<u8> {
     let mut out = Vec::new();
     let mut enc = png::Encoder::new(&mut out, w as u32, h as u32);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_compression(png::Compression::Fast);
-    let data: &[u8] = if indexed.len() == w * h {
+    let data: Vec<u8> = if palette.len() <= 256 {
         enc.set_color(png::ColorType::Indexed);
         enc.set_palette(palette.iter().flatten().copied().collect::<Vec<u8>>());
-        &indexed
+        px.iter().map(|&i| i as u8).collect()
     } else {
         enc.set_color(png::ColorType::Rgb);
-        px
+        px.iter().flat_map(|&i| palette.get(i as usize).copied().unwrap_or(palette[0])).collect()
     };
     // Writing to memory cannot fail but for sizes PNG cannot hold; then no image.
     let ok =
-        enc.write_header().and_then(|mut wr| wr.write_image_data(data).and_then(|_| wr.finish()));
+        enc.write_header().and_then(|mut wr| wr.write_image_data(&data).and_then(|_| wr.finish()));
     if ok.is_err() {
         return Vec::new();
     }

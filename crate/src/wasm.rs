@@ -551,7 +551,7 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
             set(&o, "paper", to_js(&c.paper));
             set(&o, "png", Uint8Array::from(&img.png[..]));
             set(&o, "rectMm", to_js(&img.rect_mm));
-            set(&o, "dpi", export::COLOUR_DPI);
+            set(&o, "dpi", img.dpi);
             set(&out, "colour", o);
         }
         _ => set(&out, "colour", JsValue::NULL),

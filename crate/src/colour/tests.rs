@@ -182,11 +182,31 @@ fn an_uncoloured_model_has_no_colours() {
 
 #[test]
 fn indexed_and_rgb_pngs_decode_back() {
-    let px: Vec<u8> =
-        (0..300u32).flat_map(|i| [(i % 256) as u8, (i / 256) as u8 * 40, 7]).collect();
-    for (w, h, data) in [(10usize, 3usize, px[..90].to_vec()), (300, 1, px.clone())] {
-        let img = decode_image(&encode_png(w, h, &data), u64::MAX).unwrap();
-        let rgb: Vec<u8> = img.rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
-        assert_eq!(rgb, data);
+    let palette: Vec<[u8; 3]> =
+        (0..300u32).map(|i| [(i % 256) as u8, (i / 256) as u8 * 40, 7]).collect();
+    for (w, h, n) in [(10usize, 3usize, 30usize), (300, 1, 300)] {
+        let px: Vec<u16> = (0..(w * h) as u16).collect();
+        let img = decode_image(&encode_png(w, h, &px, &palette[..n]), u64::MAX).unwrap();
+        let rgb: Vec<[u8; 3]> = img.rgba.chunks_exact(4).map(|p| [p[0], p[1], p[2]]).collect();
+        assert_eq!(rgb, palette[..n], "{n} colours");
     }
+}
+
+#[test]
+fn a_huge_sheet_gets_a_lower_resolution() {
+    let o = Options {
+        resolution: 32,
+        sheet_width_mm: 2000.0,
+        sheet_height_mm: 3000.0,
+        ..Options::default()
+    };
+    let c = coloured_card(glb_file(), &o);
+    let img = image(&c.layout, c.colours.as_ref().unwrap(), crate::export::COLOUR_DPI);
+    assert!(
+        img.dpi < 300.0 && (img.width * img.height) as f64 <= MAX_COLOUR_PIXELS * 1.01,
+        "{} dpi",
+        img.dpi
+    );
+    let a4 = coloured_card(glb_file(), &Options { resolution: 32, ..Options::default() });
+    assert_eq!(image(&a4.layout, a4.colours.as_ref().unwrap(), 300.0).dpi, 300.0);
 }
