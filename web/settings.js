@@ -11,8 +11,11 @@
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
   'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'min-island', 'strict-feature', 'openings',
-  'supports', 'max-folds', 'preset',
+  'supports', 'max-folds', 'preset', 'model-colours', 'paper',
 ]);
+
+/** The paper colour when none is given: white. */
+export const WHITE = '#ffffff';
 
 /**
  * The presets for the tool in hand (the generator's `presetOptions`, DESIGN §3.9): the controls
@@ -122,6 +125,8 @@ export function toOptions(c, detected) {
     openings: c.openings !== 'false',
     supports: c.supports !== 'false',
     maxFolds: c['max-folds'] === undefined || c['max-folds'] === '' ? null : Number(c['max-folds']),
+    colour: c['model-colours'] !== 'false',
+    paper: /^#[0-9a-fA-F]{6}$/.test(c.paper ?? '') ? c.paper.toLowerCase() : WHITE,
   };
 }
 
@@ -186,6 +191,8 @@ export function controlsFromOptions(options, defaults = {}) {
       'strict-feature': String(d.strictFeature === true),
       'max-folds': d.maxFolds == null ? '' : String(d.maxFolds),
     }),
+    'model-colours': String(d.colour !== false),
+    paper: typeof d.paper === 'string' && /^#[0-9a-fA-F]{6}$/.test(d.paper) ? d.paper.toLowerCase() : WHITE,
   };
 }
 

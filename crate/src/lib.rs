@@ -26,6 +26,7 @@ pub mod refine;
 pub mod support;
 pub mod layout;
 pub mod verify;
+pub mod colour;
 pub mod folded;
 pub mod export;
 pub mod edit;

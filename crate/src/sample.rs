@@ -354,23 +354,39 @@ pub fn wedge() -> Mesh {
 /// The same model written Z-up, facing −Y (as exporters without the Y-up conversion do):
 /// file (x, y, z) ↦ (x, −z, y).
 pub fn z_up(mesh: &Mesh) -> Mesh {
-    Mesh { triangles: mesh.triangles.iter().map(|t| t.map(|p| [p[0], -p[2], p[1]])).collect() }
+    Mesh {
+        triangles: mesh.triangles.iter().map(|t| t.map(|p| [p[0], -p[2], p[1]])).collect(),
+        surface: mesh.surface.clone(),
+        warnings: mesh.warnings.clone(),
+    }
 }
 
-/// A mesh as a binary glTF (GLB): one indexed triangle list, positions only, vertices shared
-/// by exact position. For writing the procedural models to files (`popup --write-sample`).
+/// A mesh as a binary glTF (GLB): indexed triangle lists, positions only, vertices shared
+/// by exact position; one primitive per material when the mesh's surface has materials (their
+/// base colour factors are written; textures and vertex colours are not). For writing the
+/// procedural models to files (`popup --write-glb`).
 pub fn glb(mesh: &Mesh) -> Vec<u8> {
+    use crate::import::surface::NO_MATERIAL;
     let mut at = std::collections::HashMap::new();
     let mut verts: Vec<[f32; 3]> = Vec::new();
-    let mut ix: Vec<u32> = Vec::with_capacity(mesh.triangles.len() * 3);
-    for t in &mesh.triangles {
-        for p in t {
+    // Triangles grouped by material, in the order the materials first appear.
+    let mut groups: Vec<(u32, Vec<u32>)> = Vec::new();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        let mat = mesh.surface.material.get(t).copied().unwrap_or(NO_MATERIAL);
+        let g = match groups.iter().position(|g| g.0 == mat) {
+            Some(g) => g,
+            None => {
+                groups.push((mat, Vec::new()));
+                groups.len() - 1
+            }
+        };
+        for p in tri {
             let key = p.map(f32::to_bits);
             let id = *at.entry(key).or_insert_with(|| {
                 verts.push(*p);
                 verts.len() as u32 - 1
             });
-            ix.push(id);
+            groups[g].1.push(id);
         }
     }
     let mut lo = [f32::INFINITY; 3];
@@ -381,26 +397,192 @@ pub fn glb(mesh: &Mesh) -> Vec<u8> {
             hi[a] = hi[a].max(v[a]);
         }
     }
-    let mut bin: Vec<u8> = Vec::with_capacity(verts.len() * 12 + ix.len() * 4);
+    let mut bin: Vec<u8> = Vec::with_capacity(verts.len() * 12);
     verts.iter().flatten().for_each(|c| bin.extend_from_slice(&c.to_le_bytes()));
-    let vlen = bin.len();
-    ix.iter().for_each(|i| bin.extend_from_slice(&i.to_le_bytes()));
-    let json = serde_json::json!({
+    let mut views =
+        vec![serde_json::json!({"buffer": 0, "byteOffset": 0, "byteLength": bin.len()})];
+    let mut accessors = vec![serde_json::json!({"bufferView": 0, "componentType": 5126,
+        "count": verts.len(), "type": "VEC3", "min": lo, "max": hi})];
+    let mut primitives = Vec::new();
+    for (mat, ix) in &groups {
+        let start = bin.len();
+        ix.iter().for_each(|i| bin.extend_from_slice(&i.to_le_bytes()));
+        views.push(
+            serde_json::json!({"buffer": 0, "byteOffset": start, "byteLength": bin.len() - start}),
+        );
+        accessors.push(serde_json::json!({"bufferView": views.len() - 1, "componentType": 5125,
+            "count": ix.len(), "type": "SCALAR"}));
+        let mut prim =
+            serde_json::json!({"attributes": {"POSITION": 0}, "indices": accessors.len() - 1});
+        if (*mat as usize) < mesh.surface.materials.len() {
+            prim["material"] = serde_json::json!(mat);
+        }
+        primitives.push(prim);
+    }
+    let mut json = serde_json::json!({
         "asset": {"version": "2.0", "generator": "popup sample"},
         "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+        "meshes": [{"primitives": primitives}],
         "buffers": [{"byteLength": bin.len()}],
-        "bufferViews": [
-            {"buffer": 0, "byteOffset": 0, "byteLength": vlen},
-            {"buffer": 0, "byteOffset": vlen, "byteLength": bin.len() - vlen}
-        ],
-        "accessors": [
-            {"bufferView": 0, "componentType": 5126, "count": verts.len(), "type": "VEC3",
-             "min": lo, "max": hi},
-            {"bufferView": 1, "componentType": 5125, "count": ix.len(), "type": "SCALAR"}
-        ]
+        "bufferViews": views,
+        "accessors": accessors,
     });
+    if !mesh.surface.materials.is_empty() {
+        let mats: Vec<serde_json::Value> = mesh
+            .surface
+            .materials
+            .iter()
+            .map(|m| serde_json::json!({"pbrMetallicRoughness": {"baseColorFactor": m.factor}}))
+            .collect();
+        json["materials"] = serde_json::json!(mats);
+    }
     glb_container(&serde_json::to_vec(&json).expect("JSON of a mesh"), &bin)
+}
+
+/// The temple of [`temple`] in material colours (base colour factors only, the usual way of
+/// low-poly packs): a grey stone plinth, a cream cella and columns, a terracotta roof.
+pub fn temple_coloured() -> Mesh {
+    use crate::import::surface::{srgb_to_linear, Material};
+    let mut m = temple();
+    let n = m.triangles.len();
+    // temple(): 3 plinth boxes, the cella and its entablature, 4 roof steps, 18 column boxes.
+    let part = |t: usize| match t / 12 {
+        0..=2 => 0,
+        3 | 4 => 1,
+        5..=8 => 2,
+        _ => 1,
+    };
+    m.surface.material = (0..n).map(|t| part(t) as u32).collect();
+    let factor = |c: [u8; 3]| {
+        let l = c.map(srgb_to_linear);
+        [l[0], l[1], l[2], 1.0]
+    };
+    m.surface.materials = [[150, 150, 145], [236, 226, 200], [190, 80, 50]]
+        .map(|c| Material { factor: factor(c), texture: None })
+        .to_vec();
+    m
+}
+
+/// The sRGB colours of [`checker_png`]'s quadrants: top-left, top-right, bottom-left,
+/// bottom-right.
+pub const CHECKER: [[u8; 3]; 4] = [[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 0]];
+/// The base colour factor of the coloured model's other faces of the large box (sRGB bytes
+/// of the linear factor (1, 0, 1)).
+pub const COLOURED_FACTOR: [u8; 3] = [255, 0, 255];
+/// The vertex colour of the coloured model's small box.
+pub const COLOURED_VERTEX: [u8; 3] = [0, 255, 255];
+
+/// An 8 × 8 PNG of four 4 × 4 quadrants in the [`CHECKER`] colours.
+pub fn checker_png() -> Vec<u8> {
+    let mut px = Vec::with_capacity(8 * 8 * 3);
+    for y in 0..8 {
+        for x in 0..8 {
+            px.extend_from_slice(&CHECKER[(y / 4) * 2 + x / 4]);
+        }
+    }
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, 8, 8);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut w = enc.write_header().expect("PNG header into memory");
+    w.write_image_data(&px).expect("PNG data into memory");
+    w.finish().expect("PNG into memory");
+    out
+}
+
+/// A model in glTF's three colour paths, for the colour tests: a box 2 wide, 1 high, 1 deep
+/// against the back (x ∈ [0, 2]) whose front face carries a base colour texture (the 2 × 2
+/// checker: uv (0, 0) at its top-left corner, nearest filtering) and whose other faces a base
+/// colour factor ([`COLOURED_FACTOR`]); and a box 1 × 0.5 × 0.5 at x ∈ [3, 4] with
+/// normalized UNSIGNED_BYTE vertex colours ([`COLOURED_VERTEX`]). Returns the glTF JSON (its
+/// image named by `image_uri`, or stored in the buffer when `None`) and the buffer.
+pub fn coloured_gltf(image_uri: Option<&str>) -> (serde_json::Value, Vec<u8>) {
+    let mut a = Mesh::default();
+    push_box(&mut a, [0.0, 0.0, 0.0], [2.0, 1.0, 1.0]);
+    let mut b = Mesh::default();
+    push_box(&mut b, [3.0, 0.0, 0.0], [4.0, 0.5, 0.5]);
+    let front = |t: &[[f32; 3]; 3]| t.iter().all(|p| p[2] == 1.0);
+    let (fa, other): (Vec<_>, Vec<_>) = a.triangles.iter().partition(|t| front(t));
+    let mut bin: Vec<u8> = Vec::new();
+    let mut views = Vec::new();
+    let mut accessors = Vec::new();
+    let mut view = |bin: &mut Vec<u8>, data: &[u8]| {
+        while !bin.len().is_multiple_of(4) {
+            bin.push(0);
+        }
+        views.push(
+            serde_json::json!({"buffer": 0, "byteOffset": bin.len(), "byteLength": data.len()}),
+        );
+        bin.extend_from_slice(data);
+        views.len() - 1
+    };
+    let floats = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+    let mut positions = |bin: &mut Vec<u8>,
+                         tris: &[&[[f32; 3]; 3]],
+                         accessors: &mut Vec<serde_json::Value>| {
+        let flat: Vec<f32> = tris.iter().flat_map(|t| t.iter().flatten().copied()).collect();
+        let (mut lo, mut hi) = ([f32::MAX; 3], [f32::MIN; 3]);
+        for p in tris.iter().flat_map(|t| t.iter()) {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let v = view(bin, &floats(&flat));
+        accessors.push(serde_json::json!({"bufferView": v, "componentType": 5126, "type": "VEC3",
+            "count": tris.len() * 3, "min": lo, "max": hi}));
+        accessors.len() - 1
+    };
+    let pos_front = positions(&mut bin, &fa, &mut accessors);
+    let pos_other = positions(&mut bin, &other, &mut accessors);
+    let b_tris: Vec<&[[f32; 3]; 3]> = b.triangles.iter().collect();
+    let pos_b = positions(&mut bin, &b_tris, &mut accessors);
+    let uv: Vec<f32> =
+        fa.iter().flat_map(|t| t.iter().flat_map(|p| [p[0] / 2.0, 1.0 - p[1]])).collect();
+    let v = view(&mut bin, &floats(&uv));
+    accessors.push(serde_json::json!({"bufferView": v, "componentType": 5126, "type": "VEC2", "count": fa.len() * 3}));
+    let uv_acc = accessors.len() - 1;
+    let rgba = [COLOURED_VERTEX[0], COLOURED_VERTEX[1], COLOURED_VERTEX[2], 255];
+    let colours: Vec<u8> = (0..b_tris.len() * 3).flat_map(|_| rgba).collect();
+    let v = view(&mut bin, &colours);
+    accessors.push(serde_json::json!({"bufferView": v, "componentType": 5121, "normalized": true,
+        "type": "VEC4", "count": b_tris.len() * 3}));
+    let col_acc = accessors.len() - 1;
+    let image = match image_uri {
+        Some(uri) => serde_json::json!({"uri": uri, "name": "checker"}),
+        None => {
+            let v = view(&mut bin, &checker_png());
+            serde_json::json!({"bufferView": v, "mimeType": "image/png", "name": "checker"})
+        }
+    };
+    let json = serde_json::json!({
+        "asset": {"version": "2.0", "generator": "popup sample"},
+        "extensionsUsed": ["KHR_texture_transform"],
+        "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [
+            {"attributes": {"POSITION": pos_front, "TEXCOORD_0": uv_acc}, "material": 0},
+            {"attributes": {"POSITION": pos_other}, "material": 1},
+            {"attributes": {"POSITION": pos_b, "COLOR_0": col_acc}}
+        ]}],
+        "materials": [
+            {"name": "checker", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0,
+                "extensions": {"KHR_texture_transform": {"offset": [0.0, 0.0], "scale": [1.0, 1.0]}}}}},
+            {"name": "magenta", "pbrMetallicRoughness": {"baseColorFactor": [1.0, 0.0, 1.0, 1.0]}}
+        ],
+        "textures": [{"source": 0, "sampler": 0}],
+        "samplers": [{"magFilter": 9728, "minFilter": 9728, "wrapS": 33071, "wrapT": 33071}],
+        "images": [image],
+        "buffers": [{"byteLength": bin.len()}],
+        "bufferViews": views,
+        "accessors": accessors,
+    });
+    (json, bin)
+}
+
+/// [`coloured_gltf`] as one GLB, the image inside.
+pub fn coloured_glb() -> Vec<u8> {
+    let (json, bin) = coloured_gltf(None);
+    glb_container(&serde_json::to_vec(&json).expect("JSON of a model"), &bin)
 }
 
 /// The GLB container (glTF §4.4) around a JSON text and a binary buffer: the 12-byte header,
@@ -432,6 +614,25 @@ pub fn glb_container(json: &[u8], bin: &[u8]) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_coloured_temple_reads_back_with_its_materials() {
+        let t = temple_coloured();
+        let files = [crate::InputFile { name: "t.glb".into(), bytes: glb(&t) }];
+        let m = crate::import::load(&files, &Default::default()).unwrap();
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        assert_eq!(m.surface.materials, t.surface.materials);
+        assert!(m.surface.has_colour());
+        // Triangles are regrouped by material: the same triangles with the same materials.
+        let key = |tri: &[[f32; 3]; 3], mat: u32| (tri.map(|p| p.map(f32::to_bits)), mat);
+        let mut a: Vec<_> =
+            t.triangles.iter().zip(&t.surface.material).map(|(x, &k)| key(x, k)).collect();
+        let mut b: Vec<_> =
+            m.triangles.iter().zip(&m.surface.material).map(|(x, &k)| key(x, k)).collect();
+        a.sort();
+        b.sort();
+        assert_eq!(a, b);
+    }
 
     #[test]
     fn temple_is_a_closed_box_soup() {

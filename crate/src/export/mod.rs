@@ -35,10 +35,10 @@ mod svg;
 mod test_layouts;
 
 pub use fold_file::{fold_file, fold_file_placed, model_to_folded};
-pub use pdf::{pdf, PT_PER_MM, SCALE_BAR_MM};
+pub use pdf::{pdf, pdf_coloured, PT_PER_MM, SCALE_BAR_MM};
 pub use svg::{
-    svg, CUTTER_CUT, CUTTER_MOUNTAIN, CUTTER_VALLEY, CUTTER_WIDTH_MM, PRINT_MOUNTAIN_DASH,
-    PRINT_VALLEY_DASH, PRINT_WIDTH_MM,
+    svg, svg_coloured, COLOUR_DPI, CUTTER_CUT, CUTTER_MOUNTAIN, CUTTER_VALLEY, CUTTER_WIDTH_MM,
+    PRINT_MOUNTAIN_DASH, PRINT_VALLEY_DASH, PRINT_WIDTH_MM,
 };
 
 use crate::layout::Layout;
@@ -54,20 +54,26 @@ pub struct OutputSizes {
 
 /// Builds everything the page builds from a card — the SVG in all three styles, the FOLD
 /// file and the folded 3D mesh — and drops it again, returning the sizes (for the benchmarks).
-pub fn page_outputs(layout: &Layout, title: &str) -> OutputSizes {
+pub fn page_outputs(
+    layout: &Layout,
+    colours: Option<&crate::colour::Colours>,
+    title: &str,
+) -> OutputSizes {
     let mut out = OutputSizes::default();
+    let image = colours.map(|c| crate::colour::image(layout, c, COLOUR_DPI));
     for style in SvgStyle::ALL {
-        let svg = svg(layout, style, title);
+        let svg = svg_coloured(layout, style, title, image.as_ref());
         if style == SvgStyle::Print {
             out.svg_print = svg.len();
         }
     }
     out.fold = fold_file(layout, title).len();
-    let m = crate::folded::folded_mesh(layout);
+    let m = crate::folded::folded_mesh(layout, colours);
     out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len())
         + m.orientation.len()
         + 4 * m.patch.len()
-        + m.line_kind.len();
+        + m.line_kind.len()
+        + m.colour.len();
     out
 }
 
