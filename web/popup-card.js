@@ -34,7 +34,7 @@ import { download } from './save.js';
 
 /**
  * Attribute → generator option, and how the attribute's text is read.
- * @type {Record<string, [keyof GenerateOptions, 'number' | 'axis' | 'bool' | 'count']>}
+ * @type {Record<string, [keyof GenerateOptions, 'number' | 'axis' | 'bool' | 'count' | 'text']>}
  */
 export const OPTIONS = {
   resolution: ['resolution', 'number'],
@@ -52,6 +52,8 @@ export const OPTIONS = {
   'strict-feature': ['strictFeature', 'bool'],
   openings: ['openings', 'bool'],
   supports: ['supports', 'bool'],
+  colour: ['colour', 'bool'],
+  paper: ['paper', 'text'],
   'max-folds': ['maxFolds', 'count'],
 };
 
@@ -178,7 +180,7 @@ export class PopupCard extends HTMLElement {
       const text = this.getAttribute(attr);
       if (text === null) continue;
       if (kind === 'bool') o[key] = !isOff(text);
-      else if (kind === 'axis') o[key] = text.trim().toLowerCase();
+      else if (kind === 'axis' || kind === 'text') o[key] = text.trim().toLowerCase();
       else if (kind === 'count' && /^(|none)$/i.test(text.trim())) o[key] = null;
       else o[key] = Number(text);
     }
