@@ -345,7 +345,12 @@ test('"Made for": a preset sets resolution, minimum feature and fold budget; the
     return { folds: c.stats.folds, budget: c.budget, cost: c.cost, ok: c.report.ok, maxFolds: c.options.maxFolds, options: c.options };
   });
   // The page's preset is the generator's (`presetOptions`), field by field.
-  const generator = await page.evaluate(async () => (await import('./web/pkg/popup.js')).presetOptions('hand'));
+  // (The generator module runs in the worker; here it is started once more, for this look.)
+  const generator = await page.evaluate(async () => {
+    const m = await import('./web/pkg/popup.js');
+    await m.default();
+    return m.presetOptions('hand');
+  });
   for (const k of ['resolution', 'minFeatureMm', 'reliefMm', 'minIslandMm2', 'strictFeature', 'maxFolds']) {
     assert.deepEqual(card.options[k], generator[k], k);
   }
