@@ -134,6 +134,7 @@ export class PopupCard extends HTMLElement {
     this._queued = false;
     this._connected = false;
     this._frame = 0;
+    this._ticket = 0;
 
     slider.addEventListener('input', () => {
       this._stopPlay();
@@ -231,14 +232,17 @@ export class PopupCard extends HTMLElement {
   async generate() {
     this._queued = false;
     if (!this._connected) return;
+    // A later call wins, even if this one's model arrives after it.
+    const ticket = ++this._ticket;
     let files;
     let options;
     try {
       [files, options] = await Promise.all([this._files(), this._optionsWithPreset()]);
     } catch (err) {
-      this._failed(/** @type {RunError} */ (err), 'input');
+      if (ticket === this._ticket) this._failed(/** @type {RunError} */ (err), 'input');
       return;
     }
+    if (ticket !== this._ticket) return;
     try {
       const gen = await this._generator();
       this._status('Starting…', 0);
