@@ -26,6 +26,19 @@
  * @typedef {{ id: number, resolve: (result: { search: PlacementSearch, ms: number }) => void, reject: (err: RunError) => void }} SearchJob
  */
 
+/** A worker started before any Generator (`prestartWorker`), for the first one. @type {Worker | null} */
+let spare = null;
+
+const newWorker = () => new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+
+/**
+ * Starts a worker now, for the first Generator to take: its script and the generator's JS
+ * then load while the page's own modules and the wasm still do (web/boot.js).
+ */
+export function prestartWorker() {
+  spare ??= newWorker();
+}
+
 export class Generator {
   /**
    * Starts the worker at once; messages wait until the module is there to hand over.
@@ -61,7 +74,8 @@ export class Generator {
   /** @returns {Worker} */
   start() {
     this.readyOnce = false;
-    this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    this.worker = spare ?? newWorker();
+    spare = null;
     this.worker.onmessage = (e) => this.message(e.data);
     this.worker.onerror = (e) => {
       e.preventDefault();
