@@ -12,9 +12,9 @@
 //
 // Attributes: `src` (a URL; no src: the built-in sample), `preset` (hand | cutter | laser),
 // one per generator option (OPTIONS below), `angle` (opening, degrees, 0..180, default 90),
-// `controls` (an opening slider and Play), `backend` (webgpu | webgl2). From script, `src`
-// may also be a File, a Blob, bytes (ArrayBuffer or Uint8Array) or an array of Files (a
-// .gltf with its .bin files). Properties: `card` (the CardResult: svg, fold, pdf, report, …,
+// `controls` (an opening slider and Play), `backend` (webgpu | webgl2, read when the 3D view
+// starts). From script, `src` may also be a File, a Blob, bytes (ArrayBuffer or Uint8Array)
+// or an array of Files (a .gltf with its .bin files). Properties: `card` (the CardResult: svg, fold, pdf, report, …,
 // null before the first), `options` (what the next card is made with). Methods:
 // `download(kind)`, `generate()`. Events: `progress` {stage, fraction}, `card` {card, ms},
 // `error` {message, kind} (a failed card keeps the previous one on screen).
@@ -203,7 +203,7 @@ export class PopupCard extends HTMLElement {
       const a = Number(value ?? 90);
       if (Number.isFinite(a)) this._setAngle(Math.max(0, Math.min(180, a)));
     } else if (name === 'backend') {
-      // Applies to the next renderer (the element once reconnected).
+      // Read once, when the 3D view starts.
     } else if (name !== 'controls') {
       if (name === 'src') this._src = undefined;
       this._schedule();
