@@ -30,6 +30,19 @@
 /** A worker idle with more wasm memory than this is restarted (its memory given back), bytes. */
 export const MEMORY_RECYCLE_BYTES = 256 * 1024 * 1024;
 
+/** A worker started before any Generator (`prestartWorker`), for the first one. @type {Worker | null} */
+let spare = null;
+
+const newWorker = () => new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+
+/**
+ * Starts a worker now, for the first Generator to take: its script and the generator's JS
+ * then load while the page's own modules and the wasm still do (web/boot.js).
+ */
+export function prestartWorker() {
+  spare ??= newWorker();
+}
+
 export class Generator {
   /**
    * Starts the worker at once; messages wait until the module is there to hand over.
@@ -68,7 +81,8 @@ export class Generator {
   start() {
     this.readyOnce = false;
     this.memory.bytes = 0;
-    this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    this.worker = spare ?? newWorker();
+    spare = null;
     this.worker.onmessage = (e) => this.message(e.data);
     this.worker.onerror = (e) => {
       e.preventDefault();

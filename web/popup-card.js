@@ -12,9 +12,9 @@
 //
 // Attributes: `src` (a URL; no src: the built-in sample), `preset` (hand | cutter | laser),
 // one per generator option (OPTIONS below), `angle` (opening, degrees, 0..180, default 90),
-// `controls` (an opening slider and Play), `backend` (webgpu | webgl2). From script, `src`
-// may also be a File, a Blob, bytes (ArrayBuffer or Uint8Array) or an array of Files (a
-// .gltf with its .bin files). Properties: `card` (the CardResult: svg, fold, pdf, report, …,
+// `controls` (an opening slider and Play), `backend` (webgpu | webgl2, read when the 3D view
+// starts). From script, `src` may also be a File, a Blob, bytes (ArrayBuffer or Uint8Array)
+// or an array of Files (a .gltf with its .bin files). Properties: `card` (the CardResult: svg, fold, pdf, report, …,
 // null before the first), `options` (what the next card is made with). Methods:
 // `download(kind)`, `generate()`. Events: `progress` {stage, fraction}, `card` {card, ms},
 // `error` {message, kind} (a failed card keeps the previous one on screen).
@@ -140,6 +140,7 @@ export class PopupCard extends HTMLElement {
     this._queued = false;
     this._connected = false;
     this._frame = 0;
+    this._ticket = 0;
 
     slider.addEventListener('input', () => {
       this._stopPlay();
@@ -208,7 +209,7 @@ export class PopupCard extends HTMLElement {
       const a = Number(value ?? 90);
       if (Number.isFinite(a)) this._setAngle(Math.max(0, Math.min(180, a)));
     } else if (name === 'backend') {
-      // Applies to the next renderer (the element once reconnected).
+      // Read once, when the 3D view starts.
     } else if (name !== 'controls') {
       if (name === 'src') this._src = undefined;
       this._schedule();
@@ -237,14 +238,17 @@ export class PopupCard extends HTMLElement {
   async generate() {
     this._queued = false;
     if (!this._connected) return;
+    // A later call wins, even if this one's model arrives after it.
+    const ticket = ++this._ticket;
     let files;
     let options;
     try {
       [files, options] = await Promise.all([this._files(), this._optionsWithPreset()]);
     } catch (err) {
-      this._failed(/** @type {RunError} */ (err), 'input');
+      if (ticket === this._ticket) this._failed(/** @type {RunError} */ (err), 'input');
       return;
     }
+    if (ticket !== this._ticket) return;
     try {
       const gen = await this._generator();
       this._status('Starting…', 0);
