@@ -61,6 +61,11 @@ export function showCard(card, model) {
   }
   $('stat-openings').textContent = String(card.openings?.length ?? 0);
   $('stat-openings').title = 'openings cut automatically where the model is open behind a face (arches, gaps)';
+  const held = card.held ?? [];
+  $('stat-held').textContent = held.length
+    ? held.map((h) => `${h.steps} by ${h.supports} support${h.supports === 1 ? '' : 's'}`).join(', ')
+    : 'none';
+  $('stat-held').title = 'stairs and stepped roofs across the width held as steps by supports at one end (coarser copies of the steps)';
   const colourOn = state.shown?.options?.colour !== false;
   $('stat-colour').textContent = card.colour ? 'from the model' : colourOn ? 'none in the model' : 'off';
   $('stat-colour').title = card.colour ? `the print SVG carries a ${card.colour.dpi} dpi colour layer under the lines` : '';

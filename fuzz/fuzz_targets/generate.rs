@@ -6,10 +6,12 @@
 //!   below (the raw shared models are seeds as they are);
 //! - otherwise byte 0 is a tag: bit 0 set = a `.gltf` JSON plus a `.bin`, clear = one GLB;
 //!   bytes 1..5 choose the options (resolution 16–48, rotation, ground and backdrop
-//!   fractions, smoothing); for a `.gltf`, bytes 5..7 (u16 LE) are the JSON's length, the JSON
+//!   fractions, smoothing, up axis, the detail control — strict 2 mm feature, relief,
+//!   islands — and the supports); for a `.gltf`, bytes 5..7 (u16 LE) are the JSON's length, the JSON
 //!   follows (`model.gltf`) and the rest is `model.bin`.
 //!
-//! Automatic openings and the view deviation run inside `generate`; the up-axis detection of
+//! Automatic openings, supports, colour (textures in the GLB are decoded) and the view
+//! deviation run inside `generate`; the up-axis detection of
 //! the placement search runs on every mesh the importer accepts. Any card must pass the verifier; an error must never be `Internal` (that is the pipeline
 //! saying its own card failed verification).
 #![no_main]
@@ -30,6 +32,12 @@ fn options(b: [u8; 4]) -> Options {
         } else {
             popup::options::UpAxis::Y
         },
+        // The detail control and the supports (DESIGN §3.5, §3.5.1).
+        strict_feature: b[3] & 0x08 != 0,
+        relief_mm: if b[3] & 0x10 != 0 { 2.5 } else { 0.0 },
+        min_island_mm2: if b[3] & 0x20 != 0 { 16.0 } else { 0.0 },
+        min_feature_mm: if b[3] & 0x08 != 0 { 2.0 } else { 1.0 },
+        supports: b[3] & 0x40 == 0,
         limits: Limits {
             max_input_bytes: 4 << 20,
             max_triangles: 200_000,
