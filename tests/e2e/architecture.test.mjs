@@ -17,6 +17,7 @@ const BUILDINGS = join(ROOT, 'tests/fixtures/buildings');
 const BRIDGE = join(BUILDINGS, 'bridge.glb');
 const HOUSE_Z = join(BUILDINGS, 'house-z.glb');
 const COLONNADE = join(BUILDINGS, 'colonnade.glb');
+const STAIR = join(BUILDINGS, 'stair.glb');
 
 let h;
 let page;
@@ -80,6 +81,29 @@ test('the view deviation is shown beside the fidelity, per view in its tooltip',
   assert.match(title, /from the front: \d+\.\d mm, silhouette \d+\.\d %/);
   assert.match(title, /from 20° above: \d+\.\d mm/);
   assert.match((await h.stats()).deviation, /cells/, 'the fidelity stays');
+});
+
+test('stair.glb: its six steps are held by supports and say so; "Supports for steps" off lets them go', { timeout: GEN_TIMEOUT * 3 }, async () => {
+  await open(STAIR);
+  const held = () => page.evaluate(() => ({ held: window.__popup.card.held, view: window.__popup.card.view.meanMm, ok: window.__popup.card.report.ok }));
+  let c = await held();
+  assert.ok(c.ok);
+  assert.equal(c.held.length, 1, JSON.stringify(c.held));
+  assert.equal(c.held[0].steps, 6);
+  assert.equal(await page.textContent('#stat-held'), `6 by ${c.held[0].supports} supports`);
+  const withSupports = c.view;
+  let n = await h.cardsShown();
+  await page.uncheck('#supports');
+  await h.waitForCard(n);
+  c = await held();
+  assert.ok(c.ok);
+  assert.deepEqual(c.held, []);
+  assert.equal(await page.textContent('#stat-held'), 'none');
+  assert.ok(c.view > withSupports * 1.4, `without supports ${c.view} mm, with ${withSupports} mm`);
+  n = await h.cardsShown();
+  await page.check('#supports');
+  await h.waitForCard(n);
+  assert.equal((await held()).held.length, 1);
 });
 
 test('bridge.glb: its automatic openings are listed and outlined; closing one is an undoable edit', { timeout: GEN_TIMEOUT * 3 }, async () => {
