@@ -160,14 +160,7 @@ fn flattened_step(s: &Depths, faces: &[(usize, i32)]) -> Option<Depths> {
     if front_id == ground || front_id == backdrop {
         return None;
     }
-    let (o, c) = back;
-    let q_at = |m: i32| -> i32 {
-        let q = match o {
-            Orientation::Horizontal => 2 * c,
-            Orientation::Vertical => 2 * (c - m - 1) + 1,
-        };
-        q.clamp(q_min(m), d.q_max(m))
-    };
+    let q_at = |m: i32| in_plane(back, m, d);
     let mut t = s.clone();
     for &(fi, fm) in faces {
         t.set(fi, fm, q_at(fm));
@@ -192,14 +185,8 @@ pub const ONE_BY_ONE: usize = 12;
 fn widened(s: &Depths, faces: &[(usize, i32)], detail: &Detail, forward: bool) -> Option<Depths> {
     let d = s.dims;
     let &(i, m) = faces.first()?;
-    let (o, c) = plane(m, s.get(i, m));
-    let q_at = |m: i32| -> i32 {
-        let q = match o {
-            Orientation::Horizontal => 2 * c,
-            Orientation::Vertical => 2 * (c - m - 1) + 1,
-        };
-        q.clamp(q_min(m), d.q_max(m))
-    };
+    let own = plane(m, s.get(i, m));
+    let q_at = |m: i32| in_plane(own, m, d);
     let (x0, x1) = faces.iter().fold((usize::MAX, 0), |(a, b), f| (a.min(f.0), b.max(f.0)));
     let (m0, m1) = faces.iter().fold((i32::MAX, i32::MIN), |(a, b), f| (a.min(f.1), b.max(f.1)));
     let need = detail.min_cells.max(detail.min_width.ceil() as usize + 1);
@@ -346,15 +333,18 @@ fn neighbour_plane(s: &Depths, faces: &[(usize, i32)]) -> Option<(Orientation, i
 /// across columns, the plane continued across rows.
 fn widest_neighbour(s: &Depths, faces: &[(usize, i32)]) -> Option<impl Fn(usize, i32) -> i32> {
     let d = s.dims;
-    let (o, c) = neighbour_plane(s, faces)?;
-    Some(move |_i: usize, m: i32| -> i32 {
-        let q = match o {
-            Orientation::Horizontal => 2 * c,
-            // Vertical plane y = c holds, in row m, the face with ⌊q/2⌋ = c − m − 1.
-            Orientation::Vertical => 2 * (c - m - 1) + 1,
-        };
-        q.clamp(q_min(m), d.q_max(m))
-    })
+    let p = neighbour_plane(s, faces)?;
+    Some(move |_i: usize, m: i32| in_plane(p, m, d))
+}
+
+/// The face of row `m` in plane `(o, c)`, clamped to the row's candidates.
+fn in_plane((o, c): (Orientation, i32), m: i32, d: crate::card::GridDims) -> i32 {
+    let q = match o {
+        Orientation::Horizontal => 2 * c,
+        // Vertical plane y = c holds, in row m, the face with ⌊q/2⌋ = c − m − 1.
+        Orientation::Vertical => 2 * (c - m - 1) + 1,
+    };
+    q.clamp(q_min(m), d.q_max(m))
 }
 
 #[cfg(test)]
