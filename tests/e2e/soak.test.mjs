@@ -15,6 +15,7 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { launch, MODELS, GEN_TIMEOUT } from './harness.mjs';
+import { pushHistory } from '../../web/history.js';
 
 const CARDS = Number(process.env.SOAK_CARDS ?? 24);
 const SEED = Number(process.env.SOAK_SEED ?? 7);
@@ -163,23 +164,29 @@ async function outcome(n) {
   return which;
 }
 
+/** After a step: the worker's memory within the bound; returns the resolution on screen. */
+async function checkWorker(step, what) {
+  const worker = await page.evaluate(() => /** @type {any} */ (window).__popup.worker);
+  assert.ok(worker.peak < MEMORY_BOUND, `step ${step} (${what}): the worker's wasm memory reached ${(worker.peak / 2 ** 20).toFixed(0)} MiB`);
+  return Number(await page.inputValue('#resolution'));
+}
+
 test(`${CARDS} cards in one page session: mixed models, sizes, cut-outs, cancels and undo`, { timeout: 120_000 + CARDS * 60_000 }, async () => {
   const t0 = Date.now();
   await page.goto(h.url);
   await h.waitForCard(0);
   const next = rng(SEED);
-  // What each state of the history showed: undo must bring back exactly that.
-  const shownAt = new Map();
-  // A step may show two cards (a model's first card, then its best placement): the states it
-  // passed are forgotten, then the one on screen is remembered.
-  let seen = await history();
-  const remember = async () => {
-    const hi = await history();
-    for (const k of [...shownAt.keys()]) if (k >= Math.min(seen.index + 1, hi.length)) shownAt.delete(k);
-    shownAt.set(hi.index, await summary());
-    seen = hi;
+  // The page's history mirrored by its own rules (web/history.js), each state with what it
+  // showed: undo must bring back exactly that. A step may push two cards (a model's first
+  // card, then its best placement); the one it passed is not known.
+  /** @type {{ entries: { card: null, shown?: string }[], index: number }} */
+  const mirror = { entries: [], index: -1 };
+  const pushed = async (count) => {
+    for (let k = 1; k < count; k++) pushHistory(mirror, { card: null });
+    pushHistory(mirror, { card: null, shown: await summary() });
+    assert.deepEqual(await history(), { index: mirror.index, length: mirror.entries.length }, 'the history holds every card shown');
   };
-  await remember();
+  await pushed(await h.cardsShown());
   // The soak's own figures start now (the page's start-up: compiling, the first card, apart).
   const startup = await page.evaluate(() => {
     const w = /** @type {any} */ (window);
@@ -191,8 +198,11 @@ test(`${CARDS} cards in one page session: mixed models, sizes, cut-outs, cancels
   const failures = [];
   let resolution = 128;
   let step = 0;
+  // When each step started (page clock), to name the step of a long task.
+  const steps = [];
   while (counts.cards < CARDS) {
     step++;
+    steps.push({ step, at: await page.evaluate(() => performance.now()), what: '' });
     const before = await summary();
     const n = await h.cardsShown();
     const roll = next(100);
@@ -207,6 +217,7 @@ test(`${CARDS} cards in one page session: mixed models, sizes, cut-outs, cancels
     } else if (roll < 28) {
       // A run cancelled while it runs: no card, the card on screen and its settings stay.
       what = 'cancel';
+      steps[steps.length - 1].what = `cancel (N = ${resolution})`;
       await page.locator('#resolution').fill(String(resolution === 512 ? 384 : 512));
       await page.waitForSelector('#busy:not([hidden])', { timeout: 10_000 });
       await page.evaluate(() => document.getElementById('cancel').click());
@@ -220,11 +231,20 @@ test(`${CARDS} cards in one page session: mixed models, sizes, cut-outs, cancels
     } else if (roll < 40 && (await history()).index > 0) {
       // Undo: the card of the state before, exactly as it was shown.
       what = 'undo';
-      const want = shownAt.get((await history()).index - 1);
+      steps[steps.length - 1].what = 'undo';
+      const want = mirror.entries[mirror.index - 1].shown;
       await page.click('#undo');
       assert.equal(await outcome(n), 'card', `step ${step}: undo shows a card`);
-      if (want !== undefined) assert.equal(await summary(), want, `step ${step}: undo brings back the card of that state`);
+      assert.equal(await h.cardsShown(), n + 1, `step ${step}: one card`);
+      mirror.index--;
+      const got = await summary();
+      if (want !== undefined) assert.equal(got, want, `step ${step}: undo brings back the card of that state`);
+      mirror.entries[mirror.index].shown = got;
+      assert.equal((await history()).index, mirror.index);
       counts.undos++;
+      counts.cards = await h.cardsShown();
+      resolution = await checkWorker(step, what);
+      continue;
     } else if (roll < 55 && resolution <= 192) {
       // A cut-out in the largest wall; it may be refused (with its reason) and the card stays.
       const win = await findWindow();
@@ -241,6 +261,7 @@ test(`${CARDS} cards in one page session: mixed models, sizes, cut-outs, cancels
       what = `N = ${resolution}`;
       await page.locator('#resolution').fill(String(resolution));
     }
+    steps[steps.length - 1].what = `${what} (N = ${resolution} before)`;
     const got = await outcome(n);
     if (got === 'error') {
       const message = (await page.textContent('#error-text')).trim();
@@ -258,11 +279,9 @@ test(`${CARDS} cards in one page session: mixed models, sizes, cut-outs, cancels
       counts.cards = await h.cardsShown();
       assert.equal(await page.isVisible('#error'), false, `step ${step} (${what}): no error with the card`);
       assert.equal((await h.stats()).verdict, 'passed', `step ${step} (${what}): the verifier passed`);
-      await remember();
+      await pushed(counts.cards - n);
     }
-    resolution = Number(await page.inputValue('#resolution'));
-    const worker = await page.evaluate(() => /** @type {any} */ (window).__popup.worker);
-    assert.ok(worker.peak < MEMORY_BOUND, `step ${step} (${what}): the worker's wasm memory reached ${(worker.peak / 2 ** 20).toFixed(0)} MiB`);
+    resolution = await checkWorker(step, what);
   }
   const soak = await page.evaluate(() => /** @type {any} */ (window).__soak);
   const worker = await page.evaluate(() => /** @type {any} */ (window).__popup.worker);
@@ -275,7 +294,9 @@ test(`${CARDS} cards in one page session: mixed models, sizes, cut-outs, cancels
       `worker wasm memory peak ${mb(worker.peak)} MiB, ${worker.recycled} worker restarts for memory`,
   );
   assert.deepEqual(failures, [], 'no run failed');
-  assert.ok(soak.longest <= BLOCK_MS, `the main thread was blocked for ${soak.longest.toFixed(0)} ms: ${JSON.stringify(soak.over)}`);
+  const stepAt = (t) => [...steps].reverse().find((s) => s.at <= t) ?? { step: 0, what: 'start' };
+  const over = soak.over.map((o) => `${o.ms} ms in step ${stepAt(o.at).step} (${stepAt(o.at).what})`);
+  assert.ok(soak.longest <= BLOCK_MS, `the main thread was blocked for ${soak.longest.toFixed(0)} ms: ${over.join('; ')}`);
   assert.deepEqual(h.consoleErrors, []);
   assert.deepEqual(h.foreignRequests, []);
 });
