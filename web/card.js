@@ -1,5 +1,6 @@
 // @ts-check
-// Showing a card: the stats panel, then the 2D sheet, its edits and the 3D view.
+// Showing a card: the stats panel, then the 2D sheet and its edits, then (in the next task)
+// the 3D view.
 
 import { $ } from './dom.js';
 import { state } from './state.js';
@@ -91,8 +92,13 @@ export function showCard(card, model) {
 
   show2d(card);
   drawEdits();
-  show3d(card, model);
   placementAfterCard(model);
+  // The 3D view in a task of its own: taking a large card in (the 2D sheet, then the mesh
+  // upload) would otherwise block the page for one long stretch. Skipped if another card
+  // has been shown meanwhile.
+  setTimeout(() => {
+    if (state.shown?.card === card) show3d(card, model);
+  }, 0);
 }
 
 /** @param {string} stage @param {number} ms @param {string} [cls] */
