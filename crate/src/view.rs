@@ -81,9 +81,10 @@ fn card_triangles(layout: &Layout) -> Vec<Tri> {
         c.iter().all(|x| x.abs() < 1e-9)
     };
     // Per row: its quads so far, and its open run (first corners, depth, last corners).
+    type Run = ([[f64; 3]; 4], i32, [[f64; 3]; 4]);
     let mut quads: Vec<Vec<Tri>> = vec![Vec::new(); rows];
-    let mut open: Vec<Option<([[f64; 3]; 4], i32, [[f64; 3]; 4])>> = vec![None; rows];
-    let close = |quads: &mut Vec<Tri>, (start, _, end): ([[f64; 3]; 4], i32, [[f64; 3]; 4])| {
+    let mut open: Vec<Option<Run>> = vec![None; rows];
+    let close = |quads: &mut Vec<Tri>, (start, _, end): Run| {
         let quad = [start[0], end[1], end[2], start[3]];
         quads.push(([quad[0], quad[1], quad[2]], true));
         quads.push(([quad[0], quad[2], quad[3]], true));

@@ -543,7 +543,7 @@ mod tests {
             for j in 0..dims.ny {
                 for k in 0..dims.nz {
                     seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                    if (seed >> 33) % 11 == 0 || (i, j) == (3, 6) {
+                    if (seed >> 33).is_multiple_of(11) || (i, j) == (3, 6) {
                         v.set(i, j, k);
                         want.push((i, j, k));
                     }
