@@ -81,8 +81,8 @@ fn card_triangles(layout: &Layout) -> Vec<Tri> {
         c.iter().all(|x| x.abs() < 1e-9)
     };
     // Per row: its quads so far, and its open run (first corners, depth, last corners).
-    let mut quads: Vec<Vec<Tri>> = vec![Vec::new(); rows];
     type Run = ([[f64; 3]; 4], i32, [[f64; 3]; 4]);
+    let mut quads: Vec<Vec<Tri>> = vec![Vec::new(); rows];
     let mut open: Vec<Option<Run>> = vec![None; rows];
     let close = |quads: &mut Vec<Tri>, (start, _, end): Run| {
         let quad = [start[0], end[1], end[2], start[3]];
