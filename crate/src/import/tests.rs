@@ -930,3 +930,42 @@ fn crc32(b: &[u8]) -> u32 {
     }
     !c
 }
+
+#[test]
+fn texture_transform_and_sampler_are_applied() {
+    use crate::sample::CHECKER;
+    use surface::linear_to_srgb;
+    let (mut json, bin) = crate::sample::coloured_gltf(None);
+    // Offset by half the image: with clamping, every point of the front face's top-left
+    // quadrant samples the bottom-right one.
+    json["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"]
+        ["KHR_texture_transform"] = json!({"offset": [0.5, 0.5]});
+    let m = load(&[file("t.glb", glb(&json, &bin))], &Limits::default()).unwrap();
+    let t = &m.surface.materials[0].texture.as_ref().unwrap();
+    assert_eq!(t.transform, [1.0, 0.0, 0.5, 0.0, 1.0, 0.5]);
+    assert_eq!(t.wrap, [surface::Wrap::Clamp; 2]);
+    assert!(t.nearest);
+    let srgb = |c: [f32; 4]| [0, 1, 2].map(|k| linear_to_srgb(c[k]));
+    for (k, tri) in m.triangles.iter().enumerate() {
+        if !tri.iter().all(|v| v[2] == 1.0) {
+            continue;
+        }
+        // The corner of the triangle at uv nearest (0, 0), nudged inside.
+        let b = tri
+            .iter()
+            .map(|v| v[0] / 2.0 + (1.0 - v[1]))
+            .enumerate()
+            .fold((0, f32::MAX), |a, (i, d)| if d < a.1 { (i, d) } else { a })
+            .0;
+        let mut w = [0.05f32; 3];
+        w[b] = 0.9;
+        let uv = [0, 1].map(|c| (0..3).map(|i| w[i] * m.surface.uv[k][i][c]).sum::<f32>());
+        let q = |u: f32, v: f32| CHECKER[(v >= 0.5) as usize * 2 + (u >= 0.5) as usize];
+        let (u, v) = ((uv[0] + 0.5).min(0.99), (uv[1] + 0.5).min(0.99));
+        assert_eq!(srgb(m.surface.colour_at(k, w)), q(u, v), "triangle {k} at uv {uv:?}");
+    }
+    // Repeat (the default) instead: the offset wraps around.
+    json["samplers"][0] = json!({"magFilter": 9728});
+    let m = load(&[file("t.glb", glb(&json, &bin))], &Limits::default()).unwrap();
+    assert_eq!(m.surface.materials[0].texture.as_ref().unwrap().wrap, [surface::Wrap::Repeat; 2]);
+}
