@@ -436,3 +436,52 @@ fn defaults_and_version() {
     assert!(get(&get(&d, "edits"), "cutouts").is_object());
     assert!(!wasm::version().is_empty());
 }
+
+#[wasm_bindgen_test]
+fn a_coloured_model_returns_its_colours() {
+    static TEXTURE: &[u8] = include_bytes!("../../tests/models/Textures/colormap.png");
+    let list = [("building-small-b.glb", BUILDING), ("Textures/colormap.png", TEXTURE)];
+    let card = wasm::generate(files(&list), options(r#"{"resolution": 64}"#), JsValue::UNDEFINED)
+        .map_err(|e| error_message(&e))
+        .expect("a card");
+    check_card(&card);
+    assert_eq!(get(&card, "warnings").dyn_into::<Array>().unwrap().length(), 0);
+    let colour = get(&card, "colour");
+    let faces = get(&colour, "faces").dyn_into::<Uint8Array>().unwrap().to_vec();
+    let grid = get(&get(&card, "stats"), "grid");
+    let n = |k: &str| get(&grid, k).as_f64().unwrap() as usize;
+    assert_eq!(faces.len(), 3 * n("nx") * (n("ny") + n("nz")));
+    assert!(
+        faces.chunks_exact(3).any(|c| c != [255, 255, 255]),
+        "some face has the model's colour"
+    );
+    let png = get(&colour, "png").dyn_into::<Uint8Array>().unwrap().to_vec();
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"));
+    assert_eq!(get(&colour, "dpi").as_f64(), Some(300.0));
+    let print = get(&get(&card, "svg"), "print").as_string().unwrap();
+    assert!(print.contains(r#"<g id="colour""#) && print.contains("data:image/png;base64,"));
+    let mesh = get(&card, "mesh");
+    let verts = get(&mesh, "positions").dyn_into::<Float32Array>().unwrap().length();
+    assert_eq!(get(&mesh, "colour").dyn_into::<Uint8Array>().unwrap().length(), verts / 3 * 4);
+    // Off: no colour, the same card; without the texture: a warning naming it.
+    let off = wasm::generate(
+        files(&list),
+        options(r#"{"resolution": 64, "colour": false}"#),
+        JsValue::UNDEFINED,
+    )
+    .expect("a card");
+    assert!(get(&off, "colour").is_null());
+    assert!(get(&get(&off, "mesh"), "colour").is_undefined());
+    assert_eq!(
+        get(&get(&off, "stats"), "patches").as_f64(),
+        get(&get(&card, "stats"), "patches").as_f64()
+    );
+    let bare =
+        wasm::generate(files(&list[..1]), options(r#"{"resolution": 64}"#), JsValue::UNDEFINED)
+            .expect("a card");
+    let w = get(&bare, "warnings").dyn_into::<Array>().unwrap();
+    assert!(w.get(0).as_string().unwrap().contains("Textures/colormap.png"));
+    let err = wasm::generate(files(&list), options(r##"{"paper": "#12345"}"##), JsValue::UNDEFINED)
+        .expect_err("a bad paper colour");
+    assert_eq!(error_kind(&err), "options");
+}
