@@ -32,34 +32,58 @@ struct Buckets {
 }
 
 impl Buckets {
-    fn new(layout: &Layout, tris: &[[[f64; 3]; 3]]) -> Buckets {
+    fn new(layout: &Layout, tris: &[[[f64; 3]; 3]], proj: &[Option<Proj>]) -> Buckets {
         let d = layout.dims;
         let (nx, rows, m_min) = (d.nx, d.rows(), d.m_min());
-        let cell = |t: &[[f64; 3]; 3]| -> Option<[usize; 4]> {
-            let xs = t.map(|p| p[0]);
-            let ss = t.map(|p| p[1] - p[2]);
-            let lo = |v: [f64; 3]| v[0].min(v[1]).min(v[2]);
-            let hi = |v: [f64; 3]| v[0].max(v[1]).max(v[2]);
-            let (x0, x1, s0, s1) = (lo(xs), hi(xs), lo(ss), hi(ss));
-            if !(x0.is_finite() && x1.is_finite() && s0.is_finite() && s1.is_finite()) {
-                return None;
+        // Per triangle, per column its projection crosses, the rows its part in that column's
+        // slab spans (exact: the triangle clipped to the slab), so that thin diagonal
+        // triangles land in few buckets.
+        let spans = |t: &[[f64; 3]; 3], out: &mut Vec<(usize, usize, usize)>| {
+            out.clear();
+            let p = t.map(|v| [v[0], v[1] - v[2]]);
+            if !p.iter().flatten().all(|c| c.is_finite()) {
+                return;
             }
-            if x1 < 0.0 || x0 > nx as f64 || s1 < m_min as f64 || s0 > (m_min as f64 + rows as f64)
-            {
-                return None;
+            let x_lo = p.iter().map(|v| v[0]).fold(f64::INFINITY, f64::min);
+            let x_hi = p.iter().map(|v| v[0]).fold(f64::NEG_INFINITY, f64::max);
+            if x_hi < 0.0 || x_lo > nx as f64 {
+                return;
             }
-            let i0 = (x0.floor().max(0.0) as usize).min(nx - 1);
-            let i1 = (x1.floor().max(0.0) as usize).min(nx - 1);
-            let r0 = ((s0 - m_min as f64).floor().max(0.0) as usize).min(rows - 1);
-            let r1 = ((s1 - m_min as f64).floor().max(0.0) as usize).min(rows - 1);
-            Some([i0, i1, r0, r1])
+            let i0 = (x_lo.floor().max(0.0) as usize).min(nx - 1);
+            let i1 = (x_hi.floor().max(0.0) as usize).min(nx - 1);
+            for i in i0..=i1 {
+                let (a, b) = (i as f64, i as f64 + 1.0);
+                let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                let mut take = |s: f64| {
+                    lo = lo.min(s);
+                    hi = hi.max(s);
+                };
+                for k in 0..3 {
+                    let (u, v) = (p[k], p[(k + 1) % 3]);
+                    if u[0] >= a && u[0] <= b {
+                        take(u[1]);
+                    }
+                    for x in [a, b] {
+                        if (u[0] - x) * (v[0] - x) < 0.0 {
+                            take(u[1] + (x - u[0]) * (v[1] - u[1]) / (v[0] - u[0]));
+                        }
+                    }
+                }
+                if lo > hi || hi < m_min as f64 || lo > (m_min as f64 + rows as f64) {
+                    continue;
+                }
+                let r0 = ((lo - m_min as f64).floor().max(0.0) as usize).min(rows - 1);
+                let r1 = ((hi - m_min as f64).floor().max(0.0) as usize).min(rows - 1);
+                out.push((i, r0, r1));
+            }
         };
         let mut count = vec![0u32; nx * rows + 1];
-        let boxes: Vec<Option<[usize; 4]>> = tris.iter().map(cell).collect();
-        for [i0, i1, r0, r1] in boxes.iter().flatten().copied() {
-            for i in i0..=i1 {
-                for r in r0..=r1 {
-                    count[i * rows + r + 1] += 1;
+        let mut buf = Vec::new();
+        for (t, _) in tris.iter().zip(proj).filter(|(_, p)| p.is_some()) {
+            spans(t, &mut buf);
+            for &(i, r0, r1) in &buf {
+                for c in &mut count[i * rows + r0 + 1..=i * rows + r1 + 1] {
+                    *c += 1;
                 }
             }
         }
@@ -68,11 +92,10 @@ impl Buckets {
         }
         let mut fill = count.clone();
         let mut items = vec![0u32; *count.last().unwrap_or(&0) as usize];
-        for (t, b) in boxes.iter().enumerate() {
-            let Some([i0, i1, r0, r1]) = *b else { continue };
-            for i in i0..=i1 {
-                for r in r0..=r1 {
-                    let k = i * rows + r;
+        for (t, tri) in tris.iter().enumerate().filter(|&(t, _)| proj[t].is_some()) {
+            spans(tri, &mut buf);
+            for &(i, r0, r1) in &buf {
+                for k in i * rows + r0..=i * rows + r1 {
                     items[fill[k] as usize] = t as u32;
                     fill[k] += 1;
                 }
@@ -89,28 +112,50 @@ impl Buckets {
     }
 }
 
-/// Where the line of sight through layout point (x, s) meets triangle `t`: its height z and
-/// the barycentric weights, if it meets it in front of the backdrop and above the ground.
-fn hit(t: &[[f64; 3]; 3], x: f64, s: f64) -> Option<(f64, [f32; 3])> {
-    let p = t.map(|v| [v[0], v[1] - v[2]]);
-    let (e1, e2) = ([p[1][0] - p[0][0], p[1][1] - p[0][1]], [p[2][0] - p[0][0], p[2][1] - p[0][1]]);
-    let d = e1[0] * e2[1] - e2[0] * e1[1];
-    if d.abs() < 1e-12 {
-        return None; // Seen edge-on: no area in the view.
+/// A triangle projected to the layout plane (x, s = y − z), ready for [`Proj::hit`]; `None`
+/// when it is seen edge-on (no area in the view).
+struct Proj {
+    o: [f64; 2],
+    e1: [f64; 2],
+    e2: [f64; 2],
+    inv_d: f64,
+    z: [f64; 3],
+}
+
+impl Proj {
+    fn new(t: &[[f64; 3]; 3]) -> Option<Proj> {
+        let p = t.map(|v| [v[0], v[1] - v[2]]);
+        let e1 = [p[1][0] - p[0][0], p[1][1] - p[0][1]];
+        let e2 = [p[2][0] - p[0][0], p[2][1] - p[0][1]];
+        let d = e1[0] * e2[1] - e2[0] * e1[1];
+        (d.abs() >= 1e-12 && d.is_finite()).then(|| Proj {
+            o: p[0],
+            e1,
+            e2,
+            inv_d: 1.0 / d,
+            z: t.map(|v| v[2]),
+        })
     }
-    let (dx, ds) = (x - p[0][0], s - p[0][1]);
-    let b1 = (dx * e2[1] - e2[0] * ds) / d;
-    let b2 = (e1[0] * ds - dx * e1[1]) / d;
-    let b0 = 1.0 - b1 - b2;
-    const EPS: f64 = -1e-9;
-    if b0 < EPS || b1 < EPS || b2 < EPS {
-        return None;
+
+    /// Where the line of sight through layout point (x, s) meets the triangle: its height z
+    /// and the barycentric weights, if it meets it above the ground and in front of the
+    /// backdrop.
+    #[inline]
+    fn hit(&self, x: f64, s: f64) -> Option<(f64, [f32; 3])> {
+        let (dx, ds) = (x - self.o[0], s - self.o[1]);
+        let b1 = (dx * self.e2[1] - self.e2[0] * ds) * self.inv_d;
+        let b2 = (self.e1[0] * ds - dx * self.e1[1]) * self.inv_d;
+        let b0 = 1.0 - b1 - b2;
+        const EPS: f64 = -1e-9;
+        if b0 < EPS || b1 < EPS || b2 < EPS {
+            return None;
+        }
+        let z = b0 * self.z[0] + b1 * self.z[1] + b2 * self.z[2];
+        if z < -1e-9 || s + z < -1e-9 {
+            return None; // Below the ground or behind the backdrop: clipped away.
+        }
+        Some((z, [b0 as f32, b1 as f32, b2 as f32]))
     }
-    let z = b0 * t[0][2] + b1 * t[1][2] + b2 * t[2][2];
-    if z < -1e-9 || s + z < -1e-9 {
-        return None; // Below the ground or behind the backdrop: clipped away.
-    }
-    Some((z, [b0 as f32, b1 as f32, b2 as f32]))
 }
 
 /// The colour of every face of `layout` from the placed model (`tris`, in cells, the same
@@ -124,7 +169,8 @@ pub fn colour(
     paper: [u8; 3],
 ) -> Colours {
     let nx = layout.dims.nx;
-    let buckets = Buckets::new(layout, tris);
+    let proj: Vec<Option<Proj>> = tris.iter().map(Proj::new).collect();
+    let buckets = Buckets::new(layout, tris, &proj);
     let paper_lin = paper.map(srgb_to_linear);
     let n = layout.faces.len();
     let mut faces: Vec<Option<[u8; 3]>> = vec![None; n];
@@ -144,7 +190,8 @@ pub fn colour(
         for [x, s] in points {
             let mut best: Option<(f64, u32, [f32; 3])> = None;
             for &t in buckets.at(x, s, nx) {
-                let Some((z, b)) = hit(&tris[t as usize], x, s) else { continue };
+                let Some(p) = &proj[t as usize] else { continue };
+                let Some((z, b)) = p.hit(x, s) else { continue };
                 let key = if seen { -z } else { (z - z_card).abs() };
                 if best.is_none_or(|(k, _, _)| key < k) {
                     best = Some((key, t, b));
