@@ -210,3 +210,36 @@ fn a_huge_sheet_gets_a_lower_resolution() {
     let a4 = coloured_card(glb_file(), &Options { resolution: 32, ..Options::default() });
     assert_eq!(image(&a4.layout, a4.colours.as_ref().unwrap(), 300.0).dpi, 300.0);
 }
+
+#[test]
+fn an_a4_print_svg_stays_under_3_mb_even_with_a_colour_per_face() {
+    // The worst case for the raster: every face a different colour (an RGB PNG), on a fine
+    // grid (N = 256: small faces).
+    let o = Options { resolution: 256, ..Options::default() };
+    let name = "building-small-c.glb";
+    let files = vec![
+        InputFile { name: name.into(), bytes: crate::test_util::model_bytes(name) },
+        InputFile {
+            name: "Textures/colormap.png".into(),
+            bytes: crate::test_util::model_bytes("Textures/colormap.png"),
+        },
+    ];
+    let c = coloured_card(files, &o);
+    let mut cols = c.colours.clone().unwrap();
+    let mut x = 0x2545_f491_u32;
+    for f in &mut cols.faces {
+        x ^= x << 13;
+        x ^= x >> 17;
+        x ^= x << 5;
+        *f = [x as u8, (x >> 8) as u8, (x >> 16) as u8];
+    }
+    let img = image(&c.layout, &cols, crate::export::COLOUR_DPI);
+    assert_eq!(img.dpi, 300.0);
+    let svg = crate::export::svg_coloured(&c.layout, SvgStyle::Print, "worst", Some(&img));
+    assert!(svg.len() < 3 << 20, "{} bytes", svg.len());
+    eprintln!(
+        "A4, {} faces of distinct colours: print SVG {} KB",
+        cols.faces.len(),
+        svg.len() / 1024
+    );
+}
