@@ -4,7 +4,8 @@
 //
 //   {"format": "popup-project", "version": 1,
 //    "model": {"sample": true} | {"files": [{"name": "x.glb", "base64": "…"}]},
-//    "options": {…, "openings": true, "edits": {"cutouts": […], "moves": […], "closedOpenings": […]}}}
+//    "options": {…, "openings": true, "colour": true, "paper": "#ffffff",
+//                "edits": {"cutouts": […], "moves": […], "closedOpenings": […]}}}
 //
 // Files written before automatic openings (no "openings", no "closedOpenings") open with the
 // defaults: openings on, none kept closed.
