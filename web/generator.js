@@ -2,7 +2,8 @@
 // The generator worker, seen from the page: one card at a time, and one placement search
 // after it, each cancelled by restarting the worker (which stops both); a worker that dies is
 // restarted (three failed starts in a row give up). A new card stops a search in progress: the
-// card comes first.
+// card comes first. WebAssembly memory never shrinks, so a worker whose memory has grown past
+// MEMORY_RECYCLE_BYTES (after an N = 512 card, say) is replaced by a fresh one once it is idle.
 
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
@@ -26,10 +27,28 @@
  * @typedef {{ id: number, resolve: (result: { search: PlacementSearch, ms: number }) => void, reject: (err: RunError) => void }} SearchJob
  */
 
+/** A worker idle with more wasm memory than this is restarted (its memory given back), bytes. */
+export const MEMORY_RECYCLE_BYTES = 256 * 1024 * 1024;
+
+/** A worker started before any Generator (`prestartWorker`), for the first one. @type {Worker | null} */
+let spare = null;
+
+const newWorker = () => new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+
+/**
+ * Starts a worker now, for the first Generator to take: its script and the generator's JS
+ * then load while the page's own modules and the wasm still do (web/boot.js).
+ */
+export function prestartWorker() {
+  spare ??= newWorker();
+}
+
 export class Generator {
   /**
-   * Starts the worker at once.
-   * @param {WebAssembly.Module | undefined} module the compiled wasm, shared with the worker
+   * Starts the worker at once; messages wait until the module is there to hand over.
+   * @param {WebAssembly.Module | Promise<WebAssembly.Module> | undefined} module the compiled
+   *   wasm, shared with the worker (a promise that fails stops the generator: `dead`, its jobs
+   *   rejected as `reported`; the caller says why)
    * @param {{
    *   onProgress: (stage: string, fraction: number) => void,
    *   onFatal: (message: string) => void,
@@ -50,6 +69,10 @@ export class Generator {
     /** Set once the worker could not be started three times in a row. */
     this.dead = false;
     this.readyOnce = false;
+    /** Messages posted before `init` was (the module still compiling). @type {ToWorker[] | null} */
+    this.waiting = null;
+    /** The wasm memory of the current worker after its last job, its largest of any worker, bytes. */
+    this.memory = { bytes: 0, peak: 0, recycled: 0 };
     /** @type {Worker} */
     this.worker = this.start();
   }
@@ -57,20 +80,48 @@ export class Generator {
   /** @returns {Worker} */
   start() {
     this.readyOnce = false;
-    this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    this.memory.bytes = 0;
+    this.worker = spare ?? newWorker();
+    spare = null;
     this.worker.onmessage = (e) => this.message(e.data);
     this.worker.onerror = (e) => {
       e.preventDefault();
       this.died(`the generator stopped unexpectedly${e.message ? `: ${e.message}` : ''}`);
     };
     this.worker.onmessageerror = () => this.died('the generator sent a message that could not be read');
-    this.post({ type: 'init', module: this.module });
-    return this.worker;
+    const worker = this.worker;
+    if (this.module instanceof Promise) {
+      const waiting = /** @type {ToWorker[]} */ ([]);
+      this.waiting = waiting;
+      this.module.then(
+        (module) => {
+          if (this.worker !== worker) return; // restarted meanwhile
+          this.waiting = null;
+          worker.postMessage({ type: 'init', module });
+          for (const msg of waiting) worker.postMessage(msg);
+        },
+        (err) => {
+          if (this.worker !== worker) return;
+          this.waiting = null;
+          this.dead = true;
+          worker.terminate();
+          const message = `could not load the generator: ${err?.message ?? err}`;
+          for (const job of [this.job, this.searchJob]) job?.reject(Object.assign(new Error(message), { reported: true }));
+          this.job = null;
+          this.searchJob = null;
+        },
+      );
+    } else {
+      this.waiting = null;
+      this.post({ type: 'init', module: this.module });
+    }
+    return worker;
   }
 
   /** @param {ToWorker} msg */
   post(msg) {
-    this.worker.postMessage(msg);
+    if (this.waiting) this.waiting.push(msg);
+    else this.worker.postMessage(msg);
   }
 
   restart() {
@@ -101,6 +152,24 @@ export class Generator {
 
   /** @param {FromWorker} msg */
   message(msg) {
+    this.handle(msg);
+    if ('memoryBytes' in msg && typeof msg.memoryBytes === 'number') {
+      this.memory.bytes = msg.memoryBytes;
+      this.memory.peak = Math.max(this.memory.peak, msg.memoryBytes);
+      this.recycleIfLarge();
+    }
+  }
+
+  /** Restarts an idle worker whose memory has grown past {@link MEMORY_RECYCLE_BYTES}. */
+  recycleIfLarge() {
+    if (this.memory.bytes > MEMORY_RECYCLE_BYTES && !this.job && !this.searchJob && !this.dead) {
+      this.memory.recycled++;
+      this.restart();
+    }
+  }
+
+  /** @param {FromWorker} msg */
+  handle(msg) {
     if (msg.type === 'ready') {
       this.readyOnce = true;
       this.failedStarts = 0;

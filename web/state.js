@@ -4,8 +4,8 @@
 
 import { createHistory } from './history.js';
 
-/** @typedef {typeof import('./pkg/popup.js')} PopupModule */
-/** @typedef {import('./pkg/popup.js').Renderer} Renderer */
+/** @typedef {typeof import('./pkg-webgl/popup_webgl.js')} PopupModule */
+/** @typedef {import('./pkg-webgl/popup_webgl.js').Renderer} Renderer */
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
@@ -97,6 +97,10 @@ export function exposeState() {
     },
     get history() {
       return { index: state.history.index, length: state.history.entries.length };
+    },
+    /** The worker's wasm memory: after its last job, the peak of all workers, restarts for size. */
+    get worker() {
+      return state.generator ? { ...state.generator.memory } : null;
     },
   };
 }

@@ -11,6 +11,7 @@ use crate::layout::Layout;
 use crate::layout::Vertices;
 use crate::openings::{self, Opening};
 use crate::options::Options;
+use crate::support::{self, Held};
 use crate::verify::Report;
 use crate::view::{self, ViewDeviation};
 use crate::voxelize::Placement;
@@ -38,6 +39,8 @@ pub struct Card {
     pub triangles: usize,
     /// Patches narrower than the minimum feature width that were merged away.
     pub slivers_merged: usize,
+    /// Steps held by supports (DESIGN §3.5.1).
+    pub held: Vec<Held>,
     /// The openings cut automatically (DESIGN §3.8).
     pub openings: Vec<Opening>,
     /// What the card costs to make (DESIGN §3.9).
@@ -54,6 +57,9 @@ pub struct Card {
     /// What the reader read liberally or left out (a missing image, say): the card was made.
     pub warnings: Vec<String>,
 }
+
+/// The narrowest support of held steps on the sheet, mm (DESIGN §3.5.1).
+pub const SUPPORT_MIN_MM: f64 = 3.0;
 
 /// Up to this resolution every path weight is tried at full resolution (`realize_best`); above
 /// it the weight is chosen on a grid of this resolution.
@@ -115,6 +121,10 @@ fn within_budget(
     while folds(&card) > max as usize {
         if o.min_feature_mm < BUDGET_MAX_FEATURE_MM {
             o.min_feature_mm = (o.min_feature_mm.max(0.5) * 1.5).min(BUDGET_MAX_FEATURE_MM);
+            // The relief threshold rises with it where one is set (DESIGN §3.9).
+            if o.relief_mm > 0.0 {
+                o.relief_mm = (o.relief_mm * 1.5).min(BUDGET_MAX_FEATURE_MM);
+            }
         } else if o.resolution > BUDGET_MIN_RESOLUTION && o.edits.is_empty() {
             o.resolution = (o.resolution * 3 / 4).max(BUDGET_MIN_RESOLUTION);
         } else {
@@ -192,12 +202,30 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
     let mpc = layout::mm_per_cell(s.dims, sheet, options.margin_mm);
     let min_cells = (options.min_feature_mm / mpc).ceil().max(0.0) as usize;
-    let (mut s, slivers_merged) =
-        refine::merge_slivers(&s0, s, min_cells, weight, &mut memo, |t| {
-            verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm))
-                .ok
-        });
+    let detail = refine::Detail {
+        min_cells,
+        min_width: options.min_feature_mm / mpc,
+        smoothing: options.smoothing,
+        relief_cells: (options.relief_mm / mpc).floor() as i32,
+        island_cells: (options.min_island_mm2 / (mpc * mpc)).ceil() as usize,
+        strict: options.strict_feature,
+    };
+    let (s, slivers_merged) = refine::merge_slivers(&s0, s, &detail, weight, &mut memo, |t| {
+        verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
+    });
     clock.lap("refine");
+    // Steps across the width held by supports at one end (DESIGN §3.5.1).
+    progress("support", 0.705);
+    let width = min_cells.max((SUPPORT_MIN_MM / mpc).ceil() as usize).max(2);
+    let (mut s, held) = if options.supports {
+        support::hold_steps(&s0, s, width, |t| {
+            let l = layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
+            verify::verify(&l).ok
+        })
+    } else {
+        (s, Vec::new())
+    };
+    clock.lap("support");
     let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
     // Automatic openings (DESIGN §3.8), kept only if the card then looks more like the model:
     // the view deviation no worse and the silhouette no smaller.
@@ -209,16 +237,25 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         let lattice =
             |t: &Depths| layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
         let mut t = s.clone();
+        // The last card verified and its lattice layout: the openings' card, when kept.
+        let mut checked: Option<(Depths, layout::Layout)> = None;
         let o = openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, |t| {
-            verify::verify(&lattice(t)).ok
+            let l = lattice(t);
+            let ok = verify::verify(&l).ok;
+            checked = Some((t.clone(), l));
+            ok
         });
         if !o.is_empty() {
-            let quick = |t: &Depths| {
-                let l = lattice(t);
-                let stage = view::Stage::of_card(&l);
-                view::view_deviation_on(&l, &placed, &stage, view::PIXELS_ACROSS_QUICK)
+            let quick = |l: &layout::Layout| {
+                let stage = view::Stage::of_card(l);
+                view::view_deviation_on(l, &placed, &stage, view::PIXELS_ACROSS_QUICK)
             };
-            let (before, after) = (quick(&s), quick(&t));
+            // One layout alive at a time: the one already built for t, then s's.
+            let after = match checked.take() {
+                Some((c, l)) if c == t => quick(&l),
+                _ => quick(&lattice(&t)),
+            };
+            let before = quick(&lattice(&s));
             if after.mean_mm <= before.mean_mm && after.iou >= before.iou - 0.002 {
                 s = t;
                 openings = o;
@@ -286,6 +323,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         timings: std::mem::take(&mut clock.laps),
         triangles: vox.triangles,
         slivers_merged,
+        held,
         openings,
         cost,
         budget: None,

@@ -10,6 +10,10 @@
 //! (`input`, `unsupported`, `limit`, `options`, `internal`). Large arrays (the render mesh and
 //! the ghost) are typed arrays built with `js_sys`, ready to be transferred between threads.
 
+// Without `generator` (the renderer's module) only the small helpers are exported; the
+// conversions they do not use are left for the linker to drop.
+#![cfg_attr(not(feature = "generator"), allow(dead_code, unused_imports))]
+
 use crate::error::{Error, ErrorKind};
 use crate::export;
 use crate::folded::{folded_mesh, FoldedMesh};
@@ -24,6 +28,12 @@ use js_sys::{
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
+
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(js_namespace = console, js_name = error)]
+    fn console_error(message: &str);
+}
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS_TYPES: &'static str = r#"
@@ -69,8 +79,18 @@ export interface GenerateOptions {
   marginMm?: number;
   /** Patches narrower than this on the sheet (mm) are merged into their neighbours (default 1). */
   minFeatureMm?: number;
+  /** Relief shallower than this (mm on the sheet) is flattened into the plane behind it
+   * (default 0: none). */
+  reliefMm?: number;
+  /** Patches smaller than this (mm² on the sheet) are merged into their neighbours (default 0). */
+  minIslandMm2?: number;
+  /** Keep the minimum feature on the cut sheet, measured after smoothing (slower; the hand
+   * and cutter presets set it; default false). */
+  strictFeature?: boolean;
   /** Cut automatic openings where the model is open behind the card (default true). */
   openings?: boolean;
+  /** Hold stairs and stepped roofs across the width by supports at one end (default true). */
+  supports?: boolean;
   /** Fold budget: the minimum feature is raised, then the resolution lowered, until the card
    * has at most this many fold segments (null: none). The presets set it. */
   maxFolds?: number | null;
@@ -120,6 +140,18 @@ export interface Opening {
   /** A point inside it, mm: put it in `edits.closedOpenings` to keep it closed. */
   anchorMm: [number, number];
   areaMm2: number;
+}
+
+/** Steps across the width held by supports at one end (DESIGN §3.5.1). */
+export interface Held {
+  /** The columns of the lattice it spans: first and one past the last. */
+  columns: [number, number];
+  /** Treads kept. */
+  steps: number;
+  /** Supports (coarser copies of the steps), the columns of each, and their end. */
+  supports: number;
+  supportCols: number;
+  atLeft: boolean;
 }
 
 /** What a card costs to make (DESIGN §3.9). */
@@ -320,6 +352,8 @@ export interface CardResult {
   view: ViewDeviation;
   /** The openings cut automatically. */
   openings: Opening[];
+  /** Steps held by supports. */
+  held: Held[];
   /** What the card costs to make: folds, cuts, cut length, narrowest feature, hand time. */
   cost: Cost;
   /** How the fold budget was met, or null when there is none. */
@@ -368,7 +402,7 @@ fn install_panic_hook() {
             let msg = info.to_string();
             let _ =
                 Reflect::set(&js_sys::global(), &"__popupPanic".into(), &JsValue::from_str(&msg));
-            web_sys::console::error_1(&JsValue::from_str(&format!("popup panicked: {msg}")));
+            console_error(&format!("popup panicked: {msg}"));
         }));
     });
 }
@@ -609,6 +643,7 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     set(&out, "fidelity", to_js(&card.fidelity));
     set(&out, "view", to_js(&card.view));
     set(&out, "openings", to_js(&card.openings));
+    set(&out, "held", to_js(&card.held));
     set(&out, "cost", to_js(&card.cost));
     set(&out, "budget", to_js(&card.budget));
     set(&out, "report", to_js(&card.report));
@@ -684,6 +719,7 @@ fn progress_fn(on_progress: &Option<Function>) -> impl FnMut(&'static str, f64) 
 // ---------------------------------------------------------------------------------------------
 // Exports
 
+#[cfg(feature = "generator")]
 /// Makes a pop-up card from a glTF model: one `.glb`, or one `.gltf` with its `.bin` files.
 /// Throws a `PopupError` (with `kind`) if the files cannot be read or an option is invalid.
 #[allow(non_snake_case)]
@@ -704,6 +740,7 @@ pub fn generate(
     card_to_js(&card, &options, &title)
 }
 
+#[cfg(feature = "generator")]
 /// Makes the card of the built-in sample, a procedural temple (no file involved).
 #[allow(non_snake_case)]
 #[wasm_bindgen(js_name = generateSample, unchecked_return_type = "CardResult")]
@@ -720,6 +757,7 @@ pub fn generate_sample(
     card_to_js(&card, &options, "temple")
 }
 
+#[cfg(feature = "generator")]
 /// Searches placements (up axis, rotation, backdrop depth, ground height) for the card closest
 /// to the model (DESIGN §1.1): `files` as for `generate`, or `null` for the built-in sample.
 /// Slower than one card (tens of coarse cards and a few at full resolution): call it after

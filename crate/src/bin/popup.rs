@@ -11,7 +11,8 @@ usage: popup MODEL [MORE FILES...] [options]
 
 MODEL is a .glb, or a .gltf with its .bin files given as MORE FILES (or found beside it), or
 sample:NAME for a built-in procedural model (temple, organic — the benchmark's 200,000-triangle
-blob —, colonnade, bridge, house, stair, pyramid, house-z).
+blob —, colonnade, bridge, house, stair, pyramid, house-z, or the benchmark's deep
+building and wedge: deep, wedge).
 
 options:
   --resolution N     cells along the model's largest extent, 16 to 512 (default 128)
@@ -24,11 +25,16 @@ options:
   --sheet WxH        sheet size in mm, or a4, a5, letter; add -landscape (default a4)
   --margin MM        empty border around the card on the sheet (default 10)
   --min-feature MM   merge patches narrower than this on the sheet (default 1)
+  --relief MM        flatten relief shallower than this into the plane behind (default 0)
+  --min-island MM2   merge patches smaller than this area into their neighbours (default 0)
+  --strict-feature   keep the minimum feature on the cut sheet, after smoothing (slower; set
+                     by --for hand and cutter); --loose-feature: one pass on grid cells
   --for TOOL         preset for the tool: hand (2 mm, at most 150 folds), cutter (1 mm, 600
                      folds, N = 160) or laser (0.3 mm, no limit, N = 256); options after it win
   --max-folds N      fold budget: raise the minimum feature, then lower N, until the card has
                      at most N folds (none: no budget)
   --no-openings      do not cut automatic openings (arches, gaps between columns)
+  --no-supports      do not hold stairs and stepped roofs by supports at one end
   --no-colour        print the card without the model's colours
   --paper #RRGGBB    the paper's colour: ground, backdrop, what the model leaves (default #ffffff)
   --svg PATH         write the layout as SVG
@@ -123,6 +129,10 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--smoothing" => a.opts.smoothing = num(&val(&mut it, &arg)?, &arg)?,
             "--margin" => a.opts.margin_mm = num(&val(&mut it, &arg)?, &arg)?,
             "--min-feature" => a.opts.min_feature_mm = num(&val(&mut it, &arg)?, &arg)?,
+            "--relief" => a.opts.relief_mm = num(&val(&mut it, &arg)?, &arg)?,
+            "--min-island" => a.opts.min_island_mm2 = num(&val(&mut it, &arg)?, &arg)?,
+            "--strict-feature" => a.opts.strict_feature = true,
+            "--loose-feature" => a.opts.strict_feature = false,
             "--for" => {
                 val(&mut it, &arg)?;
             }
@@ -150,6 +160,7 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--svg" => a.svg = Some(val(&mut it, &arg)?.into()),
             "--fold" => a.fold = Some(val(&mut it, &arg)?.into()),
             "--no-openings" => a.opts.openings = false,
+            "--no-supports" => a.opts.supports = false,
             "--no-colour" => a.opts.colour = false,
             "--paper" => a.opts.paper = val(&mut it, &arg)?,
             "--max-image-bytes" => a.opts.limits.max_image_bytes = num(&val(&mut it, &arg)?, &arg)?,
@@ -205,12 +216,16 @@ fn sample_model(path: &Path) -> Result<Option<popup::import::Mesh>, String> {
         "temple" => Ok(Some(popup::sample::temple())),
         "temple-colour" => Ok(Some(popup::sample::temple_coloured())),
         "organic" => Ok(Some(popup::sample::organic(200_000))),
-        _ => popup::sample::hard_building(name).map(Some).ok_or_else(|| {
-            format!(
-                "unknown sample '{name}': use temple, temple-colour, organic or one of {}",
-                popup::sample::HARD_BUILDINGS.join(", ")
-            )
-        }),
+        _ => popup::sample::hard_building(name)
+            .or_else(|| popup::sample::bench_model(name))
+            .map(Some)
+            .ok_or_else(|| {
+                format!(
+                    "unknown sample '{name}': use temple, temple-colour, organic or one of {}, {}",
+                    popup::sample::HARD_BUILDINGS.join(", "),
+                    popup::sample::BENCH_MODELS.join(", ")
+                )
+            }),
     }
 }
 
@@ -285,6 +300,17 @@ fn run(mut a: Args) -> Result<(), String> {
     println!("patches     {}", l.patches.len());
     println!("folds       {} mountain, {} valley", l.mountains.len(), l.valleys.len());
     println!("cuts        {}", l.cuts.len());
+    for h in &card.held {
+        println!(
+            "supports    {} steps held across columns {}..{} by {} supports {} columns wide at the {} end",
+            h.steps,
+            h.columns.0,
+            h.columns.1,
+            h.supports,
+            h.support_cols,
+            if h.at_left { "left" } else { "right" }
+        );
+    }
     let area: f64 = card.openings.iter().map(|o| o.area_mm2).sum::<f64>() + 0.0;
     println!("openings    {} cut automatically ({:.0} mm² in all)", card.openings.len(), area);
     let k = &card.cost;
@@ -309,10 +335,14 @@ fn run(mut a: Args) -> Result<(), String> {
             b.tries
         );
     }
-    println!(
-        "slivers     {} merged (narrower than {} mm)",
-        card.slivers_merged, a.opts.min_feature_mm
-    );
+    let mut why = format!("narrower than {} mm", a.opts.min_feature_mm);
+    if a.opts.relief_mm > 0.0 {
+        why += &format!(", relief under {} mm", a.opts.relief_mm);
+    }
+    if a.opts.min_island_mm2 > 0.0 {
+        why += &format!(", islands under {} mm²", a.opts.min_island_mm2);
+    }
+    println!("detail      {} patches merged ({why})", card.slivers_merged);
     println!(
         "fidelity    E(S,S0) = {:.1} cells, mean deviation {:.3} cells per base face, S = S0 on {:.1} %",
         card.fidelity.error,
