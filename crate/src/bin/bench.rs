@@ -90,7 +90,9 @@ fn main() {
     println!(
         "| model | triangles | grid | N | import | voxelize | visible | realize | refine | support | openings | layout | verify | colour | view | total | outputs | peak MB | SVG KB | FOLD KB | patches | search |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!(
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
     for model in &models {
         let (files, mesh) = load(&shared, model);
         for &n in &sizes {
