@@ -113,35 +113,63 @@ pub fn merge_slivers(
             crate::realize::realize_memo(&target, path_weight, memo).0
         };
     }
-    // What is left (a patch that holds others up, grown again each round): one at a time,
-    // merged alone, else widened to the minimum, each verified.
-    let mut left = if detail.strict { to_merge(&s, detail) } else { Vec::new() };
-    left.sort_by_key(|f| f.len());
-    for faces in left.iter().take(ONE_BY_ONE) {
-        let merged_alone = widest_neighbour(&s, faces).map(|q_of| {
-            let mut t = s.clone();
-            for &(i, m) in faces {
-                t.set(i, m, q_of(i, m));
-            }
-            t
-        });
-        let wide = [true, false].map(|forward| widened(&s, faces, detail, forward));
-        let step = flattened_step(&s, faces);
-        for t in merged_alone.into_iter().chain(wide.into_iter().flatten()).chain(step) {
-            if t != s && accept(&t) {
-                s = t;
-                merged += 1;
-                break;
-            }
-        }
+    if detail.strict {
+        let (t, n) = one_by_one(s, detail, accept);
+        s = t;
+        merged += n;
     }
     (s, merged)
 }
 
+/// What the rounds leave (a patch that holds others up, grown again each round), one patch
+/// at a time, smallest first: the [`candidates`] changes, each kept if it leaves fewer
+/// patches to merge (so the pass ends) and the verifier accepts it; after each change the
+/// patches are named again. Only narrow patches, slivers and islands: a relief the rounds left
+/// is wide enough to cut. At most [`ONE_BY_ONE`] verifications, and twice as many changes
+/// looked at. Returns the card and the number of changes kept.
+fn one_by_one(mut s: Depths, detail: &Detail, accept: impl Fn(&Depths) -> bool) -> (Depths, usize) {
+    let hard = Detail { relief_cells: 0, ..*detail };
+    let mut left = to_merge(&s, &hard);
+    let mut failed: std::collections::HashSet<Vec<(usize, i32)>> = Default::default();
+    let (mut kept, mut looked, mut verified) = (0, 0, 0);
+    'named: loop {
+        left.sort_by_key(|f| f.len());
+        for faces in &left {
+            if failed.contains(faces) {
+                continue;
+            }
+            for t in candidates(&s, faces, detail) {
+                if t == s {
+                    continue;
+                }
+                looked += 1;
+                if looked > 2 * ONE_BY_ONE || verified >= ONE_BY_ONE {
+                    break 'named;
+                }
+                let after = to_merge(&t, &hard);
+                if after.len() >= left.len() {
+                    continue;
+                }
+                verified += 1;
+                if accept(&t) {
+                    s = t;
+                    left = after;
+                    kept += 1;
+                    continue 'named;
+                }
+            }
+            failed.insert(faces.clone());
+        }
+        break;
+    }
+    (s, kept)
+}
+
 /// A narrow step removed: the patch made of `faces` lies between two parallel patches (a ledge
 /// between two walls, a riser between two treads); the one in front moves onto the plane of
-/// the one behind, and the step with it.
-fn flattened_step(s: &Depths, faces: &[(usize, i32)]) -> Option<Depths> {
+/// the one behind (`onto_back`), or the one behind onto the plane of the one in front, and the
+/// step with it.
+fn flattened_step(s: &Depths, faces: &[(usize, i32)], onto_back: bool) -> Option<Depths> {
     let d = s.dims;
     let &(i, m) = faces.iter().max_by_key(|f| (f.1, std::cmp::Reverse(f.0)))?;
     let own = plane(m, s.get(i, m));
@@ -155,19 +183,21 @@ fn flattened_step(s: &Depths, faces: &[(usize, i32)]) -> Option<Depths> {
     }
     let (ids, _) = patch_ids(s);
     let rows = d.rows();
-    let front_id = ids[i * rows + (m + 1 - d.m_min()) as usize];
+    let id_at = |m: i32| ids[i * rows + (m - d.m_min()) as usize];
+    // The patch that moves, and the plane it moves onto.
+    let (moving, onto) = if onto_back { (id_at(m + 1), back) } else { (id_at(m0 - 1), front) };
     let (ground, backdrop) = (ids[rows - 1], ids[0]);
-    if front_id == ground || front_id == backdrop {
+    if moving == ground || moving == backdrop {
         return None;
     }
-    let q_at = |m: i32| in_plane(back, m, d);
+    let q_at = |m: i32| in_plane(onto, m, d);
     let mut t = s.clone();
     for &(fi, fm) in faces {
         t.set(fi, fm, q_at(fm));
     }
     for ci in 0..d.nx {
         for r in 0..rows {
-            if ids[ci * rows + r] == front_id {
+            if ids[ci * rows + r] == moving {
                 let fm = d.m_min() + r as i32;
                 t.set(ci, fm, q_at(fm));
             }
@@ -176,8 +206,32 @@ fn flattened_step(s: &Depths, faces: &[(usize, i32)]) -> Option<Depths> {
     Some(t)
 }
 
-/// Patches tried one at a time after the rounds of the detail pass (each costs a verification).
-pub const ONE_BY_ONE: usize = 12;
+/// Verifications the one-at-a-time part of the detail pass may spend (each costs about a
+/// layout and a verification: 2–10 ms at N = 128).
+pub const ONE_BY_ONE: usize = 200;
+
+/// The changes tried, in this order, for one patch left by the rounds of the detail pass:
+/// merged alone into each plane it borders (the one it borders most first); widened to the
+/// minimum, forward and backward; the step it makes flattened, the front onto the back, then
+/// the back onto the front.
+fn candidates(s: &Depths, faces: &[(usize, i32)], detail: &Detail) -> Vec<Depths> {
+    let d = s.dims;
+    let mut out: Vec<Depths> = neighbour_planes(s, faces)
+        .into_iter()
+        .map(|p| {
+            let mut t = s.clone();
+            for &(i, m) in faces {
+                t.set(i, m, in_plane(p, m, d));
+            }
+            t
+        })
+        .collect();
+    out.extend([true, false].into_iter().filter_map(|forward| widened(s, faces, detail, forward)));
+    out.extend(
+        [true, false].into_iter().filter_map(|onto_back| flattened_step(s, faces, onto_back)),
+    );
+    out
+}
 
 /// The patch made of `faces` widened to the minimum feature: its plane continued into the
 /// columns to its right or left (narrow across X), or the rows in front of it or behind
@@ -304,9 +358,9 @@ fn to_merge(s: &Depths, detail: &Detail) -> Vec<Vec<(usize, i32)>> {
     out.into_iter().filter(|f| !f.is_empty()).collect()
 }
 
-/// The plane (orientation, offset) that the patch made of `faces` shares most edges with
-/// (ties: the smaller offset, then horizontal).
-fn neighbour_plane(s: &Depths, faces: &[(usize, i32)]) -> Option<(Orientation, i32)> {
+/// The planes (orientation, offset) that the patch made of `faces` shares edges with, the one
+/// it shares most first (ties: the smaller offset, then horizontal).
+fn neighbour_planes(s: &Depths, faces: &[(usize, i32)]) -> Vec<(Orientation, i32)> {
     use std::collections::HashMap;
     let d = s.dims;
     let inside: std::collections::HashSet<(usize, i32)> = faces.iter().copied().collect();
@@ -323,10 +377,16 @@ fn neighbour_plane(s: &Depths, faces: &[(usize, i32)]) -> Option<(Orientation, i
         vote(i, m - 1);
         vote(i, m + 1);
     }
-    let (&k, _) = votes
-        .iter()
-        .max_by_key(|(&k, &v)| (v, std::cmp::Reverse(k.1), k.0 == Orientation::Horizontal))?;
-    Some(k)
+    let mut ranked: Vec<_> = votes.into_iter().collect();
+    ranked.sort_by_key(|&(k, v)| {
+        std::cmp::Reverse((v, std::cmp::Reverse(k.1), k.0 == Orientation::Horizontal))
+    });
+    ranked.into_iter().map(|(k, _)| k).collect()
+}
+
+/// The plane that the patch made of `faces` shares most edges with.
+fn neighbour_plane(s: &Depths, faces: &[(usize, i32)]) -> Option<(Orientation, i32)> {
+    neighbour_planes(s, faces).first().copied()
 }
 
 /// How a patch's faces continue the plane of the neighbour it borders most: the same depth
@@ -478,6 +538,37 @@ mod tests {
         assert!(patches(&t) < patches(&s), "{} → {}", patches(&s), patches(&t));
         // The wall is no island.
         assert!(planes(&t).contains(&(Orientation::Vertical, 10)), "{:?}", planes(&t));
+    }
+
+    #[test]
+    fn one_at_a_time_leaves_fewer_narrow_patches_each_change_verified() {
+        let mesh = crate::sample::organic(20_000);
+        let opts = crate::Options { resolution: 64, ..Default::default() };
+        let s0 = crate::visible::visible(&crate::voxelize::voxelize(&mesh, &opts).unwrap());
+        let s = crate::realize::realize(&s0).0;
+        let detail = Detail {
+            min_cells: 2,
+            min_width: 2.0,
+            smoothing: 20,
+            strict: true,
+            ..Detail::default()
+        };
+        let before = to_merge(&s, &detail).len();
+        let calls = std::cell::Cell::new(0);
+        let (t, kept) = one_by_one(s.clone(), &detail, |t| {
+            calls.set(calls.get() + 1);
+            verified(t)
+        });
+        assert!(kept > 0 && verified(&t));
+        // Each change kept names at least one patch fewer.
+        assert!(
+            to_merge(&t, &detail).len() + kept <= before,
+            "{before} → {}",
+            to_merge(&t, &detail).len()
+        );
+        assert!(calls.get() <= ONE_BY_ONE);
+        // Nothing is kept that the verifier refuses.
+        assert_eq!(one_by_one(s.clone(), &detail, |_| false), (s, 0));
     }
 
     #[test]

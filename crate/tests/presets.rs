@@ -19,9 +19,10 @@ fn folds(c: &Card) -> usize {
     c.layout.mountains.len() + c.layout.valleys.len()
 }
 
-/// `narrowest`: whether the cards keep their minimum feature on the sheet (the shared
-/// models do; the organic blob keeps a few one-cell patches the detail pass cannot merge).
-fn check(name: &str, make: &dyn Fn(&Options) -> Card, narrowest: bool) {
+/// The budgets, the minimum feature on the sheet (the 200 k blob of the benchmark, not tested
+/// here, keeps three one-column treads of 1.8 mm by hand that no change the verifier accepts
+/// removes, DESIGN §3.5), and the view deviation against the laser card's.
+fn check(name: &str, make: &dyn Fn(&Options) -> Card) {
     let hand = make(&Preset::Hand.options());
     let cutter = make(&Preset::Cutter.options());
     let laser = make(&Preset::Laser.options());
@@ -33,10 +34,8 @@ fn check(name: &str, make: &dyn Fn(&Options) -> Card, narrowest: bool) {
         assert_eq!(folds(c), c.cost.mountains + c.cost.valleys);
     }
     assert!(laser.budget.is_none());
-    if narrowest {
-        for (p, c, mm) in [("hand", &hand, 2.0), ("cutter", &cutter, 1.0)] {
-            assert!(c.cost.narrowest_mm >= mm, "{name} {p}: narrowest {} mm", c.cost.narrowest_mm);
-        }
+    for (p, c, mm) in [("hand", &hand, 2.0), ("cutter", &cutter, 1.0)] {
+        assert!(c.cost.narrowest_mm >= mm, "{name} {p}: narrowest {} mm", c.cost.narrowest_mm);
     }
     assert!(
         hand.view.mean_mm <= 1.5 * laser.view.mean_mm,
@@ -56,7 +55,7 @@ fn check(name: &str, make: &dyn Fn(&Options) -> Card, narrowest: bool) {
 #[test]
 fn the_budgets_hold_on_the_shared_models() {
     for name in MODELS {
-        check(name, &|o| checked(generate(&[shared(name)], o).unwrap()), true);
+        check(name, &|o| checked(generate(&[shared(name)], o).unwrap()));
     }
 }
 
@@ -74,7 +73,7 @@ fn the_budgets_hold_on_a_dense_organic_model() {
     let b = few.budget.as_ref().unwrap();
     assert!(b.met && b.tries > 1 && b.min_feature_mm > 2.0, "{b:?}");
     assert!(folds(&few) <= 40);
-    check("organic", &|o| checked(generate_mesh(&mesh, o, &mut |_, _| {}).unwrap()), false);
+    check("organic", &|o| checked(generate_mesh(&mesh, o, &mut |_, _| {}).unwrap()));
 }
 
 #[test]
