@@ -81,7 +81,10 @@ impl Doc {
                 )));
             }
         }
-        let root: gj::Root = serde_json::from_slice(json)
+        // Read from the value tree, not from the text again: the JSON is parsed once, and the
+        // generator module carries no second copy of the typed parser (57 KiB of wasm, issue
+        // 16). The message then names no line and column, only what is wrong.
+        let root = <gj::Root as serde::Deserialize<'_>>::deserialize(&value)
             .map_err(|e| Error::input(format!("'{name}' is not valid glTF 2.0 JSON: {e}")))?;
         let quantized = root
             .extensions_used
