@@ -9,6 +9,12 @@
 # Never downloads anything: wasm-pack runs with --mode no-install and --no-opt, and
 # wasm-bindgen-cli (the exact version in Cargo.lock) must be on PATH (scripts/setup.sh
 # installs it). Prints the sizes, raw and gzip -9.
+# Where binaryen's wasm-opt is on PATH (scripts/setup.sh installs Debian's where apt can), the
+# generator module is run through `wasm-opt -Oz` after wasm-bindgen: 6 % smaller raw (issue 16)
+# with the same results and no measured cost in speed (V8 optimises the code again; LLVM's own
+# opt-level "s" or "z" for the generator would be smaller still but 20-80 % slower, so the
+# generator keeps opt-level 3). Without wasm-opt, or when its output does not pass
+# scripts/wasm-opt-check.mjs, the module is used as wasm-bindgen wrote it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
@@ -20,13 +26,33 @@ for tool in wasm-pack wasm-bindgen node; do
   fi
 done
 
-build() { # out-dir out-name profile feature
+# The features rustc enables for wasm32 (its defaults and simd128, .cargo/config.toml): wasm-opt
+# must be told of each, or it rejects the module.
+WASM_OPT_FEATURES=(--enable-simd --enable-bulk-memory --enable-sign-ext --enable-mutable-globals
+  --enable-nontrapping-float-to-int --enable-reference-types --enable-multivalue)
+optimise() { # wasm file
+  if ! command -v wasm-opt >/dev/null; then
+    echo "    wasm-opt is not installed (binaryen): $1 is left as wasm-bindgen wrote it"
+    return
+  fi
+  local before=$(( $(stat -c %s "$1") / 1024 ))
+  if wasm-opt -Oz "${WASM_OPT_FEATURES[@]}" "$1" -o "$1.opt" && node scripts/wasm-opt-check.mjs "$1" "$1.opt"; then
+    mv "$1.opt" "$1"
+    echo "    $1: wasm-opt -Oz ($(wasm-opt --version | head -1)): $before KiB -> $(( $(stat -c %s "$1") / 1024 )) KiB"
+  else
+    rm -f "$1.opt"
+    echo "    wasm-opt failed on $1: it is left as wasm-bindgen wrote it" >&2
+  fi
+}
+
+build() { # out-dir out-name profile feature [opt]
   echo "==> build-web: wasm-pack build ($4, profile $3, --target web) into web/$1"
   wasm-pack --log-level warn build crate --profile "$3" --target web --out-dir "../web/$1" \
     --out-name "$2" --mode no-install --no-opt --no-default-features --features "$4"
   for f in "$2.js" "$2_bg.wasm" "$2.d.ts"; do
     [ -s "web/$1/$f" ] || { echo "build-web: web/$1/$f is missing after the build" >&2; exit 1; }
   done
+  if [ "${5:-}" = opt ]; then optimise "web/$1/$2_bg.wasm"; fi
   node scripts/wasm-strip-names.mjs "web/$1/$2_bg.wasm"
   # wasm-pack writes a .gitignore of '*' (npm pack would obey it) and a package.json into the
   # output: the repository ignores both directories, and web/package.json is the npm package.
@@ -34,7 +60,7 @@ build() { # out-dir out-name profile feature
 }
 
 t0=$(date +%s)
-build pkg popup wasm-generator generator
+build pkg popup wasm-generator generator opt
 build pkg-webgpu popup_webgpu wasm-render webgpu
 build pkg-webgl popup_webgl wasm-render webgl
 rm -rf web/pkg-render # the single renderer module of earlier builds

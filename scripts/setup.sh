@@ -63,6 +63,20 @@ else
 fi
 done_step
 
+# Optional: scripts/build-web.sh runs the generator module through wasm-opt where it is on PATH
+# (6 % smaller) and builds without it otherwise, so a machine without apt (or not root) skips this.
+step "binaryen's wasm-opt (Debian package, optional)"
+if command -v wasm-opt >/dev/null; then
+  echo "    already installed: $(wasm-opt --version | head -1)"
+elif command -v apt-get >/dev/null && [ "$(id -u)" = 0 ] &&
+    { DEBIAN_FRONTEND=noninteractive apt-get install -y -qq binaryen >/dev/null 2>&1 ||
+      { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq binaryen; }; }; then
+  echo "    installed: $(wasm-opt --version | head -1)"
+else
+  echo "    skipped (no apt, or it failed): the page is built without wasm-opt"
+fi
+done_step
+
 if [ "$WITH_BROWSER" = 1 ]; then
   step "Chromium and ChromeDriver (Debian packages)"
   if [ -x /usr/bin/chromium ] && [ -x /usr/bin/chromedriver ]; then
