@@ -9,11 +9,13 @@
 # Never downloads anything: wasm-pack runs with --mode no-install and --no-opt, and
 # wasm-bindgen-cli (the exact version in Cargo.lock) must be on PATH (scripts/setup.sh
 # installs it). Prints the sizes, raw and gzip -9.
-# Where binaryen's wasm-opt is on PATH (scripts/setup.sh installs Debian's where apt can), the
-# generator module is run through `wasm-opt -Oz` after wasm-bindgen: 6 % smaller raw (issue 16)
-# with the same results and no measured cost in speed (V8 optimises the code again; LLVM's own
+# Where binaryen's wasm-opt is installed (the npm package `binaryen`, pinned in
+# tests/package.json; scripts/setup.sh installs it into tests/node_modules), the generator
+# module is run through `wasm-opt -Oz` after wasm-bindgen: 6.6 % smaller raw (issue 16) with the
+# same results and no measured cost in speed (V8 optimises the code again; LLVM's own
 # opt-level "s" or "z" for the generator would be smaller still but 20-80 % slower, so the
-# generator keeps opt-level 3). Without wasm-opt, or when its output does not pass
+# generator keeps opt-level 3). A wasm-opt elsewhere on PATH is not used (Debian's binaryen 108
+# writes a broken table export). Without it, or when its output does not pass
 # scripts/wasm-opt-check.mjs, the module is used as wasm-bindgen wrote it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,15 +32,16 @@ done
 # must be told of each, or it rejects the module.
 WASM_OPT_FEATURES=(--enable-simd --enable-bulk-memory --enable-sign-ext --enable-mutable-globals
   --enable-nontrapping-float-to-int --enable-reference-types --enable-multivalue)
+WASM_OPT=tests/node_modules/.bin/wasm-opt
 optimise() { # wasm file
-  if ! command -v wasm-opt >/dev/null; then
-    echo "    wasm-opt is not installed (binaryen): $1 is left as wasm-bindgen wrote it"
+  if [ ! -x "$WASM_OPT" ]; then
+    echo "    $WASM_OPT is not installed (scripts/setup.sh): $1 is left as wasm-bindgen wrote it"
     return
   fi
-  local before=$(( $(stat -c %s "$1") / 1024 ))
-  if wasm-opt -Oz "${WASM_OPT_FEATURES[@]}" "$1" -o "$1.opt" && node scripts/wasm-opt-check.mjs "$1" "$1.opt"; then
+  local before=$(( $(stat -c %s "$1") / 1024 )) t=$(date +%s)
+  if "$WASM_OPT" -Oz "${WASM_OPT_FEATURES[@]}" "$1" -o "$1.opt" && node scripts/wasm-opt-check.mjs "$1" "$1.opt"; then
     mv "$1.opt" "$1"
-    echo "    $1: wasm-opt -Oz ($(wasm-opt --version | head -1)): $before KiB -> $(( $(stat -c %s "$1") / 1024 )) KiB"
+    echo "    $1: wasm-opt -Oz ($("$WASM_OPT" --version | head -1)): $before KiB -> $(( $(stat -c %s "$1") / 1024 )) KiB in $(( $(date +%s) - t ))s"
   else
     rm -f "$1.opt"
     echo "    wasm-opt failed on $1: it is left as wasm-bindgen wrote it" >&2

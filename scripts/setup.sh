@@ -63,20 +63,6 @@ else
 fi
 done_step
 
-# Optional: scripts/build-web.sh runs the generator module through wasm-opt where it is on PATH
-# (6 % smaller) and builds without it otherwise, so a machine without apt (or not root) skips this.
-step "binaryen's wasm-opt (Debian package, optional)"
-if command -v wasm-opt >/dev/null; then
-  echo "    already installed: $(wasm-opt --version | head -1)"
-elif command -v apt-get >/dev/null && [ "$(id -u)" = 0 ] &&
-    { DEBIAN_FRONTEND=noninteractive apt-get install -y -qq binaryen >/dev/null 2>&1 ||
-      { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq binaryen; }; }; then
-  echo "    installed: $(wasm-opt --version | head -1)"
-else
-  echo "    skipped (no apt, or it failed): the page is built without wasm-opt"
-fi
-done_step
-
 if [ "$WITH_BROWSER" = 1 ]; then
   step "Chromium and ChromeDriver (Debian packages)"
   if [ -x /usr/bin/chromium ] && [ -x /usr/bin/chromedriver ]; then
@@ -87,13 +73,20 @@ if [ "$WITH_BROWSER" = 1 ]; then
     apt-get install -y -qq chromium chromium-driver
   fi
   done_step
-
-  step "npm packages for the end-to-end tests (tests/package-lock.json)"
-  if [ -d tests/node_modules/playwright-core ] && [ tests/node_modules/.package-lock.json -nt tests/package-lock.json ]; then
-    echo "    already installed"
-  else
-    (cd tests && npm ci --no-audit --no-fund --loglevel=error)
-  fi
-  done_step
 fi
+
+# binaryen's wasm-opt, which scripts/build-web.sh runs on the generator module (6.6 % smaller;
+# without it the page is built as before), and the page tests' tools. Without the browser
+# (scripts/serve.sh) a failing npm is not fatal.
+step "npm packages: binaryen's wasm-opt and the page tests' tools (tests/package-lock.json)"
+if [ -d tests/node_modules/playwright-core ] && [ -x tests/node_modules/.bin/wasm-opt ] &&
+    [ tests/node_modules/.package-lock.json -nt tests/package-lock.json ]; then
+  echo "    already installed"
+elif [ "$WITH_BROWSER" = 1 ]; then
+  (cd tests && npm ci --no-audit --no-fund --loglevel=error)
+else
+  (cd tests && npm ci --no-audit --no-fund --loglevel=error) ||
+    echo "    npm ci failed: the page is built without wasm-opt"
+fi
+done_step
 echo "==> setup: everything is in place"
