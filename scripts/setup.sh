@@ -73,13 +73,20 @@ if [ "$WITH_BROWSER" = 1 ]; then
     apt-get install -y -qq chromium chromium-driver
   fi
   done_step
-
-  step "npm packages for the end-to-end tests (tests/package-lock.json)"
-  if [ -d tests/node_modules/playwright-core ] && [ tests/node_modules/.package-lock.json -nt tests/package-lock.json ]; then
-    echo "    already installed"
-  else
-    (cd tests && npm ci --no-audit --no-fund --loglevel=error)
-  fi
-  done_step
 fi
+
+# binaryen's wasm-opt, which scripts/build-web.sh runs on the generator module (6.6 % smaller;
+# without it the page is built as before), and the page tests' tools. Without the browser
+# (scripts/serve.sh) a failing npm is not fatal.
+step "npm packages: binaryen's wasm-opt and the page tests' tools (tests/package-lock.json)"
+if [ -d tests/node_modules/playwright-core ] && [ -x tests/node_modules/.bin/wasm-opt ] &&
+    [ tests/node_modules/.package-lock.json -nt tests/package-lock.json ]; then
+  echo "    already installed"
+elif [ "$WITH_BROWSER" = 1 ]; then
+  (cd tests && npm ci --no-audit --no-fund --loglevel=error)
+else
+  (cd tests && npm ci --no-audit --no-fund --loglevel=error) ||
+    echo "    npm ci failed: the page is built without wasm-opt"
+fi
+done_step
 echo "==> setup: everything is in place"
