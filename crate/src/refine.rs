@@ -125,9 +125,10 @@ pub fn merge_slivers(
 /// at a time, smallest first: the [`candidates`] changes, each kept if it leaves fewer
 /// patches to merge (so the pass ends) and the verifier accepts it; after each change the
 /// patches are named again. Only narrow patches, slivers and islands: a relief the rounds left
-/// is wide enough to cut. At most [`ONE_BY_ONE`] verifications, and twice as many changes
-/// looked at. Returns the card and the number of changes kept.
+/// is wide enough to cut. At most [`one_by_one_budget`] verifications, and twice as many
+/// changes looked at. Returns the card and the number of changes kept.
 fn one_by_one(mut s: Depths, detail: &Detail, accept: impl Fn(&Depths) -> bool) -> (Depths, usize) {
+    let budget = one_by_one_budget(s.dims);
     let hard = Detail { relief_cells: 0, ..*detail };
     let mut left = to_merge(&s, &hard);
     let mut failed: std::collections::HashSet<Vec<(usize, i32)>> = Default::default();
@@ -143,7 +144,7 @@ fn one_by_one(mut s: Depths, detail: &Detail, accept: impl Fn(&Depths) -> bool) 
                     continue;
                 }
                 looked += 1;
-                if looked > 2 * ONE_BY_ONE || verified >= ONE_BY_ONE {
+                if looked > 2 * budget || verified >= budget {
                     break 'named;
                 }
                 let after = to_merge(&t, &hard);
@@ -206,9 +207,22 @@ fn flattened_step(s: &Depths, faces: &[(usize, i32)], onto_back: bool) -> Option
     Some(t)
 }
 
-/// Verifications the one-at-a-time part of the detail pass may spend (each costs about a
-/// layout and a verification: 2–10 ms at N = 128).
+/// Verifications the one-at-a-time part of the detail pass may spend on a small grid (each
+/// costs about a layout and a verification: 2–10 ms at N = 128).
 pub const ONE_BY_ONE: usize = 200;
+/// Grids of up to this many base faces (the presets' N = 128 and 160) get [`ONE_BY_ONE`]
+/// verifications; larger ones fewer, by the square of the ratio (a verification costs in
+/// proportion to the faces, about 0.3 s at N = 512), and never fewer than [`ONE_BY_ONE_MIN`].
+pub const ONE_BY_ONE_FACES: usize = 45_000;
+/// The fewest verifications the one-at-a-time pass may spend, however large the grid.
+pub const ONE_BY_ONE_MIN: usize = 12;
+
+/// How many verifications the one-at-a-time pass may spend on a grid of `d` (on the organic
+/// blob: 200 at N = 160, 35 at N = 256, 12 at N = 512).
+pub fn one_by_one_budget(d: crate::card::GridDims) -> usize {
+    let ratio = ONE_BY_ONE_FACES as f64 / (d.nx * d.rows()).max(1) as f64;
+    ((ONE_BY_ONE as f64 * ratio * ratio) as usize).clamp(ONE_BY_ONE_MIN, ONE_BY_ONE)
+}
 
 /// The changes tried, in this order, for one patch left by the rounds of the detail pass:
 /// merged alone into each plane it borders (the one it borders most first); widened to the
@@ -566,9 +580,21 @@ mod tests {
             "{before} → {}",
             to_merge(&t, &detail).len()
         );
-        assert!(calls.get() <= ONE_BY_ONE);
+        assert!(calls.get() <= one_by_one_budget(s.dims));
         // Nothing is kept that the verifier refuses.
         assert_eq!(one_by_one(s.clone(), &detail, |_| false), (s, 0));
+    }
+
+    #[test]
+    fn the_one_at_a_time_budget_falls_with_the_grid() {
+        use crate::card::GridDims;
+        let b = |nx, ny, nz| one_by_one_budget(GridDims { nx, ny, nz });
+        // The organic blob's grids at N = 128, 160, 256, 512.
+        assert_eq!(b(127, 130, 82), ONE_BY_ONE);
+        assert_eq!(b(158, 162, 103), ONE_BY_ONE);
+        assert_eq!(b(250, 258, 163), 36);
+        assert_eq!(b(496, 514, 325), ONE_BY_ONE_MIN);
+        assert_eq!(b(0, 0, 0), ONE_BY_ONE);
     }
 
     #[test]
