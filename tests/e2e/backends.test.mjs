@@ -5,7 +5,7 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch } from './harness.mjs';
+import { launch, pixels } from './harness.mjs';
 
 let h;
 
@@ -29,19 +29,11 @@ async function load(url) {
   await page.waitForFunction(() => document.body.classList.contains('ready') && performance.getEntriesByName('popup:first-card').length, null, { timeout: 90_000 });
   page.off('request', onRequest);
   await h.frames();
-  const png = (await page.locator('#view3d').screenshot()).toString('base64');
-  const drawn = await page.evaluate(async (b64) => {
-    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-    const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-    const c = new OffscreenCanvas(bmp.width, bmp.height);
-    const g = c.getContext('2d');
-    g.drawImage(bmp, 0, 0);
-    const d = g.getImageData(0, 0, bmp.width, bmp.height).data;
-    const [r0, g0, b0] = [d[0], d[1], d[2]]; // a corner: the background
-    let fg = 0;
-    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - r0) + Math.abs(d[i + 1] - g0) + Math.abs(d[i + 2] - b0) > 40) fg++;
-    return fg / (d.length / 4);
-  }, png);
+  const { data: d } = await pixels(page, await page.locator('#view3d').screenshot());
+  const [r0, g0, b0] = [d[0], d[1], d[2]]; // a corner: the background
+  let fg = 0;
+  for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - r0) + Math.abs(d[i + 1] - g0) + Math.abs(d[i + 2] - b0) > 40) fg++;
+  const drawn = fg / (d.length / 4);
   return { backend: await page.locator('#backend').textContent(), wasm: wasm.sort(), drawn };
 }
 

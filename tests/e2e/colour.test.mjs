@@ -6,7 +6,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { launch, MODELS, GEN_TIMEOUT } from './harness.mjs';
+import { launch, MODELS, GEN_TIMEOUT, pixels } from './harness.mjs';
 
 const MODEL = join(MODELS, 'building-small-b.glb');
 const TEXTURE = join(MODELS, 'Textures/colormap.png');
@@ -26,35 +26,27 @@ after(async () => {
 });
 
 /**
- * The 3D canvas's pixels, read back through a screenshot decoded in the page: the share of
+ * The 3D canvas's pixels, read back through a screenshot: the share of
  * saturated pixels (max − min channel > 60; the paper tints and the background are near grey)
  * and the most common saturated colour (5 bits per channel).
  */
 async function canvasColours() {
   await h.frames();
-  const shot = (await page.locator('#view3d').screenshot()).toString('base64');
-  return page.evaluate(async (b64) => {
-    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-    const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-    const c = new OffscreenCanvas(bmp.width, bmp.height);
-    const g = c.getContext('2d');
-    g.drawImage(bmp, 0, 0);
-    const d = g.getImageData(0, 0, bmp.width, bmp.height).data;
-    let saturated = 0;
-    const counts = new Map();
-    for (let i = 0; i < d.length; i += 4) {
-      const [r, gr, b] = [d[i], d[i + 1], d[i + 2]];
-      if (Math.max(r, gr, b) - Math.min(r, gr, b) > 60) {
-        saturated++;
-        const k = `${r >> 3},${gr >> 3},${b >> 3}`;
-        counts.set(k, (counts.get(k) ?? 0) + 1);
-      }
+  const { data: d } = await pixels(page, await page.locator('#view3d').screenshot());
+  let saturated = 0;
+  const counts = new Map();
+  for (let i = 0; i < d.length; i += 4) {
+    const [r, gr, b] = [d[i], d[i + 1], d[i + 2]];
+    if (Math.max(r, gr, b) - Math.min(r, gr, b) > 60) {
+      saturated++;
+      const k = `${r >> 3},${gr >> 3},${b >> 3}`;
+      counts.set(k, (counts.get(k) ?? 0) + 1);
     }
-    let top = null;
-    let best = 0;
-    for (const [k, v] of counts) if (v > best) [top, best] = [k, v];
-    return { share: saturated / (d.length / 4), top };
-  }, shot);
+  }
+  let top = null;
+  let best = 0;
+  for (const [k, v] of counts) if (v > best) [top, best] = [k, v];
+  return { share: saturated / (d.length / 4), top };
 }
 
 /** The 2D sheet's colour layer: whether there is one, and its image's size in bytes. */

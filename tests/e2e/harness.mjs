@@ -146,3 +146,44 @@ export function svgRoot(page, text) {
     };
   }, text);
 }
+
+/**
+ * The pixels of a PNG (a screenshot), decoded by the browser in `page` and handed back:
+ * `{ width, height, data }` with `data` RGBA bytes, row by row.
+ * @param {import('playwright-core').Page} page @param {Buffer} png
+ */
+export async function pixels(page, png) {
+  const { width, height, b64 } = await page.evaluate(async (b64) => {
+    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+    const c = new OffscreenCanvas(bmp.width, bmp.height);
+    const g = c.getContext('2d');
+    g.drawImage(bmp, 0, 0);
+    const d = g.getImageData(0, 0, bmp.width, bmp.height).data;
+    let s = '';
+    for (let i = 0; i < d.length; i += 0x8000) s += String.fromCharCode(...d.subarray(i, i + 0x8000));
+    return { width: bmp.width, height: bmp.height, b64: btoa(s) };
+  }, png.toString('base64'));
+  return { width, height, data: new Uint8Array(Buffer.from(b64, 'base64')) };
+}
+
+/**
+ * What a picture from `pixels` shows beside its background: the background is its most common
+ * colour (5 bits per channel); a pixel is foreground when its channels differ from it by more
+ * than 40 in all. Returns that share of the pixels, and the number of colours seen.
+ * @param {{ data: Uint8Array }} pix
+ */
+export function foreground({ data: d }) {
+  const counts = new Map();
+  for (let i = 0; i < d.length; i += 4) {
+    const k = ((d[i] >> 3) << 10) | ((d[i + 1] >> 3) << 5) | (d[i + 2] >> 3);
+    counts.set(k, (counts.get(k) ?? 0) + 1);
+  }
+  let bg = 0;
+  let best = -1;
+  for (const [k, v] of counts) if (v > best) [bg, best] = [k, v];
+  const [r, g, b] = [((bg >> 10) & 31) << 3, ((bg >> 5) & 31) << 3, (bg & 31) << 3];
+  let fg = 0;
+  for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - r) + Math.abs(d[i + 1] - g) + Math.abs(d[i + 2] - b) > 40) fg++;
+  return { share: fg / (d.length / 4), colours: counts.size };
+}

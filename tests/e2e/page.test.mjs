@@ -10,7 +10,7 @@ import assert from 'node:assert/strict';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { launch, ROOT, MODELS, GEN_TIMEOUT } from './harness.mjs';
+import { launch, ROOT, MODELS, GEN_TIMEOUT, foreground, pixels } from './harness.mjs';
 
 const BUILDING = join(MODELS, 'building-small-b.glb');
 const CORRUPT = join(ROOT, 'tests/fixtures/corrupt.glb');
@@ -43,51 +43,26 @@ const frames = () => h.frames();
 
 async function canvasShot() {
   await frames();
-  return (await page.locator('#view3d').screenshot()).toString('base64');
+  return pixels(page, await page.locator('#view3d').screenshot());
 }
 
-/** Decodes PNGs in the page and compares them: non-background share of a, and changed share a→b. */
-function analyse(a, b = null) {
-  return page.evaluate(async ([a64, b64]) => {
-    const decode = async (s) => {
-      const bytes = Uint8Array.from(atob(s), (c) => c.charCodeAt(0));
-      const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-      const c = new OffscreenCanvas(bmp.width, bmp.height);
-      const g = c.getContext('2d');
-      g.drawImage(bmp, 0, 0);
-      return g.getImageData(0, 0, bmp.width, bmp.height);
-    };
-    const A = await decode(a64);
-    const n = A.width * A.height;
-    const counts = new Map();
-    for (let i = 0; i < n; i++) {
-      const k = ((A.data[4 * i] >> 3) << 10) | ((A.data[4 * i + 1] >> 3) << 5) | (A.data[4 * i + 2] >> 3);
-      counts.set(k, (counts.get(k) ?? 0) + 1);
-    }
-    let bg = 0;
-    let best = -1;
-    for (const [k, v] of counts) if (v > best) [bg, best] = [k, v];
-    const [br, bgc, bb] = [((bg >> 10) & 31) << 3, ((bg >> 5) & 31) << 3, (bg & 31) << 3];
-    let fg = 0;
-    for (let i = 0; i < n; i++) {
-      const d = Math.abs(A.data[4 * i] - br) + Math.abs(A.data[4 * i + 1] - bgc) + Math.abs(A.data[4 * i + 2] - bb);
-      if (d > 40) fg++;
-    }
-    let changed = null;
-    if (b64) {
-      const B = await decode(b64);
-      if (B.width !== A.width || B.height !== A.height) changed = 1;
-      else {
-        let c = 0;
-        for (let i = 0; i < n; i++) {
-          const d = Math.abs(A.data[4 * i] - B.data[4 * i]) + Math.abs(A.data[4 * i + 1] - B.data[4 * i + 1]) + Math.abs(A.data[4 * i + 2] - B.data[4 * i + 2]);
-          if (d > 30) c++;
-        }
-        changed = c / n;
+/** Pictures from `canvasShot` compared: a's non-background share, and the share changed a→b. */
+function analyse(A, B = null) {
+  const n = A.width * A.height;
+  const { share, colours } = foreground(A);
+  let changed = null;
+  if (B) {
+    if (B.width !== A.width || B.height !== A.height) changed = 1;
+    else {
+      let c = 0;
+      for (let i = 0; i < 4 * n; i += 4) {
+        const d = Math.abs(A.data[i] - B.data[i]) + Math.abs(A.data[i + 1] - B.data[i + 1]) + Math.abs(A.data[i + 2] - B.data[i + 2]);
+        if (d > 30) c++;
       }
+      changed = c / n;
     }
-    return { width: A.width, height: A.height, colours: counts.size, foreground: fg / n, changed };
-  }, [a, b]);
+  }
+  return { width: A.width, height: A.height, colours, foreground: share, changed };
 }
 
 /** Parses an SVG in the page with DOMParser; returns what the checks need. */
@@ -460,8 +435,7 @@ test('the WebGL2 backend draws the card too', { timeout: GEN_TIMEOUT }, async ()
     await gl.waitForFunction(() => Number(document.body.dataset.cards ?? 0) > 0, null, { timeout: GEN_TIMEOUT });
     await gl.waitForFunction(() => document.getElementById('backend').textContent === 'WebGL2', null, { timeout: 30_000 });
     await gl.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-    const shot = (await gl.locator('#view3d').screenshot()).toString('base64');
-    const a = await analyse(shot);
+    const a = analyse(await pixels(gl, await gl.locator('#view3d').screenshot()));
     assert.ok(a.foreground > 0.02 && a.colours > 8, `the WebGL2 view is blank: ${JSON.stringify(a)}`);
   } finally {
     await gl.close();

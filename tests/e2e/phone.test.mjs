@@ -5,7 +5,7 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch } from './harness.mjs';
+import { foreground, launch, pixels } from './harness.mjs';
 
 const W = 390;
 const H = 844;
@@ -48,25 +48,8 @@ test('on a phone the 3D view with the opening slider is in the first screen, abo
   // The view shows the card: the screenshot of the first screen has paper in the view.
   await h.frames();
   const shot = await page.screenshot({ clip: { x: box.view.left, y: box.view.top, width: box.view.right - box.view.left, height: box.view.bottom - box.view.top } });
-  const fg = await page.evaluate(async (b64) => {
-    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-    const bmp = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
-    const c = new OffscreenCanvas(bmp.width, bmp.height);
-    const g = c.getContext('2d');
-    g.drawImage(bmp, 0, 0);
-    const d = g.getImageData(0, 0, bmp.width, bmp.height).data;
-    // Pixels away from the view's background (its most common colour): the card.
-    const counts = new Map();
-    for (let i = 0; i < d.length; i += 4) {
-      const k = ((d[i] >> 3) << 10) | ((d[i + 1] >> 3) << 5) | (d[i + 2] >> 3);
-      counts.set(k, (counts.get(k) ?? 0) + 1);
-    }
-    const bg = [...counts].reduce((a, b) => (b[1] > a[1] ? b : a))[0];
-    const [r, g2, b] = [((bg >> 10) & 31) << 3, ((bg >> 5) & 31) << 3, (bg & 31) << 3];
-    let fg = 0;
-    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - r) + Math.abs(d[i + 1] - g2) + Math.abs(d[i + 2] - b) > 40) fg++;
-    return fg / (d.length / 4);
-  }, shot.toString('base64'));
+  // Pixels away from the view's background (its most common colour): the card.
+  const fg = foreground(await pixels(page, shot)).share;
   assert.ok(fg > 0.1, `the card is drawn in the view (${(100 * fg).toFixed(1)} % of it)`);
 
   // One finger orbits the card.
