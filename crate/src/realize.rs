@@ -14,8 +14,7 @@
 use crate::card::{
     back_level, front_level, orientation, q_min, row_edge, Depths, EdgeKind, Orientation, UNSET,
 };
-use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap, VecDeque};
+use std::collections::{HashMap, VecDeque};
 use std::hash::BuildHasherDefault;
 
 /// What the growing did, for reports and tests.
@@ -30,27 +29,13 @@ pub struct GrowStats {
     pub path_faces: usize,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-struct Entry {
-    /// Bits of a non-negative f64: ordered like the number.
-    cost: u64,
-    /// 0 for a path, 1 for a face: at equal cost a path (many faces at once) goes first.
-    kind: u8,
-    i: u32,
-    m: i32,
-    ver: u32,
-    q: i32,
-    /// For a path whose cost is only a lower bound (see [`Grower::shrink_run`]): 1.
-    lazy: u8,
-}
-
-const PATH: u8 = 0;
-const FACE: u8 = 1;
+mod queue;
+use queue::{Entry, Popped, Queue, FACE, PATH};
 
 struct Grower<'a> {
     s0: &'a Depths,
     s: Depths,
-    heap: BinaryHeap<Reverse<Entry>>,
+    queue: Queue,
     face_ver: Vec<u32>,
     run_ver: Vec<u32>,
     /// Per run (keyed by its first row): the total error of its best path, or a lower bound
@@ -201,7 +186,7 @@ pub fn realize_memo(s0: &Depths, path_weight: f64, memo: &mut PathMemo) -> (Dept
     let mut g = Grower {
         s0,
         s: Depths::new(dims, UNSET),
-        heap: BinaryHeap::new(),
+        queue: Queue::new(n),
         face_ver: vec![0; n],
         run_ver: vec![0; n],
         run_sum: vec![NONE; n],
@@ -332,10 +317,9 @@ impl Grower<'_> {
     fn push_face(&mut self, i: usize, m: i32) {
         let k = self.key(i, m);
         self.face_ver[k] += 1;
-        if let Some((e, q)) = self.best_face(i, m) {
-            let cost = (e as f64).to_bits();
-            let ver = self.face_ver[k];
-            self.heap.push(Reverse(Entry { cost, kind: FACE, i: i as u32, m, ver, q, lazy: 0 }));
+        match self.best_face(i, m) {
+            Some((e, q)) => self.queue.offer_face(k, i, m, e, q, self.face_ver[k]),
+            None => self.queue.drop_face(k),
         }
     }
 
@@ -373,17 +357,9 @@ impl Grower<'_> {
         let k = self.key(i, a);
         self.run_sum[k] = sum;
         if sum != NONE {
-            let cost = (self.path_weight * sum as f64 / (b - a + 1) as f64).to_bits();
+            let cost = self.path_weight * sum as f64 / (b - a + 1) as f64;
             let ver = self.run_ver[k];
-            self.heap.push(Reverse(Entry {
-                cost,
-                kind: PATH,
-                i: i as u32,
-                m: a,
-                ver,
-                q: b,
-                lazy: lazy as u8,
-            }));
+            self.queue.push(Entry::new(cost, PATH, i, a, ver, b, lazy as u8));
         }
     }
 
@@ -445,29 +421,37 @@ impl Grower<'_> {
     }
 
     fn grow(&mut self) {
-        while let Some(Reverse(e)) = self.heap.pop() {
-            let i = e.i as usize;
-            if e.kind == FACE {
-                let k = self.key(i, e.m);
-                if self.face_ver[k] != e.ver || self.visited(i, e.m) {
+        let rows = self.s.dims.rows();
+        while let Some(popped) = self.queue.pop() {
+            let e = match popped {
+                Popped::Entry(e) => e,
+                Popped::ZeroFace(k, q) => {
+                    let (i, m) = (k / rows, (k % rows) as i32 + self.s.dims.m_min());
+                    Entry::new(0.0, FACE, i, m, self.face_ver[k], q, 0)
+                }
+            };
+            let (i, em) = (e.i(), e.m());
+            if e.kind() == FACE {
+                let k = self.key(i, em);
+                if self.face_ver[k] != e.ver || self.visited(i, em) {
                     continue;
                 }
                 // The run that held row m splits in two.
-                let (a, b) = self.run_around(i, e.m);
-                self.commit(i, e.m, e.q);
+                let (a, b) = self.run_around(i, em);
+                self.commit(i, em, e.q);
                 self.face_ver[k] += 1;
                 self.stats.faces += 1;
-                self.after_commit(i, e.m, e.m);
-                if a < e.m && e.m < b {
+                self.after_commit(i, em, em);
+                if a < em && em < b {
                     let ka = self.key(i, a);
                     self.run_ver[ka] += 1;
-                    self.push_run(i, a, e.m - 1);
-                    self.push_run(i, e.m + 1, b);
+                    self.push_run(i, a, em - 1);
+                    self.push_run(i, em + 1, b);
                 } else if a < b {
-                    self.shrink_run(i, a, b, e.m, e.q);
+                    self.shrink_run(i, a, b, em, e.q);
                 }
             } else {
-                let (a, b) = (e.m, e.q);
+                let (a, b) = (em, e.q);
                 let k = self.key(i, a);
                 if self.run_ver[k] != e.ver || self.visited(i, a) {
                     continue;
