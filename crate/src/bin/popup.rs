@@ -6,6 +6,10 @@ use popup::{InputFile, Options};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+/// Freed memory is kept for the next allocation (see `mimalloc` in crate/Cargo.toml).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const USAGE: &str = "\
 usage: popup MODEL [MORE FILES...] [options]
 
