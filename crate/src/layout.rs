@@ -104,38 +104,34 @@ impl Layout {
 pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> Layout {
     let d = s.dims;
     let rows = d.rows();
-    // Faces, with their corners lifted onto their planes (Prop. 1).
-    let mut faces = Vec::with_capacity(d.nx * rows);
-    for i in 0..d.nx {
-        for m in s.rows() {
-            let q = s.get(i, m);
-            let corners = [v.get(i, m), v.get(i + 1, m), v.get(i + 1, m + 1), v.get(i, m + 1)];
-            let corners3d = if q == HOLE {
-                [[f64::NAN; 3]; 4]
-            } else {
-                corners.map(|c| lift(m, q, c[0], c[1]))
-            };
-            faces.push(Face { col: i as u32, row: m, q, patch: 0, corners, corners3d });
-        }
-    }
-    // Patches: faces joined by flat edges.
+    // Patches: faces joined by flat edges, numbered in face order.
     let (ids, count) = patch_ids(s);
     let mut renumber = vec![u32::MAX; count];
     let mut patches: Vec<Patch> = Vec::with_capacity(count);
-    for (k, &id) in ids.iter().enumerate() {
-        if faces[k].q == HOLE {
-            faces[k].patch = u32::MAX;
-            faces[k].corners3d = [[f64::NAN; 3]; 4];
-            continue;
+    // Faces, with their corners lifted onto their planes (Prop. 1), in one pass with their
+    // patches (the faces are 176 bytes each: one pass over them, not two).
+    let mut faces = Vec::with_capacity(d.nx * rows);
+    for i in 0..d.nx {
+        for m in s.rows() {
+            let k = faces.len();
+            let q = s.get(i, m);
+            let corners = [v.get(i, m), v.get(i + 1, m), v.get(i + 1, m + 1), v.get(i, m + 1)];
+            if q == HOLE {
+                let corners3d = [[f64::NAN; 3]; 4];
+                faces.push(Face { col: i as u32, row: m, q, patch: u32::MAX, corners, corners3d });
+                continue;
+            }
+            let id = ids[k] as usize;
+            if renumber[id] == u32::MAX {
+                renumber[id] = patches.len() as u32;
+                let (orientation, plane) = plane(m, q);
+                patches.push(Patch { orientation, plane, faces: Vec::new(), outline: Vec::new() });
+            }
+            let patch = renumber[id];
+            patches[patch as usize].faces.push(k as u32);
+            let corners3d = corners.map(|c| lift(m, q, c[0], c[1]));
+            faces.push(Face { col: i as u32, row: m, q, patch, corners, corners3d });
         }
-        if renumber[id as usize] == u32::MAX {
-            renumber[id as usize] = patches.len() as u32;
-            let (orientation, plane) = plane(faces[k].row, faces[k].q);
-            patches.push(Patch { orientation, plane, faces: Vec::new(), outline: Vec::new() });
-        }
-        let p = renumber[id as usize];
-        faces[k].patch = p;
-        patches[p as usize].faces.push(k as u32);
     }
     let fi = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
     for p in &mut patches {
