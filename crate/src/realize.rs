@@ -12,7 +12,8 @@
 //!   drop going forward, which is exactly the overhang rule of Fig. 8 (c, d).
 
 use crate::card::{
-    back_level, front_level, orientation, q_min, row_edge, Depths, EdgeKind, Orientation, UNSET,
+    back_level, front_level, orientation, q_min, row_edge, Depths, EdgeKind, GridDims, Orientation,
+    UNSET,
 };
 use std::collections::{HashMap, VecDeque};
 use std::hash::BuildHasherDefault;
@@ -45,6 +46,8 @@ struct Grower<'a> {
     dp: PathDp,
     cost: PathCost,
     memo: &'a mut PathMemo,
+    /// Each column's class in `memo` (columns alike in S0 share their path prices).
+    class: Vec<u32>,
     /// One bit per face, set once it is visited: `words` u64s per column, bit t for row
     /// m_min + t. Finding the ends of the run around a face is then a few word scans.
     visited_bits: Vec<u64>,
@@ -61,14 +64,21 @@ struct Grower<'a> {
 /// is grown with each weight and the one closest to S0 (least E, Eq. 3) is kept.
 pub const PATH_WEIGHTS: [f64; 3] = [1.0, 0.75, 0.5];
 
-/// The total errors of path elements already priced, by column, rows and end faces. A path's
-/// total error depends on nothing else but S0 in its rows (not on the path weight), so growing
-/// the same S0 again with another weight, or an S0 changed only in other rows, reuses them:
-/// the results are exactly those of pricing again.
+/// The total errors of path elements already priced, by the content of their column, rows
+/// and end faces. A path's total error depends on nothing else but S0 in its rows and the
+/// grid (not on the column's place, nor on the path weight), so columns alike in S0 — the
+/// bays of a facade, every column of an extruded wedge — share their prices, and growing the
+/// same S0 again with another weight, or a changed S0 (the detail pass), reuses every price
+/// of a column it leaves as it was: the results are exactly those of pricing again.
 #[derive(Debug, Default)]
 pub struct PathMemo {
-    /// (column, first row, last row, end face before, end face after) → total error, or `NONE`.
+    /// (column class, first row, last row, end face before, end face after) → total error,
+    /// or `NONE`.
     costs: HashMap<(u32, i32, i32, i32, i32), u32, BuildHasherDefault<KeyHasher>>,
+    /// The S0 columns seen, each with its class: the index it was first seen at.
+    classes: HashMap<Vec<i32>, u32>,
+    /// The grid the prices are for (a price holds only on the grid it was made on).
+    dims: Option<GridDims>,
 }
 
 /// A multiplicative hash for the memo's five small integers (the standard SipHash costs more
@@ -98,29 +108,27 @@ impl std::hash::Hasher for KeyHasher {
 }
 
 impl PathMemo {
-    /// Keeps the prices of runs where `a` and `b` (the same grid) have the same S0, for
-    /// growing `b` after `a`.
-    pub fn keep_where_equal(&mut self, a: &Depths, b: &Depths) {
-        if a.dims != b.dims {
+    /// The class of each column of `s0` (columns with the same S0 share one), for pricing on
+    /// its grid; forgets every price if the grid is another.
+    fn classes_of(&mut self, s0: &Depths) -> Vec<u32> {
+        if self.dims != Some(s0.dims) {
             self.costs.clear();
-            return;
+            self.classes.clear();
+            self.dims = Some(s0.dims);
         }
-        // Per column, the number of rows up to each row where the two differ.
-        let rows = a.dims.rows();
-        let mut changed = vec![0u32; a.cols() * (rows + 1)];
-        for i in 0..a.cols() {
-            let (x, y) = (a.column(i), b.column(i));
-            for t in 0..rows {
-                changed[i * (rows + 1) + t + 1] =
-                    changed[i * (rows + 1) + t] + (x[t] != y[t]) as u32;
-            }
-        }
-        let m0 = a.dims.m_min();
-        self.costs.retain(|&(i, first, last, _, _), _| {
-            let (t0, t1) = ((first - m0) as usize, (last - m0) as usize + 1);
-            let col = i as usize * (rows + 1);
-            changed[col + t1] == changed[col + t0]
-        });
+        (0..s0.cols())
+            .map(|i| {
+                let col = s0.column(i);
+                match self.classes.get(col) {
+                    Some(&c) => c,
+                    None => {
+                        let c = self.classes.len() as u32;
+                        self.classes.insert(col.to_vec(), c);
+                        c
+                    }
+                }
+            })
+            .collect()
     }
 
     /// How many prices it holds.
@@ -193,6 +201,7 @@ pub fn realize_memo(s0: &Depths, path_weight: f64, memo: &mut PathMemo) -> (Dept
         stats: GrowStats::default(),
         dp: PathDp::default(),
         cost: PathCost::default(),
+        class: memo.classes_of(s0),
         memo,
         path_weight,
         visited_bits: vec![0; dims.nx * words],
@@ -343,7 +352,7 @@ impl Grower<'_> {
             return None;
         }
         let (qa, qb) = (self.s.get(i, a - 1), self.s.get(i, b + 1));
-        if let Some(&v) = self.memo.costs.get(&(i as u32, a, b, qa, qb)) {
+        if let Some(&v) = self.memo.costs.get(&(self.class[i], a, b, qa, qb)) {
             return (v != NONE).then_some((v, true));
         }
         let s0 = self.s0.column(i);
@@ -397,7 +406,7 @@ impl Grower<'_> {
             return None;
         }
         let (qa, qb) = (self.s.get(i, a - 1), self.s.get(i, b + 1));
-        let key = (i as u32, a, b, qa, qb);
+        let key = (self.class[i], a, b, qa, qb);
         if let Some(&v) = self.memo.costs.get(&key) {
             return (v != NONE).then_some(v);
         }
@@ -896,7 +905,7 @@ impl PathCost {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::card::{row_edge, EdgeKind, GridDims};
+    use crate::card::{row_edge, EdgeKind};
 
     /// S0 of a box standing on the ground against the backdrop: columns 2..5, 3 cells deep,
     /// 4 cells high.
@@ -976,16 +985,30 @@ mod tests {
         assert_eq!(memo.len(), priced);
         // Another weight shares the prices and still matches growing from scratch.
         assert_eq!(realize_memo(&s0, 0.5, memo).0, realize_weighted(&s0, 0.5).0);
-        // An S0 changed in one row of a priced run keeps only the prices of runs that avoid
-        // the change (runs are priced only when they reach the top of the queue: take one).
+        // An S0 changed in one row of a priced run (runs are priced only when they reach the
+        // top of the queue: take one) gives its column a class of its own, and the card of
+        // pricing again; the other columns keep their prices.
         let mut t0 = s0.clone();
-        let (ci, row) = memo.costs.keys().map(|k| (k.0 as usize, k.1)).min().unwrap();
+        let (class, row) = memo.costs.keys().map(|k| (k.0, k.1)).min().unwrap();
+        let ci = (0..dims.nx).find(|&i| memo.classes[s0.column(i)] == class).unwrap();
         let q = s0.get(ci, row);
         t0.set(ci, row, if q == q_min(row) { q + 1 } else { q_min(row) });
-        let before = memo.len();
-        memo.keep_where_equal(&s0, &t0);
-        assert!(memo.len() < before && !memo.is_empty());
         assert_eq!(realize_memo(&t0, 1.0, memo).0, realize_weighted(&t0, 1.0).0);
+        assert!(memo.classes.contains_key(t0.column(ci)) && memo.classes.len() > 1);
+        // Columns alike share their prices: a card of identical columns prices as one.
+        let wide = GridDims { nx: 40, ..dims };
+        let mut w0 = Depths::new(wide, 0);
+        for i in 0..wide.nx {
+            for m in w0.rows() {
+                w0.set(i, m, s0.get(3, m));
+            }
+        }
+        let one = &mut PathMemo::default();
+        assert_eq!(realize_memo(&w0, 1.0, one).0, realize_weighted(&w0, 1.0).0);
+        assert_eq!(one.classes.len(), 1);
+        // Another grid: the prices of the first are forgotten.
+        realize_memo(&s0, 1.0, one);
+        assert_eq!(one.dims, Some(dims));
     }
 
     #[test]

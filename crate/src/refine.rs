@@ -74,7 +74,7 @@ pub const DETAIL_ROUNDS: usize = 3;
 /// caller) passes the card changed that way, it is kept; otherwise S is grown again (with
 /// `path_weight`) from a copy of S0 that asks the same of those faces, which keeps every
 /// guarantee of region growing (Prop. 2). That growing reuses the path prices in `memo`
-/// (from growing `s0`) of the runs the change leaves alone. Returns the new S and how many
+/// (from growing `s0`) of the columns the change leaves alone. Returns the new S and how many
 /// patches were merged.
 pub fn merge_slivers(
     s0: &Depths,
@@ -109,7 +109,6 @@ pub fn merge_slivers(
         s = if accept(&direct) {
             direct
         } else {
-            memo.keep_where_equal(s0, &target);
             crate::realize::realize_memo(&target, path_weight, memo).0
         };
     }
