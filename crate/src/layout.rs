@@ -2,7 +2,8 @@
 //! polygons, cut lines, mountain and valley folds, and the frame that places it on the sheet.
 
 use crate::card::{
-    lift, patch_ids, plane, row_edge, CreaseKind, Depths, EdgeKind, GridDims, Orientation, HOLE,
+    lift, patch_ids, plane, row_edge, CreaseKind, Depths, EdgeKind, FastMap, GridDims, Orientation,
+    HOLE,
 };
 pub use crate::lattice::Vertices;
 use crate::lattice::{cut_graph, CutGraph};
@@ -187,7 +188,6 @@ pub fn mm_per_cell(d: GridDims, sheet_mm: [f64; 2], margin_mm: f64) -> f64 {
 
 /// Boundary loops of a patch, outer first, as refined positions with straight runs merged.
 fn outline(faces: &[Face], members: &[u32], d: GridDims, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
-    use std::collections::HashMap;
     let rows = d.rows();
     let patch = faces[members[0] as usize].patch;
     let in_patch = |i: i64, m: i64| {
@@ -197,8 +197,20 @@ fn outline(faces: &[Face], members: &[u32], d: GridDims, v: &Vertices) -> Vec<Ve
             && m < d.m_end() as i64
             && faces[i as usize * rows + (m - d.m_min() as i64) as usize].patch == patch
     };
-    // Directed boundary edges, counter-clockwise around each face in (x, s).
-    let mut next: HashMap<(usize, i32), Vec<(usize, i32)>> = HashMap::new();
+    // Directed boundary edges, counter-clockwise around each face in (x, s): from each
+    // lattice vertex at most four (one per face around it), kept as a stack.
+    #[derive(Default, Clone, Copy)]
+    struct Out {
+        n: u8,
+        to: [(usize, i32); 4],
+    }
+    impl Out {
+        fn pop(&mut self) -> Option<(usize, i32)> {
+            self.n = self.n.checked_sub(1)?;
+            Some(self.to[self.n as usize])
+        }
+    }
+    let mut next: FastMap<(usize, i32), Out> = FastMap::default();
     for &k in members {
         let f = &faces[k as usize];
         let (i, m) = (f.col as usize, f.row);
@@ -207,7 +219,9 @@ fn outline(faces: &[Face], members: &[u32], d: GridDims, v: &Vertices) -> Vec<Ve
         let across = [(ii, mm - 1), (ii + 1, mm), (ii, mm + 1), (ii - 1, mm)];
         for e in 0..4 {
             if !in_patch(across[e].0, across[e].1) {
-                next.entry(c[e]).or_default().push(c[(e + 1) % 4]);
+                let out = next.entry(c[e]).or_default();
+                out.to[out.n as usize] = c[(e + 1) % 4];
+                out.n += 1;
             }
         }
     }
@@ -215,12 +229,12 @@ fn outline(faces: &[Face], members: &[u32], d: GridDims, v: &Vertices) -> Vec<Ve
     starts.sort_unstable();
     let mut loops = Vec::new();
     for s0 in starts {
-        while let Some(first) = next.get_mut(&s0).and_then(|l| l.pop()) {
+        while let Some(first) = next.get_mut(&s0).and_then(Out::pop) {
             let mut ring = vec![s0];
             let mut cur = first;
             while cur != s0 {
                 ring.push(cur);
-                match next.get_mut(&cur).and_then(|l| l.pop()) {
+                match next.get_mut(&cur).and_then(Out::pop) {
                     Some(n) => cur = n,
                     None => break,
                 }
@@ -261,14 +275,14 @@ fn area(p: &[[f64; 2]]) -> f64 {
 /// Chains the cut graph into polylines: from every vertex where cuts end or meet, then the
 /// closed loops that remain.
 fn chain_cuts(g: &CutGraph, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
-    use std::collections::HashSet;
-    let mut used: HashSet<(u32, u32)> = HashSet::new();
+    type Used = FastMap<(u32, u32), ()>;
+    let mut used = Used::default();
     let key = |a: u32, b: u32| (a.min(b), a.max(b));
     let mut lines = Vec::new();
-    let walk = |start: usize, first: u32, used: &mut HashSet<(u32, u32)>| {
+    let walk = |start: usize, first: u32, used: &mut Used| {
         let mut line = vec![v.pos[start]];
         let (mut prev, mut cur) = (start as u32, first);
-        used.insert(key(prev, cur));
+        used.insert(key(prev, cur), ());
         loop {
             line.push(v.pos[cur as usize]);
             if g.deg[cur as usize] != 2 {
@@ -276,7 +290,7 @@ fn chain_cuts(g: &CutGraph, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
             }
             let [a, b, ..] = g.nbr[cur as usize];
             let nxt = if a == prev { b } else { a };
-            if !used.insert(key(cur, nxt)) {
+            if used.insert(key(cur, nxt), ()).is_some() {
                 break;
             }
             prev = cur;
@@ -292,7 +306,7 @@ fn chain_cuts(g: &CutGraph, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
             }
             for e in 0..g.deg[k] as usize {
                 let n = g.nbr[k][e];
-                if !used.contains(&key(k as u32, n)) {
+                if !used.contains_key(&key(k as u32, n)) {
                     lines.push(walk(k, n, &mut used));
                 }
             }

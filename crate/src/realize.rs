@@ -12,11 +12,10 @@
 //!   drop going forward, which is exactly the overhang rule of Fig. 8 (c, d).
 
 use crate::card::{
-    back_level, front_level, orientation, q_min, row_edge, Depths, EdgeKind, GridDims, Orientation,
-    UNSET,
+    back_level, front_level, orientation, q_min, row_edge, Depths, EdgeKind, FastMap, GridDims,
+    Orientation, UNSET,
 };
 use std::collections::{HashMap, VecDeque};
-use std::hash::BuildHasherDefault;
 
 /// What the growing did, for reports and tests.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
@@ -74,37 +73,11 @@ pub const PATH_WEIGHTS: [f64; 3] = [1.0, 0.75, 0.5];
 pub struct PathMemo {
     /// (column class, first row, last row, end face before, end face after) → total error,
     /// or `NONE`.
-    costs: HashMap<(u32, i32, i32, i32, i32), u32, BuildHasherDefault<KeyHasher>>,
+    costs: FastMap<(u32, i32, i32, i32, i32), u32>,
     /// The S0 columns seen, each with its class: the index it was first seen at.
     classes: HashMap<Vec<i32>, u32>,
     /// The grid the prices are for (a price holds only on the grid it was made on).
     dims: Option<GridDims>,
-}
-
-/// A multiplicative hash for the memo's five small integers (the standard SipHash costs more
-/// than the lookup; nothing here needs resistance to chosen keys).
-#[derive(Default)]
-struct KeyHasher(u64);
-
-impl std::hash::Hasher for KeyHasher {
-    #[inline]
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u32(b as u32);
-        }
-    }
-    #[inline]
-    fn write_u32(&mut self, v: u32) {
-        self.0 = (self.0.rotate_left(5) ^ v as u64).wrapping_mul(0x517c_c1b7_2722_0a95);
-    }
-    #[inline]
-    fn write_i32(&mut self, v: i32) {
-        self.write_u32(v as u32);
-    }
-    #[inline]
-    fn finish(&self) -> u64 {
-        self.0
-    }
 }
 
 impl PathMemo {
