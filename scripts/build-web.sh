@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the wasm packages the page loads (DESIGN §5):
 #   web/pkg         popup.js, popup_bg.wasm, popup.d.ts: the generator (`generate`, …), the
-#                   module the worker runs (cargo feature `generator`, profile wasm-generator);
+#                   module the worker runs (cargo feature `generator`, profile wasm-generator;
+#                   without the feature `decoders`: the browser decodes texture images, web/images.js);
 #   web/pkg-webgpu  popup_webgpu.js, …: the wgpu renderer on WebGPU and the small helpers the
 #                   page's main thread uses (feature `webgpu`, profile wasm-render, for size);
 #   web/pkg-webgl   popup_webgl.js, …: the same on WebGL2 (feature `webgl`), loaded instead

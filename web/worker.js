@@ -5,7 +5,8 @@
 // `fatal` means this worker cannot be used again (the module failed to load, or the wasm
 // trapped); the page then terminates it and starts a new one.
 
-import init, { generate, generateSample, searchPlacement, version } from './pkg/popup.js';
+import init, { generate, generateSample, modelImages, searchPlacement, version } from './pkg/popup.js';
+import { decodeImages } from './images.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./protocol.js').ToWorker} ToWorker */
@@ -74,7 +75,10 @@ async function run({ id, files, options }) {
   };
   const t0 = performance.now();
   try {
-    const card = files ? generate(files, options, progress) : generateSample(options, progress);
+    // The module has no image decoders: the browser decodes the model's textures first.
+    const card = files
+      ? generate(files, options, progress, await decodeImages(modelImages(files, options)))
+      : generateSample(options, progress);
     post({ type: 'result', id, card, ms: performance.now() - t0, memoryBytes: memoryBytes() }, transferables(card));
   } catch (e) {
     failed(id, e);
@@ -112,9 +116,12 @@ function failed(id, e) {
   }
 }
 
+/** The jobs in the order they came: one at a time (a run waits for its images to decode). */
+let queue = Promise.resolve();
+
 self.onmessage = (e) => {
   const msg = /** @type {ToWorker | null | undefined} */ (e.data);
   if (msg?.type === 'init') start(msg.module);
-  else if (msg?.type === 'run') run(msg);
-  else if (msg?.type === 'search') search(msg);
+  else if (msg?.type === 'run') queue = queue.then(() => run(msg));
+  else if (msg?.type === 'search') queue = queue.then(() => search(msg));
 };

@@ -162,11 +162,22 @@ pub fn generate_with(
     options: &Options,
     progress: Progress<'_>,
 ) -> Result<Card> {
+    generate_decoded(files, import::DecodedImages::new(), options, progress)
+}
+
+/// [`generate_with`], with texture images decoded outside the library (by the browser: see
+/// [`import::encoded_images`]), by glTF image index; the others are decoded here.
+pub fn generate_decoded(
+    files: &[InputFile],
+    images: import::DecodedImages,
+    options: &Options,
+    progress: Progress<'_>,
+) -> Result<Card> {
     options.validate()?;
     let mut clock = Clock::new();
     progress("import", 0.0);
     // Texture images are decoded only for a coloured card.
-    let mesh = import::load_with(files, &options.limits, options.colour)?;
+    let mesh = import::load_with(files, &options.limits, options.colour, images)?;
     clock.lap("import");
     within_budget(&mesh, options, progress, &mut clock)
 }

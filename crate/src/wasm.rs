@@ -1,7 +1,8 @@
 //! The JavaScript API (DESIGN §5): a thin layer over [`crate::pipeline`] for the page and its
 //! Web Worker. No algorithm lives here; this module only converts values at the boundary.
 //!
-//! - `generate(files, options?, onProgress?)` runs the pipeline on dropped files;
+//! - `generate(files, options?, onProgress?, images?)` runs the pipeline on dropped files,
+//!   with the texture images the browser decoded (`modelImages(files, options?)` lists them);
 //! - `generateSample(options?, onProgress?)` runs it on the procedural temple of
 //!   [`crate::sample::temple`] (the page's built-in sample);
 //! - `defaultOptions()` and `version()`.
@@ -17,6 +18,8 @@
 use crate::error::{Error, ErrorKind};
 use crate::export;
 use crate::folded::{folded_mesh, FoldedMesh};
+use crate::import::surface::Image;
+use crate::import::DecodedImages;
 use crate::lattice::cut_graph;
 use crate::layout::Vertices;
 use crate::options::{Limits, Options, SvgStyle};
@@ -42,6 +45,28 @@ export interface InputFile {
   name: string;
   bytes: Uint8Array | ArrayBuffer;
 }
+
+/** A texture image of the model as its file holds it (`modelImages`), for the browser to
+ * decode: the generator module has no image decoders. */
+export interface ModelImage {
+  /** The glTF image index. */
+  index: number;
+  /** How warnings name it, such as "image 0 ('colormap')". */
+  label: string;
+  mime: "image/png" | "image/jpeg";
+  /** Width and height from its header (checked against `limits.maxImagePixels`). */
+  width: number;
+  height: number;
+  bytes: Uint8Array;
+}
+
+/** A texture image decoded outside the generator, for `generate`: its pixels (sRGB RGBA8,
+ * straight alpha, rows from the top, the size of its header), or why it could not be decoded
+ * (the card is then made without its colour, with a warning that says so). `decodeImages`
+ * (`web/images.js`) makes them with the browser's decoders. */
+export type DecodedImage =
+  | { index: number; width: number; height: number; rgba: Uint8Array | Uint8ClampedArray }
+  | { index: number; error: string };
 
 /** Safety limits, each checked before the work it guards. */
 export interface GenerateLimits {
@@ -453,6 +478,56 @@ fn read_files(files: &JsValue) -> Result<Vec<InputFile>, JsValue> {
     Ok(out)
 }
 
+/// Reads `DecodedImage[]` (absent: none).
+fn read_images(images: &JsValue) -> Result<DecodedImages, JsValue> {
+    let mut out = DecodedImages::new();
+    if images.is_undefined() || images.is_null() {
+        return Ok(out);
+    }
+    if !Array::is_array(images) {
+        return Err(input_err(
+            "images must be an array of {index, width, height, rgba} or {index, error} objects \
+             (decodeImages gives one)",
+        ));
+    }
+    for (k, item) in Array::from(images).iter().enumerate() {
+        let get = |key: &str| Reflect::get(&item, &key.into()).unwrap_or(JsValue::UNDEFINED);
+        let count = |key: &str| {
+            get(key).as_f64().filter(|v| v.fract() == 0.0 && *v >= 0.0 && *v < 4294967296.0)
+        };
+        let Some(index) = count("index") else {
+            return Err(input_err(format!(
+                "images[{k}] has no index: give each decoded image the `index` of its ModelImage"
+            )));
+        };
+        let index = index as usize;
+        if let Some(why) = get("error").as_string() {
+            out.insert(index, Err(why));
+            continue;
+        }
+        let (Some(width), Some(height)) = (count("width"), count("height")) else {
+            return Err(input_err(format!(
+                "images[{k}] (image {index}) has no width and height: give them in pixels, or \
+                 an `error` saying why it was not decoded"
+            )));
+        };
+        let rgba = get("rgba");
+        let rgba = if let Some(a) = rgba.dyn_ref::<Uint8Array>() {
+            a.to_vec()
+        } else if let Some(a) = rgba.dyn_ref::<js_sys::Uint8ClampedArray>() {
+            a.to_vec()
+        } else {
+            return Err(input_err(format!(
+                "images[{k}] (image {index}) has no pixels: give `rgba` as a Uint8Array or a \
+                 Uint8ClampedArray (ImageData.data)"
+            )));
+        };
+        let (width, height) = (width as usize, height as usize);
+        out.insert(index, Ok(Image { width, height, rgba }));
+    }
+    Ok(out)
+}
+
 /// The names of a struct's fields as serialized (camelCase), from its default value.
 fn field_names<T: Serialize>(value: &T) -> Vec<String> {
     match serde_json::to_value(value) {
@@ -721,6 +796,11 @@ fn progress_fn(on_progress: &Option<Function>) -> impl FnMut(&'static str, f64) 
 
 #[cfg(feature = "generator")]
 /// Makes a pop-up card from a glTF model: one `.glb`, or one `.gltf` with its `.bin` files.
+/// Texture images are taken from `images`, decoded by the browser: the page's generator
+/// module (`web/pkg`) has no image decoders of its own. `decodeImages(modelImages(files,
+/// options))` (`web/images.js`) makes them; an image not given is left out of the card's
+/// colour, with a warning that names it (a module built with the `decoders` feature decodes
+/// it instead).
 /// Throws a `PopupError` (with `kind`) if the files cannot be read or an option is invalid.
 #[allow(non_snake_case)]
 #[wasm_bindgen(js_name = generate, unchecked_return_type = "CardResult")]
@@ -728,16 +808,51 @@ pub fn generate(
     #[wasm_bindgen(unchecked_param_type = "InputFile[]")] files: JsValue,
     #[wasm_bindgen(unchecked_optional_param_type = "GenerateOptions")] options: JsValue,
     #[wasm_bindgen(unchecked_optional_param_type = "ProgressCallback")] onProgress: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "DecodedImage[]")] images: JsValue,
 ) -> Result<JsValue, JsValue> {
     install_panic_hook();
     let files = read_files(&files)?;
     let options = read_options(&options)?;
     let on_progress = callback(onProgress)?;
+    let images = read_images(&images)?;
     let title = title_of(&files);
     let mut progress = progress_fn(&on_progress);
-    let card =
-        pipeline::generate_with(&files, &options, &mut progress).map_err(|e| js_error(&e))?;
+    let card = pipeline::generate_decoded(&files, images, &options, &mut progress)
+        .map_err(|e| js_error(&e))?;
     card_to_js(&card, &options, &title)
+}
+
+#[cfg(feature = "generator")]
+/// The texture images the model may use, as its files hold them (from the GLB, data URIs or
+/// the files given), each once, for the browser to decode (`decodeImages`, `web/images.js`) and
+/// `generate` to take. Images that cannot be used (missing, over `limits.maxImageBytes` or
+/// `maxImagePixels`, neither PNG nor JPEG) are left out; `generate` names them in warnings.
+/// None when `options.colour` is false. Throws as `generate` does on a model it cannot read.
+#[wasm_bindgen(js_name = modelImages, unchecked_return_type = "ModelImage[]")]
+pub fn model_images(
+    #[wasm_bindgen(unchecked_param_type = "InputFile[]")] files: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "GenerateOptions")] options: JsValue,
+) -> Result<JsValue, JsValue> {
+    install_panic_hook();
+    let files = read_files(&files)?;
+    let options = read_options(&options)?;
+    let list = Array::new();
+    if !options.colour {
+        return Ok(list.into());
+    }
+    let images =
+        crate::import::encoded_images(&files, &options.limits).map_err(|e| js_error(&e))?;
+    for img in &images {
+        let o = Object::new();
+        set(&o, "index", img.index as u32);
+        set(&o, "label", img.label.as_str());
+        set(&o, "mime", img.mime);
+        set(&o, "width", img.width);
+        set(&o, "height", img.height);
+        set(&o, "bytes", Uint8Array::from(&img.bytes[..]));
+        list.push(&o);
+    }
+    Ok(list.into())
 }
 
 #[cfg(feature = "generator")]
@@ -773,7 +888,9 @@ pub fn search_placement(
         crate::sample::temple()
     } else {
         let files = read_files(&files)?;
-        crate::import::load(&files, &options.limits).map_err(|e| js_error(&e))?
+        // The search's cards are not coloured: no image is read.
+        crate::import::load_with(&files, &options.limits, false, DecodedImages::new())
+            .map_err(|e| js_error(&e))?
     };
     let s = crate::placement::search(&mesh, &options, None).map_err(|e| js_error(&e))?;
     let out = Object::new();

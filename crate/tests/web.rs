@@ -187,6 +187,7 @@ fn building_makes_a_verified_card() {
         files(&[("building-small-b.glb", BUILDING)]),
         options(r#"{"resolution": 64}"#),
         record.as_ref().clone(),
+        JsValue::UNDEFINED,
     )
     .map_err(|e| error_message(&e))
     .expect("building-small-b.glb makes a card");
@@ -223,21 +224,32 @@ fn corrupt_input_is_an_error_with_a_message() {
         files(&[("noise.glb", &[7u8; 100])]),
         files(&[("empty.gltf", b"")]),
     ] {
-        let err = wasm::generate(input, JsValue::UNDEFINED, JsValue::UNDEFINED)
+        let err = wasm::generate(input, JsValue::UNDEFINED, JsValue::UNDEFINED, JsValue::UNDEFINED)
             .expect_err("corrupt input fails");
         let msg = error_message(&err);
         assert!(!msg.trim().is_empty(), "the error has a message");
         assert_eq!(error_kind(&err), "input", "kind of: {msg}");
     }
     // No files, or not files at all.
-    let err =
-        wasm::generate(Array::new().into(), JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
+    let err = wasm::generate(
+        Array::new().into(),
+        JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
+    )
+    .unwrap_err();
     assert!(error_message(&err).contains("no files"));
-    let err =
-        wasm::generate(JsValue::from_f64(3.0), JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
+    let err = wasm::generate(
+        JsValue::from_f64(3.0),
+        JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
+    )
+    .unwrap_err();
     assert!(!error_message(&err).is_empty());
     let no_bytes = options(r#"[{"name": "a.glb"}]"#);
-    let err = wasm::generate(no_bytes, JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap_err();
+    let err = wasm::generate(no_bytes, JsValue::UNDEFINED, JsValue::UNDEFINED, JsValue::UNDEFINED)
+        .unwrap_err();
     assert!(error_message(&err).contains("a.glb"));
 }
 
@@ -281,8 +293,13 @@ fn cell_rect(card: &JsValue, x0: f64, s0: f64, x1: f64, s1: f64) -> String {
 #[wasm_bindgen_test]
 fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
     let input = || files(&[("building-small-b.glb", BUILDING)]);
-    let plain = wasm::generate(input(), options(r#"{"resolution": 64}"#), JsValue::UNDEFINED)
-        .expect("the plain card");
+    let plain = wasm::generate(
+        input(),
+        options(r#"{"resolution": 64}"#),
+        JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
+    )
+    .expect("the plain card");
     // A window in the middle of the widest wall: a 4 × 4 cell square two cells inside it.
     let patches: Array = get(&plain, "patches").dyn_into().unwrap();
     let frame = get(&plain, "frame");
@@ -343,6 +360,7 @@ fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
         input(),
         options(&format!(r#"{{"resolution": 64, "edits": {{"cutouts": [{win}]}}}}"#)),
         JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
     )
     .map_err(|e| error_message(&e))
     .expect("the window is cut out");
@@ -360,6 +378,7 @@ fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
     let err = wasm::generate(
         input(),
         options(&format!(r#"{{"resolution": 64, "edits": {{"cutouts": [{win}, {corner}]}}}}"#)),
+        JsValue::UNDEFINED,
         JsValue::UNDEFINED,
     )
     .expect_err("a cut-out on the outer edge is refused");
@@ -380,6 +399,7 @@ fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
         input(),
         options(&format!(r#"{{"resolution": 64, "edits": {{"moves": [{{"col": {c}, "row": {r}, "toMm": [50, 50]}}]}}}}"#)),
         JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
     )
     .expect_err("a vertex off the cuts cannot move");
     assert!(
@@ -391,6 +411,7 @@ fn edits_cut_out_a_window_and_refuse_what_breaks_the_card() {
     let moved = wasm::generate(
         input(),
         options(&format!(r#"{{"resolution": 64, "edits": {{"moves": [{{"col": {c}, "row": {r}, "toMm": [{}, {}]}}]}}}}"#, ox + c as f64 * k + 1.0, oy + r as f64 * k)),
+        JsValue::UNDEFINED,
         JsValue::UNDEFINED,
     )
     .map_err(|e| error_message(&e))
@@ -441,9 +462,14 @@ fn defaults_and_version() {
 fn a_coloured_model_returns_its_colours() {
     static TEXTURE: &[u8] = include_bytes!("../../tests/models/Textures/colormap.png");
     let list = [("building-small-b.glb", BUILDING), ("Textures/colormap.png", TEXTURE)];
-    let card = wasm::generate(files(&list), options(r#"{"resolution": 64}"#), JsValue::UNDEFINED)
-        .map_err(|e| error_message(&e))
-        .expect("a card");
+    let card = wasm::generate(
+        files(&list),
+        options(r#"{"resolution": 64}"#),
+        JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
+    )
+    .map_err(|e| error_message(&e))
+    .expect("a card");
     check_card(&card);
     assert_eq!(get(&card, "warnings").dyn_into::<Array>().unwrap().length(), 0);
     let colour = get(&card, "colour");
@@ -468,6 +494,7 @@ fn a_coloured_model_returns_its_colours() {
         files(&list),
         options(r#"{"resolution": 64, "colour": false}"#),
         JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
     )
     .expect("a card");
     assert!(get(&off, "colour").is_null());
@@ -476,12 +503,78 @@ fn a_coloured_model_returns_its_colours() {
         get(&get(&off, "stats"), "patches").as_f64(),
         get(&get(&card, "stats"), "patches").as_f64()
     );
-    let bare =
-        wasm::generate(files(&list[..1]), options(r#"{"resolution": 64}"#), JsValue::UNDEFINED)
-            .expect("a card");
+    let bare = wasm::generate(
+        files(&list[..1]),
+        options(r#"{"resolution": 64}"#),
+        JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
+    )
+    .expect("a card");
     let w = get(&bare, "warnings").dyn_into::<Array>().unwrap();
     assert!(w.get(0).as_string().unwrap().contains("Textures/colormap.png"));
-    let err = wasm::generate(files(&list), options(r##"{"paper": "#12345"}"##), JsValue::UNDEFINED)
-        .expect_err("a bad paper colour");
+    let err = wasm::generate(
+        files(&list),
+        options(r##"{"paper": "#12345"}"##),
+        JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
+    )
+    .expect_err("a bad paper colour");
     assert_eq!(error_kind(&err), "options");
+}
+
+#[wasm_bindgen_test]
+fn images_decoded_by_the_browser_give_the_same_card() {
+    // The page's generator module has no image decoders: it lists the images (modelImages),
+    // the browser decodes them and generate takes the pixels. Here the Rust decoder stands in
+    // for the browser's; the card must be the one this module makes decoding them itself.
+    static TEXTURE: &[u8] = include_bytes!("../../tests/models/Textures/colormap.png");
+    let list = [("building-small-b.glb", BUILDING), ("Textures/colormap.png", TEXTURE)];
+    let opts = r#"{"resolution": 64}"#;
+    let listed = wasm::model_images(files(&list), options(opts)).expect("a list");
+    let listed = listed.dyn_into::<Array>().unwrap();
+    assert_eq!(listed.length(), 1);
+    let image = listed.get(0);
+    assert_eq!(get(&image, "index").as_f64(), Some(0.0));
+    assert_eq!(get(&image, "mime").as_string().as_deref(), Some("image/png"));
+    assert!(get(&image, "label").as_string().unwrap().starts_with("image 0"));
+    assert_eq!(get(&image, "bytes").dyn_into::<Uint8Array>().unwrap().to_vec(), TEXTURE);
+    let img = popup::import::decode_image(TEXTURE, u64::MAX).unwrap();
+    assert_eq!(get(&image, "width").as_f64(), Some(img.width as f64));
+    assert_eq!(get(&image, "height").as_f64(), Some(img.height as f64));
+    let decoded = Object::new();
+    Reflect::set(&decoded, &"index".into(), &0.into()).unwrap();
+    Reflect::set(&decoded, &"width".into(), &(img.width as u32).into()).unwrap();
+    Reflect::set(&decoded, &"height".into(), &(img.height as u32).into()).unwrap();
+    let rgba = js_sys::Uint8ClampedArray::from(&img.rgba[..]);
+    Reflect::set(&decoded, &"rgba".into(), &rgba).unwrap();
+    let given = wasm::generate(
+        files(&list),
+        options(opts),
+        JsValue::UNDEFINED,
+        Array::of1(&decoded).into(),
+    )
+    .map_err(|e| error_message(&e))
+    .expect("a card");
+    let here = wasm::generate(files(&list), options(opts), JsValue::UNDEFINED, JsValue::UNDEFINED)
+        .expect("a card");
+    let faces = |c: &JsValue| get(&get(c, "colour"), "faces").dyn_into::<Uint8Array>().unwrap();
+    assert_eq!(faces(&given).to_vec(), faces(&here).to_vec());
+    assert_eq!(get(&given, "warnings").dyn_into::<Array>().unwrap().length(), 0);
+    // One the browser could not decode: a warning that names it and says why.
+    let failed = options(
+        r#"[{"index": 0, "error": "its PNG data is broken (the browser could not decode it: no)"}]"#,
+    );
+    let card = wasm::generate(files(&list), options(opts), JsValue::UNDEFINED, failed).unwrap();
+    let w = get(&card, "warnings").dyn_into::<Array>().unwrap().get(0).as_string().unwrap();
+    assert!(w.starts_with("image 0") && w.contains("the browser could not decode it"), "{w}");
+    // Not an array, or an entry without pixels: an input error naming it.
+    let err =
+        wasm::generate(files(&list), options(opts), JsValue::UNDEFINED, 7.into()).unwrap_err();
+    assert_eq!(error_kind(&err), "input");
+    let bad = options(r#"[{"index": 0, "width": 512, "height": 512}]"#);
+    let err = wasm::generate(files(&list), options(opts), JsValue::UNDEFINED, bad).unwrap_err();
+    assert!(error_message(&err).contains("images[0]"), "{}", error_message(&err));
+    // Colour off: nothing to decode.
+    let off = wasm::model_images(files(&list), options(r#"{"colour": false}"#)).unwrap();
+    assert_eq!(off.dyn_into::<Array>().unwrap().length(), 0);
 }

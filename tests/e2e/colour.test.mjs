@@ -1,11 +1,15 @@
 // End-to-end: a coloured model on the page (DESIGN §3.10). A shared model dropped with its
 // texture gives a card in the model's colours — in the 3D view (pixels read from the canvas),
 // in the 2D sheet (the print SVG's colour layer) — and the "Model colours" toggle takes them
-// away again; a model dropped without its texture still makes a card, with a warning.
+// away again; a model dropped without its texture still makes a card, with a warning. The
+// generator module has no image decoders: the browser decodes the texture (web/images.js) to
+// exactly the pixels the PNG holds, and a texture it cannot decode is a warning naming it.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { inflateSync } from 'node:zlib';
 import { launch, MODELS, GEN_TIMEOUT, pixels } from './harness.mjs';
 
 const MODEL = join(MODELS, 'building-small-b.glb');
@@ -47,6 +51,46 @@ async function canvasColours() {
   let best = 0;
   for (const [k, v] of counts) if (v > best) [top, best] = [k, v];
   return { share: saturated / (d.length / 4), top };
+}
+
+/**
+ * The pixels of an 8-bit RGBA, non-interlaced PNG (as colormap.png is), read by the book
+ * (PNG §9: zlib, then each row's filter undone): what the Rust decoder gives too.
+ * @param {Buffer} png
+ */
+function pngPixels(png) {
+  let at = 8;
+  const idat = [];
+  let width = 0;
+  let height = 0;
+  while (at < png.length) {
+    const len = png.readUInt32BE(at);
+    const type = png.toString('latin1', at + 4, at + 8);
+    const body = png.subarray(at + 8, at + 8 + len);
+    if (type === 'IHDR') {
+      [width, height] = [body.readUInt32BE(0), body.readUInt32BE(4)];
+      assert.deepEqual([...body.subarray(8, 13)], [8, 6, 0, 0, 0], '8-bit RGBA, not interlaced');
+    } else if (type === 'IDAT') idat.push(body);
+    at += 12 + len;
+  }
+  const raw = inflateSync(Buffer.concat(idat));
+  const stride = width * 4;
+  const out = new Uint8Array(stride * height);
+  for (let y = 0; y < height; y++) {
+    const filter = raw[y * (stride + 1)];
+    for (let x = 0; x < stride; x++) {
+      const v = raw[y * (stride + 1) + 1 + x];
+      const a = x >= 4 ? out[y * stride + x - 4] : 0;
+      const b = y > 0 ? out[(y - 1) * stride + x] : 0;
+      const c = x >= 4 && y > 0 ? out[(y - 1) * stride + x - 4] : 0;
+      const p = a + b - c;
+      const [pa, pb, pc] = [Math.abs(p - a), Math.abs(p - b), Math.abs(p - c)];
+      const paeth = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+      const pred = [0, a, b, (a + b) >> 1, paeth][filter];
+      out[y * stride + x] = (v + pred) & 255;
+    }
+  }
+  return { width, height, rgba: out };
 }
 
 /** The 2D sheet's colour layer: whether there is one, and its image's size in bytes. */
@@ -114,5 +158,35 @@ test('the same model without its texture is made with a warning naming it', { ti
   const text = await page.textContent('#warnings');
   assert.match(text, /Textures\/colormap\.png/);
   assert.deepEqual(h.consoleErrors, []);
+  assert.deepEqual(h.foreignRequests, []);
+});
+
+test('the browser decodes the texture to the pixels the PNG holds', async () => {
+  const png = readFileSync(TEXTURE);
+  const expected = pngPixels(png);
+  const decoded = await page.evaluate(async (bytes) => {
+    const { decodeImages } = await import('./web/images.js');
+    const [d] = await decodeImages([{ index: 0, label: 'image 0', mime: 'image/png', width: 0, height: 0, bytes: new Uint8Array(bytes) }]);
+    return 'rgba' in d ? { width: d.width, height: d.height, rgba: [...d.rgba] } : d;
+  }, [...png]);
+  assert.deepEqual([decoded.width, decoded.height], [expected.width, expected.height], JSON.stringify(decoded).slice(0, 200));
+  let differ = 0;
+  for (let i = 0; i < expected.rgba.length; i++) if (decoded.rgba[i] !== expected.rgba[i]) differ++;
+  assert.equal(differ, 0, `${differ} of ${expected.rgba.length} bytes differ`);
+});
+
+test('a texture the browser cannot decode is a warning naming it; the card is made', { timeout: GEN_TIMEOUT * 2 }, async () => {
+  const png = Buffer.from(readFileSync(TEXTURE));
+  png.fill(0x5a, 41, png.length - 12); // the header kept, the image data broken
+  const n = await h.cardsShown();
+  await page.setInputFiles('#file-input', [
+    { name: 'building-small-b.glb', mimeType: 'model/gltf-binary', buffer: readFileSync(MODEL) },
+    { name: 'colormap.png', mimeType: 'image/png', buffer: png },
+  ]);
+  await h.waitForCard(n);
+  assert.equal(await page.isVisible('#error'), false);
+  assert.equal((await h.stats()).verdict, 'passed');
+  const text = await page.textContent('#warnings');
+  assert.match(text, /image 0 \('colormap'\) was not used: its PNG data is broken \(the browser could not decode it/);
   assert.deepEqual(h.foreignRequests, []);
 });

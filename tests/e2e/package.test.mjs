@@ -38,7 +38,7 @@ after(() => {
 
 test('the tarball holds the element, the worker and both wasm modules, and a package.json with exports, types and files', () => {
   const files = packed.files.map((f) => f.path);
-  for (const f of ['package.json', 'popup-card.js', 'popup-card.d.ts', 'generator.js', 'worker.js', 'wasm.js', 'orbit.js', 'save.js',
+  for (const f of ['package.json', 'popup-card.js', 'popup-card.d.ts', 'generator.js', 'worker.js', 'images.js', 'images.d.ts', 'wasm.js', 'orbit.js', 'save.js',
     'pkg/popup.js', 'pkg/popup.d.ts', 'pkg/popup_bg.wasm', 'pkg-webgpu/popup_webgpu.js', 'pkg-webgpu/popup_webgpu_bg.wasm',
     'pkg-webgl/popup_webgl.js', 'pkg-webgl/popup_webgl_bg.wasm']) {
     assert.ok(files.includes(f), `${f} is in the tarball (${files.join(', ')})`);
@@ -49,10 +49,11 @@ test('the tarball holds the element, the worker and both wasm modules, and a pac
   assert.match(pkg.version, /^\d+\.\d+\.\d+/);
   assert.equal(pkg.exports['.'].default, './pkg/popup.js');
   assert.equal(pkg.exports['./element'].default, './popup-card.js');
+  assert.equal(pkg.exports['./images'].default, './images.js');
   assert.equal(pkg.types, './pkg/popup.d.ts');
   assert.ok(Array.isArray(pkg.files) && pkg.files.includes('popup-card.js'));
   // What the tarball names exists in it.
-  for (const t of [pkg.types, pkg.exports['./element'].types, pkg.exports['.'].default, pkg.exports['./element'].default]) {
+  for (const t of [pkg.types, pkg.exports['./element'].types, pkg.exports['.'].default, pkg.exports['./element'].default, pkg.exports['./images'].types, pkg.exports['./images'].default]) {
     assert.ok(files.includes(t.replace(/^\.\//, '')), `${t} is in the tarball`);
   }
 });

@@ -388,6 +388,12 @@ impl Doc {
         Ok(())
     }
 
+    /// The material a draw's primitive names, if any.
+    pub(super) fn material_of(&self, draw: &Draw) -> Option<usize> {
+        let prim = self.root.meshes.get(draw.mesh)?.primitives.get(draw.prim)?;
+        prim.material.map(|m| m.value())
+    }
+
     /// Appends the triangles of one primitive (§3.7.2.1 topology), flipping the winding under
     /// a mirroring transform, with their material, vertex colours and texture coordinates.
     pub(super) fn emit(

@@ -17,8 +17,10 @@ pub mod surface;
 
 use buffers::Buffers;
 use container::{choose_model, split_container};
-use document::Doc;
+use document::{Doc, Draw};
+#[cfg(feature = "decoders")]
 pub use images::decode as decode_image;
+pub use images::{header as image_header, DecodedImages, EncodedImage};
 pub use surface::Surface;
 
 /// One input file: its name (used to match external buffers of a `.gltf`) and its bytes.
@@ -51,38 +53,24 @@ impl Mesh {
 /// Loads the model among `files`: one `.glb`, or one `.gltf` with its external `.bin` files
 /// (and texture images) matched by name. Never touches the file system or the network.
 pub fn load(files: &[InputFile], limits: &Limits) -> Result<Mesh> {
-    load_with(files, limits, true)
+    load_with(files, limits, true, DecodedImages::new())
 }
 
-/// [`load`]; without `decode` no texture is decoded (the card will not be coloured).
-pub fn load_with(files: &[InputFile], limits: &Limits, decode: bool) -> Result<Mesh> {
-    let total: u64 = files.iter().map(|f| f.bytes.len() as u64).fold(0, u64::saturating_add);
-    if total > limits.max_input_bytes {
-        return Err(Error::limit(format!(
-            "the input is {total} bytes, above the limit of {} bytes: raise limits.maxInputBytes to load it",
-            limits.max_input_bytes
-        )));
-    }
-    let model = choose_model(files)?;
-    let (json, bin) = split_container(model)?;
-    let doc = Doc::parse(json, &model.name)?;
-    doc.check_required_extensions()?;
-    let draws = doc.plan_draws()?;
-    let count = draws.iter().map(|d| d.triangles).fold(0, u64::saturating_add);
-    if count > limits.max_triangles {
-        return Err(Error::limit(format!(
-            "the model has {count} triangles, above the limit of {}: raise limits.maxTriangles \
-             to load it, or simplify the model",
-            limits.max_triangles
-        )));
-    }
-    if count == 0 {
-        return Err(Error::input("the model has no triangles: its scene holds no triangle mesh"));
-    }
-    let buffers = Buffers::new(&doc, bin, files, &model.name);
+/// [`load`]; without `decode` no texture is read (the card will not be coloured). The images
+/// in `decoded` (by glTF image index) are taken as they are; the others are decoded here
+/// (cargo feature `decoders`) or, without it, left out with a warning.
+pub fn load_with(
+    files: &[InputFile],
+    limits: &Limits,
+    decode: bool,
+    mut decoded: DecodedImages,
+) -> Result<Mesh> {
+    let model = open(files, limits)?;
+    let (doc, draws) = (&model.doc, &model.draws);
+    let buffers = Buffers::new(doc, model.bin, files, model.name);
     let materials = doc.materials();
     let mut mesh = Mesh::default();
-    for draw in &draws {
+    for draw in draws {
         doc.emit(&buffers, draw, &materials, &mut mesh)?;
     }
     if mesh.triangles.is_empty() {
@@ -112,7 +100,7 @@ pub fn load_with(files: &[InputFile], limits: &Limits, decode: bool) -> Result<M
                 continue;
             }
         }
-        match images::load_image(&buffers, t.image, limits) {
+        match images::load_image(&buffers, t.image, limits, &mut decoded) {
             Ok(img) => images[t.image] = Some(img),
             Err(w) => doc.warn(w),
         }
@@ -121,6 +109,75 @@ pub fn load_with(files: &[InputFile], limits: &Limits, decode: bool) -> Result<M
     mesh.surface.images = images;
     mesh.warnings = doc.warnings.take();
     Ok(mesh)
+}
+
+/// The texture images the model's drawn primitives may use, as the files hold them, each
+/// once, for a decoder outside the library: those of the base colour textures of the
+/// materials the drawn primitives name. Images that cannot be used (missing, over a limit,
+/// neither PNG nor JPEG) are left out: [`load_with`] says why in a warning. Fails as
+/// [`load`] does on a model it cannot read.
+pub fn encoded_images(files: &[InputFile], limits: &Limits) -> Result<Vec<EncodedImage>> {
+    let model = open(files, limits)?;
+    let doc = &model.doc;
+    let buffers = Buffers::new(doc, model.bin, files, model.name);
+    let materials = doc.materials();
+    let mut seen = Vec::new();
+    let mut out = Vec::new();
+    for draw in &model.draws {
+        let Some(t) = doc.material_of(draw).and_then(|m| materials.get(m)?.texture.as_ref()) else {
+            continue;
+        };
+        if seen.contains(&t.image) {
+            continue;
+        }
+        seen.push(t.image);
+        if let Ok(src) = images::source(&buffers, t.image, limits) {
+            out.push(EncodedImage {
+                index: t.image,
+                label: src.label,
+                mime: src.mime,
+                width: src.width,
+                height: src.height,
+                bytes: src.bytes.into_owned(),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The model among the files, parsed, with the primitives to draw, within the limits.
+struct Model<'a> {
+    name: &'a str,
+    bin: Option<&'a [u8]>,
+    doc: Doc,
+    draws: Vec<Draw>,
+}
+
+fn open<'a>(files: &'a [InputFile], limits: &Limits) -> Result<Model<'a>> {
+    let total: u64 = files.iter().map(|f| f.bytes.len() as u64).fold(0, u64::saturating_add);
+    if total > limits.max_input_bytes {
+        return Err(Error::limit(format!(
+            "the input is {total} bytes, above the limit of {} bytes: raise limits.maxInputBytes to load it",
+            limits.max_input_bytes
+        )));
+    }
+    let model = choose_model(files)?;
+    let (json, bin) = split_container(model)?;
+    let doc = Doc::parse(json, &model.name)?;
+    doc.check_required_extensions()?;
+    let draws = doc.plan_draws()?;
+    let count = draws.iter().map(|d| d.triangles).fold(0, u64::saturating_add);
+    if count > limits.max_triangles {
+        return Err(Error::limit(format!(
+            "the model has {count} triangles, above the limit of {}: raise limits.maxTriangles \
+             to load it, or simplify the model",
+            limits.max_triangles
+        )));
+    }
+    if count == 0 {
+        return Err(Error::input("the model has no triangles: its scene holds no triangle mesh"));
+    }
+    Ok(Model { name: &model.name, bin, doc, draws })
 }
 
 pub(super) const HINT: &str = "drop a .glb, or a .gltf with its .bin files";

@@ -901,6 +901,97 @@ fn broken_or_oversized_images_are_warnings() {
 }
 
 #[test]
+fn image_headers_are_read_without_decoding() {
+    assert_eq!(image_header(&crate::sample::checker_png()), Ok(("image/png", 8, 8)));
+    // SOI, an APP0 segment, then a baseline frame header of 48 × 32 (no scan: never decoded).
+    let mut jpeg = vec![0xFF, 0xD8, 0xFF, 0xE0, 0, 6, b'J', b'F', b'I', b'F'];
+    jpeg.extend_from_slice(&[0xFF, 0xFF, 0xC0, 0, 11, 8, 0, 32, 0, 48, 1, 1, 0x11, 0]);
+    assert_eq!(image_header(&jpeg), Ok(("image/jpeg", 48, 32)));
+    let broken = image_header(&jpeg[..10]).unwrap_err();
+    assert!(broken.contains("JPEG") && broken.contains("broken"), "{broken}");
+    let broken = image_header(&crate::sample::checker_png()[..20]).unwrap_err();
+    assert!(broken.contains("PNG") && broken.contains("broken"), "{broken}");
+    assert!(image_header(b"GIF89a").unwrap_err().contains("neither PNG nor JPEG"));
+}
+
+#[test]
+fn encoded_images_are_listed_for_a_decoder_outside() {
+    let checker = crate::sample::checker_png();
+    let files = coloured_files("Textures/checker.png", checker.clone());
+    let list = encoded_images(&files, &Limits::default()).unwrap();
+    let expected = EncodedImage {
+        index: 0,
+        label: "image 0 ('checker')".into(),
+        mime: "image/png",
+        width: 8,
+        height: 8,
+        bytes: checker.clone(),
+    };
+    assert_eq!(list, [expected]);
+    // From the GLB's buffer view, and from a data URI.
+    let glb = [file("coloured.glb", crate::sample::coloured_glb())];
+    assert_eq!(encoded_images(&glb, &Limits::default()).unwrap()[0].bytes, checker);
+    let uri = format!(
+        "data:image/png;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(&checker)
+    );
+    let list = encoded_images(&coloured_files(&uri, vec![]), &Limits::default()).unwrap();
+    assert_eq!(list[0].bytes, checker);
+    // What cannot be used is left out (load names it in a warning): a missing file, one over
+    // a limit, one of another format.
+    let mut missing = files.clone();
+    missing.pop();
+    assert_eq!(encoded_images(&missing, &Limits::default()).unwrap(), []);
+    let small = Limits { max_image_bytes: 10, ..Limits::default() };
+    assert_eq!(encoded_images(&files, &small).unwrap(), []);
+    let few = Limits { max_image_pixels: 63, ..Limits::default() };
+    assert_eq!(encoded_images(&files, &few).unwrap(), []);
+    let gif = coloured_files("Textures/checker.png", b"GIF89a....".to_vec());
+    assert_eq!(encoded_images(&gif, &Limits::default()).unwrap(), []);
+    // A model it cannot read fails as load does.
+    let bad = [file("x.glb", b"glTF....".to_vec())];
+    assert_eq!(
+        encoded_images(&bad, &Limits::default()).unwrap_err().message,
+        load(&bad, &Limits::default()).unwrap_err().message
+    );
+}
+
+#[test]
+fn images_decoded_outside_are_taken_as_given() {
+    let checker = crate::sample::checker_png();
+    let files = coloured_files("Textures/checker.png", checker.clone());
+    let here = load(&files, &Limits::default()).unwrap();
+    let pixels = decode_image(&checker, u64::MAX).unwrap();
+    let given = |r: std::result::Result<surface::Image, String>| {
+        load_with(&files, &Limits::default(), true, DecodedImages::from([(0, r)])).unwrap()
+    };
+    let m = given(Ok(pixels.clone()));
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    assert_eq!(m.surface.images, here.surface.images);
+    // Other pixels than the file's are used as they are.
+    let mut red = pixels.clone();
+    red.rgba.chunks_exact_mut(4).for_each(|p| p.copy_from_slice(&[255, 0, 0, 255]));
+    assert_eq!(given(Ok(red.clone())).surface.images[0], Some(red));
+    // Why the decoder outside failed, a size other than the header's: warnings naming the image.
+    let m = given(Err("its PNG data is broken (the browser could not decode it: no)".into()));
+    assert!(m.surface.images[0].is_none());
+    assert!(
+        warned(&m, &["image 0 ('checker')", "the browser could not decode it"]),
+        "{:?}",
+        m.warnings
+    );
+    let two = surface::Image { width: 2, height: 1, rgba: vec![0; 8] };
+    let m = given(Ok(two));
+    assert!(warned(&m, &["image 0", "2 × 1", "header says 8 × 8"]), "{:?}", m.warnings);
+    let short = surface::Image { width: 8, height: 8, rgba: vec![0; 10] };
+    assert!(warned(&given(Ok(short)), &["image 0", "10 bytes"]));
+    // The limits hold for them too: checked on the file, before any pixel is taken.
+    let few = Limits { max_image_pixels: 63, ..Limits::default() };
+    let m = load_with(&files, &few, true, DecodedImages::from([(0, Ok(pixels))])).unwrap();
+    assert!(m.surface.images[0].is_none() && warned(&m, &["maxImagePixels"]));
+}
+
+#[test]
 fn colour_attribute_rules() {
     let (mut json, bin) = crate::sample::coloured_gltf(None);
     // COLOR_0 not marked normalized: read as normalized, with a warning.
