@@ -347,27 +347,19 @@ pub fn image(layout: &Layout, colours: &Colours, dpi: f64) -> ColourImage {
     ColourImage { png: encode_png(width, height, &px, &palette), rect_mm, width, height, dpi }
 }
 
-/// Encodes a palette raster as a PNG: indexed when there are at most 256 colours, else RGB.
+/// Encodes a palette raster as a PNG: indexed when there are at most 256 colours, else RGB
+/// (empty for a size PNG cannot hold).
 pub fn encode_png(w: usize, h: usize, px: &[u16], palette: &[[u8; 3]]) -> Vec<u8> {
-    let mut out = Vec::new();
-    let mut enc = png::Encoder::new(&mut out, w as u32, h as u32);
-    enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Fast);
-    let data: Vec<u8> = if palette.len() <= 256 {
-        enc.set_color(png::ColorType::Indexed);
-        enc.set_palette(palette.iter().flatten().copied().collect::<Vec<u8>>());
-        px.iter().map(|&i| i as u8).collect()
+    if palette.len() <= 256 {
+        let data: Vec<u8> = px.iter().map(|&i| i as u8).collect();
+        png::encode(w, h, png::Pixels::Indexed(palette), &data)
     } else {
-        enc.set_color(png::ColorType::Rgb);
-        px.iter().flat_map(|&i| palette.get(i as usize).copied().unwrap_or(palette[0])).collect()
-    };
-    // Writing to memory cannot fail but for sizes PNG cannot hold; then no image.
-    let ok =
-        enc.write_header().and_then(|mut wr| wr.write_image_data(&data).and_then(|_| wr.finish()));
-    if ok.is_err() {
-        return Vec::new();
+        let data: Vec<u8> = px
+            .iter()
+            .flat_map(|&i| palette.get(i as usize).copied().unwrap_or(palette[0]))
+            .collect();
+        png::encode(w, h, png::Pixels::Rgb, &data)
     }
-    out
 }
 
 /// The alternative to [`raster`]: vector fills, one `<path>` per colour whose subpaths are the
@@ -418,6 +410,8 @@ pub fn vector_fills(layout: &Layout, colours: &Colours) -> String {
     }
     out
 }
+
+mod png;
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests;

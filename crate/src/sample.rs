@@ -472,22 +472,10 @@ pub const COLOURED_FACTOR: [u8; 3] = [255, 0, 255];
 /// The vertex colour of the coloured model's small box.
 pub const COLOURED_VERTEX: [u8; 3] = [0, 255, 255];
 
-/// An 8 × 8 PNG of four 4 × 4 quadrants in the [`CHECKER`] colours.
+/// An 8 × 8 PNG of four 4 × 4 quadrants in the [`CHECKER`] colours (indexed).
 pub fn checker_png() -> Vec<u8> {
-    let mut px = Vec::with_capacity(8 * 8 * 3);
-    for y in 0..8 {
-        for x in 0..8 {
-            px.extend_from_slice(&CHECKER[(y / 4) * 2 + x / 4]);
-        }
-    }
-    let mut out = Vec::new();
-    let mut enc = png::Encoder::new(&mut out, 8, 8);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut w = enc.write_header().expect("PNG header into memory");
-    w.write_image_data(&px).expect("PNG data into memory");
-    w.finish().expect("PNG into memory");
-    out
+    let px: Vec<u16> = (0..64).map(|k| ((k / 8) / 4 * 2 + (k % 8) / 4) as u16).collect();
+    crate::colour::encode_png(8, 8, &px, &CHECKER)
 }
 
 /// A model in glTF's three colour paths, for the colour tests: a box 2 wide, 1 high, 1 deep

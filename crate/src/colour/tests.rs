@@ -243,3 +243,51 @@ fn an_a4_print_svg_stays_under_3_mb_even_with_a_colour_per_face() {
         svg.len() / 1024
     );
 }
+
+/// What `encode_png` wrote with the `png` crate before `colour::png`.
+#[cfg(feature = "decoders")]
+fn png_crate(w: usize, h: usize, px: &[u16], palette: &[[u8; 3]]) -> Vec<u8> {
+    let mut out = Vec::new();
+    let mut enc = ::png::Encoder::new(&mut out, w as u32, h as u32);
+    enc.set_depth(::png::BitDepth::Eight);
+    enc.set_compression(::png::Compression::Fast);
+    let data: Vec<u8> = if palette.len() <= 256 {
+        enc.set_color(::png::ColorType::Indexed);
+        enc.set_palette(palette.iter().flatten().copied().collect::<Vec<u8>>());
+        px.iter().map(|&i| i as u8).collect()
+    } else {
+        enc.set_color(::png::ColorType::Rgb);
+        px.iter().flat_map(|&i| palette[i as usize]).collect()
+    };
+    let mut wr = enc.write_header().unwrap();
+    wr.write_image_data(&data).unwrap();
+    wr.finish().unwrap();
+    out
+}
+
+#[cfg(feature = "decoders")]
+#[test]
+fn the_png_writer_writes_the_bytes_the_png_crate_wrote() {
+    // A pseudo-random sequence (LCG), for noise the compressor cannot shrink.
+    let mut seed = 12345u32;
+    let mut rand = move || {
+        seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
+        (seed >> 16) as u16
+    };
+    let palette: Vec<[u8; 3]> =
+        (0..400).map(|i| [(i * 7) as u8, (i * 13) as u8, (i / 2) as u8]).collect();
+    let cases: Vec<(usize, usize, Vec<u16>, usize)> = vec![
+        (1, 1, vec![0], 1),
+        (37, 23, (0..37 * 23).map(|k| ((k % 37) / 8 + (k / 37) / 5) as u16).collect(), 9),
+        (64, 48, (0..64 * 48).map(|_| rand() % 256).collect(), 256),
+        (50, 30, (0..50 * 30).map(|k| (k % 300) as u16).collect(), 300),
+        (64, 64, (0..64 * 64).map(|_| rand() % 400).collect(), 400),
+    ];
+    for (w, h, px, n) in cases {
+        let ours = encode_png(w, h, &px, &palette[..n]);
+        assert_eq!(ours, png_crate(w, h, &px, &palette[..n]), "{w} × {h}, {n} colours");
+        let img = decode_image(&ours, u64::MAX).unwrap();
+        assert_eq!((img.width, img.height), (w, h));
+    }
+    assert!(encode_png(0, 5, &[], &palette[..1]).is_empty());
+}
