@@ -16,14 +16,36 @@
 /** @typedef {import('./pkg/popup.js').DecodedImage} DecodedImage */
 
 /**
- * Decodes the images `modelImages` listed, all at once. Never rejects: an image the browser
- * cannot decode comes back as `{index, error}`, which `generate` turns into a warning naming
- * the image (the card is made without its colour).
+ * The images of the last call, with their bytes: a card made again from the same model (a
+ * setting changed) does not decode its textures again (10–40 ms for a 512 × 512 PNG in
+ * headless Chromium).
+ * @type {{ bytes: Uint8Array, decoded: Promise<DecodedImage> }[]}
+ */
+let last = [];
+
+/** @param {Uint8Array} a @param {Uint8Array} b */
+function same(a, b) {
+  if (a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
+}
+
+/**
+ * Decodes the images `modelImages` listed, all at once (those of the previous call with the
+ * same bytes are not decoded again). Never rejects: an image the browser cannot decode comes
+ * back as `{index, error}`, which `generate` turns into a warning naming the image (the card
+ * is made without its colour).
  * @param {ModelImage[]} images
  * @returns {Promise<DecodedImage[]>}
  */
 export function decodeImages(images) {
-  return Promise.all(images.map(decodeImage));
+  const now = images.map((image) => {
+    const hit = last.find((l) => same(l.bytes, image.bytes));
+    const decoded = hit ? hit.decoded : decodeImage(image);
+    return { bytes: image.bytes, decoded: decoded.then((d) => ({ ...d, index: image.index })) };
+  });
+  last = now;
+  return Promise.all(now.map((n) => n.decoded));
 }
 
 /** @param {ModelImage} image @returns {Promise<DecodedImage>} */

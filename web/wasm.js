@@ -2,7 +2,7 @@
 // The wasm modules (DESIGN §5), each fetched and compiled once per page however many views
 // use them: the generator (web/pkg, compiled here and handed to every worker, which
 // instantiates it) and a renderer with the small helpers, instantiated here on the main
-// thread: WebGPU's (web/pkg-webgpu, no wgpu-core and no shader translator, a third of the
+// thread: WebGPU's (web/pkg-webgpu, no wgpu-core and no shader translator, a tenth of the
 // size) where the browser has `navigator.gpu`, else, or when it fails, WebGL2's
 // (web/pkg-webgl).
 
