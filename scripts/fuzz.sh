@@ -81,6 +81,26 @@ for path in sys.argv[2:]:
         f.write(bytes([0, 0, 40, 0x10, 0x81]) + b)
     with open(os.path.join(out, name + ".gltf-pair"), "wb") as f:
         f.write(bytes([1, 20, 100, 0x21, 3]) + struct.pack("<H", len(j)) + j + bin_)
+    # The model with its texture inside the GLB (a buffer view), so that colour is decoded:
+    # as it is (the library decodes it), and tagged with byte 1's top bit (the page's path:
+    # the target hands the images over as a browser might).
+    png = os.path.join(os.path.dirname(path), "Textures", "colormap.png")
+    if js.get("images") and os.path.exists(png) and len(b) < 60000:
+        img = open(png, "rb").read()
+        off = (len(bin_) + 3) // 4 * 4
+        data = bin_.ljust(off, b"\0") + img
+        data = data.ljust((len(data) + 3) // 4 * 4, b"\0")
+        js.setdefault("bufferViews", []).append({"buffer": 0, "byteOffset": off, "byteLength": len(img)})
+        js["images"] = [{"bufferView": len(js["bufferViews"]) - 1, "mimeType": "image/png"}]
+        js["buffers"][0] = {"byteLength": len(data)}
+        jj = json.dumps(js, separators=(",", ":")).encode()
+        jj = jj.ljust((len(jj) + 3) // 4 * 4, b" ")
+        body = struct.pack("<II", len(jj), 0x4E4F534A) + jj + struct.pack("<II", len(data), 0x004E4942) + data
+        glb = struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body
+        with open(os.path.join(out, name + "-textured.glb"), "wb") as f:
+            f.write(glb)
+        with open(os.path.join(out, name + "-textured.glb-browser"), "wb") as f:
+            f.write(bytes([0, 0x80 | 40, 40, 0x10, 0x81]) + glb)
 PY
     fi
 else

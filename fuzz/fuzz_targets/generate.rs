@@ -10,6 +10,11 @@
 //!   islands — and the supports); for a `.gltf`, bytes 5..7 (u16 LE) are the JSON's length, the JSON
 //!   follows (`model.gltf`) and the rest is `model.bin`.
 //!
+//! With byte 1's top bit set, the texture images take the page's path instead: listed by
+//! `import::encoded_images` and handed to `pipeline::generate_decoded` as the browser would
+//! decode them — pixels made of the input's bytes, a decoding error, or pixels of the wrong
+//! size or length (what a hostile embedder could pass).
+//!
 //! Automatic openings, supports, colour (textures in the GLB are decoded) and the view
 //! deviation run inside `generate`; the up-axis detection of
 //! the placement search runs on every mesh the importer accepts. Any card must pass the verifier; an error must never be `Internal` (that is the pipeline
@@ -17,8 +22,34 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
+use popup::import::surface::Image;
+use popup::import::DecodedImages;
 use popup::options::Limits;
 use popup::{verify, ErrorKind, InputFile, Options};
+
+/// The images of `files` as a browser might hand them over, chosen by the bytes of `data`.
+fn decoded(files: &[InputFile], o: &Options, data: &[u8]) -> DecodedImages {
+    let mut out = DecodedImages::new();
+    let Ok(list) = popup::import::encoded_images(files, &o.limits) else {
+        return out;
+    };
+    for (k, e) in list.iter().enumerate() {
+        let pick = data.get(k % data.len().max(1)).copied().unwrap_or(0);
+        let (w, h) = (e.width as usize, e.height as usize);
+        let pixels = |len: usize| -> Vec<u8> {
+            (0..len).map(|t| data.get(t % data.len().max(1)).copied().unwrap_or(0)).collect()
+        };
+        let image = match pick % 4 {
+            _ if w * h > 1 << 18 => Err("the browser could not decode it".to_string()),
+            0 => Ok(Image { width: w, height: h, rgba: pixels(w * h * 4) }),
+            1 => Err("the browser could not decode it".to_string()),
+            2 => Ok(Image { width: w + 1, height: h, rgba: pixels((w + 1) * h * 4) }),
+            _ => Ok(Image { width: w, height: h, rgba: pixels(w * h * 4 + 1) }),
+        };
+        out.insert(e.index, image);
+    }
+    out
+}
 
 fn options(b: [u8; 4]) -> Options {
     Options {
@@ -75,7 +106,14 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(mesh) = popup::import::load(&files, &o.limits) {
         let _ = popup::placement::detect_up(&mesh);
     }
-    match popup::generate(&files, &o) {
+    let browser = !data.starts_with(b"glTF") && data.get(1).is_some_and(|b| b & 0x80 != 0);
+    let made = if browser {
+        let images = decoded(&files, &o, data);
+        popup::pipeline::generate_decoded(&files, images, &o, &mut |_, _| {})
+    } else {
+        popup::generate(&files, &o)
+    };
+    match made {
         Ok(card) => {
             let r = verify::verify(&card.layout);
             assert!(r.ok, "a card that fails the verifier: {:?}", r.problems);
