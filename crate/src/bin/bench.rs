@@ -13,10 +13,14 @@
 // The global allocator that counts peak memory is unsafe by nature.
 #![allow(unsafe_code)]
 
-use mimalloc::MiMalloc;
+// The binaries are native; clippy also builds them for wasm32, where mimalloc is not.
+#[cfg(not(target_arch = "wasm32"))]
+use mimalloc::MiMalloc as Inner;
 use popup::export;
 use popup::import::{self, Mesh};
 use popup::{pipeline, sample, InputFile, Options};
+#[cfg(target_arch = "wasm32")]
+use std::alloc::System as Inner;
 use std::alloc::{GlobalAlloc, Layout};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -27,7 +31,7 @@ static PEAK: AtomicUsize = AtomicUsize::new(0);
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        let p = unsafe { MiMalloc.alloc(l) };
+        let p = unsafe { Inner.alloc(l) };
         if !p.is_null() {
             let now = LIVE.fetch_add(l.size(), Ordering::Relaxed) + l.size();
             PEAK.fetch_max(now, Ordering::Relaxed);
@@ -35,7 +39,7 @@ unsafe impl GlobalAlloc for Counting {
         p
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { MiMalloc.dealloc(p, l) };
+        unsafe { Inner.dealloc(p, l) };
         LIVE.fetch_sub(l.size(), Ordering::Relaxed);
     }
 }
@@ -49,12 +53,16 @@ fn median(v: &mut [f64]) -> f64 {
 }
 
 /// mimalloc's option `purge_delay` (as in the command line, src/bin/popup.rs).
+#[cfg(not(target_arch = "wasm32"))]
 const MI_OPTION_PURGE_DELAY: libmimalloc_sys::mi_option_t = 15;
 
 fn main() {
     // Freed memory is never given back to the system, as in the command line.
     // SAFETY: first thing in main, before any other thread exists.
-    unsafe { libmimalloc_sys::mi_option_set(MI_OPTION_PURGE_DELAY, -1) };
+    #[cfg(not(target_arch = "wasm32"))]
+    unsafe {
+        libmimalloc_sys::mi_option_set(MI_OPTION_PURGE_DELAY, -1);
+    };
     let mut runs = 5usize;
     let mut sizes = vec![64u32, 128, 256, 512];
     let mut models: Vec<String> =

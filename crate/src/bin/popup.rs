@@ -6,12 +6,15 @@ use popup::{InputFile, Options};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// Freed memory is kept for the next allocation (see `mimalloc` in crate/Cargo.toml).
+/// Freed memory is kept for the next allocation (see `mimalloc` in crate/Cargo.toml). The
+/// command line is native; clippy also builds it for wasm32, where it keeps the default.
+#[cfg(not(target_arch = "wasm32"))]
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 /// mimalloc's option `purge_delay` (its index in `mi_option_t`, mimalloc.h of the version
 /// in Cargo.lock: the same in mimalloc 2 and 3).
+#[cfg(not(target_arch = "wasm32"))]
 const MI_OPTION_PURGE_DELAY: libmimalloc_sys::mi_option_t = 15;
 
 /// Tells the allocator never to give freed memory back to the system (crate/Cargo.toml).
@@ -19,7 +22,10 @@ const MI_OPTION_PURGE_DELAY: libmimalloc_sys::mi_option_t = 15;
 fn keep_freed_memory() {
     // SAFETY: called first thing in main, before any other thread exists (the option setter
     // is not thread-safe); -1 is a documented value of the option.
-    unsafe { libmimalloc_sys::mi_option_set(MI_OPTION_PURGE_DELAY, -1) };
+    #[cfg(not(target_arch = "wasm32"))]
+    unsafe {
+        libmimalloc_sys::mi_option_set(MI_OPTION_PURGE_DELAY, -1);
+    };
 }
 
 const USAGE: &str = "\
