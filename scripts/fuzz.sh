@@ -6,7 +6,10 @@
 # What it does, each step idempotent:
 #   1. installs cargo-fuzz with `cargo install cargo-fuzz --locked` if it is missing;
 #   2. seeds fuzz/corpus/generate/ from tests/models/*.glb (copied at run time, never
-#      committed), as they are and as .gltf + .bin pairs in the target's tagged layout;
+#      committed), as they are and as .gltf + .bin pairs in the target's tagged layout, and
+#      with their texture (tests/models/Textures/colormap.png) inside the GLB, as it is (the
+#      library decodes it) and tagged for the page's path (the target hands the images over
+#      as a browser might);
 #   3. runs the target for SECONDS (-max_total_time) and prints the executions.
 #
 # Toolchain: cargo-fuzz passes nightly-only flags (-Zsanitizer, sancov passes). On the stable
