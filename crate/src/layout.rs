@@ -103,6 +103,24 @@ impl Layout {
 /// Builds the layout of card `s` with refined vertex positions `v`, on a sheet of the given
 /// size and margin (the card is scaled to fit and centred).
 pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> Layout {
+    build_with(s, v, sheet_mm, margin_mm, true)
+}
+
+/// [`build`] without the patches' outlines (every `Patch::outline` empty): what the verifier
+/// and the view deviation read, for the cards the pipeline only checks. Tracing the outlines
+/// is 40 % of a layout (20 ms of 50 on the deep building at N = 512), and nothing but the
+/// page's drawing of the finished card reads them.
+pub fn build_for_checks(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> Layout {
+    build_with(s, v, sheet_mm, margin_mm, false)
+}
+
+fn build_with(
+    s: &Depths,
+    v: &Vertices,
+    sheet_mm: [f64; 2],
+    margin_mm: f64,
+    outlines: bool,
+) -> Layout {
     let d = s.dims;
     let rows = d.rows();
     // Patches: faces joined by flat edges, numbered in face order.
@@ -135,8 +153,10 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
         }
     }
     let fi = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
-    for p in &mut patches {
-        p.outline = outline(&faces, &p.faces, d, v);
+    if outlines {
+        for p in &mut patches {
+            p.outline = outline(&faces, &p.faces, d, v);
+        }
     }
     let ground = faces[fi(0, d.m_end() - 1)].patch;
     let backdrop = faces[fi(0, d.m_min())].patch;

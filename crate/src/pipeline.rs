@@ -222,7 +222,13 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         strict: options.strict_feature,
     };
     let (s, slivers_merged) = refine::merge_slivers(&s0, s, &detail, weight, &mut memo, |t| {
-        verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
+        verify::verify(&layout::build_for_checks(
+            t,
+            &Vertices::lattice(t.dims),
+            sheet,
+            options.margin_mm,
+        ))
+        .ok
     });
     clock.lap("refine");
     // Steps across the width held by supports at one end (DESIGN §3.5.1).
@@ -230,7 +236,8 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     let width = min_cells.max((SUPPORT_MIN_MM / mpc).ceil() as usize).max(2);
     let (mut s, held) = if options.supports {
         support::hold_steps(&s0, s, width, |t| {
-            let l = layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
+            let l =
+                layout::build_for_checks(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
             verify::verify(&l).ok
         })
     } else {
@@ -245,8 +252,9 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     if options.openings {
         progress("openings", 0.71);
         let closed = &options.edits.closed_openings;
-        let lattice =
-            |t: &Depths| layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
+        let lattice = |t: &Depths| {
+            layout::build_for_checks(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)
+        };
         let mut t = s.clone();
         // The last card verified and its lattice layout: the openings' card, when kept.
         let mut checked: Option<(Depths, layout::Layout)> = None;
@@ -279,7 +287,8 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         progress("edit", 0.72);
         edit::cut_out(&mut s, &frame, poly, k)?;
         // Each cut-out is checked on its own, so a refusal names the one to blame.
-        let plain = layout::build(&s, &Vertices::lattice(s.dims), sheet, options.margin_mm);
+        let plain =
+            layout::build_for_checks(&s, &Vertices::lattice(s.dims), sheet, options.margin_mm);
         let r = verify::verify(&plain);
         if !r.ok {
             return Err(Error::options(format!(
