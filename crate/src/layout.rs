@@ -361,6 +361,24 @@ mod tests {
     }
 
     #[test]
+    fn a_layout_for_checks_is_the_layout_without_outlines() {
+        let s = box_card();
+        let v = crate::refine::refine(&s, 20);
+        let (full, checks) =
+            (build(&s, &v, [210.0, 297.0], 10.0), build_for_checks(&s, &v, [210.0, 297.0], 10.0));
+        assert!(full.patches.iter().all(|p| !p.outline.is_empty()));
+        assert!(checks.patches.iter().all(|p| p.outline.is_empty()));
+        let json = |l: &Layout| {
+            let mut l = l.clone();
+            l.patches.iter_mut().for_each(|p| p.outline.clear());
+            serde_json::to_string(&l).unwrap_or_default()
+        };
+        assert_eq!(json(&full), json(&checks));
+        let (a, b) = (crate::verify::verify(&checks), crate::verify::verify(&full));
+        assert!(a.ok && b.ok && a.problems == b.problems, "{a:?} {b:?}");
+    }
+
+    #[test]
     fn a_box_card_has_its_patches_folds_and_cuts() {
         let s = box_card();
         let v = Vertices::lattice(s.dims);
