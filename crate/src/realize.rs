@@ -407,9 +407,9 @@ impl Grower<'_> {
         while let Some(popped) = self.queue.pop() {
             let e = match popped {
                 Popped::Entry(e) => e,
-                Popped::ZeroFace(k, q) => {
+                Popped::Face(k, e, q) => {
                     let (i, m) = (k / rows, (k % rows) as i32 + self.s.dims.m_min());
-                    Entry::new(0.0, FACE, i, m, self.face_ver[k], q, 0)
+                    Entry::new(e as f64, FACE, i, m, self.face_ver[k], q, 0)
                 }
             };
             let (i, em) = (e.i(), e.m());

@@ -1,12 +1,13 @@
 //! The priority queue of region growing (DESIGN §3.4): the elements in order of cost, at equal
 //! cost paths before faces, then by column and row.
 //!
-//! Most faces offered to the queue continue a neighbour's plane exactly (cost 0: 60 % of the
-//! offers on building-small-c at N = 512). Those live in a bit set indexed by the face's key
-//! (column-major, so index order is (column, row) order) instead of the heap, where every
-//! push and pop would cost a dozen cache misses; the heap keeps the rest. The order of the
-//! elements that count — one live element per face and per run — is exactly that of one heap
-//! over (cost, kind, column, row).
+//! A face's cost is a small integer (its error |q − q0|), and most faces offered continue a
+//! neighbour's plane exactly (cost 0: 60 % of the offers on building-small-c at N = 512).
+//! Faces of cost below [`BUCKETS`] live in one bit set per cost, indexed by the face's key
+//! (column-major, so index order is (column, row) order), instead of the heap, where every
+//! push and pop would cost a dozen cache misses; the heap keeps paths (their mean costs are
+//! fractions) and dearer faces. The order of the elements that count — one live element per
+//! face and per run — is exactly that of one heap over (cost, kind, column, row).
 
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
@@ -81,6 +82,7 @@ impl MinBits {
         MinBits { levels }
     }
 
+    #[cfg(test)]
     pub fn contains(&self, k: usize) -> bool {
         self.levels[0][k / 64] >> (k % 64) & 1 == 1
     }
@@ -107,6 +109,10 @@ impl MinBits {
         }
     }
 
+    pub fn is_empty(&self) -> bool {
+        self.levels.last().is_none_or(|top| top[0] == 0)
+    }
+
     /// The least member.
     pub fn min(&self) -> Option<usize> {
         let top = self.levels.last()?;
@@ -121,44 +127,57 @@ impl MinBits {
     }
 }
 
-/// The queue: a heap of entries, and the faces of cost 0 as a bit set of their keys with their
-/// depths beside it.
+/// Faces of cost below this wait in bit sets, one per cost.
+pub(super) const BUCKETS: usize = 16;
+const NO_BUCKET: u8 = u8::MAX;
+
+/// The queue: a heap of entries, and the cheap faces as bit sets of their keys, one per cost,
+/// with each face's depth and bucket beside them.
 #[derive(Debug)]
 pub(super) struct Queue {
     heap: BinaryHeap<Reverse<Entry>>,
-    zero: MinBits,
-    zero_q: Vec<i32>,
+    buckets: Vec<MinBits>,
+    face_q: Vec<i32>,
+    face_bucket: Vec<u8>,
 }
 
-/// What [`Queue::pop`] gives: a heap entry, or a face of cost 0 (its key and depth).
+/// What [`Queue::pop`] gives: a heap entry, or a face from a bucket (its key, cost and depth).
 pub(super) enum Popped {
     Entry(Entry),
-    ZeroFace(usize, i32),
+    Face(usize, u32, i32),
 }
 
 impl Queue {
     /// A queue for faces with keys below `faces`.
     pub fn new(faces: usize) -> Queue {
-        Queue { heap: BinaryHeap::new(), zero: MinBits::new(faces), zero_q: vec![0; faces] }
+        Queue {
+            heap: BinaryHeap::new(),
+            buckets: (0..BUCKETS).map(|_| MinBits::new(faces)).collect(),
+            face_q: vec![0; faces],
+            face_bucket: vec![NO_BUCKET; faces],
+        }
     }
 
     /// Offers face `k` (column i, row m) at error `e` with depth q, replacing any element
     /// the face had (whose version the caller has bumped).
     pub fn offer_face(&mut self, k: usize, i: usize, m: i32, e: u32, q: i32, ver: u32) {
-        if e == 0 {
-            self.zero.insert(k);
-            self.zero_q[k] = q;
+        self.drop_face(k);
+        if (e as usize) < BUCKETS {
+            self.buckets[e as usize].insert(k);
+            self.face_q[k] = q;
+            self.face_bucket[k] = e as u8;
         } else {
-            self.drop_face(k);
             self.heap.push(Reverse(Entry::new(e as f64, FACE, i, m, ver, q, 0)));
         }
     }
 
-    /// Forgets face `k`'s element of cost 0, if any (a heap element is outdated by its
+    /// Forgets face `k`'s element in a bucket, if any (a heap element is outdated by its
     /// version instead).
     pub fn drop_face(&mut self, k: usize) {
-        if self.zero.contains(k) {
-            self.zero.remove(k);
+        let b = self.face_bucket[k];
+        if b != NO_BUCKET {
+            self.buckets[b as usize].remove(k);
+            self.face_bucket[k] = NO_BUCKET;
         }
     }
 
@@ -166,19 +185,25 @@ impl Queue {
         self.heap.push(Reverse(e));
     }
 
-    /// The least element: a path of cost 0 before any face of cost 0 before anything else.
+    /// The least element: by cost, and at equal cost a path before a face, faces by key.
     pub fn pop(&mut self) -> Option<Popped> {
-        let heap_first = match (self.heap.peek(), self.zero.min()) {
+        let cheapest = (0..BUCKETS).find(|&b| !self.buckets[b].is_empty());
+        let heap_first = match (self.heap.peek(), cheapest) {
             (_, None) => true,
             (None, Some(_)) => false,
-            (Some(Reverse(top)), Some(_)) => top.cost == 0 && top.kind() == PATH,
+            (Some(Reverse(top)), Some(b)) => {
+                let c = (b as f64).to_bits();
+                top.cost < c || (top.cost == c && top.kind() == PATH)
+            }
         };
         if heap_first {
             self.heap.pop().map(|Reverse(e)| Popped::Entry(e))
         } else {
-            let k = self.zero.min()?;
-            self.zero.remove(k);
-            Some(Popped::ZeroFace(k, self.zero_q[k]))
+            let b = cheapest?;
+            let k = self.buckets[b].min()?;
+            self.buckets[b].remove(k);
+            self.face_bucket[k] = NO_BUCKET;
+            Some(Popped::Face(k, b as u32, self.face_q[k]))
         }
     }
 }
@@ -225,22 +250,35 @@ mod tests {
     }
 
     #[test]
-    fn the_queue_gives_zero_paths_then_zero_faces_then_the_rest() {
+    fn the_queue_gives_the_order_of_one_heap() {
         let mut q = Queue::new(100);
         q.offer_face(40, 1, 0, 0, 6, 1);
         q.offer_face(10, 0, 10, 2, 4, 1);
         q.offer_face(20, 0, 20, 0, 8, 1);
+        q.offer_face(30, 0, 30, 40, 8, 1);
+        q.offer_face(50, 1, 10, 2, 7, 1);
         q.push(Entry::new(0.0, PATH, 3, 1, 1, 5, 0));
         q.push(Entry::new(0.25, PATH, 0, 1, 1, 5, 0));
-        // Face 20 offered again at a cost: its zero element goes.
+        q.push(Entry::new(2.0, PATH, 5, 1, 1, 5, 0));
+        // Face 20 offered again at another cost: its first element goes.
         q.offer_face(20, 0, 20, 3, 8, 2);
         let mut got = Vec::new();
         while let Some(p) = q.pop() {
             got.push(match p {
                 Popped::Entry(e) => (e.kind(), e.i() as i32, e.m()),
-                Popped::ZeroFace(k, d) => (9, k as i32, d),
+                Popped::Face(k, e, d) => (9, k as i32, (e * 100) as i32 + d),
             });
         }
-        assert_eq!(got, [(PATH, 3, 1), (9, 40, 6), (PATH, 0, 1), (FACE, 0, 10), (FACE, 0, 20)]);
+        let want = [
+            (PATH, 3, 1),
+            (9, 40, 6),
+            (PATH, 0, 1),
+            (PATH, 5, 1),
+            (9, 10, 204),
+            (9, 50, 207),
+            (9, 20, 308),
+            (FACE, 0, 30),
+        ];
+        assert_eq!(got, want);
     }
 }
