@@ -52,17 +52,12 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
-/// mimalloc's option `purge_delay` (as in the command line, src/bin/popup.rs).
-#[cfg(not(target_arch = "wasm32"))]
-const MI_OPTION_PURGE_DELAY: libmimalloc_sys::mi_option_t = 15;
+#[path = "common/allocator.rs"]
+mod allocator;
 
 fn main() {
     // Freed memory is never given back to the system, as in the command line.
-    // SAFETY: first thing in main, before any other thread exists.
-    #[cfg(not(target_arch = "wasm32"))]
-    unsafe {
-        libmimalloc_sys::mi_option_set(MI_OPTION_PURGE_DELAY, -1);
-    };
+    allocator::keep_freed_memory();
     let mut runs = 5usize;
     let mut sizes = vec![64u32, 128, 256, 512];
     let mut models: Vec<String> =

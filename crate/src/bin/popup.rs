@@ -12,21 +12,8 @@ use std::process::ExitCode;
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-/// mimalloc's option `purge_delay` (its index in `mi_option_t`, mimalloc.h of the version
-/// in Cargo.lock: the same in mimalloc 2 and 3).
-#[cfg(not(target_arch = "wasm32"))]
-const MI_OPTION_PURGE_DELAY: libmimalloc_sys::mi_option_t = 15;
-
-/// Tells the allocator never to give freed memory back to the system (crate/Cargo.toml).
-#[allow(unsafe_code)]
-fn keep_freed_memory() {
-    // SAFETY: called first thing in main, before any other thread exists (the option setter
-    // is not thread-safe); -1 is a documented value of the option.
-    #[cfg(not(target_arch = "wasm32"))]
-    unsafe {
-        libmimalloc_sys::mi_option_set(MI_OPTION_PURGE_DELAY, -1);
-    };
-}
+#[path = "common/allocator.rs"]
+mod allocator;
 
 const USAGE: &str = "\
 usage: popup MODEL [MORE FILES...] [options]
@@ -450,7 +437,7 @@ fn run(mut a: Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    keep_freed_memory();
+    allocator::keep_freed_memory();
     let args = match parse(std::env::args().skip(1).collect()) {
         Ok(a) => a,
         Err(msg) if msg.is_empty() => {
