@@ -114,6 +114,14 @@ pub fn build_for_checks(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm:
     build_with(s, v, sheet_mm, margin_mm, false)
 }
 
+/// Traces the patches' outlines of a layout made by [`build_for_checks`] with vertices `v`:
+/// then it is the layout [`build`] makes (for a card checked as it will be laid out, and kept).
+pub fn add_outlines(l: &mut Layout, v: &Vertices) {
+    for p in &mut l.patches {
+        p.outline = outline(&l.faces, &p.faces, l.dims, v);
+    }
+}
+
 fn build_with(
     s: &Depths,
     v: &Vertices,

@@ -249,36 +249,35 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     // the view deviation no worse and the silhouette no smaller.
     let placed = placed_model(mesh, &vox.placement);
     let mut openings = Vec::new();
+    let mut checked: Option<(Depths, Vertices, layout::Layout, verify::Report)> = None;
     if options.openings {
         progress("openings", 0.71);
         let closed = &options.edits.closed_openings;
-        let lattice = |t: &Depths| {
-            layout::build_for_checks(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)
-        };
         let mut t = s.clone();
-        // The last card verified and its lattice layout: the openings' card, when kept.
-        let mut checked: Option<(Depths, layout::Layout)> = None;
+        // Each try is checked as it would be laid out (its cut lines smoothed), and the last
+        // one accepted kept with its layout and report: when the openings stay and nothing is
+        // edited, that is the card's layout, not made and verified a second time.
         let o = openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, |t| {
-            let l = lattice(t);
-            let ok = verify::verify(&l).ok;
-            checked = Some((t.clone(), l));
+            let v = refine::refine(t, options.smoothing);
+            let l = layout::build_for_checks(t, &v, sheet, options.margin_mm);
+            let r = verify::verify(&l);
+            let ok = r.ok;
+            checked = if ok { Some((t.clone(), v, l, r)) } else { None };
             ok
         });
         if !o.is_empty() {
-            let quick = |l: &layout::Layout| {
-                let stage = view::Stage::of_card(l);
-                view::view_deviation_on(l, &placed, &stage, view::PIXELS_ACROSS_QUICK)
-            };
-            // One layout alive at a time: the one already built for t, then s's.
-            let after = match checked.take() {
-                Some((c, l)) if c == t => quick(&l),
-                _ => quick(&lattice(&t)),
-            };
-            let before = quick(&lattice(&s));
+            // Both cards as their lattice layouts would show them, read from the depths.
+            let stage = view::Stage::of_grid(s.dims);
+            let (k, across) = (frame.mm_per_cell, view::PIXELS_ACROSS_QUICK);
+            let [after, before] =
+                view::lattice_view_deviations_on([&t, &s], k, &placed, &stage, across);
             if after.mean_mm <= before.mean_mm && after.iou >= before.iou - 0.002 {
                 s = t;
                 openings = o;
             }
+        }
+        if openings.is_empty() || !options.edits.cutouts.is_empty() {
+            checked = None; // not the card's layout: its memory back before the next
         }
         clock.lap("openings");
     }
@@ -301,15 +300,27 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     if !edits.is_empty() {
         clock.lap("edit");
     }
-    let mut v = refine::refine(&s, options.smoothing);
-    edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;
-    clock.lap("refine");
-    progress("layout", 0.75);
-    let layout = layout::build(&s, &v, sheet, options.margin_mm);
-    clock.lap("layout");
-    progress("verify", 0.85);
-    let report = verify::verify(&layout);
-    clock.lap("verify");
+    let (layout, report) = match checked.take() {
+        // The openings' card, already laid out and verified; only its outlines are missing.
+        Some((c, v, mut l, r)) if c == s && edits.cutouts.is_empty() && edits.moves.is_empty() => {
+            progress("layout", 0.75);
+            layout::add_outlines(&mut l, &v);
+            clock.lap("layout");
+            (l, r)
+        }
+        _ => {
+            let mut v = refine::refine(&s, options.smoothing);
+            edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;
+            clock.lap("refine");
+            progress("layout", 0.75);
+            let layout = layout::build(&s, &v, sheet, options.margin_mm);
+            clock.lap("layout");
+            progress("verify", 0.85);
+            let report = verify::verify(&layout);
+            clock.lap("verify");
+            (layout, report)
+        }
+    };
     if !report.ok {
         return Err(Error::internal(format!(
             "the generated card failed verification ({}); this is a bug in Popup, please report it with the model and options",

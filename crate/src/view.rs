@@ -15,7 +15,7 @@
 //! Reported per view and as the mean of the two views: the mean deviation over the union of
 //! the two silhouettes, and the silhouettes' intersection over union (IoU).
 
-use crate::card::HOLE;
+use crate::card::{lift, Depths, GridDims, HOLE};
 use crate::layout::Layout;
 use serde::Serialize;
 
@@ -69,8 +69,31 @@ type Tri = ([[f64; 3]; 3], bool);
 /// row from the back, left to right in each; the faces are read in their own (column)
 /// order, each row's open run kept aside, so the large layout is walked once in memory order.
 fn card_triangles(layout: &Layout) -> Vec<Tri> {
-    let d = layout.dims;
-    let rows = d.rows();
+    let rows = layout.dims.rows();
+    triangles_of_faces(rows, layout.faces.iter().map(|f| (f.q, f.corners3d)))
+}
+
+/// [`card_triangles`] of the lattice layout of `s` (every vertex at its lattice point), from
+/// the depths alone: the same triangles, without building the layout.
+fn lattice_triangles(s: &Depths) -> Vec<Tri> {
+    let d = s.dims;
+    let faces = (0..d.nx).flat_map(move |i| {
+        s.rows().map(move |m| {
+            let q = s.get(i, m);
+            let (x0, x1, m0, m1) = (i as f64, (i + 1) as f64, m as f64, (m + 1) as f64);
+            let c = if q == HOLE {
+                [[f64::NAN; 3]; 4]
+            } else {
+                [lift(m, q, x0, m0), lift(m, q, x1, m0), lift(m, q, x1, m1), lift(m, q, x0, m1)]
+            };
+            (q, c)
+        })
+    });
+    triangles_of_faces(d.rows(), faces)
+}
+
+/// The triangles of [`card_triangles`] from the faces (depth, 3D corners) in column order.
+fn triangles_of_faces(rows: usize, faces: impl Iterator<Item = (i32, [[f64; 3]; 4])>) -> Vec<Tri> {
     let on_plane = |c: &[[f64; 3]; 4]| {
         c.iter().all(|p| p[2].abs() < 1e-9) || c.iter().all(|p| p[1].abs() < 1e-9)
     };
@@ -89,13 +112,12 @@ fn card_triangles(layout: &Layout) -> Vec<Tri> {
         quads.push(([quad[0], quad[1], quad[2]], true));
         quads.push(([quad[0], quad[2], quad[3]], true));
     };
-    for (k, f) in layout.faces.iter().enumerate() {
+    for (k, (fq, c)) in faces.enumerate() {
         let t = k % rows;
-        let c = f.corners3d;
         if let Some((start, q, end)) = open[t] {
             // The shared corners so far lie on the line from the start to the old end; if the
             // old end lies on the line to the new end, all of them do.
-            if f.q == q
+            if fq == q
                 && c[0] == end[1]
                 && c[3] == end[2]
                 && on_line(start[0], c[1], end[1])
@@ -107,8 +129,8 @@ fn card_triangles(layout: &Layout) -> Vec<Tri> {
             close(&mut quads[t], (start, q, end));
             open[t] = None;
         }
-        if f.q != HOLE && !on_plane(&c) {
-            open[t] = Some((c, f.q, c));
+        if fq != HOLE && !on_plane(&c) {
+            open[t] = Some((c, fq, c));
         }
     }
     for (t, run) in open.into_iter().enumerate() {
@@ -321,7 +343,7 @@ fn rasterize(
 
 /// Where the model stands: the wall's y and the table's z (cells of the card's grid), and
 /// how far the scene reaches forward and up.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stage {
     pub planes: [f64; 2],
     pub depth: f64,
@@ -331,29 +353,35 @@ pub struct Stage {
 impl Stage {
     /// The card's own stage: the backdrop's and the ground's planes.
     pub fn of_card(layout: &Layout) -> Stage {
-        let d = layout.dims;
+        Stage::of_grid(layout.dims)
+    }
+    /// The stage of a card on grid `d`.
+    pub fn of_grid(d: GridDims) -> Stage {
         Stage { planes: [0.0, 0.0], depth: d.m_end() as f64, height: -d.m_min() as f64 }
     }
 }
 
-/// The depth maps (card, model) of one view, and the camera's image size. The card stands on
-/// its own stage, the model on `stage`.
-fn maps(
-    layout: &Layout,
-    card_tris: &[Tri],
+/// The depth maps (cards, model) of one view, and the camera's image size. The cards stand
+/// on their own stage, the model on `stage`; the model is drawn once for all the cards, and
+/// the empty stage once when the two stages are one.
+fn maps<const C: usize>(
+    dims: GridDims,
+    cards: [&[Tri]; C],
     model: &[Tri],
     stage: &Stage,
     elevation_deg: f64,
     across: f64,
-) -> (usize, usize, DepthMap, DepthMap) {
-    let own = Stage::of_card(layout);
-    let nx = layout.dims.nx as f64;
+) -> (usize, usize, [DepthMap; C], DepthMap) {
+    let own = Stage::of_grid(dims);
+    let nx = dims.nx as f64;
     let ys = [stage.planes[0].min(0.0), own.depth.max(stage.depth)];
     let zs = [stage.planes[1].min(0.0), own.height.max(stage.height)];
     let (cam, w, h) = Camera::new(elevation_deg, nx, ys, zs, across);
-    let card = rasterize(&cam, w, h, card_tris, None, plane_map(&cam, w, h, nx, &own));
-    let scene = rasterize(&cam, w, h, model, Some(stage.planes), plane_map(&cam, w, h, nx, stage));
-    (w, h, card, scene)
+    let empty = plane_map(&cam, w, h, nx, &own);
+    let cards = cards.map(|t| rasterize(&cam, w, h, t, None, empty.clone()));
+    let empty = if *stage == own { empty } else { plane_map(&cam, w, h, nx, stage) };
+    let scene = rasterize(&cam, w, h, model, Some(stage.planes), empty);
+    (w, h, cards, scene)
 }
 
 fn model_tris(model: &[[[f64; 3]; 3]]) -> Vec<Tri> {
@@ -375,37 +403,91 @@ pub fn view_deviation_on(
     stage: &Stage,
     across: f64,
 ) -> ViewDeviation {
-    let model = model_tris(model);
     let card = card_triangles(layout);
-    let k = layout.sheet.mm_per_cell;
-    let mut views = Vec::new();
+    deviation_of(layout.dims, layout.sheet.mm_per_cell, &card, model, stage, across)
+}
+
+/// [`view_deviation_on`] of the lattice layout of card `s` (every vertex at its lattice
+/// point) with `mm_per_cell`, read from the depths without building the layout — for comparing
+/// cards the pipeline only checks (openings kept or not). The same figures, to the bit.
+pub fn lattice_view_deviation_on(
+    s: &Depths,
+    mm_per_cell: f64,
+    model: &[[[f64; 3]; 3]],
+    stage: &Stage,
+    across: f64,
+) -> ViewDeviation {
+    deviation_of(s.dims, mm_per_cell, &lattice_triangles(s), model, stage, across)
+}
+
+/// [`lattice_view_deviation_on`] of two cards on one grid (the model drawn once).
+pub fn lattice_view_deviations_on(
+    cards: [&Depths; 2],
+    mm_per_cell: f64,
+    model: &[[[f64; 3]; 3]],
+    stage: &Stage,
+    across: f64,
+) -> [ViewDeviation; 2] {
+    let dims = cards[0].dims;
+    debug_assert_eq!(cards[1].dims, dims, "two cards on one grid");
+    let [a, b] = cards.map(lattice_triangles);
+    deviations_of(dims, mm_per_cell, [&a, &b], model, stage, across)
+}
+
+fn deviation_of(
+    dims: GridDims,
+    k: f64,
+    card: &[Tri],
+    model: &[[[f64; 3]; 3]],
+    stage: &Stage,
+    across: f64,
+) -> ViewDeviation {
+    let [v] = deviations_of(dims, k, [card], model, stage, across);
+    v
+}
+
+/// The view deviations of several cards on one grid against one model.
+fn deviations_of<const C: usize>(
+    dims: GridDims,
+    k: f64,
+    cards: [&[Tri]; C],
+    model: &[[[f64; 3]; 3]],
+    stage: &Stage,
+    across: f64,
+) -> [ViewDeviation; C] {
+    let model = model_tris(model);
+    let mut views: [Vec<ViewFigure>; C] = std::array::from_fn(|_| Vec::new());
     for (name, elev) in VIEWS {
-        let (w, h, a, b) = maps(layout, &card, &model, stage, elev, across);
-        let (mut sum, mut union, mut inter) = (0.0, 0usize, 0usize);
-        for p in 0..w * h {
-            if !(a.pop[p] || b.pop[p]) {
-                continue;
+        let (w, h, cards, b) = maps(dims, cards, &model, stage, elev, across);
+        for (a, views) in cards.iter().zip(&mut views) {
+            let (mut sum, mut union, mut inter) = (0.0, 0usize, 0usize);
+            for p in 0..w * h {
+                if !(a.pop[p] || b.pop[p]) {
+                    continue;
+                }
+                union += 1;
+                inter += (a.pop[p] && b.pop[p]) as usize;
+                let (da, db) = (a.depth[p], b.depth[p]);
+                if da.is_finite() && db.is_finite() {
+                    sum += (da - db).abs();
+                }
             }
-            union += 1;
-            inter += (a.pop[p] && b.pop[p]) as usize;
-            let (da, db) = (a.depth[p], b.depth[p]);
-            if da.is_finite() && db.is_finite() {
-                sum += (da - db).abs();
-            }
+            views.push(ViewFigure {
+                view: name,
+                elevation_deg: elev,
+                mean_mm: sum / union.max(1) as f64 * k,
+                iou: if union == 0 { 1.0 } else { inter as f64 / union as f64 },
+            });
         }
-        views.push(ViewFigure {
-            view: name,
-            elevation_deg: elev,
-            mean_mm: sum / union.max(1) as f64 * k,
-            iou: if union == 0 { 1.0 } else { inter as f64 / union as f64 },
-        });
     }
-    let n = views.len() as f64;
-    ViewDeviation {
-        mean_mm: views.iter().map(|v| v.mean_mm).sum::<f64>() / n,
-        iou: views.iter().map(|v| v.iou).sum::<f64>() / n,
-        views,
-    }
+    views.map(|views| {
+        let n = views.len() as f64;
+        ViewDeviation {
+            mean_mm: views.iter().map(|v| v.mean_mm).sum::<f64>() / n,
+            iou: views.iter().map(|v| v.iou).sum::<f64>() / n,
+            views,
+        }
+    })
 }
 
 /// The depth maps of one view, rows from the bottom of the image up: per pixel the depth
@@ -425,8 +507,8 @@ pub struct DepthMaps {
 pub fn depth_maps(layout: &Layout, model: &[[[f64; 3]; 3]], elevation_deg: f64) -> DepthMaps {
     let stage = Stage::of_card(layout);
     let card = card_triangles(layout);
-    let (w, h, a, b) =
-        maps(layout, &card, &model_tris(model), &stage, elevation_deg, PIXELS_ACROSS);
+    let (w, h, [a], b) =
+        maps(layout.dims, [&card], &model_tris(model), &stage, elevation_deg, PIXELS_ACROSS);
     DepthMaps { w, h, card_depth: a.depth, card_pop: a.pop, model_depth: b.depth, model_pop: b.pop }
 }
 
@@ -564,6 +646,64 @@ mod tests {
             assert!(!a.is_empty(), "{name}");
             assert_eq!(a, b, "{name}");
         }
+    }
+
+    /// The triangles and figures read from the depths are those of the lattice layout, on
+    /// cards with holes (the colonnade's openings, a cut-away block) and without.
+    #[test]
+    fn the_lattice_view_from_the_depths_is_that_of_the_lattice_layout() {
+        let mut holes = 0;
+        for (name, mesh) in [
+            ("colonnade", crate::sample::colonnade(6)),
+            ("deep", crate::sample::deep_building()),
+            ("wedge", crate::sample::wedge()),
+        ] {
+            let o = crate::Options { resolution: 48, ..Default::default() };
+            let card = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap();
+            let mut s = card.realized.clone();
+            for i in 3..9.min(s.dims.nx) {
+                s.set(i, 2, HOLE);
+            }
+            for s in [card.realized.clone(), s] {
+                holes += (0..s.dims.nx)
+                    .flat_map(|i| s.column(i).to_vec())
+                    .filter(|&q| q == HOLE)
+                    .count();
+                let l = crate::layout::build_for_checks(
+                    &s,
+                    &Vertices::lattice(s.dims),
+                    [o.sheet_width_mm, o.sheet_height_mm],
+                    o.margin_mm,
+                );
+                assert_eq!(lattice_triangles(&s), card_triangles(&l), "{name}");
+                let placed = crate::pipeline::placed_model(&mesh, &card.placement);
+                let stage = Stage::of_card(&l);
+                let k = l.sheet.mm_per_cell;
+                let one = lattice_view_deviation_on(&s, k, &placed, &stage, PIXELS_ACROSS_QUICK);
+                assert_eq!(
+                    one,
+                    view_deviation_on(&l, &placed, &stage, PIXELS_ACROSS_QUICK),
+                    "{name}"
+                );
+                let r = &card.realized;
+                let [a, b] =
+                    lattice_view_deviations_on([&s, r], k, &placed, &stage, PIXELS_ACROSS_QUICK);
+                assert_eq!(a, one, "{name}");
+                assert_eq!(
+                    b,
+                    lattice_view_deviation_on(r, k, &placed, &stage, PIXELS_ACROSS_QUICK)
+                );
+                // On a stage of its own (the placement search's), the model's empty map is
+                // drawn for it.
+                let other = Stage { planes: [-2.0, -3.0], ..stage };
+                assert_eq!(
+                    lattice_view_deviation_on(&s, k, &placed, &other, PIXELS_ACROSS_QUICK),
+                    view_deviation_on(&l, &placed, &other, PIXELS_ACROSS_QUICK),
+                    "{name}"
+                );
+            }
+        }
+        assert!(holes > 0);
     }
 
     #[test]
