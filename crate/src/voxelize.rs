@@ -423,6 +423,9 @@ fn mark_triangle_in<P: Polygon, const FLAT: bool>(
     let (mut slab, mut col, mut tmp) = (P::default(), P::default(), P::default());
     for i in i0..=i1 {
         clip(t, 0, i as f64, i as f64 + 1.0, &mut tmp, &mut slab);
+        if tmp.overflowed() || slab.overflowed() {
+            return None;
+        }
         if slab.points().is_empty() {
             continue;
         }
@@ -443,6 +446,20 @@ fn mark_triangle_in<P: Polygon, const FLAT: bool>(
                 vox.set(i, j, k as usize);
             }
             any = true;
+            continue;
+        }
+        // A slab of one height exactly (a horizontal surface on a cell boundary: clipping
+        // keeps z exactly): each column of its y-range meets it, in the cells that height
+        // touches, as clipping column by column would find.
+        if FLAT && z0 == z1 {
+            if z1 > 0.0 {
+                if let Some((k0, k1)) = cell_range(z0, z1, d.nz) {
+                    for j in j0..=j1 {
+                        vox.set_run(i, j, k0, k1);
+                    }
+                    any = true;
+                }
+            }
             continue;
         }
         for j in j0..=j1 {
@@ -520,11 +537,14 @@ mod tests {
             (seed >> 11) as f64 / (1u64 << 53) as f64 * scale
         };
         let dims = GridDims { nx: 9, ny: 9, nz: 6 };
-        for n in 0..3000 {
+        for n in 0..6000 {
             // Horizontal or nearly so, at heights on and off the cell boundaries.
             let z = if n % 3 == 0 { (r(5.0) as i32) as f64 } else { r(5.0) };
             let tilt = if n % 2 == 0 { 0.0 } else { r(0.3) };
-            let t = [[r(8.0), r(8.0), z], [r(8.0), r(8.0), z + tilt], [r(8.0), r(8.0), z]];
+            // Corners on the column lines too (a third of the triangles): slabs that touch a
+            // column at a point or along an edge.
+            let mut c = |n: usize| if n % 5 < 2 { (r(8.0) as i32) as f64 } else { r(8.0) };
+            let t = [[c(n), c(n), z], [c(n + 1), c(n + 2), z + tilt], [c(n + 3), c(n + 4), z]];
             let (mut a, mut b) = (Voxels::empty(dims), Voxels::empty(dims));
             let fast = mark_triangle_in::<Poly, true>(&mut a, &t);
             let slow = mark_triangle_in::<Vec<[f64; 3]>, false>(&mut b, &t);
