@@ -38,8 +38,6 @@ pub struct Patch {
     pub plane: i32,
     /// Indices into [`Layout::faces`].
     pub faces: Vec<u32>,
-    /// Boundary loops on the layout (outer boundary first, then holes), in cells.
-    pub outline: Vec<Vec<[f64; 2]>>,
 }
 
 /// Where the layout sits on the sheet: a layout point p (cells) lands at
@@ -94,6 +92,28 @@ impl Layout {
     pub fn face(&self, i: usize, m: i32) -> &Face {
         &self.faces[i * self.dims.rows() + (m - self.dims.m_min()) as usize]
     }
+    /// Where the layout puts lattice vertex (i, m) (i ≤ nx, m_min ≤ m ≤ m_end): a corner of
+    /// the face at (i, m), or of its neighbour where (i, m) is on the far border.
+    #[inline]
+    pub fn vertex(&self, i: usize, m: i32) -> [f64; 2] {
+        let d = self.dims;
+        let (fi, fm) = (i.min(d.nx - 1), m.min(d.m_end() - 1));
+        let corner = match (i > fi, m > fm) {
+            (false, false) => 0,
+            (true, false) => 1,
+            (true, true) => 2,
+            (false, true) => 3,
+        };
+        self.face(fi, fm).corners[corner]
+    }
+    /// The boundary loops of patch `p` on the layout (outer boundary first, then holes), in
+    /// cells, straight runs merged; empty for a patch that is not there.
+    pub fn outline(&self, p: usize) -> Vec<Vec<[f64; 2]>> {
+        match self.patches.get(p) {
+            Some(patch) if !patch.faces.is_empty() => outline(self, &patch.faces),
+            _ => Vec::new(),
+        }
+    }
     /// The layout rectangle, in cells: x ∈ [0, nx], s ∈ [m_min, m_end].
     pub fn bounds(&self) -> ([f64; 2], [f64; 2]) {
         ([0.0, self.dims.m_min() as f64], [self.dims.nx as f64, self.dims.m_end() as f64])
@@ -101,34 +121,11 @@ impl Layout {
 }
 
 /// Builds the layout of card `s` with refined vertex positions `v`, on a sheet of the given
-/// size and margin (the card is scaled to fit and centred).
+/// size and margin (the card is scaled to fit and centred). The patches' outlines, which only
+/// a drawing of the card reads, are traced on demand ([`Layout::outline`]): they were 40 % of
+/// a build (20 ms of 50 on the deep building at N = 512), and the pipeline builds a layout for
+/// every card it checks.
 pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> Layout {
-    build_with(s, v, sheet_mm, margin_mm, true)
-}
-
-/// [`build`] without the patches' outlines (every `Patch::outline` empty): what the verifier
-/// and the view deviation read, for the cards the pipeline only checks. Tracing the outlines
-/// is 40 % of a layout (20 ms of 50 on the deep building at N = 512), and nothing but the
-/// page's drawing of the finished card reads them.
-pub fn build_for_checks(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> Layout {
-    build_with(s, v, sheet_mm, margin_mm, false)
-}
-
-/// Traces the patches' outlines of a layout made by [`build_for_checks`] with vertices `v`:
-/// then it is the layout [`build`] makes (for a card checked as it will be laid out, and kept).
-pub fn add_outlines(l: &mut Layout, v: &Vertices) {
-    for p in &mut l.patches {
-        p.outline = outline(&l.faces, &p.faces, l.dims, v);
-    }
-}
-
-fn build_with(
-    s: &Depths,
-    v: &Vertices,
-    sheet_mm: [f64; 2],
-    margin_mm: f64,
-    outlines: bool,
-) -> Layout {
     let d = s.dims;
     let rows = d.rows();
     // Patches: faces joined by flat edges, numbered in face order.
@@ -152,7 +149,7 @@ fn build_with(
             if renumber[id] == u32::MAX {
                 renumber[id] = patches.len() as u32;
                 let (orientation, plane) = plane(m, q);
-                patches.push(Patch { orientation, plane, faces: Vec::new(), outline: Vec::new() });
+                patches.push(Patch { orientation, plane, faces: Vec::new() });
             }
             let patch = renumber[id];
             patches[patch as usize].faces.push(k as u32);
@@ -161,11 +158,6 @@ fn build_with(
         }
     }
     let fi = |i: usize, m: i32| i * rows + (m - d.m_min()) as usize;
-    if outlines {
-        for p in &mut patches {
-            p.outline = outline(&faces, &p.faces, d, v);
-        }
-    }
     let ground = faces[fi(0, d.m_end() - 1)].patch;
     let backdrop = faces[fi(0, d.m_min())].patch;
     // Cut lines: chains of cut edges, broken where cuts meet or end.
@@ -215,7 +207,8 @@ pub fn mm_per_cell(d: GridDims, sheet_mm: [f64; 2], margin_mm: f64) -> f64 {
 }
 
 /// Boundary loops of a patch, outer first, as refined positions with straight runs merged.
-fn outline(faces: &[Face], members: &[u32], d: GridDims, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
+fn outline(l: &Layout, members: &[u32]) -> Vec<Vec<[f64; 2]>> {
+    let (faces, d) = (&l.faces, l.dims);
     let rows = d.rows();
     let patch = faces[members[0] as usize].patch;
     let in_patch = |i: i64, m: i64| {
@@ -267,7 +260,7 @@ fn outline(faces: &[Face], members: &[u32], d: GridDims, v: &Vertices) -> Vec<Ve
                     None => break,
                 }
             }
-            let pts: Vec<[f64; 2]> = ring.iter().map(|&(i, m)| v.get(i, m)).collect();
+            let pts: Vec<[f64; 2]> = ring.iter().map(|&(i, m)| l.vertex(i, m)).collect();
             loops.push(simplify(pts));
         }
     }
@@ -369,21 +362,22 @@ mod tests {
     }
 
     #[test]
-    fn a_layout_for_checks_is_the_layout_without_outlines() {
-        let s = box_card();
-        let v = crate::refine::refine(&s, 20);
-        let (full, checks) =
-            (build(&s, &v, [210.0, 297.0], 10.0), build_for_checks(&s, &v, [210.0, 297.0], 10.0));
-        assert!(full.patches.iter().all(|p| !p.outline.is_empty()));
-        assert!(checks.patches.iter().all(|p| p.outline.is_empty()));
-        let json = |l: &Layout| {
-            let mut l = l.clone();
-            l.patches.iter_mut().for_each(|p| p.outline.clear());
-            serde_json::to_string(&l).unwrap_or_default()
-        };
-        assert_eq!(json(&full), json(&checks));
-        let (a, b) = (crate::verify::verify(&checks), crate::verify::verify(&full));
-        assert!(a.ok && b.ok && a.problems == b.problems, "{a:?} {b:?}");
+    fn vertices_are_read_back_where_refinement_put_them() {
+        let o = crate::Options { resolution: 40, ..Default::default() };
+        let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &o, &mut |_, _| {})
+            .expect("the temple");
+        let s = card.realized;
+        let v = crate::refine::refine(&s, o.smoothing);
+        let l = build(&s, &v, [210.0, 297.0], 10.0);
+        let moved = (0..=s.dims.nx)
+            .flat_map(|i| (s.dims.m_min()..=s.dims.m_end()).map(move |m| (i, m)))
+            .filter(|&(i, m)| {
+                assert_eq!(l.vertex(i, m), v.get(i, m), "({i}, {m})");
+                v.get(i, m) != [i as f64, m as f64]
+            })
+            .count();
+        assert!(moved > 0);
+        assert!(l.outline(l.patches.len()).is_empty());
     }
 
     #[test]
@@ -404,9 +398,9 @@ mod tests {
             assert_eq!(c.len(), 6, "{c:?}"); // from row −3 to row 2: five unit edges
         }
         // The ground has a notch where the box stands; its outline is one loop.
-        let g = &l.patches[l.ground as usize];
-        assert_eq!(g.outline.len(), 1);
-        assert!((area(&g.outline[0]).abs() - (7.0 * 6.0 - 3.0 * 2.0)).abs() < 1e-9);
+        let g = l.outline(l.ground as usize);
+        assert_eq!(g.len(), 1);
+        assert!((area(&g[0]).abs() - (7.0 * 6.0 - 3.0 * 2.0)).abs() < 1e-9);
         // Every 3D corner projects back onto its layout corner.
         for f in &l.faces {
             for (c, p) in f.corners.iter().zip(f.corners3d) {

@@ -222,13 +222,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         strict: options.strict_feature,
     };
     let (s, slivers_merged) = refine::merge_slivers(&s0, s, &detail, weight, &mut memo, |t| {
-        verify::verify(&layout::build_for_checks(
-            t,
-            &Vertices::lattice(t.dims),
-            sheet,
-            options.margin_mm,
-        ))
-        .ok
+        verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
     });
     clock.lap("refine");
     // Steps across the width held by supports at one end (DESIGN §3.5.1).
@@ -236,8 +230,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     let width = min_cells.max((SUPPORT_MIN_MM / mpc).ceil() as usize).max(2);
     let (mut s, held) = if options.supports {
         support::hold_steps(&s0, s, width, |t| {
-            let l =
-                layout::build_for_checks(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
+            let l = layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
             verify::verify(&l).ok
         })
     } else {
@@ -249,7 +242,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     // the view deviation no worse and the silhouette no smaller.
     let placed = placed_model(mesh, &vox.placement);
     let mut openings = Vec::new();
-    let mut checked: Option<(Depths, Vertices, layout::Layout, verify::Report)> = None;
+    let mut checked: Option<(Depths, layout::Layout, verify::Report)> = None;
     if options.openings {
         progress("openings", 0.71);
         let closed = &options.edits.closed_openings;
@@ -259,10 +252,10 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         // edited, that is the card's layout, not made and verified a second time.
         let o = openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, |t| {
             let v = refine::refine(t, options.smoothing);
-            let l = layout::build_for_checks(t, &v, sheet, options.margin_mm);
+            let l = layout::build(t, &v, sheet, options.margin_mm);
             let r = verify::verify(&l);
             let ok = r.ok;
-            checked = if ok { Some((t.clone(), v, l, r)) } else { None };
+            checked = if ok { Some((t.clone(), l, r)) } else { None };
             ok
         });
         if !o.is_empty() {
@@ -286,8 +279,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         progress("edit", 0.72);
         edit::cut_out(&mut s, &frame, poly, k)?;
         // Each cut-out is checked on its own, so a refusal names the one to blame.
-        let plain =
-            layout::build_for_checks(&s, &Vertices::lattice(s.dims), sheet, options.margin_mm);
+        let plain = layout::build(&s, &Vertices::lattice(s.dims), sheet, options.margin_mm);
         let r = verify::verify(&plain);
         if !r.ok {
             return Err(Error::options(format!(
@@ -301,13 +293,8 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         clock.lap("edit");
     }
     let (layout, report) = match checked.take() {
-        // The openings' card, already laid out and verified; only its outlines are missing.
-        Some((c, v, mut l, r)) if c == s && edits.cutouts.is_empty() && edits.moves.is_empty() => {
-            progress("layout", 0.75);
-            layout::add_outlines(&mut l, &v);
-            clock.lap("layout");
-            (l, r)
-        }
+        // The openings' card, already laid out and verified.
+        Some((c, l, r)) if c == s && edits.cutouts.is_empty() && edits.moves.is_empty() => (l, r),
         _ => {
             let mut v = refine::refine(&s, options.smoothing);
             edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;

@@ -216,13 +216,7 @@ mod tests {
     }
 
     fn ok(t: &Depths) -> bool {
-        verify::verify(&layout::build_for_checks(
-            t,
-            &Vertices::lattice(t.dims),
-            [210.0, 297.0],
-            10.0,
-        ))
-        .ok
+        verify::verify(&layout::build(t, &Vertices::lattice(t.dims), [210.0, 297.0], 10.0)).ok
     }
 
     #[test]

@@ -669,7 +669,7 @@ mod tests {
                     .flat_map(|i| s.column(i).to_vec())
                     .filter(|&q| q == HOLE)
                     .count();
-                let l = crate::layout::build_for_checks(
+                let l = crate::layout::build(
                     &s,
                     &Vertices::lattice(s.dims),
                     [o.sheet_width_mm, o.sheet_height_mm],

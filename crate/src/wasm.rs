@@ -688,7 +688,7 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
         };
         set(&o, "role", role);
         let loops = Array::new();
-        for ring in &p.outline {
+        for ring in &layout.outline(index) {
             let mut flat = Vec::with_capacity(ring.len() * 2);
             for &pt in ring {
                 flat.extend_from_slice(&sheet.to_mm(pt));

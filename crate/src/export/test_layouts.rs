@@ -49,7 +49,7 @@ pub(super) fn layout_of(d: &Depths, jitter: bool) -> Layout {
             let root = uf.find(fid(i, m));
             let patch = *patch_of_root.entry(root).or_insert_with(|| {
                 let (orientation, plane) = card::plane(m, q);
-                patches.push(Patch { orientation, plane, faces: vec![], outline: vec![] });
+                patches.push(Patch { orientation, plane, faces: vec![] });
                 patches.len() as u32 - 1
             });
             patches[patch as usize].faces.push(faces.len() as u32);
