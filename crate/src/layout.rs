@@ -367,7 +367,7 @@ mod tests {
         let card = crate::pipeline::generate_mesh(&crate::sample::temple(), &o, &mut |_, _| {})
             .expect("the temple");
         let s = card.realized;
-        let v = crate::refine::refine(&s, o.smoothing);
+        let v = crate::refine::place(&s, o.cut_lines());
         let l = build(&s, &v, [210.0, 297.0], 10.0);
         let moved = (0..=s.dims.nx)
             .flat_map(|i| (s.dims.m_min()..=s.dims.m_end()).map(move |m| (i, m)))

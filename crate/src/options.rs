@@ -122,6 +122,7 @@ impl Preset {
             relief_mm,
             min_island_mm2,
             strict_feature: self != Preset::Laser,
+            straight_cuts: self != Preset::Laser,
             max_folds,
             ..Options::default()
         }
@@ -143,7 +144,12 @@ pub struct Options {
     /// Backdrop depth as a fraction of the model's depth (0 = its rearmost point).
     pub backdrop: f64,
     /// Laplacian smoothing passes over the cut lines (paper §5.3); 0 keeps the grid's stairs.
+    /// Not used with `straight_cuts`.
     pub smoothing: u32,
+    /// Straighten the cut lines instead of smoothing them: few straight segments between
+    /// junctions, each vertex within 0.45 cell of its lattice point (DESIGN §3.5; the hand
+    /// and cutter presets set it).
+    pub straight_cuts: bool,
     /// Sheet width in mm (the direction of the central fold).
     pub sheet_width_mm: f64,
     /// Sheet height in mm (backdrop above, ground below).
@@ -180,6 +186,13 @@ pub struct Options {
     pub edits: Edits,
 }
 
+impl Options {
+    /// How the cut lines are drawn (`smoothing`, `straight_cuts`).
+    pub fn cut_lines(&self) -> crate::refine::CutLines {
+        crate::refine::CutLines { smoothing: self.smoothing, straight: self.straight_cuts }
+    }
+}
+
 impl Default for Options {
     fn default() -> Self {
         Options {
@@ -189,6 +202,7 @@ impl Default for Options {
             ground: 0.0,
             backdrop: 0.0,
             smoothing: 20,
+            straight_cuts: false,
             sheet_width_mm: 210.0,
             sheet_height_mm: 297.0,
             margin_mm: 10.0,

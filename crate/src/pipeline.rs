@@ -216,7 +216,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     let detail = refine::Detail {
         min_cells,
         min_width: options.min_feature_mm / mpc,
-        smoothing: options.smoothing,
+        cuts: options.cut_lines(),
         relief_cells: (options.relief_mm / mpc).floor() as i32,
         island_cells: (options.min_island_mm2 / (mpc * mpc)).ceil() as usize,
         strict: options.strict_feature,
@@ -251,7 +251,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         // one accepted kept with its layout and report: when the openings stay and nothing is
         // edited, that is the card's layout, not made and verified a second time.
         let o = openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, |t| {
-            let v = refine::refine(t, options.smoothing);
+            let v = refine::place(t, options.cut_lines());
             let l = layout::build(t, &v, sheet, options.margin_mm);
             let r = verify::verify(&l);
             let ok = r.ok;
@@ -292,20 +292,35 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     if !edits.is_empty() {
         clock.lap("edit");
     }
+    let mut warnings = Vec::new();
     let (layout, report) = match checked.take() {
         // The openings' card, already laid out and verified.
         Some((c, l, r)) if c == s && edits.cutouts.is_empty() && edits.moves.is_empty() => (l, r),
         _ => {
-            let mut v = refine::refine(&s, options.smoothing);
-            edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;
-            clock.lap("refine");
-            progress("layout", 0.75);
-            let layout = layout::build(&s, &v, sheet, options.margin_mm);
-            clock.lap("layout");
-            progress("verify", 0.85);
-            let report = verify::verify(&layout);
-            clock.lap("verify");
-            (layout, report)
+            let mut lay_out = |cuts: refine::CutLines, clock: &mut Clock| -> Result<_> {
+                let mut v = refine::place(&s, cuts);
+                edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;
+                clock.lap("refine");
+                progress("layout", 0.75);
+                let layout = layout::build(&s, &v, sheet, options.margin_mm);
+                clock.lap("layout");
+                progress("verify", 0.85);
+                let report = verify::verify(&layout);
+                clock.lap("verify");
+                Ok((layout, report))
+            };
+            let (layout, report) = lay_out(options.cut_lines(), clock)?;
+            if !report.ok && options.straight_cuts {
+                // The straight cut lines are the verifier's to accept; smoothed ones stay in
+                // the zones of the paper's refinement.
+                warnings.push(format!(
+                    "the straightened cut lines were refused by the verifier ({}), so they are smoothed instead",
+                    report.problems.first().cloned().unwrap_or_default()
+                ));
+                lay_out(refine::CutLines { straight: false, ..options.cut_lines() }, clock)?
+            } else {
+                (layout, report)
+            }
         }
     };
     if !report.ok {
@@ -348,7 +363,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         path_weight: weight,
         ghost,
         colours,
-        warnings: mesh.warnings.clone(),
+        warnings: mesh.warnings.iter().cloned().chain(warnings).collect(),
     })
 }
 

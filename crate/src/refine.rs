@@ -36,11 +36,181 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
     v
 }
 
+/// Half-width of a safe zone for straightened cut lines (`straighten`), in cells: beyond
+/// [`SAFE`], still under the half cell the verifier allows (DESIGN §4, check 1), so faces stay
+/// simple and disjoint and every face keeps at least a tenth of a cell each way.
+pub const STRAIGHT_SAFE: f64 = 0.45;
+
+/// Where a card's cut-line vertices go: Laplacian smoothing with `smoothing` passes
+/// ([`refine`]), or, with `straight`, straight runs ([`straighten`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct CutLines {
+    pub smoothing: u32,
+    pub straight: bool,
+}
+
+/// The vertices of card `s` with its cut lines drawn as `c` asks.
+pub fn place(s: &Depths, c: CutLines) -> Vertices {
+    if c.straight {
+        straighten(s, c.smoothing)
+    } else {
+        refine(s, c.smoothing)
+    }
+}
+
+/// Straightens the cut lines of card `s`: the cut lines are first smoothed as [`refine`]
+/// does, with `passes` sweeps and safe zones of half-width [`STRAIGHT_SAFE`] (a segment along
+/// X on a fold line); then each chain of movable vertices (degree 2 in the cut graph) between
+/// two fixed ones (junctions and ends, at their lattice points) is simplified, Douglas–Peucker
+/// fashion, into as few straight segments as the zones allow: a segment stands for a stretch
+/// of the chain when it passes through every vertex's zone in turn (the vertices then move
+/// onto it), else the stretch is split at the vertex farthest from it, which keeps its smoothed
+/// place. A staircase becomes one straight cut wherever its zones admit one; a curve, a few
+/// segments. A closed loop of movable vertices starts and ends at its first vertex.
+pub fn straighten(s: &Depths, passes: u32) -> Vertices {
+    let mut v = Vertices::lattice(s.dims);
+    let g = cut_graph(s, &v);
+    let home = v.pos.clone();
+    let n = home.len();
+    let half = |k: usize| [STRAIGHT_SAFE, if g.on_fold[k] { 0.0 } else { STRAIGHT_SAFE }];
+    let movable: Vec<usize> = (0..n).filter(|&k| g.deg[k] == 2).collect();
+    for _ in 0..passes {
+        for &k in &movable {
+            let [a, b, ..] = g.nbr[k];
+            let (pa, pb) = (v.pos[a as usize], v.pos[b as usize]);
+            let (h, w) = (home[k], half(k));
+            v.pos[k] = [
+                ((pa[0] + pb[0]) / 2.0).clamp(h[0] - w[0], h[0] + w[0]),
+                ((pa[1] + pb[1]) / 2.0).clamp(h[1] - w[1], h[1] + w[1]),
+            ];
+        }
+    }
+    let mut done = vec![false; n];
+    // Walks from fixed vertex `from` along its neighbour `first` to the next fixed vertex (or
+    // back to `from` around a loop): the vertices in between.
+    let walk = |from: usize, first: usize, done: &mut Vec<bool>| -> (Vec<usize>, usize) {
+        let (mut prev, mut cur) = (from, first);
+        let mut chain = Vec::new();
+        while g.deg[cur] == 2 && cur != from && !done[cur] {
+            done[cur] = true;
+            chain.push(cur);
+            let [a, b, ..] = g.nbr[cur];
+            let next = if a as usize == prev { b as usize } else { a as usize };
+            (prev, cur) = (cur, next);
+        }
+        (chain, cur)
+    };
+    let mut chains: Vec<(usize, Vec<usize>, usize)> = Vec::new();
+    for k in 0..n {
+        if g.deg[k] == 0 || g.deg[k] == 2 {
+            continue;
+        }
+        for e in 0..(g.deg[k] as usize).min(4) {
+            let first = g.nbr[k][e] as usize;
+            if g.deg[first] == 2 && !done[first] {
+                let (chain, end) = walk(k, first, &mut done);
+                chains.push((k, chain, end));
+            }
+        }
+    }
+    // Closed loops: every vertex movable; the first one seen stays where smoothing put it.
+    for k in 0..n {
+        if g.deg[k] == 2 && !done[k] {
+            done[k] = true;
+            let (chain, _) = walk(k, g.nbr[k][0] as usize, &mut done);
+            chains.push((k, chain, k));
+        }
+    }
+    let mut pts = Vec::new();
+    for (start, chain, end) in chains {
+        pts.clear();
+        pts.push(v.pos[start]);
+        pts.extend(chain.iter().map(|&k| v.pos[k]));
+        pts.push(v.pos[end]);
+        let zones: Vec<([f64; 2], [f64; 2])> = std::iter::once((v.pos[start], [0.0; 2]))
+            .chain(chain.iter().map(|&k| (home[k], half(k))))
+            .chain(std::iter::once((v.pos[end], [0.0; 2])))
+            .collect();
+        simplify_chain(&mut pts, &zones, 0, zones.len() - 1);
+        for (&k, p) in chain.iter().zip(&pts[1..]) {
+            v.pos[k] = *p;
+        }
+    }
+    v
+}
+
+/// Douglas–Peucker within the zones ([`straighten`]): points `a + 1 .. b` of `pts` onto the
+/// segment from `pts[a]` to `pts[b]` if it passes through each one's zone (centre, half-widths)
+/// in turn, else the stretch split at the point farthest from the segment.
+fn simplify_chain(pts: &mut [[f64; 2]], zones: &[([f64; 2], [f64; 2])], a: usize, b: usize) {
+    if b <= a + 1 {
+        return;
+    }
+    let (p, q) = (pts[a], pts[b]);
+    let d = [q[0] - p[0], q[1] - p[1]];
+    let len2 = d[0] * d[0] + d[1] * d[1];
+    // The segment's parameter interval inside each zone, in order (non-decreasing picks).
+    let mut on = Vec::with_capacity(b - a - 1);
+    let mut prev = 0.0f64;
+    let mut fits = len2 > 1e-18;
+    for &(c, h) in &zones[a + 1..b] {
+        if !fits {
+            break;
+        }
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for ax in 0..2 {
+            let (lo, hi) = (c[ax] - h[ax] - p[ax], c[ax] + h[ax] - p[ax]);
+            if d[ax].abs() > 1e-12 {
+                let (u, w) = (lo / d[ax], hi / d[ax]);
+                t0 = t0.max(u.min(w));
+                t1 = t1.min(u.max(w));
+            } else if lo > 1e-12 || hi < -1e-12 {
+                t1 = -1.0; // parallel to this side of the zone, outside it
+            }
+        }
+        // Nearest the zone's centre, never behind the point before.
+        let want = ((c[0] - p[0]) * d[0] + (c[1] - p[1]) * d[1]) / len2.max(1e-18);
+        let lo = t0.max(prev);
+        if lo > t1 + 1e-12 {
+            fits = false;
+        } else {
+            let t = want.max(lo).min(t1.max(lo));
+            prev = t;
+            on.push(t);
+        }
+    }
+    if fits {
+        for (k, t) in (a + 1..b).zip(on) {
+            let (c, h) = zones[k];
+            let x = [p[0] + t * d[0], p[1] + t * d[1]];
+            pts[k] = [x[0].clamp(c[0] - h[0], c[0] + h[0]), x[1].clamp(c[1] - h[1], c[1] + h[1])];
+        }
+        return;
+    }
+    // Split at the point farthest from the segment (from p, for a closed loop's zero segment).
+    let far = (a + 1..b)
+        .max_by(|&i, &j| {
+            let dist = |k: usize| {
+                let w = [pts[k][0] - p[0], pts[k][1] - p[1]];
+                if len2 > 1e-18 {
+                    (w[0] * d[1] - w[1] * d[0]).abs()
+                } else {
+                    w[0] * w[0] + w[1] * w[1]
+                }
+            };
+            dist(i).total_cmp(&dist(j))
+        })
+        .unwrap_or(a + 1);
+    simplify_chain(pts, zones, a, far);
+    simplify_chain(pts, zones, far, b);
+}
+
 /// What the detail pass merges (DESIGN §3.5, paper §5.3's minimum feature and more): a patch
 /// is merged into the neighbouring plane it borders most when it is
 /// - a **sliver**: its longest run of faces in a row, or in a column, is under `min_cells`;
 /// - **narrow**: the shorter side of its bounding box, measured on the layout smoothed with
-///   `smoothing` passes (which moves cut vertices up to [`SAFE`] either way), is under
+///   `cuts` (smoothing moves cut vertices up to [`SAFE`] either way, straightening up to
+///   [`STRAIGHT_SAFE`]), is under
 ///   `min_width` cells;
 /// - a **relief**: that neighbour plane is parallel to it and at most `relief_cells` away;
 /// - an **island**: it has fewer than `island_cells` faces.
@@ -51,7 +221,7 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
 pub struct Detail {
     pub min_cells: usize,
     pub min_width: f64,
-    pub smoothing: u32,
+    pub cuts: CutLines,
     pub relief_cells: i32,
     pub island_cells: usize,
     pub strict: bool,
@@ -319,7 +489,7 @@ fn to_merge(s: &Depths, detail: &Detail) -> Vec<Vec<(usize, i32)>> {
         .collect();
     if detail.strict && detail.min_width > 0.0 {
         // Bounding boxes on the smoothed layout.
-        let v = refine(s, detail.smoothing);
+        let v = place(s, detail.cuts);
         let mut lo = vec![[f64::INFINITY; 2]; count];
         let mut hi = vec![[f64::NEG_INFINITY; 2]; count];
         for i in 0..d.nx {
@@ -430,6 +600,123 @@ mod tests {
         let opts = crate::Options { resolution: 24, ..Default::default() };
         let vox = crate::voxelize::voxelize(&mesh, &opts).unwrap();
         crate::realize::realize(&crate::visible::visible(&vox)).0
+    }
+
+    /// Turns over `deg` degrees along the cut lines of `v` (each chain of the cut graph).
+    fn bends(s: &Depths, v: &Vertices, deg: f64) -> usize {
+        let l = crate::layout::build(s, v, [210.0, 297.0], 10.0);
+        let cos = deg.to_radians().cos();
+        let mut n = 0;
+        for c in &l.cuts {
+            for w in c.windows(3) {
+                let u = [w[1][0] - w[0][0], w[1][1] - w[0][1]];
+                let t = [w[2][0] - w[1][0], w[2][1] - w[1][1]];
+                let (lu, lt) = (u[0].hypot(u[1]), t[0].hypot(t[1]));
+                if lu > 1e-9 && lt > 1e-9 && (u[0] * t[0] + u[1] * t[1]) / (lu * lt) < cos {
+                    n += 1;
+                }
+            }
+        }
+        n
+    }
+
+    #[test]
+    fn straightened_vertices_stay_in_their_wider_zones_and_the_card_verifies() {
+        let mesh = crate::sample::organic(20_000);
+        let o = crate::Options { resolution: 96, ..Default::default() };
+        let s = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap().realized;
+        let lattice = Vertices::lattice(s.dims);
+        let g = cut_graph(&s, &lattice);
+        let v = straighten(&s, 20);
+        let mut beyond = 0;
+        for k in 0..v.pos.len() {
+            let (p, h) = (v.pos[k], lattice.pos[k]);
+            let (dx, dy) = ((p[0] - h[0]).abs(), (p[1] - h[1]).abs());
+            assert!(dx <= STRAIGHT_SAFE + 1e-12 && dy <= STRAIGHT_SAFE + 1e-12, "{k}: {p:?}");
+            beyond += (dx.max(dy) > SAFE + 1e-9) as usize;
+            if g.on_fold[k] {
+                assert_eq!(p[1], h[1]);
+            }
+            if g.deg[k] != 2 {
+                assert_eq!(p, h, "junctions and ends stay put");
+            }
+        }
+        assert!(beyond > 0, "some vertices use the wider zone");
+        let l = crate::layout::build(&s, &v, [210.0, 297.0], 10.0);
+        let r = crate::verify::verify(&l);
+        assert!(r.ok, "{:?}", r.problems);
+        // Straighter than smoothing: fewer turns, at 2° and at the cost model's 30°.
+        let smooth = refine(&s, 20);
+        for deg in [2.0, crate::cost::CORNER_DEG] {
+            let (a, b) = (bends(&s, &v, deg), bends(&s, &smooth, deg));
+            assert!(a < b, "{a} turns over {deg}° straightened, {b} smoothed");
+        }
+    }
+
+    #[test]
+    fn a_staircase_between_two_fixed_ends_becomes_one_straight_line_and_its_two_ends() {
+        // A cut from (0, 0) to (24, 3) stepping one row every eight columns (too shallow a
+        // slope for zones of 0.4 to hold a straight line): the lattice vertices of the
+        // stairs, each with its zone; the ends stay.
+        let mut zones = Vec::new();
+        let (mut x, mut y) = (0, 0);
+        for step in 0..3 {
+            for _ in 0..8 {
+                x += 1;
+                zones.push([x as f64, y as f64]);
+            }
+            y += 1;
+            if step < 2 {
+                zones.push([x as f64, y as f64]);
+            }
+        }
+        let end = [x as f64, y as f64];
+        let zones: Vec<_> = zones.into_iter().map(|c| (c, [STRAIGHT_SAFE; 2])).collect();
+        let mut pts = vec![[0.0, 0.0]];
+        pts.extend(zones.iter().map(|z| z.0));
+        pts.push(end);
+        let all: Vec<_> = std::iter::once(([0.0, 0.0], [0.0; 2]))
+            .chain(zones.iter().copied())
+            .chain(std::iter::once((end, [0.0; 2])))
+            .collect();
+        // Smoothed first, as `straighten` does.
+        for _ in 0..20 {
+            for k in 1..pts.len() - 1 {
+                let (c, h) = all[k];
+                pts[k] = [
+                    ((pts[k - 1][0] + pts[k + 1][0]) / 2.0).clamp(c[0] - h[0], c[0] + h[0]),
+                    ((pts[k - 1][1] + pts[k + 1][1]) / 2.0).clamp(c[1] - h[1], c[1] + h[1]),
+                ];
+            }
+        }
+        simplify_chain(&mut pts, &all, 0, all.len() - 1);
+        for (p, (c, h)) in pts.iter().zip(&all) {
+            assert!((p[0] - c[0]).abs() <= h[0] + 1e-12 && (p[1] - c[1]).abs() <= h[1] + 1e-12);
+        }
+        let turns = |pts: &[[f64; 2]]| {
+            pts.windows(3)
+                .filter(|w| {
+                    let u = [w[1][0] - w[0][0], w[1][1] - w[0][1]];
+                    let t = [w[2][0] - w[1][0], w[2][1] - w[1][1]];
+                    let cos = (u[0] * t[0] + u[1] * t[1]) / (u[0].hypot(u[1]) * t[0].hypot(t[1]));
+                    cos < 2f64.to_radians().cos()
+                })
+                .count()
+        };
+        // Turns over 2°: into the stairs' line and out of it at the two ends.
+        assert!(turns(&pts) <= 2, "{} turns: {pts:?}", turns(&pts));
+        // Smoothed alone, in zones of 0.4, the stairs keep their waves.
+        let mut smooth: Vec<[f64; 2]> = all.iter().map(|z| z.0).collect();
+        for _ in 0..20 {
+            for k in 1..smooth.len() - 1 {
+                let c = all[k].0;
+                smooth[k] = [
+                    ((smooth[k - 1][0] + smooth[k + 1][0]) / 2.0).clamp(c[0] - SAFE, c[0] + SAFE),
+                    ((smooth[k - 1][1] + smooth[k + 1][1]) / 2.0).clamp(c[1] - SAFE, c[1] + SAFE),
+                ];
+            }
+        }
+        assert!(turns(&smooth) > 4, "{} turns smoothed: {smooth:?}", turns(&smooth));
     }
 
     #[test]
@@ -562,7 +849,7 @@ mod tests {
         let detail = Detail {
             min_cells: 2,
             min_width: 2.0,
-            smoothing: 20,
+            cuts: CutLines { smoothing: 20, straight: false },
             strict: true,
             ..Detail::default()
         };

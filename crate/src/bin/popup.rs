@@ -31,6 +31,8 @@ options:
   --backdrop F       backdrop depth as a fraction of the model's depth, 0 to <1 (default: searched)
   --no-search        no placement search: rotation 0, up y, ground and backdrop 0 unless given
   --smoothing N      Laplacian smoothing passes over the cut lines (default 20; 0 = none)
+  --straight-cuts    straighten the cut lines instead: few straight segments between
+                     junctions (set by --for hand and cutter); --smooth-cuts: smooth them
   --sheet WxH        sheet size in mm, or a4, a5, letter; add -landscape (default a4)
   --margin MM        empty border around the card on the sheet (default 10)
   --min-feature MM   merge patches narrower than this on the sheet (default 1)
@@ -38,8 +40,9 @@ options:
   --min-island MM2   merge patches smaller than this area into their neighbours (default 0)
   --strict-feature   keep the minimum feature on the cut sheet, after smoothing (slower; set
                      by --for hand and cutter); --loose-feature: one pass on grid cells
-  --for TOOL         preset for the tool: hand (2 mm, at most 150 folds), cutter (1 mm, 600
-                     folds, N = 160) or laser (0.3 mm, no limit, N = 256); options after it win
+  --for TOOL         preset for the tool: hand (2 mm, at most 150 folds, straight cuts),
+                     cutter (1 mm, 600 folds, N = 160, straight cuts) or laser (0.3 mm, no
+                     limit, N = 256, smoothed cuts); options after it win
   --max-folds N      fold budget: raise the minimum feature, then lower N, until the card has
                      at most N folds (none: no budget)
   --no-openings      do not cut automatic openings (arches, gaps between columns)
@@ -140,6 +143,8 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--min-feature" => a.opts.min_feature_mm = num(&val(&mut it, &arg)?, &arg)?,
             "--relief" => a.opts.relief_mm = num(&val(&mut it, &arg)?, &arg)?,
             "--min-island" => a.opts.min_island_mm2 = num(&val(&mut it, &arg)?, &arg)?,
+            "--straight-cuts" => a.opts.straight_cuts = true,
+            "--smooth-cuts" => a.opts.straight_cuts = false,
             "--strict-feature" => a.opts.strict_feature = true,
             "--loose-feature" => a.opts.strict_feature = false,
             "--for" => {
