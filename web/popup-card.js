@@ -43,6 +43,7 @@ export const OPTIONS = {
   ground: ['ground', 'number'],
   backdrop: ['backdrop', 'number'],
   smoothing: ['smoothing', 'number'],
+  'straight-cuts': ['straightCuts', 'bool'],
   'sheet-width': ['sheetWidthMm', 'number'],
   'sheet-height': ['sheetHeightMm', 'number'],
   margin: ['marginMm', 'number'],

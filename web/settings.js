@@ -10,8 +10,8 @@
 /** The ids of the settings controls, which are also the keys of {@link Controls}. */
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
-  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'min-island', 'strict-feature', 'openings',
-  'supports', 'max-folds', 'preset', 'model-colours', 'paper',
+  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'min-island', 'strict-feature', 'straight-cuts',
+  'openings', 'supports', 'max-folds', 'preset', 'model-colours', 'paper',
 ]);
 
 /** The paper colour when none is given: white. */
@@ -20,16 +20,16 @@ export const WHITE = '#ffffff';
 /**
  * The presets for the tool in hand (the generator's `presetOptions`, DESIGN §3.9): the controls
  * each sets. Any of them may be changed after; the preset control then reads 'custom'.
- * @type {Record<'hand' | 'cutter' | 'laser', { resolution: string, 'min-feature': string, relief: string, 'min-island': string, 'strict-feature': string, 'max-folds': string }>}
+ * @type {Record<'hand' | 'cutter' | 'laser', Record<typeof PRESET_KEYS[number], string>>}
  */
 export const PRESETS = {
-  hand: { resolution: '128', 'min-feature': '2', relief: '1.5', 'min-island': '25', 'strict-feature': 'true', 'max-folds': '150' },
-  cutter: { resolution: '160', 'min-feature': '1', relief: '0', 'min-island': '4', 'strict-feature': 'true', 'max-folds': '600' },
-  laser: { resolution: '256', 'min-feature': '0.3', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'max-folds': '' },
+  hand: { resolution: '128', 'min-feature': '2', relief: '1.5', 'min-island': '25', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '150' },
+  cutter: { resolution: '160', 'min-feature': '1', relief: '0', 'min-island': '4', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '600' },
+  laser: { resolution: '256', 'min-feature': '0.3', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'max-folds': '' },
 };
 
 /** The controls a preset sets. */
-const PRESET_KEYS = /** @type {const} */ (['resolution', 'min-feature', 'relief', 'min-island', 'strict-feature', 'max-folds']);
+const PRESET_KEYS = /** @type {const} */ (['resolution', 'min-feature', 'relief', 'min-island', 'strict-feature', 'straight-cuts', 'max-folds']);
 
 /**
  * The preset whose settings the controls hold, or 'custom'.
@@ -37,10 +37,11 @@ const PRESET_KEYS = /** @type {const} */ (['resolution', 'min-feature', 'relief'
  * @returns {string}
  */
 export function presetOf(c) {
-  // A number field compares as a number (empty: none); relief and islands left out are 0.
+  // A number field compares as a number (empty: none); relief and islands left out are 0, a
+  // checkbox left out is off.
   const same = (/** @type {string} */ a, /** @type {string | undefined} */ b, /** @type {string} */ k) => {
     if (k === 'max-folds') return String(a) === String(b ?? '');
-    if (k === 'strict-feature') return a === (b ?? 'false');
+    if (k === 'strict-feature' || k === 'straight-cuts') return a === (b ?? 'false');
     return Number(a) === Number(b ?? (k === 'relief' || k === 'min-island' ? '0' : NaN));
   };
   for (const [name, p] of Object.entries(PRESETS)) {
@@ -122,6 +123,7 @@ export function toOptions(c, detected) {
     reliefMm: Number(c.relief ?? 0),
     minIslandMm2: Number(c['min-island'] ?? 0),
     strictFeature: c['strict-feature'] === 'true',
+    straightCuts: c['straight-cuts'] === 'true',
     openings: c.openings !== 'false',
     supports: c.supports !== 'false',
     maxFolds: c['max-folds'] === undefined || c['max-folds'] === '' ? null : Number(c['max-folds']),
