@@ -166,7 +166,8 @@ export function controlsFromOptions(options, defaults = {}) {
   for (const [name, [a, b]] of Object.entries(SHEETS)) {
     if ((near(a, w) && near(b, h)) || (near(a, h) && near(b, w))) sheet = name;
   }
-  return {
+  /** @type {Omit<Controls, 'preset'>} */
+  const c = {
     resolution: String(d.resolution),
     rotate: String(d.rotateDeg),
     ground: String(d.ground),
@@ -182,20 +183,14 @@ export function controlsFromOptions(options, defaults = {}) {
     relief: String(d.reliefMm ?? 0),
     'min-island': String(d.minIslandMm2 ?? 0),
     'strict-feature': String(d.strictFeature === true),
+    'straight-cuts': String(d.straightCuts === true),
     openings: String(d.openings !== false),
     supports: String(d.supports !== false),
     'max-folds': d.maxFolds == null ? '' : String(d.maxFolds),
-    preset: presetOf({
-      resolution: String(d.resolution),
-      'min-feature': String(d.minFeatureMm),
-      relief: String(d.reliefMm ?? 0),
-      'min-island': String(d.minIslandMm2 ?? 0),
-      'strict-feature': String(d.strictFeature === true),
-      'max-folds': d.maxFolds == null ? '' : String(d.maxFolds),
-    }),
     'model-colours': String(d.colour !== false),
     paper: typeof d.paper === 'string' && /^#[0-9a-fA-F]{6}$/.test(d.paper) ? d.paper.toLowerCase() : WHITE,
   };
+  return { ...c, preset: presetOf(c) };
 }
 
 /**

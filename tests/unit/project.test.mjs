@@ -69,6 +69,7 @@ test('readProject says what is wrong with a file that is not a project it can re
   bad(project({ options: { edits: { closedOpenings: { x: 1 } } } }), /"options.edits" must be/);
   bad(project({ options: { openings: 'yes' } }), /"options.openings" must be true or false/);
   bad(project({ options: { supports: 1 } }), /"options.supports" must be true or false/);
+  bad(project({ options: { straightCuts: 'yes' } }), /"options.straightCuts" must be true or false/);
   bad(project({ options: { colour: 1 } }), /"options.colour" must be true or false/);
   bad(project({ options: { paper: 'white' } }), /"options.paper" must be a colour/);
   assert.doesNotThrow(() => readProject(project({ options: { edits: {} } })));
@@ -78,8 +79,8 @@ test('readProject says what is wrong with a file that is not a project it can re
 const START = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', openings: 'true', supports: 'true', 'max-folds': '', preset: 'custom', 'model-colours': 'true',
-  paper: '#ffffff',
+  'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', openings: 'true', supports: 'true', 'max-folds': '',
+  preset: 'custom', 'model-colours': 'true', paper: '#ffffff',
 });
 
 test('a project keeps the colour choice and the paper colour, both ways', () => {
@@ -98,7 +99,7 @@ test('a project keeps the colour choice and the paper colour, both ways', () => 
 });
 
 test('a project keeps the automatic-openings setting and the closed openings, both ways', () => {
-  const controls = { ...START, openings: 'false', supports: 'false', rotate: '-15', ground: '0.15' };
+  const controls = { ...START, openings: 'false', supports: 'false', 'straight-cuts': 'true', rotate: '-15', ground: '0.15' };
   const edits = { cutouts: [[[1, 2], [3, 2], [3, 4]]], moves: [], closedOpenings: [[46.429, 157.786], [105, 157.786]] };
   const options = runOptions(controls, edits, null, 'z');
   const files = [{ name: 'bridge.glb', bytes: new Uint8Array([1, 2, 3]) }];
@@ -109,6 +110,8 @@ test('a project keeps the automatic-openings setting and the closed openings, bo
   const c = controlsFromOptions(back.options, toOptions(START));
   assert.equal(c.openings, 'false', 'the checkbox comes back unchecked');
   assert.equal(c.supports, 'false', 'and the supports checkbox');
+  assert.equal(back.options.straightCuts, true);
+  assert.equal(c['straight-cuts'], 'true', 'the straight cut lines checkbox comes back checked');
   assert.equal(c['up-axis'], 'z', 'the axis that made the card');
   assert.equal(c.rotate, '-15');
   assert.equal(c.ground, '0.15');
@@ -130,6 +133,7 @@ test('a project written before automatic openings opens with the defaults', () =
   assert.deepEqual(editsOf(p.options), { cutouts: [], moves: [], closedOpenings: [] });
   const c = controlsFromOptions(p.options, { ...toOptions(START), openings: true });
   assert.equal(c.openings, 'true', 'automatic openings on');
+  assert.equal(c['straight-cuts'], 'false', 'the cut lines smoothed');
   assert.equal(c['up-axis'], 'y');
   assert.equal(c.resolution, '96');
 });

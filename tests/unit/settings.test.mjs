@@ -13,8 +13,8 @@ import {
 const DEFAULT_CONTROLS = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', openings: 'true', supports: 'true', 'max-folds': '', preset: 'custom',
-  'model-colours': 'true', paper: '#ffffff',
+  'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', openings: 'true', supports: 'true', 'max-folds': '',
+  preset: 'custom', 'model-colours': 'true', paper: '#ffffff',
 });
 const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
 
@@ -39,20 +39,21 @@ test('toOptions converts every control to the option the generator takes', () =>
   const o = toOptions(controls({
     resolution: '200', rotate: '-45', ground: '0.25', backdrop: '0.5', smoothing: '3',
     'up-axis': 'z', orientation: 'landscape', margin: '7.5', 'min-feature': '0.4', openings: 'false',
-    supports: 'false', 'model-colours': 'false', paper: '#FFEEDD',
+    supports: 'false', 'model-colours': 'false', paper: '#FFEEDD', 'straight-cuts': 'true',
   }));
   assert.deepEqual(o, {
     resolution: 200, rotateDeg: -45, ground: 0.25, backdrop: 0.5, smoothing: 3, upAxis: 'z',
     sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, reliefMm: 0,
-    minIslandMm2: 0, strictFeature: false, openings: false, supports: false, maxFolds: null,
+    minIslandMm2: 0, strictFeature: false, straightCuts: true, openings: false, supports: false, maxFolds: null,
     colour: false, paper: '#ffeedd',
   });
-  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'maxFolds', 'colour', 'paper'].includes(k)) assert.equal(typeof v, 'number', k);
+  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'straightCuts', 'maxFolds', 'colour', 'paper'].includes(k)) assert.equal(typeof v, 'number', k);
   assert.equal(toOptions(controls()).colour, true, 'the model\'s colours are on by default');
   assert.equal(toOptions(controls({ paper: 'red' })).paper, '#ffffff', 'a colour the generator cannot read is white');
   assert.equal(toOptions(controls({ 'max-folds': '150' })).maxFolds, 150, 'a fold budget');
   assert.equal(toOptions(controls()).openings, true, 'automatic openings are on by default');
   assert.equal(toOptions(controls()).supports, true, 'supports are on by default');
+  assert.equal(toOptions(controls()).straightCuts, false, 'the cut lines are smoothed by default');
 });
 
 test('the up axis: auto is the detected axis, else Y; Y and Z are themselves', () => {
@@ -103,6 +104,8 @@ test('controlsFromOptions finds presets (either way round, within 0.05 mm) and f
   assert.equal(controlsFromOptions({ resolution: 64 }, {})['openings'], 'true');
   assert.equal(controlsFromOptions({ resolution: 64 }, {}).supports, 'true', 'and before supports');
   assert.equal(controlsFromOptions({ supports: false }, {}).supports, 'false');
+  assert.equal(controlsFromOptions({ resolution: 64 }, {})['straight-cuts'], 'false', 'options written before straight cut lines: smoothed');
+  assert.equal(controlsFromOptions({ straightCuts: true }, defaults)['straight-cuts'], 'true');
   assert.equal(controlsFromOptions({ resolution: 64 }, { ...defaults, openings: true }).openings, 'true');
   assert.equal(c['min-feature'], '2');
   assert.equal(c.margin, '10', 'from the defaults');
@@ -114,6 +117,7 @@ test('controls → options → controls is the identity for what the controls ca
     controls(),
     controls({ sheet: 'a3', orientation: 'landscape', 'sheet-w': '420', 'sheet-h': '297', rotate: '90', 'up-axis': 'z' }),
     controls({ sheet: 'custom', 'sheet-w': '123', 'sheet-h': '45', orientation: 'landscape', ground: '0.3', margin: '0', 'up-axis': 'y', openings: 'false' }),
+    controls({ 'straight-cuts': 'true', 'strict-feature': 'true', smoothing: '0' }),
   ]) {
     const back = controlsFromOptions(toOptions(c));
     // 'auto' is written as the axis it stood for: the options say which axis made the card.
@@ -130,7 +134,12 @@ test('presets: the controls each sets, found again from the values; by hand they
   }
   assert.equal(presetOf(controls()), 'custom', 'the page starts on its own settings');
   assert.equal(presetOf(controls({ ...PRESETS.hand, resolution: '96' })), 'custom', 'one value changed by hand');
-  assert.deepEqual(PRESETS.hand, { resolution: '128', 'min-feature': '2', relief: '1.5', 'min-island': '25', 'strict-feature': 'true', 'max-folds': '150' });
+  assert.deepEqual(PRESETS.hand, { resolution: '128', 'min-feature': '2', relief: '1.5', 'min-island': '25', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '150' });
+  // Straight cut lines: by hand and on a cutter, not on a laser (the generator's `Preset::options`).
+  assert.deepEqual(Object.fromEntries(Object.entries(PRESETS).map(([name, p]) => [name, toOptions(controls(p)).straightCuts])), { hand: true, cutter: true, laser: false });
+  assert.equal(presetOf(controls({ ...PRESETS.cutter, 'straight-cuts': 'false' })), 'custom', 'the cut lines are part of it');
+  assert.equal(presetOf(controls({ ...PRESETS.laser, 'straight-cuts': 'true' })), 'custom');
+  assert.equal(presetOf({ ...PRESETS.laser, 'straight-cuts': undefined }), 'laser', 'a checkbox left out is off');
   assert.equal(presetOf(controls({ ...PRESETS.hand, relief: '1' })), 'custom', 'the relief is part of it');
   const o = toOptions(controls(PRESETS.hand));
   assert.deepEqual([o.reliefMm, o.minIslandMm2], [1.5, 25]);
