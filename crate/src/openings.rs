@@ -58,10 +58,21 @@ struct Region {
 fn fronts(vox: &Voxels) -> Vec<u32> {
     let d = vox.dims;
     let mut f = vec![0u32; d.nx * d.nz];
-    vox.for_each(|i, j, k| {
-        let e = &mut f[i * d.nz + k];
-        *e = (*e).max(j as u32 + 1);
-    });
+    // From the front row back, a word of layers at a time: a layer's front is the first row
+    // that marks it.
+    let words = vox.column_words();
+    let (mut col, mut seen) = (vec![0u64; words], vec![0u64; words]);
+    for i in 0..d.nx {
+        seen.fill(0);
+        for j in (0..d.ny).rev() {
+            vox.column(i, j, &mut col);
+            for w in 0..words {
+                col[w] &= !seen[w];
+                seen[w] |= col[w];
+            }
+            crate::voxelize::for_bits(&col, |k| f[i * d.nz + k] = j as u32 + 1);
+        }
+    }
     f
 }
 
@@ -315,6 +326,17 @@ pub fn open(
 mod tests {
     use super::*;
     use crate::card::patch_ids;
+
+    #[test]
+    fn fronts_are_the_front_most_cell_of_each_layer() {
+        let dims = crate::card::GridDims { nx: 4, ny: 25, nz: 75 };
+        let v = crate::voxelize::tests::random_grid(dims, 5);
+        let mut want = vec![0u32; dims.nx * dims.nz];
+        v.for_each(|i, j, k| want[i * dims.nz + k] = want[i * dims.nz + k].max(j as u32 + 1));
+        assert_eq!(fronts(&v), want);
+        assert!(want.iter().any(|&f| f > 0));
+        assert!(fronts(&Voxels::empty(dims)).iter().all(|&f| f == 0));
+    }
 
     /// `splits_patch` against the patches of the card with the region cut away, on
     /// rectangles of one patch of real cards, from windows to strips across a wall.

@@ -130,10 +130,62 @@ impl Voxels {
             .collect();
         let cj: Vec<usize> = (0..d.ny).map(|j| (j / f).min(dims.ny - 2)).collect();
         let ck: Vec<usize> = (0..d.nz).map(|k| (k / f).min(dims.nz - 2)).collect();
-        self.for_each(|i, j, k| out.set(ci[i], cj[j], ck[k]));
+        // Coarse column by coarse column: the fine columns it covers ORed a word at a time,
+        // then run by run (`ck` never decreases and steps by at most one, so a run k0..=k1
+        // marks the coarse cells ck[k0]..=ck[k1]).
+        let spans = |map: &[usize]| {
+            let mut out: Vec<(usize, std::ops::Range<usize>)> = Vec::new();
+            for (fine, &c) in map.iter().enumerate() {
+                match out.last_mut() {
+                    Some((last, r)) if *last == c => r.end = fine + 1,
+                    _ => out.push((c, fine..fine + 1)),
+                }
+            }
+            out
+        };
+        let (si, sj) = (spans(&ci), spans(&cj));
+        let words = self.column_words();
+        let (mut col, mut acc) = (vec![0u64; words], vec![0u64; words]);
+        for (ci, is) in &si {
+            for (cj, js) in &sj {
+                acc.fill(0);
+                for i in is.clone() {
+                    for j in js.clone() {
+                        self.column(i, j, &mut col);
+                        acc.iter_mut().zip(&col).for_each(|(a, c)| *a |= c);
+                    }
+                }
+                for_runs(&acc, |k0, k1| out.set_run(*ci, *cj, ck[k0], ck[k1]));
+            }
+        }
         out
     }
 
+    /// Words of one column's bits, `column` and friends (⌈nz / 64⌉).
+    pub fn column_words(&self) -> usize {
+        self.dims.nz.div_ceil(64)
+    }
+    /// The bits of column (i, j) — bit k of the result is cell (i, j, k) — into `out`
+    /// ([`Self::column_words`] long): whole words at a time, for walks that treat a column's
+    /// cells together.
+    #[inline]
+    pub fn column(&self, i: usize, j: usize, out: &mut [u64]) {
+        let nz = self.dims.nz;
+        let b0 = self.bit(i, j, 0);
+        for (w, o) in out.iter_mut().enumerate() {
+            let b = b0 + 64 * w;
+            let (q, r) = (b >> 6, b & 63);
+            let lo = self.bits[q] >> r;
+            let hi = if r > 0 { self.bits.get(q + 1).map_or(0, |x| x << (64 - r)) } else { 0 };
+            *o = lo | hi;
+        }
+        let tail = nz % 64;
+        if tail > 0 {
+            if let Some(last) = out.last_mut() {
+                *last &= (1u64 << tail) - 1;
+            }
+        }
+    }
     /// Number of marked cells.
     pub fn count(&self) -> usize {
         self.bits.iter().map(|w| w.count_ones() as usize).sum()
@@ -161,6 +213,48 @@ impl Voxels {
                 }
                 f(i, j, b - start);
             }
+        }
+    }
+}
+
+/// Calls `f(k0, k1)` for each maximal run k0..=k1 of set bits in `bits` (bit k of word k / 64),
+/// in order.
+pub fn for_runs(bits: &[u64], mut f: impl FnMut(usize, usize)) {
+    let n = bits.len() * 64;
+    let mut k = 0;
+    while k < n {
+        // The next set bit at or after k.
+        let (w, r) = (k / 64, k % 64);
+        let word = bits[w] >> r;
+        if word == 0 {
+            k = (w + 1) * 64;
+            continue;
+        }
+        let k0 = k + word.trailing_zeros() as usize;
+        // The next clear bit after k0.
+        let mut e = k0;
+        loop {
+            let (w, r) = (e / 64, e % 64);
+            let ones = (!(bits[w] >> r)).trailing_zeros() as usize;
+            let ones = ones.min(64 - r);
+            e += ones;
+            if ones < 64 - r || e >= n {
+                break;
+            }
+        }
+        f(k0, e - 1);
+        k = e;
+    }
+}
+
+/// For each set bit k of `bits` (bit k of word k / 64), in order, `f(k)`.
+#[inline]
+pub fn for_bits(bits: &[u64], mut f: impl FnMut(usize)) {
+    for (w, &word) in bits.iter().enumerate() {
+        let mut x = word;
+        while x != 0 {
+            f(w * 64 + x.trailing_zeros() as usize);
+            x &= x - 1;
         }
     }
 }
@@ -485,7 +579,7 @@ fn mark_triangle_in<P: Polygon, const FLAT: bool>(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::sample;
 
@@ -573,6 +667,70 @@ mod tests {
         let mut got = Vec::new();
         v.for_each(|i, j, k| got.push((i, j, k)));
         assert_eq!(got, want);
+    }
+
+    /// A grid with cells marked at random (runs of every length, across word boundaries),
+    /// for the walks that read whole columns.
+    pub(crate) fn random_grid(dims: GridDims, seed: u64) -> Voxels {
+        let mut v = Voxels::empty(dims);
+        let mut seed = seed;
+        let mut r = |n: u64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 33) % n
+        };
+        for i in 0..dims.nx {
+            for j in 0..dims.ny {
+                let mut k = r(8) as usize;
+                while k < dims.nz {
+                    let long = r(3) == 0;
+                    let len = 1 + r(if long { 90 } else { 4 }) as usize;
+                    for kk in k..(k + len).min(dims.nz) {
+                        v.set(i, j, kk);
+                    }
+                    k += len + 1 + r(10) as usize;
+                }
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn columns_runs_and_bits_read_back_the_cells() {
+        for (n, dims) in
+            [(1, GridDims { nx: 5, ny: 6, nz: 23 }), (2, GridDims { nx: 3, ny: 4, nz: 130 })]
+        {
+            let v = random_grid(dims, n);
+            let mut col = vec![0u64; v.column_words()];
+            for i in 0..dims.nx {
+                for j in 0..dims.ny {
+                    v.column(i, j, &mut col);
+                    let want: Vec<usize> = (0..dims.nz).filter(|&k| v.get(i, j, k)).collect();
+                    let mut bits = Vec::new();
+                    for_bits(&col, |k| bits.push(k));
+                    assert_eq!(bits, want, "({i}, {j})");
+                    let mut runs = Vec::new();
+                    for_runs(&col, |a, b| runs.extend(a..=b));
+                    assert_eq!(runs, want, "({i}, {j})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn downsampling_marks_a_coarse_cell_when_any_of_its_fine_cells_is() {
+        let v = random_grid(GridDims { nx: 13, ny: 17, nz: 140 }, 7);
+        for f in [2, 3, 4] {
+            let c = v.downsample(f);
+            let mut want = Voxels::empty(c.dims);
+            let d = v.dims;
+            v.for_each(|i, j, k| {
+                let ci =
+                    if i < MARGIN_X { i } else { MARGIN_X + (i - MARGIN_X) / f }.min(c.dims.nx - 2);
+                want.set(ci, (j / f).min(c.dims.ny - 2), (k / f).min(c.dims.nz - 2));
+            });
+            assert!(d.nx > c.dims.nx);
+            assert_eq!(c.bits, want.bits, "f = {f}");
+        }
     }
 
     #[test]
