@@ -15,7 +15,7 @@
 //! Reported per view and as the mean of the two views: the mean deviation over the union of
 //! the two silhouettes, and the silhouettes' intersection over union (IoU).
 
-use crate::card::{lift, Depths, GridDims, HOLE};
+use crate::card::{lift, plane, Depths, GridDims, HOLE};
 use crate::layout::Layout;
 use serde::Serialize;
 
@@ -74,22 +74,42 @@ fn card_triangles(layout: &Layout) -> Vec<Tri> {
 }
 
 /// [`card_triangles`] of the lattice layout of `s` (every vertex at its lattice point), from
-/// the depths alone: the same triangles, without building the layout.
+/// the depths alone: the same triangles, without building the layout. On the lattice, faces
+/// of one depth side by side in a row always merge (their shared corners are equal and lie on
+/// the row's two lines), and a face lies on the table or the wall exactly when its plane is
+/// z = 0 or y = 0, so a row's runs of one depth are its quadrilaterals.
 fn lattice_triangles(s: &Depths) -> Vec<Tri> {
     let d = s.dims;
-    let faces = (0..d.nx).flat_map(move |i| {
-        s.rows().map(move |m| {
-            let q = s.get(i, m);
-            let (x0, x1, m0, m1) = (i as f64, (i + 1) as f64, m as f64, (m + 1) as f64);
-            let c = if q == HOLE {
-                [[f64::NAN; 3]; 4]
-            } else {
-                [lift(m, q, x0, m0), lift(m, q, x1, m0), lift(m, q, x1, m1), lift(m, q, x0, m1)]
-            };
-            (q, c)
-        })
-    });
-    triangles_of_faces(d.rows(), faces)
+    let rows = d.rows();
+    let mut quads: Vec<Vec<Tri>> = vec![Vec::new(); rows];
+    // Per row: the open run's first column and depth.
+    let mut open: Vec<Option<(usize, i32)>> = vec![None; rows];
+    let close = |quads: &mut Vec<Tri>, m: i32, (i0, q): (usize, i32), i1: usize| {
+        let (x0, x1, m0, m1) = (i0 as f64, i1 as f64, m as f64, (m + 1) as f64);
+        let quad = [lift(m, q, x0, m0), lift(m, q, x1, m0), lift(m, q, x1, m1), lift(m, q, x0, m1)];
+        quads.push(([quad[0], quad[1], quad[2]], true));
+        quads.push(([quad[0], quad[2], quad[3]], true));
+    };
+    for i in 0..d.nx {
+        for (t, (m, &q)) in s.rows().zip(s.column(i)).enumerate() {
+            if let Some(run) = open[t] {
+                if run.1 == q {
+                    continue;
+                }
+                close(&mut quads[t], m, run, i);
+                open[t] = None;
+            }
+            if q != HOLE && plane(m, q).1 != 0 {
+                open[t] = Some((i, q));
+            }
+        }
+    }
+    for ((t, run), m) in open.into_iter().enumerate().zip(s.rows()) {
+        if let Some(run) = run {
+            close(&mut quads[t], m, run, d.nx);
+        }
+    }
+    quads.concat()
 }
 
 /// The triangles of [`card_triangles`] from the faces (depth, 3D corners) in column order.
