@@ -7,7 +7,7 @@
 //! - otherwise byte 0 is a tag: bit 0 set = a `.gltf` JSON plus a `.bin`, clear = one GLB;
 //!   bytes 1..5 choose the options (resolution 16–48, rotation, ground and backdrop
 //!   fractions, smoothing, up axis, the detail control — strict 2 mm feature, relief,
-//!   islands — and the supports); for a `.gltf`, bytes 5..7 (u16 LE) are the JSON's length, the JSON
+//!   islands, straight cut lines (the rotation byte's low bit) — and the supports); for a `.gltf`, bytes 5..7 (u16 LE) are the JSON's length, the JSON
 //!   follows (`model.gltf`) and the rest is `model.bin`.
 //!
 //! With byte 1's top bit set, the texture images take the page's path instead: listed by
@@ -69,6 +69,7 @@ fn options(b: [u8; 4]) -> Options {
         min_island_mm2: if b[3] & 0x20 != 0 { 16.0 } else { 0.0 },
         min_feature_mm: if b[3] & 0x08 != 0 { 2.0 } else { 1.0 },
         supports: b[3] & 0x40 == 0,
+        straight_cuts: b[1] & 1 == 1,
         limits: Limits {
             max_input_bytes: 4 << 20,
             max_triangles: 200_000,
