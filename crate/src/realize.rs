@@ -74,6 +74,9 @@ pub struct PathMemo {
     /// (column class, first row, last row, end face before, end face after) → total error,
     /// or `NONE`.
     costs: FastMap<(u32, i32, i32, i32, i32), u32>,
+    /// The same key → the lower bound of [`PathCost::lower_bound`] (`NONE`: no path), for the
+    /// runs queued before they are priced: the other weights' growings ask again.
+    bounds: FastMap<(u32, i32, i32, i32, i32), u32>,
     /// The S0 columns seen, each with its class: the index it was first seen at.
     classes: HashMap<Vec<i32>, u32>,
     /// The grid the prices are for (a price holds only on the grid it was made on).
@@ -86,6 +89,7 @@ impl PathMemo {
     fn classes_of(&mut self, s0: &Depths) -> Vec<u32> {
         if self.dims != Some(s0.dims) {
             self.costs.clear();
+            self.bounds.clear();
             self.classes.clear();
             self.dims = Some(s0.dims);
         }
@@ -325,13 +329,18 @@ impl Grower<'_> {
             return None;
         }
         let (qa, qb) = (self.s.get(i, a - 1), self.s.get(i, b + 1));
-        if let Some(&v) = self.memo.costs.get(&(self.class[i], a, b, qa, qb)) {
+        let key = (self.class[i], a, b, qa, qb);
+        if let Some(&v) = self.memo.costs.get(&key) {
             return (v != NONE).then_some((v, true));
+        }
+        if let Some(&v) = self.memo.bounds.get(&key) {
+            return (v != NONE).then_some((v, false));
         }
         let s0 = self.s0.column(i);
         let off = d.m_min();
-        PathCost::lower_bound(qa, qb, a, b, |m| s0[(m - off) as usize], |m| d.q_max(m))
-            .map(|lb| (lb, false))
+        let lb = PathCost::lower_bound(qa, qb, a, b, |m| s0[(m - off) as usize], |m| d.q_max(m));
+        self.memo.bounds.insert(key, lb.unwrap_or(NONE));
+        lb.map(|lb| (lb, false))
     }
 
     /// Queues run a..=b of column i at mean cost `sum / len` (exact, or a lower bound).
