@@ -364,6 +364,7 @@ test('"Made for": a preset sets resolution, minimum feature and fold budget; the
   assert.equal(await page.inputValue('#max-folds'), '150');
   assert.equal(await page.inputValue('#relief'), '1.5');
   assert.equal(await page.isChecked('#strict-feature'), true);
+  assert.equal(await page.isChecked('#straight-cuts'), true);
   const card = await page.evaluate(() => {
     const c = window.__popup.card;
     return { folds: c.stats.folds, budget: c.budget, cost: c.cost, ok: c.report.ok, maxFolds: c.options.maxFolds, options: c.options };
@@ -375,7 +376,7 @@ test('"Made for": a preset sets resolution, minimum feature and fold budget; the
     await m.default();
     return m.presetOptions('hand');
   });
-  for (const k of ['resolution', 'minFeatureMm', 'reliefMm', 'minIslandMm2', 'strictFeature', 'maxFolds']) {
+  for (const k of ['resolution', 'minFeatureMm', 'reliefMm', 'minIslandMm2', 'strictFeature', 'straightCuts', 'maxFolds']) {
     assert.deepEqual(card.options[k], generator[k], k);
   }
   assert.ok(card.ok);
@@ -397,9 +398,18 @@ test('"Made for": a preset sets resolution, minimum feature and fold budget; the
   await h.waitForCard(n);
   assert.equal(await page.inputValue('#max-folds'), '');
   assert.equal(await page.evaluate(() => window.__popup.card.budget), null);
+  assert.equal(await page.isChecked('#straight-cuts'), false, 'the laser smooths the cut lines');
+  assert.equal(await page.evaluate(() => window.__popup.card.options.straightCuts), false);
   n = await h.cardsShown();
   await page.selectOption('#preset', 'cutter');
   await h.waitForCard(n);
+  assert.equal(await page.isChecked('#straight-cuts'), true);
+  // The checkbox by hand: a new card with the cut lines smoothed, and the preset "custom".
+  n = await h.cardsShown();
+  await page.uncheck('#straight-cuts');
+  await h.waitForCard(n);
+  assert.equal(await page.inputValue('#preset'), 'custom');
+  assert.equal(await page.evaluate(() => window.__popup.card.options.straightCuts), false);
 });
 
 test('no console errors, and no request outside the page\'s own origin', () => {

@@ -121,6 +121,12 @@ test('the example shop page shows two working cards, loading each wasm module on
       let done = next('card');
       el.setAttribute('resolution', '64');
       const a = await done;
+      // The preset (hand) straightens the cut lines; the attribute smooths them again (no card
+      // to wait for when the element does not read it).
+      done = next('card');
+      el.setAttribute('straight-cuts', 'false');
+      const read = el.options.straightCuts;
+      const smooth = { options: read, svg: read === false && (await done).card.svg.cutter !== a.card.svg.cutter };
       const bytes = new Uint8Array(await (await fetch('models/building-small-b.glb')).arrayBuffer());
       done = next('card');
       el.src = new File([bytes], 'house.glb');
@@ -131,6 +137,7 @@ test('the example shop page shows two working cards, loading each wasm module on
       return {
         stages: seen.length,
         a: { resolution: a.card.stats.resolution, ok: a.card.report.ok },
+        smooth,
         b: { title: b.card.title, ok: b.card.report.ok },
         err,
         kept: el.card.title,
@@ -139,6 +146,7 @@ test('the example shop page shows two working cards, loading each wasm module on
     });
     assert.ok(events.stages > 0, 'progress events');
     assert.deepEqual(events.a, { resolution: 64, ok: true });
+    assert.deepEqual(events.smooth, { options: false, svg: true }, 'straight-cuts="false" reaches the options and changes the cut lines');
     assert.deepEqual(events.b, { title: 'house', ok: true });
     assert.equal(events.err.kind, 'input', `a corrupt model is an input error: ${events.err.message}`);
     assert.equal(events.kept, 'house', 'the failed card keeps the previous one');
