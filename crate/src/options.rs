@@ -144,9 +144,9 @@ pub struct Options {
     /// Backdrop depth as a fraction of the model's depth (0 = its rearmost point).
     pub backdrop: f64,
     /// Laplacian smoothing passes over the cut lines (paper §5.3); 0 keeps the grid's stairs.
-    /// Not used with `straight_cuts`.
+    /// With `straight_cuts`, the passes made before the lines are straightened.
     pub smoothing: u32,
-    /// Straighten the cut lines instead of smoothing them: few straight segments between
+    /// Straighten the cut lines after smoothing them: few straight segments between
     /// junctions, each vertex within 0.45 cell of its lattice point (DESIGN §3.5; the hand
     /// and cutter presets set it).
     pub straight_cuts: bool,

@@ -96,8 +96,8 @@ export interface GenerateOptions {
   backdrop?: number;
   /** Laplacian smoothing passes over the cut lines (0 keeps the grid's stairs). */
   smoothing?: number;
-  /** Straighten the cut lines instead of smoothing them: few straight segments between
-   * junctions (the hand and cutter presets set it; default false). */
+  /** Straighten the cut lines after smoothing them: few straight segments between junctions
+   * (the hand and cutter presets set it; default false). */
   straightCuts?: boolean;
   /** Sheet width in mm (the direction of the central fold). */
   sheetWidthMm?: number;

@@ -31,8 +31,9 @@ options:
   --backdrop F       backdrop depth as a fraction of the model's depth, 0 to <1 (default: searched)
   --no-search        no placement search: rotation 0, up y, ground and backdrop 0 unless given
   --smoothing N      Laplacian smoothing passes over the cut lines (default 20; 0 = none)
-  --straight-cuts    straighten the cut lines instead: few straight segments between
-                     junctions (set by --for hand and cutter); --smooth-cuts: smooth them
+  --straight-cuts    straighten the cut lines after smoothing: few straight segments
+                     between junctions (set by --for hand and cutter); --smooth-cuts: only
+                     smooth them
   --sheet WxH        sheet size in mm, or a4, a5, letter; add -landscape (default a4)
   --margin MM        empty border around the card on the sheet (default 10)
   --min-feature MM   merge patches narrower than this on the sheet (default 1)
