@@ -129,6 +129,7 @@ impl MinBits {
 
 /// Faces of cost below this wait in bit sets, one per cost.
 pub(super) const BUCKETS: usize = 16;
+const _: () = assert!(BUCKETS <= 32, "Queue::filled has a bit per bucket");
 const NO_BUCKET: u8 = u8::MAX;
 
 /// The queue: a heap of entries, and the cheap faces as bit sets of their keys, one per cost,
@@ -139,6 +140,8 @@ pub(super) struct Queue {
     buckets: Vec<MinBits>,
     face_q: Vec<i32>,
     face_bucket: Vec<u8>,
+    /// Bit b set when bucket b holds a face: the cheapest one in one instruction.
+    filled: u32,
 }
 
 /// What [`Queue::pop`] gives: a heap entry, or a face from a bucket (its key, cost and depth).
@@ -155,6 +158,7 @@ impl Queue {
             buckets: (0..BUCKETS).map(|_| MinBits::new(faces)).collect(),
             face_q: vec![0; faces],
             face_bucket: vec![NO_BUCKET; faces],
+            filled: 0,
         }
     }
 
@@ -164,6 +168,7 @@ impl Queue {
         self.drop_face(k);
         if (e as usize) < BUCKETS {
             self.buckets[e as usize].insert(k);
+            self.filled |= 1 << e;
             self.face_q[k] = q;
             self.face_bucket[k] = e as u8;
         } else {
@@ -176,9 +181,17 @@ impl Queue {
     pub fn drop_face(&mut self, k: usize) {
         let b = self.face_bucket[k];
         if b != NO_BUCKET {
-            self.buckets[b as usize].remove(k);
-            self.face_bucket[k] = NO_BUCKET;
+            self.remove_from(b as usize, k);
         }
+    }
+
+    /// Takes face k out of bucket b, which holds it.
+    fn remove_from(&mut self, b: usize, k: usize) {
+        self.buckets[b].remove(k);
+        if self.buckets[b].is_empty() {
+            self.filled &= !(1 << b);
+        }
+        self.face_bucket[k] = NO_BUCKET;
     }
 
     pub fn push(&mut self, e: Entry) {
@@ -187,7 +200,7 @@ impl Queue {
 
     /// The least element: by cost, and at equal cost a path before a face, faces by key.
     pub fn pop(&mut self) -> Option<Popped> {
-        let cheapest = (0..BUCKETS).find(|&b| !self.buckets[b].is_empty());
+        let cheapest = (self.filled != 0).then(|| self.filled.trailing_zeros() as usize);
         let heap_first = match (self.heap.peek(), cheapest) {
             (_, None) => true,
             (None, Some(_)) => false,
@@ -201,8 +214,7 @@ impl Queue {
         } else {
             let b = cheapest?;
             let k = self.buckets[b].min()?;
-            self.buckets[b].remove(k);
-            self.face_bucket[k] = NO_BUCKET;
+            self.remove_from(b, k);
             Some(Popped::Face(k, b as u32, self.face_q[k]))
         }
     }
