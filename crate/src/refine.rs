@@ -141,11 +141,25 @@ pub fn straighten(s: &Depths, passes: u32) -> Vertices {
 
 /// Douglas–Peucker within the zones ([`straighten`]): points `a + 1 .. b` of `pts` onto the
 /// segment from `pts[a]` to `pts[b]` if it passes through each one's zone (centre, half-widths)
-/// in turn, else the stretch split at the point farthest from the segment.
+/// in turn, else the stretch split at the point farthest from the segment. The stretches are
+/// worked through from a list, not by recursion (a long cut could split many times).
 fn simplify_chain(pts: &mut [[f64; 2]], zones: &[([f64; 2], [f64; 2])], a: usize, b: usize) {
-    if b <= a + 1 {
-        return;
+    let mut work = vec![(a, b)];
+    while let Some((a, b)) = work.pop() {
+        if b > a + 1 {
+            simplify_stretch(pts, zones, a, b, &mut work);
+        }
     }
+}
+
+/// One stretch of [`simplify_chain`]: straightened, or split into two stretches for `work`.
+fn simplify_stretch(
+    pts: &mut [[f64; 2]],
+    zones: &[([f64; 2], [f64; 2])],
+    a: usize,
+    b: usize,
+    work: &mut Vec<(usize, usize)>,
+) {
     let (p, q) = (pts[a], pts[b]);
     let d = [q[0] - p[0], q[1] - p[1]];
     let len2 = d[0] * d[0] + d[1] * d[1];
@@ -201,8 +215,8 @@ fn simplify_chain(pts: &mut [[f64; 2]], zones: &[([f64; 2], [f64; 2])], a: usize
             dist(i).total_cmp(&dist(j))
         })
         .unwrap_or(a + 1);
-    simplify_chain(pts, zones, a, far);
-    simplify_chain(pts, zones, far, b);
+    work.push((far, b));
+    work.push((a, far));
 }
 
 /// What the detail pass merges (DESIGN §3.5, paper §5.3's minimum feature and more): a patch
