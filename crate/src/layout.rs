@@ -369,6 +369,8 @@ mod tests {
         let s = card.realized;
         let v = crate::refine::place(&s, o.cut_lines());
         let l = build(&s, &v, [210.0, 297.0], 10.0);
+        let r = crate::verify::verify(&l);
+        assert!(r.ok, "{:?}", r.problems);
         let moved = (0..=s.dims.nx)
             .flat_map(|i| (s.dims.m_min()..=s.dims.m_end()).map(move |m| (i, m)))
             .filter(|&(i, m)| {

@@ -20,6 +20,14 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
         return v;
     }
     let g = cut_graph(s, &v);
+    smooth(&mut v, &g, passes, SAFE);
+    v
+}
+
+/// The Gauss–Seidel sweeps of [`refine`] (and of [`straighten`], in its wider zones): each
+/// vertex of degree 2, in index order, to the middle of its two cut neighbours, clamped to
+/// |Δx|, |Δs| ≤ `safe` about its lattice point, and Δs = 0 on a fold line.
+fn smooth(v: &mut Vertices, g: &crate::lattice::CutGraph, passes: u32, safe: f64) {
     let movable: Vec<usize> = (0..v.pos.len()).filter(|&k| g.deg[k] == 2).collect();
     let home = v.pos.clone();
     for _ in 0..passes {
@@ -28,12 +36,11 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
             let (pa, pb) = (v.pos[a as usize], v.pos[b as usize]);
             let target = [(pa[0] + pb[0]) / 2.0, (pa[1] + pb[1]) / 2.0];
             let h = home[k];
-            let x = target[0].clamp(h[0] - SAFE, h[0] + SAFE);
-            let y = if g.on_fold[k] { h[1] } else { target[1].clamp(h[1] - SAFE, h[1] + SAFE) };
+            let x = target[0].clamp(h[0] - safe, h[0] + safe);
+            let y = if g.on_fold[k] { h[1] } else { target[1].clamp(h[1] - safe, h[1] + safe) };
             v.pos[k] = [x, y];
         }
     }
-    v
 }
 
 /// Half-width of a safe zone for straightened cut lines (`straighten`), in cells: beyond
@@ -73,18 +80,7 @@ pub fn straighten(s: &Depths, passes: u32) -> Vertices {
     let home = v.pos.clone();
     let n = home.len();
     let half = |k: usize| [STRAIGHT_SAFE, if g.on_fold[k] { 0.0 } else { STRAIGHT_SAFE }];
-    let movable: Vec<usize> = (0..n).filter(|&k| g.deg[k] == 2).collect();
-    for _ in 0..passes {
-        for &k in &movable {
-            let [a, b, ..] = g.nbr[k];
-            let (pa, pb) = (v.pos[a as usize], v.pos[b as usize]);
-            let (h, w) = (home[k], half(k));
-            v.pos[k] = [
-                ((pa[0] + pb[0]) / 2.0).clamp(h[0] - w[0], h[0] + w[0]),
-                ((pa[1] + pb[1]) / 2.0).clamp(h[1] - w[1], h[1] + w[1]),
-            ];
-        }
-    }
+    smooth(&mut v, &g, passes, STRAIGHT_SAFE);
     let mut done = vec![false; n];
     // Walks from fixed vertex `from` along its neighbour `first` to the next fixed vertex (or
     // back to `from` around a loop): the vertices in between.
@@ -638,7 +634,9 @@ mod tests {
     fn straightened_vertices_stay_in_their_wider_zones_and_the_card_verifies() {
         let mesh = crate::sample::organic(20_000);
         let o = crate::Options { resolution: 96, ..Default::default() };
-        let s = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap().realized;
+        let card = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap();
+        assert!(crate::verify::verify(&card.layout).ok);
+        let s = card.realized;
         let lattice = Vertices::lattice(s.dims);
         let g = cut_graph(&s, &lattice);
         let v = straighten(&s, 20);

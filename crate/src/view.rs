@@ -680,6 +680,8 @@ mod tests {
         ] {
             let o = crate::Options { resolution: 48, ..Default::default() };
             let card = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap();
+            assert!(crate::verify::verify(&card.layout).ok, "{name}");
+            // The card, and its depths with a row of holes cut (a view's input, not a card).
             let mut s = card.realized.clone();
             for i in 3..9.min(s.dims.nx) {
                 s.set(i, 2, HOLE);
