@@ -15,6 +15,7 @@
 
 // In pipeline order: a module uses only the modules above it (tests apart).
 pub mod error;
+pub mod num;
 pub mod options;
 pub mod card;
 pub mod import;

@@ -197,11 +197,10 @@ pub fn score(
         s * TURN_PENALTY
     }
 }
-/// The view deviation of `card` against the whole model (standing on its lowest point against
-/// a wall at its rearmost point, whatever the card's ground and backdrop), and the model's
-/// size in cells.
-pub fn against_whole(card: &Card, mesh: &Mesh) -> (ViewDeviation, f64) {
-    let placed = pipeline::placed_model(mesh, &card.placement);
+/// The stage of the whole model in `card`'s grid (standing on its lowest point against a
+/// wall at its rearmost point, whatever the card's ground and backdrop), and the model's size
+/// in cells; `placed` is the model placed in the card frame ([`pipeline::placed_model`]).
+pub fn whole_stage(card: &Card, placed: &[[[f64; 3]; 3]]) -> (Stage, f64) {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
     for p in placed.iter().flatten() {
@@ -217,6 +216,27 @@ pub fn against_whole(card: &Card, mesh: &Mesh) -> (ViewDeviation, f64) {
         height: (-d.m_min() as f64).max(hi[2]),
     };
     let size = (0..3).map(|a| hi[a] - lo[a]).fold(0.0, f64::max);
+    (stage, size)
+}
+
+/// Does `card` clip the model at its ground or backdrop (so that the whole model's view
+/// differs from the card's own view deviation)? `placed` as for [`whole_stage`]. Not when the
+/// whole model's stage is the card's own to a millionth of a cell (the placed model is
+/// computed again, in another order).
+pub fn clips_model(card: &Card, placed: &[[[f64; 3]; 3]]) -> bool {
+    let (a, b) = (whole_stage(card, placed).0, Stage::of_card(&card.layout));
+    let near = |x: f64, y: f64| (x - y).abs() <= 1e-6;
+    !(near(a.planes[0], b.planes[0])
+        && near(a.planes[1], b.planes[1])
+        && near(a.depth, b.depth)
+        && near(a.height, b.height))
+}
+
+/// The view deviation of `card` against the whole model (on [`whole_stage`]), and the model's
+/// size in cells.
+pub fn against_whole(card: &Card, mesh: &Mesh) -> (ViewDeviation, f64) {
+    let placed = pipeline::placed_model(mesh, &card.placement);
+    let (stage, size) = whole_stage(card, &placed);
     (view::view_deviation_on(&card.layout, &placed, &stage, view::PIXELS_ACROSS_QUICK), size)
 }
 

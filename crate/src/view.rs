@@ -249,16 +249,11 @@ fn plane_map(cam: &Camera, w: usize, h: usize, nx: f64, stage: &Stage) -> DepthM
     map
 }
 
-/// ⌊x⌋ for the image's range, without a call into libm (x86-64's baseline has no rounding
-/// instruction, and this runs for every triangle of a dense model).
+/// ⌊x⌋ as an integer, for the image's range ([`crate::num::floor`]: this runs for every
+/// triangle of a dense model).
 #[inline]
 fn floor(x: f64) -> i64 {
-    let t = x.clamp(-1e15, 1e15) as i64;
-    if (t as f64) > x {
-        t - 1
-    } else {
-        t
-    }
+    crate::num::floor(x.clamp(-1e15, 1e15)) as i64
 }
 
 /// ⌈x⌉, as [`floor`].

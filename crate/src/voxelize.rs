@@ -8,6 +8,7 @@
 use crate::card::GridDims;
 use crate::error::{Error, Result};
 use crate::import::Mesh;
+use crate::num::{ceil, floor};
 use crate::options::{Options, UpAxis};
 
 /// Empty cells kept left and right of the model (a vertex on a cell boundary touches both
@@ -341,8 +342,7 @@ pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
             y0 = y0.min(p[1]);
             y1 = y1.max(p[1]);
         }
-        let span =
-            |a: f64, b: f64, o: f64| ((b - o) / cell).floor() - ((a - o) / cell).floor() + 2.0;
+        let span = |a: f64, b: f64, o: f64| floor((b - o) / cell) - floor((a - o) / cell) + 2.0;
         work += (span(x0, x1, o[0]).max(1.0) * span(y0, y1, o[1]).max(1.0)) as u64;
     }
     if work > opts.limits.max_voxel_work {
@@ -479,8 +479,8 @@ fn clip_half<P: Polygon>(poly: &[[f64; 3]], axis: usize, at: f64, sign: f64, out
 /// Range of cells [lo, hi] whose closed extent [c, c+1] meets [a, b], clamped to [0, n).
 #[inline]
 fn cell_range(a: f64, b: f64, n: usize) -> Option<(usize, usize)> {
-    let lo = (a.ceil() - 1.0).max(0.0);
-    let hi = b.floor().min(n as f64 - 1.0);
+    let lo = (ceil(a) - 1.0).max(0.0);
+    let hi = floor(b).min(n as f64 - 1.0);
     if hi < lo {
         None
     } else {
@@ -534,7 +534,7 @@ fn mark_triangle_in<P: Polygon, const FLAT: bool>(
         // clipping each column would mark exactly this. The slack keeps a rounding error of
         // a clipped vertex from mattering.
         let (z0, z1) = bounds(slab.points(), 2);
-        let k = z0.floor();
+        let k = floor(z0);
         if FLAT && z0 >= k + 1e-6 && z1 <= k + 1.0 - 1e-6 && k >= 0.0 && (k as usize) < d.nz {
             for j in j0..=j1 {
                 vox.set(i, j, k as usize);

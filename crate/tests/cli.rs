@@ -81,6 +81,30 @@ fn the_sheet_option_sets_the_svg_size() {
     }
 }
 
+/// The view against the whole model is printed only when the card clips the model: with
+/// ground and backdrop at its foot and back the whole model is the one the view was
+/// measured against.
+#[test]
+fn the_whole_models_view_is_given_when_the_ground_clips_it() {
+    let line = |extra: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+            .args([&model("building-garage.glb"), "--resolution", "32", "--no-search"])
+            .args(extra)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout).to_string();
+        assert!(out.status.success() && text.contains("verifier    pass"), "{text}");
+        let after_view = text.lines().skip_while(|l| !l.starts_with("view ")).nth(1);
+        after_view.unwrap_or_default().trim().to_string()
+    };
+    assert_eq!(line(&[]), "the whole model: nothing clipped at ground and backdrop");
+    let clipped = line(&["--ground", "0.4"]);
+    assert!(
+        clipped.starts_with("against the whole model (not clipped at ground and backdrop): "),
+        "{clipped}"
+    );
+}
+
 #[test]
 fn errors_exit_non_zero_with_a_message() {
     let bad = tmp("not-a-model.glb");

@@ -377,11 +377,18 @@ fn run(mut a: Args) -> Result<(), String> {
         per_view.join(", ")
     );
     if let Some(mesh) = &model {
-        let (w, _) = popup::placement::against_whole(&card, mesh);
-        println!(
-            "            against the whole model (not clipped at ground and backdrop): {:.2} mm, IoU {:.3}",
-            w.mean_mm, w.iou
-        );
+        // Only a card that clips the model at its ground or backdrop has another figure here;
+        // otherwise the whole model is the one the view above was measured against.
+        let placed = popup::pipeline::placed_model(mesh, &card.placement);
+        if popup::placement::clips_model(&card, &placed) {
+            let (w, _) = popup::placement::against_whole(&card, mesh);
+            println!(
+                "            against the whole model (not clipped at ground and backdrop): {:.2} mm, IoU {:.3}",
+                w.mean_mm, w.iou
+            );
+        } else {
+            println!("            the whole model: nothing clipped at ground and backdrop");
+        }
     }
     println!(
         "verifier    {} ({} patches, {} degrees of freedom)",

@@ -49,7 +49,7 @@ fn face_plane(c3: &[[f64; 3]; 4]) -> Result<Plane, String> {
             ))
         }
     };
-    let c = v.round();
+    let c = crate::num::round(v);
     if (v - c).abs() > TOL {
         let name = if kind == K_H { "z" } else { "y" };
         return Err(format!("the face lies in the plane {name} = {v}, not at an integer offset"));
@@ -78,7 +78,7 @@ pub(super) fn check_faces(layout: &Layout, sh: &Sheet, pr: &mut Problems) -> Cel
         }
         let cx = c2.iter().map(|p| p[0]).sum::<f64>() / 4.0;
         let cs = c2.iter().map(|p| p[1]).sum::<f64>() / 4.0;
-        let (fx, fs) = (cx.floor(), cs.floor());
+        let (fx, fs) = (crate::num::floor(cx), crate::num::floor(cs));
         if fx < 0.0 || fx >= sh.nx as f64 || fs < sh.m_min as f64 || fs >= sh.m_end as f64 {
             pr.add(Cat::Face, || {
                 format!("face #{fi} lies outside the sheet (its centre is at ({cx}, {cs}))")

@@ -137,7 +137,7 @@ impl Sheet {
         if !p[0].is_finite() || !p[1].is_finite() {
             return None;
         }
-        let (i, m) = (p[0].round(), p[1].round());
+        let (i, m) = (crate::num::round(p[0]), crate::num::round(p[1]));
         if i < 0.0 || i > self.nx as f64 || m < self.m_min as f64 || m > self.m_end as f64 {
             return None;
         }
