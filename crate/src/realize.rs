@@ -304,7 +304,7 @@ impl Grower<'_> {
         let k = self.key(i, m);
         self.face_ver[k] += 1;
         match self.best_face(i, m) {
-            Some((e, q)) => self.queue.offer_face(k, i, m, e, q, self.face_ver[k]),
+            Some((e, q)) => self.queue.offer_face(k, e, q),
             None => self.queue.drop_face(k),
         }
     }

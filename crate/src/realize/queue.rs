@@ -4,10 +4,11 @@
 //! A face's cost is a small integer (its error |q − q0|), and most faces offered continue a
 //! neighbour's plane exactly (cost 0: 60 % of the offers on building-small-c at N = 512).
 //! Faces of cost below [`BUCKETS`] live in one bit set per cost, indexed by the face's key
-//! (column-major, so index order is (column, row) order), instead of the heap, where every
-//! push and pop would cost a dozen cache misses; the heap keeps paths (their mean costs are
-//! fractions) and dearer faces. The order of the elements that count — one live element per
-//! face and per run — is exactly that of one heap over (cost, kind, column, row).
+//! (column-major, so index order is (column, row) order), instead of a heap, where every
+//! push and pop would cost a dozen cache misses; dearer faces wait in a heap of one integer
+//! each (cost and key), and paths (their mean costs are fractions) in a heap of their own.
+//! The order of the elements that count — one live element per face and per run — is
+//! exactly that of one heap over (cost, kind, column, row).
 
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
@@ -132,11 +133,21 @@ pub(super) const BUCKETS: usize = 16;
 const _: () = assert!(BUCKETS <= 32, "Queue::filled has a bit per bucket");
 const NO_BUCKET: u8 = u8::MAX;
 
-/// The queue: a heap of entries, and the cheap faces as bit sets of their keys, one per cost,
-/// with each face's depth and bucket beside them.
+/// A dear face in [`Queue::dear`]: its cost above the key's bits.
+const KEY_BITS: u32 = 40;
+const NOT_DEAR: u32 = u32::MAX;
+
+/// The queue: a heap of paths, the cheap faces as bit sets of their keys, one per cost, and
+/// the dear faces as a heap of (cost, key), with each face's depth, bucket and dear cost
+/// beside them.
 #[derive(Debug)]
 pub(super) struct Queue {
     heap: BinaryHeap<Reverse<Entry>>,
+    /// Faces of cost [`BUCKETS`] or more: cost << [`KEY_BITS`] | key. An element is live while
+    /// its cost is the face's `dear_e`; an element equal to the live one is the same face at
+    /// the same place in the order, so whichever comes out first stands for both.
+    dear: BinaryHeap<Reverse<u64>>,
+    dear_e: Vec<u32>,
     buckets: Vec<MinBits>,
     face_q: Vec<i32>,
     face_bucket: Vec<u8>,
@@ -151,10 +162,13 @@ pub(super) enum Popped {
 }
 
 impl Queue {
-    /// A queue for faces with keys below `faces`.
+    /// A queue for faces with keys below `faces` (below 2⁴⁰).
     pub fn new(faces: usize) -> Queue {
+        debug_assert!((faces as u64) < 1 << KEY_BITS);
         Queue {
             heap: BinaryHeap::new(),
+            dear: BinaryHeap::new(),
+            dear_e: vec![NOT_DEAR; faces],
             buckets: (0..BUCKETS).map(|_| MinBits::new(faces)).collect(),
             face_q: vec![0; faces],
             face_bucket: vec![NO_BUCKET; faces],
@@ -162,27 +176,27 @@ impl Queue {
         }
     }
 
-    /// Offers face `k` (column i, row m) at error `e` with depth q, replacing any element
-    /// the face had (whose version the caller has bumped).
-    pub fn offer_face(&mut self, k: usize, i: usize, m: i32, e: u32, q: i32, ver: u32) {
+    /// Offers face `k` at error `e` with depth q, replacing any element the face had.
+    pub fn offer_face(&mut self, k: usize, e: u32, q: i32) {
         self.drop_face(k);
+        self.face_q[k] = q;
         if (e as usize) < BUCKETS {
             self.buckets[e as usize].insert(k);
             self.filled |= 1 << e;
-            self.face_q[k] = q;
             self.face_bucket[k] = e as u8;
         } else {
-            self.heap.push(Reverse(Entry::new(e as f64, FACE, i, m, ver, q, 0)));
+            self.dear.push(Reverse((e as u64) << KEY_BITS | k as u64));
+            self.dear_e[k] = e;
         }
     }
 
-    /// Forgets face `k`'s element in a bucket, if any (a heap element is outdated by its
-    /// version instead).
+    /// Forgets face `k`'s element, if any (one in the dear heap stays there, outdated).
     pub fn drop_face(&mut self, k: usize) {
         let b = self.face_bucket[k];
         if b != NO_BUCKET {
             self.remove_from(b as usize, k);
         }
+        self.dear_e[k] = NOT_DEAR;
     }
 
     /// Takes face k out of bucket b, which holds it.
@@ -194,28 +208,41 @@ impl Queue {
         self.face_bucket[k] = NO_BUCKET;
     }
 
+    /// Queues a path.
     pub fn push(&mut self, e: Entry) {
+        debug_assert_eq!(e.kind(), PATH);
         self.heap.push(Reverse(e));
     }
 
     /// The least element: by cost, and at equal cost a path before a face, faces by key.
     pub fn pop(&mut self) -> Option<Popped> {
-        let cheapest = (self.filled != 0).then(|| self.filled.trailing_zeros() as usize);
-        let heap_first = match (self.heap.peek(), cheapest) {
-            (_, None) => true,
-            (None, Some(_)) => false,
-            (Some(Reverse(top)), Some(b)) => {
-                let c = (b as f64).to_bits();
-                top.cost < c || (top.cost == c && top.kind() == PATH)
+        loop {
+            // The cheapest face: a bucket's (every bucket is cheaper than the dear heap).
+            let cheapest = (self.filled != 0).then(|| self.filled.trailing_zeros() as usize);
+            let face_cost = match cheapest {
+                Some(b) => Some(b as u64),
+                None => self.dear.peek().map(|Reverse(x)| x >> KEY_BITS),
+            };
+            let path_first = match (self.heap.peek(), face_cost) {
+                (None, None) => return None,
+                (Some(_), None) => true,
+                (None, Some(_)) => false,
+                (Some(Reverse(top)), Some(c)) => top.cost <= (c as f64).to_bits(),
+            };
+            if path_first {
+                return self.heap.pop().map(|Reverse(e)| Popped::Entry(e));
             }
-        };
-        if heap_first {
-            self.heap.pop().map(|Reverse(e)| Popped::Entry(e))
-        } else {
-            let b = cheapest?;
-            let k = self.buckets[b].min()?;
-            self.remove_from(b, k);
-            Some(Popped::Face(k, b as u32, self.face_q[k]))
+            if let Some(b) = cheapest {
+                let k = self.buckets[b].min()?;
+                self.remove_from(b, k);
+                return Some(Popped::Face(k, b as u32, self.face_q[k]));
+            }
+            let Reverse(x) = self.dear.pop()?;
+            let (e, k) = ((x >> KEY_BITS) as u32, (x & ((1 << KEY_BITS) - 1)) as usize);
+            if self.dear_e[k] == e {
+                self.dear_e[k] = NOT_DEAR;
+                return Some(Popped::Face(k, e, self.face_q[k]));
+            }
         }
     }
 }
@@ -264,16 +291,25 @@ mod tests {
     #[test]
     fn the_queue_gives_the_order_of_one_heap() {
         let mut q = Queue::new(100);
-        q.offer_face(40, 1, 0, 0, 6, 1);
-        q.offer_face(10, 0, 10, 2, 4, 1);
-        q.offer_face(20, 0, 20, 0, 8, 1);
-        q.offer_face(30, 0, 30, 40, 8, 1);
-        q.offer_face(50, 1, 10, 2, 7, 1);
+        q.offer_face(40, 0, 6);
+        q.offer_face(10, 2, 4);
+        q.offer_face(20, 0, 8);
+        q.offer_face(70, 40, 9);
+        q.offer_face(30, 40, 8);
+        q.offer_face(50, 2, 7);
         q.push(Entry::new(0.0, PATH, 3, 1, 1, 5, 0));
         q.push(Entry::new(0.25, PATH, 0, 1, 1, 5, 0));
         q.push(Entry::new(2.0, PATH, 5, 1, 1, 5, 0));
-        // Face 20 offered again at another cost: its first element goes.
-        q.offer_face(20, 0, 20, 3, 8, 2);
+        q.push(Entry::new(40.0, PATH, 9, 1, 1, 5, 0));
+        // Face 20 offered again at another cost: its first element goes. Face 60, dear, is
+        // offered at 40, then 50, then 40 again with another depth: one element, the last.
+        q.offer_face(20, 3, 8);
+        q.offer_face(60, 40, 1);
+        q.offer_face(60, 50, 2);
+        q.offer_face(60, 40, 3);
+        // Face 80 offered dear, then dropped.
+        q.offer_face(80, 20, 1);
+        q.drop_face(80);
         let mut got = Vec::new();
         while let Some(p) = q.pop() {
             got.push(match p {
@@ -289,8 +325,71 @@ mod tests {
             (9, 10, 204),
             (9, 50, 207),
             (9, 20, 308),
-            (FACE, 0, 30),
+            (PATH, 9, 1),
+            (9, 30, 4008),
+            (9, 60, 4003),
+            (9, 70, 4009),
         ];
         assert_eq!(got, want);
+    }
+
+    /// Random offers, drops, paths and pops against one ordered set of the live elements.
+    #[test]
+    fn the_queue_pops_what_one_ordered_set_of_live_elements_would() {
+        use std::collections::BTreeSet;
+        let mut seed = 5u64;
+        let mut r = |n: u64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 33) % n
+        };
+        const FACES: usize = 300;
+        let mut q = Queue::new(FACES);
+        // (cost bits, kind, key) of the live elements; each face's live offer (cost, depth).
+        let mut live: BTreeSet<(u64, u8, usize)> = BTreeSet::new();
+        let mut offer: Vec<Option<(u32, i32)>> = vec![None; FACES];
+        let mut paths = 0;
+        for step in 0..20_000 {
+            match r(10) {
+                0..=4 => {
+                    let k = r(FACES as u64) as usize;
+                    let e =
+                        if r(2) == 0 { r(BUCKETS as u64) } else { r(4 * BUCKETS as u64) } as u32;
+                    let d = r(1000) as i32;
+                    if let Some((old, _)) = offer[k] {
+                        live.remove(&((old as f64).to_bits(), FACE, k));
+                    }
+                    q.offer_face(k, e, d);
+                    offer[k] = Some((e, d));
+                    live.insert(((e as f64).to_bits(), FACE, k));
+                }
+                5 => {
+                    let k = r(FACES as u64) as usize;
+                    if let Some((old, _)) = offer[k].take() {
+                        live.remove(&((old as f64).to_bits(), FACE, k));
+                    }
+                    q.drop_face(k);
+                }
+                6 => {
+                    // Paths have distinct keys here (a run's versions tell the grower which
+                    // one counts); costs are fractions, sometimes equal to a face's.
+                    let c = r(8 * BUCKETS as u64) as f64 / 2.0;
+                    paths += 1;
+                    q.push(Entry::new(c, PATH, paths, 0, 0, 0, 0));
+                    live.insert((c.to_bits(), PATH, paths));
+                }
+                _ => {
+                    let want = live.pop_first();
+                    let got = q.pop().map(|p| match p {
+                        Popped::Entry(e) => (e.cost, PATH, e.i()),
+                        Popped::Face(k, e, d) => {
+                            assert_eq!(offer[k], Some((e, d)), "step {step}: face {k}");
+                            offer[k] = None;
+                            ((e as f64).to_bits(), FACE, k)
+                        }
+                    });
+                    assert_eq!(got, want, "step {step}");
+                }
+            }
+        }
     }
 }
