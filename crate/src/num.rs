@@ -10,7 +10,7 @@ const INTEGRAL: f64 = 4_503_599_627_370_496.0; // 2⁵²
 #[inline]
 pub fn floor(x: f64) -> f64 {
     if cfg!(target_arch = "x86_64") && !cfg!(target_feature = "sse4.1") {
-        if !(x.abs() < INTEGRAL) {
+        if x.is_nan() || x.abs() >= INTEGRAL {
             return x;
         }
         let t = x as i64 as f64;
@@ -35,7 +35,7 @@ pub fn ceil(x: f64) -> f64 {
 #[inline]
 pub fn round(x: f64) -> f64 {
     if cfg!(target_arch = "x86_64") && !cfg!(target_feature = "sse4.1") {
-        if !(x.abs() < INTEGRAL) {
+        if x.is_nan() || x.abs() >= INTEGRAL {
             return x;
         }
         let t = x as i64 as f64; // towards zero; x − t is exact
