@@ -14,9 +14,10 @@
 //!
 //! The candidate faces are grouped into connected regions of one plane; a region too small to
 //! cut (under the minimum feature width in either direction), one that reaches the card's
-//! outer edge, one that would cut its patch in two, or one the user closed, stays. The regions are cut together and the card is
-//! verified; if the verifier refuses, the largest [`MAX_TRIED`] are tried alone, each on top
-//! of what was kept. The verifier decides, never this module's bookkeeping.
+//! outer edge, one that would cut its patch in two, or one the user closed, stays. The regions
+//! are cut together and the card is compared with the model and verified; if either refuses,
+//! the largest [`MAX_TRIED`] are tried alone, each on top of what was kept. The verifier
+//! decides what holds, never this module's bookkeeping.
 
 use crate::card::{column_edge, orientation, plane, row_edge, Depths, EdgeKind, Orientation, HOLE};
 use crate::layout::SheetFrame;
@@ -276,15 +277,17 @@ fn covers(frame: &SheetFrame, i: usize, m: i32, p: [f64; 2]) -> bool {
     c[0] >= i as f64 && c[0] < i as f64 + 1.0 && c[1] >= m as f64 && c[1] < m as f64 + 1.0
 }
 
-/// Cuts the openings of card `s` (in place) that `ok` — the verifier on the card with them —
-/// accepts; returns what was cut. `closed` are points (mm) of openings the user kept closed;
-/// `min_feature_mm` is the narrowest opening cut.
+/// Cuts the openings of card `s` (in place) that make it look no less like the model —
+/// `looks_ok(before, after)`, a quick comparison of the two cards' views, asked first — and
+/// that `ok`, the verifier on the card with them, accepts; returns what was cut. `closed` are
+/// points (mm) of openings the user kept closed; `min_feature_mm` is the narrowest opening cut.
 pub fn open(
     s: &mut Depths,
     vox: &Voxels,
     frame: &SheetFrame,
     min_feature_mm: f64,
     closed: &[[f64; 2]],
+    mut looks_ok: impl FnMut(&Depths, &Depths) -> bool,
     mut ok: impl FnMut(&Depths) -> bool,
 ) -> Vec<Opening> {
     let k = frame.mm_per_cell;
@@ -298,7 +301,8 @@ pub fn open(
         return Vec::new();
     }
     // All together first (one verification when the card takes them all); else the largest
-    // ones alone, each on top of what was kept.
+    // ones alone, each on top of what was kept. The view is compared before the verifier
+    // runs: it costs a fraction of a verification, and most refusals are its.
     let cut = |s: &Depths, set: &[Region]| {
         let mut t = s.clone();
         for &(i, m) in set.iter().flat_map(|r| &r.faces) {
@@ -307,14 +311,14 @@ pub fn open(
         t
     };
     let all = cut(s, &regs);
-    if ok(&all) {
+    if looks_ok(s, &all) && ok(&all) {
         *s = all;
         return regs.iter().map(|r| describe(r, frame)).collect();
     }
     let mut kept = Vec::new();
     for r in regs.iter().take(MAX_TRIED) {
         let t = cut(s, std::slice::from_ref(r));
-        if ok(&t) {
+        if looks_ok(s, &t) && ok(&t) {
             *s = t;
             kept.push(describe(r, frame));
         }
@@ -326,6 +330,48 @@ pub fn open(
 mod tests {
     use super::*;
     use crate::card::patch_ids;
+
+    /// The view is asked before the verifier, and each decides: a try the view refuses is
+    /// never verified; all regions together are one verification when both accept; when
+    /// the verifier refuses them together, the largest are tried alone.
+    #[test]
+    fn a_try_is_verified_only_when_the_view_takes_it() {
+        let o = crate::Options { openings: false, ..Default::default() };
+        let mesh = crate::sample::hard_building("bridge").unwrap();
+        let card = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap();
+        let vox = crate::voxelize::voxelize(&mesh, &o).unwrap();
+        let frame = crate::layout::sheet_frame(card.realized.dims, [210.0, 297.0], 10.0);
+        let run = |looks: bool, verifier: &dyn Fn(usize) -> bool| {
+            let mut s = card.realized.clone();
+            let (mut views, mut verified) = (0, 0);
+            let got = open(
+                &mut s,
+                &vox,
+                &frame,
+                1.0,
+                &[],
+                |_, _| {
+                    views += 1;
+                    looks
+                },
+                |_| {
+                    verified += 1;
+                    verifier(verified)
+                },
+            );
+            (got.len(), views, verified, s != card.realized)
+        };
+        let (n, views, verified, changed) = run(false, &|_| true);
+        assert_eq!((n, verified, changed), (0, 0, false));
+        assert!(views >= 2, "the regions together, then alone: {views} views");
+        let (n, views, verified, changed) = run(true, &|_| true);
+        assert!(n >= 2 && changed, "{n} openings");
+        assert_eq!((views, verified), (1, 1));
+        // The verifier refuses the first try (all together) only.
+        let (alone, _, verified, changed) = run(true, &|k| k > 1);
+        assert!(alone >= 1 && changed);
+        assert_eq!(verified, 1 + alone.min(MAX_TRIED));
+    }
 
     #[test]
     fn fronts_are_the_front_most_cell_of_each_layer() {

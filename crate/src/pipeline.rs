@@ -247,27 +247,33 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         progress("openings", 0.71);
         let closed = &options.edits.closed_openings;
         let mut t = s.clone();
+        // Both cards as their lattice layouts would show them, read from the depths: the one
+        // with openings no further from the model, its silhouette no smaller.
+        let stage = view::Stage::of_grid(s.dims);
+        let (k, across) = (frame.mm_per_cell, view::PIXELS_ACROSS_QUICK);
+        let looks_ok = |before: &Depths, after: &Depths| {
+            let [a, b] =
+                view::lattice_view_deviations_on([after, before], k, &placed, &stage, across);
+            a.mean_mm <= b.mean_mm && a.iou >= b.iou - 0.002
+        };
         // Each try is checked as it would be laid out (its cut lines smoothed), and the last
         // one accepted kept with its layout and report: when the openings stay and nothing is
         // edited, that is the card's layout, not made and verified a second time.
-        let o = openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, |t| {
-            let v = refine::place(t, options.cut_lines());
-            let l = layout::build(t, &v, sheet, options.margin_mm);
-            let r = verify::verify(&l);
-            let ok = r.ok;
-            checked = if ok { Some((t.clone(), l, r)) } else { None };
-            ok
-        });
-        if !o.is_empty() {
-            // Both cards as their lattice layouts would show them, read from the depths.
-            let stage = view::Stage::of_grid(s.dims);
-            let (k, across) = (frame.mm_per_cell, view::PIXELS_ACROSS_QUICK);
-            let [after, before] =
-                view::lattice_view_deviations_on([&t, &s], k, &placed, &stage, across);
-            if after.mean_mm <= before.mean_mm && after.iou >= before.iou - 0.002 {
-                s = t;
-                openings = o;
-            }
+        let o =
+            openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, looks_ok, |t| {
+                let v = refine::place(t, options.cut_lines());
+                let l = layout::build(t, &v, sheet, options.margin_mm);
+                let r = verify::verify(&l);
+                let ok = r.ok;
+                checked = if ok { Some((t.clone(), l, r)) } else { None };
+                ok
+            });
+        // Each opening kept looked no worse than the card before it; the whole set is held to
+        // the same rule against the card without openings (the silhouettes' allowances could
+        // add up).
+        if !o.is_empty() && looks_ok(&s, &t) {
+            s = t;
+            openings = o;
         }
         if openings.is_empty() || !options.edits.cutouts.is_empty() {
             checked = None; // not the card's layout: its memory back before the next
