@@ -259,19 +259,21 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         // Each try is checked as it would be laid out (its cut lines smoothed), and the last
         // one accepted kept with its layout and report: when the openings stay and nothing is
         // edited, that is the card's layout, not made and verified a second time.
+        let mut taken = 0;
         let o =
             openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, looks_ok, |t| {
                 let v = refine::place(t, options.cut_lines());
                 let l = layout::build(t, &v, sheet, options.margin_mm);
                 let r = verify::verify(&l);
                 let ok = r.ok;
+                taken += ok as usize;
                 checked = if ok { Some((t.clone(), l, r)) } else { None };
                 ok
             });
-        // Each opening kept looked no worse than the card before it; the whole set is held to
-        // the same rule against the card without openings (the silhouettes' allowances could
-        // add up).
-        if !o.is_empty() && looks_ok(&s, &t) {
+        // Each try taken looked no worse than the card before it; when there were several,
+        // the set is held to the same rule against the card without openings (the
+        // silhouettes' allowances could add up). One try taken was compared with it already.
+        if !o.is_empty() && (taken == 1 || looks_ok(&s, &t)) {
             s = t;
             openings = o;
         }

@@ -516,7 +516,13 @@ fn mark_triangle_in<P: Polygon, const FLAT: bool>(
     let mut any = false;
     let (mut slab, mut col, mut tmp) = (P::default(), P::default(), P::default());
     for i in i0..=i1 {
-        clip(t, 0, i as f64, i as f64 + 1.0, &mut tmp, &mut slab);
+        if x0 >= i as f64 && x1 <= i as f64 + 1.0 {
+            // Inside the slab's closed x-range (a side wall): the triangle is its own clip.
+            slab.clear();
+            t.iter().for_each(|&p| slab.push(p));
+        } else {
+            clip(t, 0, i as f64, i as f64 + 1.0, &mut tmp, &mut slab);
+        }
         if tmp.overflowed() || slab.overflowed() {
             return None;
         }
@@ -557,11 +563,17 @@ fn mark_triangle_in<P: Polygon, const FLAT: bool>(
             continue;
         }
         for j in j0..=j1 {
-            clip(slab.points(), 1, j as f64, j as f64 + 1.0, &mut tmp, &mut col);
-            if col.points().is_empty() {
-                continue;
-            }
-            let (z0, z1) = bounds(col.points(), 2);
+            // A slab inside the column's closed y-range (a wall facing the viewer) is its own
+            // clip: every vertex is kept and none is added.
+            let (z0, z1) = if y0 >= j as f64 && y1 <= j as f64 + 1.0 {
+                (z0, z1)
+            } else {
+                clip(slab.points(), 1, j as f64, j as f64 + 1.0, &mut tmp, &mut col);
+                if col.points().is_empty() {
+                    continue;
+                }
+                bounds(col.points(), 2)
+            };
             // Likewise a surface in the ground plane is the ground, not a slab on it.
             if z1 <= 0.0 {
                 continue;
