@@ -242,10 +242,26 @@ impl Depths {
 
 /// Patch of every base face (index `i * rows + (m − m_min)`), numbered in that order: the
 /// maximal sets of faces joined by flat edges (DESIGN §2). Returns the ids and their count.
+///
+/// Each column first falls into runs of faces joined by flat row edges (one comparison a
+/// face); the runs, far fewer than the faces on a building, are then joined across columns
+/// by union–find, once for each change of the pair of runs along the column edge.
 pub fn patch_ids(s: &Depths) -> (Vec<u32>, usize) {
     let d = s.dims;
     let rows = d.rows();
-    let mut uf: Vec<u32> = (0..(d.nx * rows) as u32).collect();
+    // ids[k]: the run of face k for now; starts[r]: run r's first face.
+    let mut ids = vec![0u32; d.nx * rows];
+    let mut starts: Vec<u32> = Vec::new();
+    for i in 0..d.nx {
+        let col = s.column(i);
+        for t in 0..rows {
+            if t == 0 || row_edge(col[t - 1], col[t]) != EdgeKind::Flat {
+                starts.push((i * rows + t) as u32);
+            }
+            ids[i * rows + t] = (starts.len() - 1) as u32;
+        }
+    }
+    let mut uf: Vec<u32> = (0..starts.len() as u32).collect();
     fn find(uf: &mut [u32], mut x: usize) -> usize {
         while uf[x] as usize != x {
             let p = uf[x] as usize;
@@ -254,32 +270,34 @@ pub fn patch_ids(s: &Depths) -> (Vec<u32>, usize) {
         }
         x
     }
-    let mut union = |a: usize, b: usize| {
-        let (ra, rb) = (find(&mut uf, a), find(&mut uf, b));
-        if ra != rb {
-            uf[ra.max(rb)] = ra.min(rb) as u32;
-        }
-    };
-    for i in 0..d.nx {
-        let col = s.column(i);
+    for i in 0..d.nx.saturating_sub(1) {
+        let (a, b) = (s.column(i), s.column(i + 1));
+        let mut last = (u32::MAX, u32::MAX);
         for t in 0..rows {
-            if t + 1 < rows && row_edge(col[t], col[t + 1]) == EdgeKind::Flat {
-                union(i * rows + t, i * rows + t + 1);
-            }
-            if i + 1 < d.nx && column_edge(col[t], s.column(i + 1)[t]) == EdgeKind::Flat {
-                union(i * rows + t, (i + 1) * rows + t);
+            if column_edge(a[t], b[t]) == EdgeKind::Flat {
+                let pair = (ids[i * rows + t], ids[(i + 1) * rows + t]);
+                if pair != last {
+                    last = pair;
+                    let (ra, rb) = (find(&mut uf, pair.0 as usize), find(&mut uf, pair.1 as usize));
+                    if ra != rb {
+                        uf[ra.max(rb)] = ra.min(rb) as u32;
+                    }
+                }
             }
         }
     }
-    let mut ids = vec![u32::MAX; uf.len()];
+    // Runs come in face order and hold consecutive faces, so numbering the roots as the runs
+    // come numbers the patches in face order.
+    let mut label = vec![u32::MAX; starts.len()];
     let mut count = 0;
-    for k in 0..uf.len() {
-        let r = find(&mut uf, k);
-        if ids[r] == u32::MAX {
-            ids[r] = count;
+    for r in 0..starts.len() {
+        let root = find(&mut uf, r);
+        if label[root] == u32::MAX {
+            label[root] = count;
             count += 1;
         }
-        ids[k] = ids[r];
+        let end = starts.get(r + 1).map_or(ids.len(), |&e| e as usize);
+        ids[starts[r] as usize..end].fill(label[root]);
     }
     (ids, count as usize)
 }
@@ -316,6 +334,76 @@ mod tests {
             let p = lift(m, q, 1.5, m as f64 + 0.25);
             assert!((p[1] - p[2] - (m as f64 + 0.25)).abs() < 1e-12);
             assert!(p[1] >= 0.0 && p[2] >= 0.0, "{m} {q} {p:?}");
+        }
+    }
+
+    /// Patches by union–find over faces, one union per flat edge: what `patch_ids` computes.
+    fn patch_ids_face_by_face(s: &Depths) -> (Vec<u32>, usize) {
+        let d = s.dims;
+        let rows = d.rows();
+        let mut uf: Vec<usize> = (0..d.nx * rows).collect();
+        fn find(uf: &mut [usize], x: usize) -> usize {
+            if uf[x] != x {
+                let r = find(uf, uf[x]);
+                uf[x] = r;
+            }
+            uf[x]
+        }
+        for i in 0..d.nx {
+            for t in 0..rows {
+                let k = i * rows + t;
+                let q = s.column(i)[t];
+                let mut join = |uf: &mut Vec<usize>, o: usize| {
+                    let (a, b) = (find(uf, k), find(uf, o));
+                    uf[a.max(b)] = a.min(b);
+                };
+                if t + 1 < rows && row_edge(q, s.column(i)[t + 1]) == EdgeKind::Flat {
+                    join(&mut uf, k + 1);
+                }
+                if i + 1 < d.nx && column_edge(q, s.column(i + 1)[t]) == EdgeKind::Flat {
+                    join(&mut uf, k + rows);
+                }
+            }
+        }
+        let (mut ids, mut label, mut count) = (vec![0; uf.len()], vec![u32::MAX; uf.len()], 0);
+        for k in 0..uf.len() {
+            let r = find(&mut uf, k);
+            if label[r] == u32::MAX {
+                label[r] = count;
+                count += 1;
+            }
+            ids[k] = label[r];
+        }
+        (ids, count as usize)
+    }
+
+    #[test]
+    fn patches_by_runs_are_the_patches_face_by_face() {
+        let mut seed = 3u64;
+        let mut r = |n: u64| {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 33) % n
+        };
+        for trial in 0..200 {
+            let d =
+                GridDims { nx: 1 + r(9) as usize, ny: 1 + r(7) as usize, nz: 1 + r(7) as usize };
+            let mut s = Depths::new(d, 0);
+            // Few depths, so that flat edges (and holes) are common.
+            let choices = [0, 1, 2, 3, 4, HOLE];
+            for i in 0..d.nx {
+                for m in s.rows() {
+                    let q = choices[r(choices.len() as u64) as usize];
+                    s.set(i, m, if q == HOLE { q } else { q.min(d.q_max(m)).max(q_min(m)) });
+                }
+            }
+            assert_eq!(patch_ids(&s), patch_ids_face_by_face(&s), "trial {trial}: {s:?}");
+        }
+        let o = crate::Options { resolution: 48, ..Default::default() };
+        for mesh in [crate::sample::deep_building(), crate::sample::colonnade(6)] {
+            let s = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap().realized;
+            let got = patch_ids(&s);
+            assert!(got.1 > 3);
+            assert_eq!(got, patch_ids_face_by_face(&s));
         }
     }
 
