@@ -353,7 +353,7 @@ mod tests {
             for t in 0..rows {
                 let k = i * rows + t;
                 let q = s.column(i)[t];
-                let mut join = |uf: &mut Vec<usize>, o: usize| {
+                let join = |uf: &mut Vec<usize>, o: usize| {
                     let (a, b) = (find(uf, k), find(uf, o));
                     uf[a.max(b)] = a.min(b);
                 };
@@ -365,15 +365,17 @@ mod tests {
                 }
             }
         }
-        let (mut ids, mut label, mut count) = (vec![0; uf.len()], vec![u32::MAX; uf.len()], 0);
-        for k in 0..uf.len() {
-            let r = find(&mut uf, k);
-            if label[r] == u32::MAX {
-                label[r] = count;
-                count += 1;
-            }
-            ids[k] = label[r];
-        }
+        let (mut label, mut count) = (vec![u32::MAX; uf.len()], 0);
+        let ids = (0..uf.len())
+            .map(|k| {
+                let r = find(&mut uf, k);
+                if label[r] == u32::MAX {
+                    label[r] = count;
+                    count += 1;
+                }
+                label[r]
+            })
+            .collect();
         (ids, count as usize)
     }
 
