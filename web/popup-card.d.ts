@@ -5,7 +5,7 @@ export type DownloadKind = 'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' 
 export type Source = string | File | Blob | ArrayBuffer | Uint8Array | File[] | InputFile[] | null;
 
 /** Attribute → generator option, and how the attribute's text is read. */
-export declare const OPTIONS: Record<string, [keyof GenerateOptions, 'number' | 'axis' | 'bool' | 'count']>;
+export declare const OPTIONS: Record<string, [keyof GenerateOptions, 'number' | 'axis' | 'bool' | 'count' | 'text']>;
 
 export interface PopupCardEventMap extends HTMLElementEventMap {
   progress: CustomEvent<{ stage: string; fraction: number }>;
@@ -19,7 +19,7 @@ export declare class PopupCard extends HTMLElement {
   readonly card: CardResult | null;
   /** A URL (the `src` attribute), or a File, Blob, bytes or files set from script; null: the sample. */
   src: Source | undefined;
-  /** The options the next card is made with (from the attributes). */
+  /** The options set by the attributes (a `preset` attribute's options come under them when the card is made). */
   readonly options: GenerateOptions;
   /** Saves the card as a file (default: the print SVG). Throws before the first card. */
   download(kind?: DownloadKind): void;

@@ -174,7 +174,7 @@ export class PopupCard extends HTMLElement {
     this._schedule();
   }
 
-  /** The options the next card is made with: the preset, then the attributes. */
+  /** The options the attributes set (the `preset` attribute's come under them: `_optionsWithPreset`). */
   get options() {
     /** @type {Record<string, unknown>} */
     const o = {};
