@@ -28,14 +28,14 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
 /// vertex of degree 2, in index order, to the middle of its two cut neighbours, clamped to
 /// |Δx|, |Δs| ≤ `safe` about its lattice point, and Δs = 0 on a fold line.
 fn smooth(v: &mut Vertices, g: &crate::lattice::CutGraph, passes: u32, safe: f64) {
-    let movable: Vec<usize> = (0..v.pos.len()).filter(|&k| g.deg[k] == 2).collect();
-    let home = v.pos.clone();
+    // The movable vertices with their lattice points (a few of all the vertices).
+    let movable: Vec<(usize, [f64; 2])> =
+        (0..v.pos.len()).filter(|&k| g.deg[k] == 2).map(|k| (k, v.pos[k])).collect();
     for _ in 0..passes {
-        for &k in &movable {
+        for &(k, h) in &movable {
             let [a, b, ..] = g.nbr[k];
             let (pa, pb) = (v.pos[a as usize], v.pos[b as usize]);
             let target = [(pa[0] + pb[0]) / 2.0, (pa[1] + pb[1]) / 2.0];
-            let h = home[k];
             let x = target[0].clamp(h[0] - safe, h[0] + safe);
             let y = if g.on_fold[k] { h[1] } else { target[1].clamp(h[1] - safe, h[1] + safe) };
             v.pos[k] = [x, y];
