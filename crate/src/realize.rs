@@ -448,12 +448,20 @@ impl Grower<'_> {
                     continue;
                 }
                 if e.lazy == 1 {
-                    // Only a bound so far: queue the exact cost (often this very one again).
+                    // Only a bound so far: queue the exact cost. When that is the bound, the
+                    // element it would queue comes out next (nothing left is before this one,
+                    // at equal cost paths go first), so the run is taken now.
                     match self.solve_run(i, a, b) {
-                        Some(sum) => self.queue_run(i, a, b, sum, false),
-                        None => self.run_sum[k] = NONE,
+                        Some(sum) if sum == self.run_sum[k] => {}
+                        Some(sum) => {
+                            self.queue_run(i, a, b, sum, false);
+                            continue;
+                        }
+                        None => {
+                            self.run_sum[k] = NONE;
+                            continue;
+                        }
                     }
-                    continue;
                 }
                 if self.path_run(i, a, b).is_none() {
                     self.run_sum[k] = NONE;
