@@ -126,6 +126,17 @@ impl Layout {
 /// a build (20 ms of 50 on the deep building at N = 512), and the pipeline builds a layout for
 /// every card it checks.
 pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> Layout {
+    build_on(s, v, &cut_graph(s, v), sheet_mm, margin_mm)
+}
+
+/// [`build`] with the cut graph of `s` made already (`refine::place_with_graph`).
+pub(crate) fn build_on(
+    s: &Depths,
+    v: &Vertices,
+    g: &CutGraph,
+    sheet_mm: [f64; 2],
+    margin_mm: f64,
+) -> Layout {
     let d = s.dims;
     let rows = d.rows();
     // Patches: faces joined by flat edges, numbered in face order.
@@ -161,8 +172,7 @@ pub fn build(s: &Depths, v: &Vertices, sheet_mm: [f64; 2], margin_mm: f64) -> La
     let ground = faces[fi(0, d.m_end() - 1)].patch;
     let backdrop = faces[fi(0, d.m_min())].patch;
     // Cut lines: chains of cut edges, broken where cuts meet or end.
-    let g = cut_graph(s, v);
-    let cuts = chain_cuts(&g, v);
+    let cuts = chain_cuts(g, v);
     // Folds: maximal runs of one kind along each layout line s = m.
     let (mut mountains, mut valleys) = (Vec::new(), Vec::new());
     for m in d.m_min() + 1..d.m_end() {

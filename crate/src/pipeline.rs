@@ -262,8 +262,8 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         let mut taken = 0;
         let o =
             openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, looks_ok, |t| {
-                let v = refine::place(t, options.cut_lines());
-                let l = layout::build(t, &v, sheet, options.margin_mm);
+                let (v, g) = refine::place_with_graph(t, options.cut_lines());
+                let l = layout::build_on(t, &v, &g, sheet, options.margin_mm);
                 let r = verify::verify(&l);
                 let ok = r.ok;
                 taken += ok as usize;
@@ -306,11 +306,11 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         Some((c, l, r)) if c == s && edits.cutouts.is_empty() && edits.moves.is_empty() => (l, r),
         _ => {
             let mut lay_out = |cuts: refine::CutLines, clock: &mut Clock| -> Result<_> {
-                let mut v = refine::place(&s, cuts);
+                let (mut v, g) = refine::place_with_graph(&s, cuts);
                 edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;
                 clock.lap("refine");
                 progress("layout", 0.75);
-                let layout = layout::build(&s, &v, sheet, options.margin_mm);
+                let layout = layout::build_on(&s, &v, &g, sheet, options.margin_mm);
                 clock.lap("layout");
                 progress("verify", 0.85);
                 let report = verify::verify(&layout);

@@ -6,7 +6,7 @@
 //! one by (Δx, 0, −Δs), as the paper describes.
 
 use crate::card::{patch_ids, plane, q_min, Depths, Orientation};
-use crate::lattice::{cut_graph, Vertices};
+use crate::lattice::{cut_graph, CutGraph, Vertices};
 
 /// Half-width of a safe zone, in cells: under half a cell, so faces stay simple and disjoint.
 pub const SAFE: f64 = 0.4;
@@ -27,7 +27,7 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
 /// The Gauss–Seidel sweeps of [`refine`] (and of [`straighten`], in its wider zones): each
 /// vertex of degree 2, in index order, to the middle of its two cut neighbours, clamped to
 /// |Δx|, |Δs| ≤ `safe` about its lattice point, and Δs = 0 on a fold line.
-fn smooth(v: &mut Vertices, g: &crate::lattice::CutGraph, passes: u32, safe: f64) {
+fn smooth(v: &mut Vertices, g: &CutGraph, passes: u32, safe: f64) {
     // The movable vertices with their lattice points (a few of all the vertices).
     let movable: Vec<(usize, [f64; 2])> =
         (0..v.pos.len()).filter(|&k| g.deg[k] == 2).map(|k| (k, v.pos[k])).collect();
@@ -58,11 +58,20 @@ pub struct CutLines {
 
 /// The vertices of card `s` with its cut lines drawn as `c` asks.
 pub fn place(s: &Depths, c: CutLines) -> Vertices {
+    place_with_graph(s, c).0
+}
+
+/// [`place`], and the cut graph it moved the vertices along (the graph depends on `s` alone:
+/// `layout::build_on` takes it instead of making it again).
+pub(crate) fn place_with_graph(s: &Depths, c: CutLines) -> (Vertices, CutGraph) {
+    let mut v = Vertices::lattice(s.dims);
+    let g = cut_graph(s, &v);
     if c.straight {
-        straighten(s, c.smoothing)
-    } else {
-        refine(s, c.smoothing)
+        straighten_on(&mut v, &g, c.smoothing);
+    } else if c.smoothing > 0 {
+        smooth(&mut v, &g, c.smoothing, SAFE);
     }
+    (v, g)
 }
 
 /// Straightens the cut lines of card `s`: the cut lines are first smoothed as [`refine`]
@@ -77,10 +86,16 @@ pub fn place(s: &Depths, c: CutLines) -> Vertices {
 pub fn straighten(s: &Depths, passes: u32) -> Vertices {
     let mut v = Vertices::lattice(s.dims);
     let g = cut_graph(s, &v);
+    straighten_on(&mut v, &g, passes);
+    v
+}
+
+/// [`straighten`] of the lattice vertices `v` along their cut graph `g`.
+fn straighten_on(v: &mut Vertices, g: &CutGraph, passes: u32) {
     let home = v.pos.clone();
     let n = home.len();
     let half = |k: usize| [STRAIGHT_SAFE, if g.on_fold[k] { 0.0 } else { STRAIGHT_SAFE }];
-    smooth(&mut v, &g, passes, STRAIGHT_SAFE);
+    smooth(v, g, passes, STRAIGHT_SAFE);
     let mut done = vec![false; n];
     // Walks from fixed vertex `from` along its neighbour `first` to the next fixed vertex (or
     // back to `from` around a loop): the vertices in between.
@@ -132,7 +147,6 @@ pub fn straighten(s: &Depths, passes: u32) -> Vertices {
             v.pos[k] = *p;
         }
     }
-    v
 }
 
 /// Douglas–Peucker within the zones ([`straighten`]): points `a + 1 .. b` of `pts` onto the
