@@ -363,15 +363,37 @@ fn legend(out: &mut String, layout: &Layout, title: &str, kinds: [(&str, Stroke)
     out.push_str("</g>\n");
 }
 
-/// A number with at most three decimals, without trailing zeros (and never "-0").
+/// A number with at most three decimals, without trailing zeros (and never "-0"): the
+/// digits of [`round3`] written from its integer thousandths (a layout has thousands of them;
+/// float formatting is the slow way to the same text).
 fn num(v: f64) -> String {
-    let r = round3(v);
-    if r == 0.0 {
+    let k = if v.is_finite() { (v * 1000.0).round() } else { 0.0 };
+    if k.abs() >= 1e15 {
+        // Thousandths past the integers a double holds exactly: float formatting.
+        let r = round3(v);
+        let s = format!("{r:.3}");
+        return s.trim_end_matches('0').trim_end_matches('.').to_string();
+    }
+    let k = k as i64;
+    if k == 0 {
         return "0".into();
     }
-    let s = format!("{r:.3}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    s.to_string()
+    let (whole, mut frac) = (k.unsigned_abs() / 1000, k.unsigned_abs() % 1000);
+    let mut s = String::with_capacity(12);
+    if k < 0 {
+        s.push('-');
+    }
+    s.push_str(&whole.to_string());
+    if frac != 0 {
+        let mut digits = 3;
+        while frac % 10 == 0 {
+            frac /= 10;
+            digits -= 1;
+        }
+        s.push('.');
+        s.push_str(&format!("{frac:0digits$}"));
+    }
+    s
 }
 /// Escapes text for XML content and attributes; control characters become spaces.
 fn xml_escape(s: &str) -> String {

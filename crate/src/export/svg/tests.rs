@@ -283,3 +283,53 @@ fn numbers_and_escapes() {
     assert_eq!(num(f64::NAN), "0");
     assert_eq!(xml_escape("a<b>&\"'\u{7}"), "a&lt;b&gt;&amp;&quot;&apos; ");
 }
+
+/// `num` writes what formatting `round3`'s value with three decimals and trimming the zeros
+/// would, "-0" never.
+#[test]
+fn numbers_from_thousandths_are_the_float_formatting() {
+    let reference = |v: f64| {
+        let r = round3(v);
+        if r == 0.0 {
+            return "0".to_string();
+        }
+        let s = format!("{r:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    };
+    let mut xs = vec![
+        0.0,
+        -0.0,
+        0.0004,
+        -0.0004,
+        0.0005,
+        -0.0005,
+        0.001,
+        -0.001,
+        1.0,
+        -1.0,
+        1.5,
+        10.25,
+        0.125,
+        -2.0625,
+        999.9995,
+        1e12,
+        -1e12,
+        4.5e12,
+        1e300,
+        -1e300,
+        f64::NAN,
+        f64::INFINITY,
+    ];
+    let mut seed = 9u64;
+    for _ in 0..200_000 {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let scale = [1.0, 300.0, 1e5, 1e13][(seed >> 62) as usize];
+        xs.push(((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * scale);
+        // Exact thousandths and halves between them.
+        xs.push((seed % 2_000_001) as f64 / 1000.0 - 1000.0);
+        xs.push(((seed % 2_000_001) as f64 + 0.5) / 1000.0 - 1000.0);
+    }
+    for v in xs {
+        assert_eq!(num(v), reference(v), "{v:e}");
+    }
+}
