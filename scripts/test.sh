@@ -7,6 +7,13 @@ export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 
 T0=$(date +%s)
 SUMMARY=()
+# A clean clone's build of everything is about 5 GB (target/, 4.6 GB measured): say so at the
+# start when the disk is shorter than that, not as a compiler's "No space left on device"
+# half an hour in.
+free_kb=$(df -Pk . | awk 'NR == 2 { print $4 }')
+if [ "${free_kb:-0}" -lt $((6 * 1024 * 1024)) ]; then
+  echo "warning: $((${free_kb:-0} / 1024)) MB free on this disk; building and testing everything takes about 5 GB (target/): free some space or the run may fail" >&2
+fi
 phase() {
   local name="$1"; shift
   local t=$(date +%s)
