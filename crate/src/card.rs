@@ -381,11 +381,8 @@ mod tests {
 
     #[test]
     fn patches_by_runs_are_the_patches_face_by_face() {
-        let mut seed = 3u64;
-        let mut r = |n: u64| {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 33) % n
-        };
+        let mut rng = crate::test_util::Lcg(3);
+        let mut r = |n: u64| rng.below(n);
         for trial in 0..200 {
             let d =
                 GridDims { nx: 1 + r(9) as usize, ny: 1 + r(7) as usize, nz: 1 + r(7) as usize };
@@ -402,7 +399,9 @@ mod tests {
         }
         let o = crate::Options { resolution: 48, ..Default::default() };
         for mesh in [crate::sample::deep_building(), crate::sample::colonnade(6)] {
-            let s = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap().realized;
+            let card = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap();
+            assert!(crate::verify::verify(&card.layout).ok);
+            let s = card.realized;
             let got = patch_ids(&s);
             assert!(got.1 > 3);
             assert_eq!(got, patch_ids_face_by_face(&s));

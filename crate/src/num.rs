@@ -83,9 +83,9 @@ mod tests {
             f64::MAX,
             f64::MIN,
         ];
-        let mut seed = 7u64;
+        let mut rng = crate::test_util::Lcg(7);
         for _ in 0..100_000 {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let seed = rng.next_u64();
             let scale = [1.0, 100.0, 1e6, 1e15][(seed >> 60) as usize % 4];
             xs.push(((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * scale);
             xs.push(f64::from_bits(seed)); // any bit pattern, NaN included

@@ -339,6 +339,7 @@ mod tests {
         let o = crate::Options { openings: false, ..Default::default() };
         let mesh = crate::sample::hard_building("bridge").unwrap();
         let card = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap();
+        assert!(crate::verify::verify(&card.layout).ok);
         let vox = crate::voxelize::voxelize(&mesh, &o).unwrap();
         let frame = crate::layout::sheet_frame(card.realized.dims, [210.0, 297.0], 10.0);
         let run = |looks: bool, verifier: &dyn Fn(usize) -> bool| {

@@ -22,3 +22,18 @@ pub fn model_bytes(name: &str) -> Vec<u8> {
         panic!("cannot read {path}: {e} (the test models live in tests/models of the repository)")
     })
 }
+
+/// A small deterministic generator for randomized tests (Knuth's MMIX linear congruence).
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next state (all 64 bits; the high ones are the better).
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0
+    }
+    /// A number below `n` (n > 0), from the high bits.
+    pub fn below(&mut self, n: u64) -> u64 {
+        (self.next_u64() >> 33) % n
+    }
+}

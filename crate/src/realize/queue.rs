@@ -337,11 +337,8 @@ mod tests {
     #[test]
     fn the_queue_pops_what_one_ordered_set_of_live_elements_would() {
         use std::collections::BTreeSet;
-        let mut seed = 5u64;
-        let mut r = |n: u64| {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 33) % n
-        };
+        let mut rng = crate::test_util::Lcg(5);
+        let mut r = |n: u64| rng.below(n);
         const FACES: usize = 300;
         let mut q = Queue::new(FACES);
         // (cost bits, kind, key) of the live elements; each face's live offer (cost, depth).

@@ -320,9 +320,9 @@ fn numbers_from_thousandths_are_the_float_formatting() {
         f64::NAN,
         f64::INFINITY,
     ];
-    let mut seed = 9u64;
+    let mut rng = crate::test_util::Lcg(9);
     for _ in 0..200_000 {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let seed = rng.next_u64();
         let scale = [1.0, 300.0, 1e5, 1e13][(seed >> 62) as usize];
         xs.push(((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * scale);
         // Exact thousandths and halves between them.
