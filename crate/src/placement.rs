@@ -1,15 +1,19 @@
 //! Placement that works without thinking (paper §6, Fig. 12; DESIGN §1.1): which axis of the
-//! file is up, and a search over rotation, backdrop depth and ground height for the card
-//! closest to the model.
+//! file is up, which way the model's walls run, and a search over rotation, backdrop depth and
+//! ground height for the card closest to the model that a crafter would choose.
 //!
-//! The search runs the whole pipeline on coarse grids, first over [`ROTATIONS`], then over
-//! [`BACKDROPS`] and [`GROUNDS`] for the best rotations, and ranks the cards by their view deviation
-//! (DESIGN §7.2) against the *whole* model — standing on its own lowest point, against a wall
-//! at its rearmost point — so that a backdrop through the middle of the building is paid for
-//! by what it cuts away, not rewarded for leaving less to match. Deviations are divided by the
-//! model's size, so cards of different scales compare fairly. The default stays within 45° of
-//! the model's own front (a plain back wall is easy to match and says nothing of the
-//! building); other sides are offered as alternatives.
+//! The front is the rotation that puts the model's dominant walls ([`walls`]) along the fold,
+//! facing the viewer; a model without a dominant wall direction keeps the file's own front and
+//! tries [`ROTATIONS`]. The search compares rotations on coarse cards, then grows every depth
+//! of [`BACKDROPS`] and [`GROUNDS`] on the chosen rotation at the full resolution, and ranks
+//! the cards by their view deviation (DESIGN §7.2) against the *whole* model — standing on its
+//! own lowest point, against a wall at its rearmost point — so that a backdrop through the
+//! middle of the building is paid for by what it cuts away, not rewarded for leaving less to
+//! match, and by the minutes a crafter spends on the card. Deviations are divided by the
+//! model's size, so cards of different scales compare fairly. A card with fewer folds and a
+//! lower view deviation than the one ranked first is chosen over it. The default stays on
+//! the front (a plain back wall is easy to match and says nothing of the building); other
+//! sides are offered as alternatives.
 
 use crate::error::Result;
 use crate::import::Mesh;
@@ -19,14 +23,17 @@ use crate::view::{self, Stage, ViewDeviation};
 use crate::voxelize;
 use serde::Serialize;
 
-/// Resolution of the cards compared for backdrop and ground (round 2).
-pub const SEARCH_N: u32 = 40;
 /// Resolution of the cards compared for rotation (round 1).
 pub const SEARCH_N_ROTATION: u32 = 32;
 /// Rotations tried about the vertical axis, degrees: around the front, and the other sides.
 pub const ROTATIONS: [f64; 10] = [0.0, 15.0, 30.0, 45.0, 345.0, 330.0, 315.0, 90.0, 180.0, 270.0];
-/// Rotations near the front kept for round 2.
-pub const KEPT_ROTATIONS: usize = 2;
+/// A wall direction dominates when [`Walls::strength`] is at least this. Measured
+/// (`walls_strength_of_the_test_models` prints them): a box, the temple and the procedural
+/// buildings 1.00, the shared buildings 0.95 (garage), 0.98 (small-b), 0.97 (small-c); the
+/// grove of grass-trees-tall 0.11, the organic blob 0.004, a sphere 0.00. Halfway between.
+pub const WALLS_DOMINATE: f64 = 0.5;
+/// Turns off the walls' direction tried as alternatives (round 1 only), degrees.
+pub const WALL_ALTERNATIVES: [f64; 2] = [15.0, -15.0];
 /// Backdrop depths tried, as fractions of the model's depth.
 pub const BACKDROPS: [f64; 3] = [0.0, 0.25, 0.5];
 /// Ground heights tried, as fractions of the model's height.
@@ -34,14 +41,12 @@ pub const GROUNDS: [f64; 2] = [0.0, 0.15];
 /// A card seen from another side than the model's front must score this much better (a
 /// factor on its score) to be chosen.
 pub const TURN_PENALTY: f64 = 1.1;
-/// The price of one fold in the ranking, as a share of the model's size in deviation: a
-/// hundred folds weigh as much as a deviation of 1 % of the model's size. A building turned
-/// off its axes steps every wall into many small folds; this keeps that for where it pays.
-pub const FOLD_COST: f64 = 1e-4;
-/// Candidates of the coarse rounds grown again at the full resolution, besides the plain
-/// placement (rotation, backdrop and ground 0).
-pub const CONFIRMED: usize = 2;
-/// A confirmed placement whose mean deviation from its visible surface (Eq. 3, per base
+/// The price of one minute of cutting and folding by hand (`cost::cost`) in the ranking, as a
+/// share of the model's size in deviation: five minutes (75 folds, or 2.4 m of cut) weigh as
+/// much as a deviation of 1 % of the model's size. A building turned off its walls steps
+/// every wall into many small folds and cuts; this keeps that for where it pays.
+pub const MINUTE_COST: f64 = 2e-3;
+/// A placement whose mean deviation from its visible surface (Eq. 3, per base
 /// face, mm on the sheet) exceeds the plain placement's by more than this factor is not
 /// chosen over it.
 pub const E_TOLERANCE: f64 = 1.0;
@@ -58,9 +63,16 @@ pub struct Candidate {
     pub backdrop: f64,
     /// The ranking figure: lower is better (see [`score`]).
     pub score: f64,
-    /// The coarse card's view deviation against the whole model.
+    /// The card's view deviation against the whole model.
     pub view: ViewDeviation,
-    /// The coarse card's layout, for a thumbnail (print-style SVG).
+    /// The card's folds (mountains + valleys).
+    pub folds: usize,
+    /// The card's cutting and folding time by hand, minutes (`cost::cost`).
+    pub hand_minutes: f64,
+    /// The resolution the card was grown at: the options' own for the confirmed cards (the
+    /// best comes first), coarser for the rounds before.
+    pub resolution: u32,
+    /// The card's layout, for a thumbnail (print-style SVG).
     #[serde(skip)]
     pub card: Option<Card>,
 }
@@ -85,9 +97,76 @@ impl Candidate {
 pub struct Search {
     pub up_axis: UpAxis,
     pub candidates: Vec<Candidate>,
+    /// The model's wall direction (`None`: no walls), dominant or not; when it dominates the
+    /// search's front is its rotation.
+    pub walls: Option<Walls>,
     /// Placements tried.
     pub tried: usize,
     pub ms: f64,
+}
+
+/// The model's dominant wall direction (DESIGN §1.1), read in the card frame of `up` before
+/// any rotation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Walls {
+    /// The rotation (degrees, in (−45, 45], to a tenth) that turns the walls
+    /// parallel and perpendicular to the fold; its quarter turns show the other sides.
+    pub rotate_deg: f64,
+    /// How much one direction, folded modulo 90°, dominates: the length of the area-weighted
+    /// mean of the horizontal normals' angle × 4 on the unit circle, 0 (no direction: a
+    /// sphere, a tree) to 1 (a box).
+    pub strength: f64,
+}
+
+impl Walls {
+    /// Does one wall direction dominate (at least [`WALLS_DOMINATE`])?
+    pub fn dominate(&self) -> bool {
+        self.strength >= WALLS_DOMINATE
+    }
+}
+
+/// The dominant wall direction of `mesh` read with `up` as the up axis: each triangle's normal
+/// (its cross product, so area-weighted) is mapped into the card frame (DESIGN §1), and its
+/// horizontal part h, of length |h| = 2·area·sin(tilt) (a wall counts whole, a roof in part,
+/// a floor not at all), adds |h|·(cos 4θ, sin 4θ), θ its angle: the four walls of a box, and
+/// both faces of each, agree. The mean's angle ÷ 4 is the walls' direction φ; the rotation
+/// −φ turns them onto the axes. `None` for a model without walls (every triangle flat or
+/// degenerate).
+pub fn walls(mesh: &Mesh, up: UpAxis) -> Option<Walls> {
+    let (mut c4, mut s4, mut total) = (0.0f64, 0.0f64, 0.0f64);
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|p| {
+            let [x, y, z] = p.map(f64::from);
+            // The up-axis map of DESIGN §1 (horizontal part only: card x, y).
+            match up {
+                UpAxis::Y => [x, z, y],
+                UpAxis::Z => [x, -y, z],
+            }
+        });
+        let (u, v) =
+            ([b[0] - a[0], b[1] - a[1], b[2] - a[2]], [c[0] - a[0], c[1] - a[1], c[2] - a[2]]);
+        // Horizontal part of u × v.
+        let (hx, hy) = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2]);
+        let len = hx.hypot(hy);
+        if !(len.is_finite() && len > 0.0) {
+            continue;
+        }
+        let (cx, cy) = (hx / len, hy / len);
+        // (cos 2θ, sin 2θ), squared again: (cos 4θ, sin 4θ).
+        let (c2, s2) = (cx * cx - cy * cy, 2.0 * cx * cy);
+        c4 += len * (c2 * c2 - s2 * s2);
+        s4 += len * 2.0 * c2 * s2;
+        total += len;
+    }
+    if !(total.is_finite() && total > 0.0) {
+        return None;
+    }
+    let strength = (c4.hypot(s4) / total).min(1.0);
+    // A rotation r adds r to every normal's angle: r = −φ puts the walls at multiples of 90°.
+    let phi = s4.atan2(c4).to_degrees() / 4.0;
+    let r = tenth(-phi);
+    Some(Walls { rotate_deg: if r <= -45.0 { r + 90.0 } else { r }, strength })
 }
 
 /// Which axis of the file is up, from two signs read on a coarse voxel grid (N = 32), each in
@@ -178,23 +257,24 @@ pub fn detect_up(mesh: &Mesh) -> UpAxis {
     }
 }
 
-/// The ranking figure of a card against the whole model: the mean depth deviation of the two
-/// views as a fraction of the model's size, plus the share of the silhouettes missed times
-/// 0.1, plus [`FOLD_COST`] per fold; times [`TURN_PENALTY`] when seen from another side than
-/// the front.
+/// The ranking figure of a card against the whole model (lower is better): the mean depth
+/// deviation of the two views (front and 20° above, DESIGN §7.2) as a fraction of the
+/// model's size, plus the share of the silhouettes missed times 0.1, plus [`MINUTE_COST`]
+/// per minute of cutting and folding by hand (`cost::cost`: folds, cut length and corners);
+/// times [`TURN_PENALTY`] when seen from another side than the front (`side`).
 pub fn score(
     view: &ViewDeviation,
     size_cells: f64,
-    rotate_deg: f64,
+    side: bool,
     mm_per_cell: f64,
-    folds: usize,
+    hand_minutes: f64,
 ) -> f64 {
     let dev = view.mean_mm / mm_per_cell / size_cells.max(1.0);
-    let s = dev + (1.0 - view.iou) * 0.1 + FOLD_COST * folds as f64;
-    if rotate_deg.rem_euclid(360.0) == 0.0 {
-        s
-    } else {
+    let s = dev + (1.0 - view.iou) * 0.1 + MINUTE_COST * hand_minutes;
+    if side {
         s * TURN_PENALTY
+    } else {
+        s
     }
 }
 /// The stage of the whole model in `card`'s grid (standing on its lowest point against a
@@ -240,40 +320,112 @@ pub fn against_whole(card: &Card, mesh: &Mesh) -> (ViewDeviation, f64) {
     (view::view_deviation_on(&card.layout, &placed, &stage, view::PIXELS_ACROSS_QUICK), size)
 }
 
-fn try_one(mesh: &Mesh, o: &Options) -> Result<Candidate> {
+fn try_one(mesh: &Mesh, o: &Options, side: bool) -> Result<Candidate> {
     let card = pipeline::generate_mesh(mesh, o, &mut |_, _| {})?;
     let (view, size) = against_whole(&card, mesh);
     let k = card.layout.sheet.mm_per_cell;
-    let folds = card.layout.mountains.len() + card.layout.valleys.len();
+    let folds = card.cost.mountains + card.cost.valleys;
+    let hand_minutes = card.cost.hand_minutes;
     Ok(Candidate {
         up_axis: o.up_axis,
         rotate_deg: o.rotate_deg,
         ground: o.ground,
         backdrop: o.backdrop,
-        score: score(&view, size, o.rotate_deg, k, folds),
+        score: score(&view, size, side, k, hand_minutes),
         view,
+        folds,
+        hand_minutes,
+        resolution: o.resolution,
         card: Some(card),
     })
 }
 
+/// `deg` rounded to a tenth of a degree (written with one decimal: the nearest double of
+/// it): float noise in a file's turn gives the same placement, and walls a few hundredths of
+/// a degree off the file's axes (the shared buildings: 0.01°) are taken as on them; 0.05°
+/// off at most is 0.11 cells over 128.
+fn tenth(deg: f64) -> f64 {
+    (deg * 10.0).round() / 10.0 + 0.0
+}
+
+/// `deg` in (−180, 180], to a [`tenth`] of a degree.
+fn turn(deg: f64) -> f64 {
+    let r = tenth(deg.rem_euclid(360.0));
+    if r > 180.0 {
+        tenth(r - 360.0)
+    } else {
+        r
+    }
+}
+
+/// Does `a` dominate `b` as a crafter sees it: fewer folds and closer to the whole model?
+pub fn dominates(a: &Candidate, b: &Candidate) -> bool {
+    a.folds < b.folds && a.view.mean_mm < b.view.mean_mm
+}
+
 /// Searches placements for `mesh` with the other settings of `options` (sheet, margin,
-/// minimum feature, openings); `up` fixes the up axis, or it is detected. In two rounds:
-/// 1. every rotation of [`ROTATIONS`] with the backdrop and the ground at the model's back and
-///    foot, at N = [`SEARCH_N_ROTATION`], openings off;
-/// 2. for the [`KEPT_ROTATIONS`] best rotations within ±45° of the front, every backdrop of
-///    [`BACKDROPS`] and ground of [`GROUNDS`], at N = [`SEARCH_N`].
+/// minimum feature, openings); `up` fixes the up axis, or it is detected. The *front*: when
+/// a wall direction dominates ([`walls`], [`WALLS_DOMINATE`]), the rotation that puts the
+/// walls along the fold nearest the file's front (both, when they are 45° off it); otherwise
+/// every rotation within 45° of the file's front. In two rounds:
+/// 1. with the backdrop and the ground at the model's back and foot, at N =
+///    [`SEARCH_N_ROTATION`], openings off: walls dominating, the front, its other three
+///    sides and the turns [`WALL_ALTERNATIVES`] off it; otherwise every rotation of
+///    [`ROTATIONS`]. The best on the front is the rotation;
+/// 2. at the full resolution (the coarse grid does not always foretell the fine one: region
+///    growing can lay a short building flat at one resolution and not at another), every
+///    backdrop of [`BACKDROPS`] and ground of [`GROUNDS`] on that rotation, and, when no wall
+///    direction dominates, the file as it is (rotation, backdrop and ground 0): the *plain*
+///    placement (walls dominating: the rotation's, with backdrop and ground 0). They are
+///    ranked by [`score`], one whose mean deviation from its visible surface is worse than
+///    the plain one's ([`E_TOLERANCE`]) after it; then, while another card [`dominates`] the
+///    first (fewer folds and a lower view deviation against the whole model), the best-scored
+///    of those comes first.
 ///
-/// 3. the best [`CONFIRMED`] of those and the plain placement again at the full resolution;
-///    one whose mean deviation from its visible surface is worse than the plain one's
-///    ([`E_TOLERANCE`]) ranks after it.
-///
-/// The best confirmed card comes first (within 45° of the front: the default), its `card`
-/// at the full resolution; the alternatives are the next best of round 2 and the best other
-/// sides of round 1, with their coarse cards.
+/// The first card is the default, at the full resolution; the alternatives (up to
+/// [`ALTERNATIVES`]) are the next two cards of round 2, the other sides and turns of round 1
+/// with their coarse cards, then the rest of round 2.
 pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Search> {
     let t0 = crate::pipeline::now_ms();
     options.validate()?;
     let up_axis = up.unwrap_or_else(|| detect_up(mesh));
+    let walls = walls(mesh, up_axis);
+    let dominant = walls.filter(Walls::dominate);
+    // The front rotations (walls dominating) and round 1's rotations.
+    let (front, rotations): (Vec<f64>, Vec<f64>) = match dominant {
+        Some(w) => {
+            let r = turn(w.rotate_deg);
+            // 45° off: both quarter turns are as near the file's front; the ranking decides.
+            let front = if r == 45.0 { vec![45.0, -45.0] } else { vec![r] };
+            let mut all = front.clone();
+            let others = [90.0, 180.0, 270.0].iter().chain(&WALL_ALTERNATIVES);
+            for d in others {
+                let t = turn(r + d);
+                if !all.contains(&t) {
+                    all.push(t);
+                }
+            }
+            (front, all)
+        }
+        None => (Vec::new(), ROTATIONS.to_vec()),
+    };
+    let is_front = |r: f64| {
+        if dominant.is_some() {
+            front.contains(&r)
+        } else {
+            let r = r.rem_euclid(360.0);
+            r <= 45.0 || r >= 315.0
+        }
+    };
+    // Off the front, a card must score [`TURN_PENALTY`] better: walls dominating, any turn
+    // but the front's; otherwise any turn of the file.
+    let turned = |r: f64| {
+        if dominant.is_some() {
+            !front.contains(&r)
+        } else {
+            r.rem_euclid(360.0) != 0.0
+        }
+    };
     let base = Options {
         up_axis,
         edits: Default::default(),
@@ -288,7 +440,7 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
     let mut tried = 0;
     let mut last_err = None;
     let mut round1 = Vec::new();
-    for &rotate_deg in &ROTATIONS {
+    for &rotate_deg in &rotations {
         let o = Options {
             resolution: SEARCH_N_ROTATION.min(options.resolution),
             rotate_deg,
@@ -296,91 +448,53 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
             ..base.clone()
         };
         tried += 1;
-        match try_one(mesh, &o) {
+        match try_one(mesh, &o, turned(rotate_deg)) {
             Ok(c) => round1.push(c),
             Err(e) => last_err = Some(e),
         }
     }
     round1.sort_by(|a, b| a.score.total_cmp(&b.score));
-    let near_front = |r: f64| {
-        let r = r.rem_euclid(360.0);
-        r <= 45.0 || r >= 315.0
-    };
-    let rotations: Vec<f64> = round1
-        .iter()
-        .filter(|c| near_front(c.rotate_deg))
-        .take(KEPT_ROTATIONS)
-        .map(|c| c.rotate_deg)
-        .collect();
-    let mut round2 = Vec::new();
-    for &rotate_deg in &rotations {
-        for &backdrop in &BACKDROPS {
-            for &ground in &GROUNDS {
-                let o = Options {
-                    resolution: SEARCH_N.min(options.resolution),
-                    rotate_deg,
-                    backdrop,
-                    ground,
-                    ..base.clone()
-                };
-                tried += 1;
-                match try_one(mesh, &o) {
-                    Ok(c) => round2.push(c),
-                    Err(e) => last_err = Some(e),
-                }
-            }
-        }
-    }
-    round2.sort_by(|a, b| a.score.total_cmp(&b.score));
-    let mut out: Vec<Candidate> = Vec::new();
-    let push = |c: &Candidate, out: &mut Vec<Candidate>| {
-        let same = |o: &Candidate| {
-            o.rotate_deg == c.rotate_deg && o.backdrop == c.backdrop && o.ground == c.ground
-        };
-        if out.len() <= ALTERNATIVES && !out.iter().any(same) {
-            out.push(c.clone());
-        }
-    };
-    if let Some(best) = round2.first() {
-        push(best, &mut out);
-    }
-    // Alternatives: two more depths of the front, then the best other sides.
-    for c in round2.iter().skip(1).take(2) {
-        push(c, &mut out);
-    }
-    for c in round1.iter().filter(|c| !near_front(c.rotate_deg)) {
-        push(c, &mut out);
-    }
-    for c in round2.iter().chain(&round1) {
-        push(c, &mut out);
-    }
-    if out.is_empty() {
+    if round1.is_empty() {
         return Err(last_err.expect("a placement was tried"));
     }
-    // The coarse grid does not always foretell the fine one (region growing can lay a short
-    // building flat at one resolution and not at another): the best [`CONFIRMED`] and the
-    // plain placement are grown at the full resolution and ranked again.
-    let plain = Options {
+    // The rotation: the best of round 1 on the front (walls dominating: the walls' own, or
+    // the better of two 45° off), or within 45° of the file's front.
+    let rotation = round1
+        .iter()
+        .find(|c| is_front(c.rotate_deg))
+        .map_or(if dominant.is_some() { front[0] } else { 0.0 }, |c| c.rotate_deg);
+    // Round 2: every depth of that rotation at the full resolution (a coarse card does not
+    // always foretell the fine one: region growing can lay a short building flat at one
+    // resolution and not at another, and a depth that saves folds on a coarse grid may not
+    // on the fine one), and the plain placement (the file as it is) when the walls do not
+    // set the front.
+    let full = Options {
         resolution: options.resolution,
         max_folds: options.max_folds,
         colour: options.colour,
         ..base.clone()
     };
+    let plain =
+        Options { rotate_deg: if dominant.is_some() { rotation } else { 0.0 }, ..full.clone() };
+    let mut picks = vec![plain.clone()];
+    for &backdrop in &BACKDROPS {
+        for &ground in &GROUNDS {
+            picks.push(Options { rotate_deg: rotation, backdrop, ground, ..full.clone() });
+        }
+    }
     let mut confirmed: Vec<Candidate> = Vec::new();
-    let picks: Vec<Options> = out
-        .iter()
-        .take(CONFIRMED)
-        .map(|c| c.apply(&plain))
-        .chain(std::iter::once(plain.clone()))
-        .collect();
-    for o in picks {
-        if confirmed.iter().any(|c| c.apply(&plain) == o) {
+    for (n, o) in picks.iter().enumerate() {
+        if picks[..n].contains(o) {
             continue;
         }
         tried += 1;
-        if let Ok(c) = try_one(mesh, &o) {
-            confirmed.push(c);
+        match try_one(mesh, o, turned(o.rotate_deg)) {
+            Ok(c) => confirmed.push(c),
+            Err(e) => last_err = Some(e),
         }
+    }
+    if confirmed.is_empty() {
+        return Err(last_err.expect("a placement was tried"));
     }
     // A placement only replaces the plain one if its card is no further from its visible
     // surface either (the mean deviation of Eq. 3 per base face, in mm on the sheet).
@@ -389,18 +503,33 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
             .as_ref()
             .map_or(f64::INFINITY, |k| k.fidelity.mean_deviation * k.layout.sheet.mm_per_cell)
     };
-    let plain_e = confirmed.iter().find(|c| c.apply(&plain) == plain).map(e_mm);
+    let plain_e = confirmed.iter().find(|c| c.apply(&full) == plain).map(e_mm);
     confirmed.sort_by(|a, b| {
         let bad = |c: &Candidate| plain_e.is_some_and(|p| e_mm(c) > p * E_TOLERANCE);
         bad(a).cmp(&bad(b)).then(a.score.total_cmp(&b.score))
     });
-    let mut all = confirmed;
-    for c in out {
-        if !all.iter().any(|a| a.apply(&plain) == c.apply(&plain)) && all.len() <= ALTERNATIVES {
-            all.push(c);
-        }
+    // A card that is simpler and closer never loses: while a confirmed card has fewer folds
+    // and a lower view deviation than the first, the best-scored such card comes first (the
+    // folds fall each time, so this ends).
+    while let Some(i) = (1..confirmed.len())
+        .filter(|&i| dominates(&confirmed[i], &confirmed[0]))
+        .min_by(|&i, &j| confirmed[i].score.total_cmp(&confirmed[j].score))
+    {
+        let c = confirmed.remove(i);
+        confirmed.insert(0, c);
     }
-    Ok(Search { up_axis, candidates: all, tried, ms: crate::pipeline::now_ms() - t0 })
+    // Alternatives: the next two depths, then the other sides and turns of round 1 (with
+    // their coarse cards), then the remaining depths.
+    let mut all: Vec<Candidate> = confirmed.drain(..1).collect();
+    let rest: Vec<Candidate> = confirmed.drain(..2.min(confirmed.len())).collect();
+    let others = round1.into_iter().filter(|c| !is_front(c.rotate_deg));
+    for c in rest.into_iter().chain(others).chain(confirmed) {
+        if all.len() > ALTERNATIVES {
+            break;
+        }
+        all.push(c);
+    }
+    Ok(Search { up_axis, candidates: all, walls, tried, ms: crate::pipeline::now_ms() - t0 })
 }
 
 #[cfg(test)]
@@ -422,6 +551,78 @@ mod tests {
 #[cfg(test)]
 mod shared {
     use crate::options::UpAxis;
+
+    /// The wall direction: a box's walls along the axes, turned with the box; one direction
+    /// dominates on every building, not on a sphere or a blob. The figures behind
+    /// [`super::WALLS_DOMINATE`] are printed.
+    #[test]
+    fn walls_strength_of_the_test_models() {
+        let cube = crate::sample::boxes(&[([0.0; 3], [1.0; 3])]);
+        let w = super::walls(&cube, UpAxis::Y).unwrap();
+        assert_eq!((w.rotate_deg, (w.strength * 1e6).round()), (0.0, 1e6), "{w:?}");
+        // Turned 30° counter-clockwise seen from above in the card frame.
+        let (s, c) = 30f32.to_radians().sin_cos();
+        let t = crate::import::Mesh {
+            triangles: cube
+                .triangles
+                .iter()
+                .map(|t| t.map(|[x, y, z]| [c * x - s * z, y, s * x + c * z]))
+                .collect(),
+            ..cube.clone()
+        };
+        let w = super::walls(&t, UpAxis::Y).unwrap();
+        assert!((w.rotate_deg.abs() - 30.0).abs() < 0.02 && w.dominate(), "{w:?}");
+        // The rotation turns the walls back onto the axes.
+        let back = crate::pipeline::placed_model(
+            &t,
+            &crate::voxelize::voxelize(
+                &t,
+                &crate::options::Options {
+                    rotate_deg: w.rotate_deg,
+                    resolution: 16,
+                    ..Default::default()
+                },
+            )
+            .unwrap()
+            .placement,
+        );
+        let spread = |a: usize| {
+            let v: Vec<f64> = back.iter().flatten().map(|p| p[a]).collect();
+            let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+            v.iter().copied().fold(f64::NEG_INFINITY, f64::max) - lo
+        };
+        assert!((spread(0) - spread(1)).abs() < 1e-3 * spread(0), "{} {}", spread(0), spread(1));
+        let mut lines = Vec::new();
+        for m in crate::test_util::MODELS {
+            let f = crate::pipeline::InputFile {
+                name: m.into(),
+                bytes: crate::test_util::model_bytes(m),
+            };
+            let mesh = crate::import::load(&[f], &Default::default()).unwrap();
+            let w = super::walls(&mesh, UpAxis::Y).unwrap();
+            lines.push(format!("{m}: {w:?}"));
+            // The three buildings' walls dominate, on the file's axes; the trees' do not.
+            let building = m.starts_with("building");
+            assert_eq!(w.dominate(), building, "{m}: {w:?}");
+            assert!(!building || w.rotate_deg == 0.0, "{m}: {w:?}");
+        }
+        for m in crate::sample::HARD_BUILDINGS {
+            let mesh = crate::sample::hard_building(m).unwrap();
+            let up = super::detect_up(&mesh);
+            let w = super::walls(&mesh, up).unwrap();
+            lines.push(format!("{m}: {w:?}"));
+            assert!(w.dominate() && w.rotate_deg == 0.0, "{m}: {w:?}");
+        }
+        for (m, mesh) in [
+            ("sphere", crate::sample::sphere([0.0; 3], 1.0, 48)),
+            ("organic", crate::sample::organic(20_000)),
+        ] {
+            let w = super::walls(&mesh, UpAxis::Y).unwrap();
+            lines.push(format!("{m}: {w:?}"));
+            assert!(!w.dominate(), "{m}: {w:?}");
+        }
+        eprintln!("{}", lines.join("\n"));
+    }
 
     /// The shared models (Y-up files) are read Y-up; written Z-up, three of four are read Z-up
     /// (building-small-c is nearly the same both ways and stays Y: the glTF default).

@@ -221,6 +221,12 @@ export interface PlacementCandidate {
   score: number;
   /** Its card's view deviation against the whole model. */
   view: ViewDeviation;
+  /** Its card's folds (mountains + valleys). */
+  folds: number;
+  /** Its card's cutting and folding time by hand, minutes. */
+  handMinutes: number;
+  /** The resolution its card was grown at (the first: the options' own). */
+  resolution: number;
   /** Its card's layout (print style), for a thumbnail. */
   svg: string;
 }
@@ -229,6 +235,9 @@ export interface PlacementCandidate {
 export interface PlacementSearch {
   upAxis: "y" | "z";
   candidates: PlacementCandidate[];
+  /** The model's wall direction: the rotation (degrees, −45..45) that puts its walls along
+   *  the fold, and how much it dominates (0..1; from 0.5 the search's front); null: no walls. */
+  walls: { rotateDeg: number; strength: number } | null;
   tried: number;
   ms: number;
 }
@@ -898,6 +907,7 @@ pub fn search_placement(
     let s = crate::placement::search(&mesh, &options, None).map_err(|e| js_error(&e))?;
     let out = Object::new();
     set(&out, "upAxis", to_js(&s.up_axis));
+    set(&out, "walls", to_js(&s.walls));
     set(&out, "tried", s.tried as u32);
     set(&out, "ms", s.ms);
     let list = Array::new();

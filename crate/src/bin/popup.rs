@@ -273,13 +273,22 @@ fn run(mut a: Args) -> Result<(), String> {
             .map(|c| format!("{}° / {} / {}", c.rotate_deg, c.backdrop, c.ground))
             .collect();
         search_line = Some(format!(
-            "placement   searched: up {}, rotate {}°, backdrop {}, ground {} (best of {} placements, {:.0} ms; others: {})",
+            "placement   searched: up {}, rotate {}°, backdrop {}, ground {} (best of {} placements, {:.0} ms; {}; others: {})",
             if best.up_axis == UpAxis::Z { "z" } else { "y" },
             best.rotate_deg,
             best.backdrop,
             best.ground,
             s.tried,
             s.ms,
+            match s.walls {
+                Some(w) => format!(
+                    "walls {}° off the axes, strength {:.2}{}",
+                    -w.rotate_deg + 0.0,
+                    w.strength,
+                    if w.dominate() { "" } else { ", not dominant" }
+                ),
+                None => "no walls".to_string(),
+            },
             if alt.is_empty() { "none".to_string() } else { alt.join(", ") }
         ));
     }
