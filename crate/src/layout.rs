@@ -175,25 +175,13 @@ pub(crate) fn build_on(
     let cuts = chain_cuts(g, v);
     // Folds: maximal runs of one kind along each layout line s = m.
     let (mut mountains, mut valleys) = (Vec::new(), Vec::new());
-    for m in d.m_min() + 1..d.m_end() {
-        let mut i = 0;
-        while i < d.nx {
-            let kind = row_edge(s.get(i, m - 1), s.get(i, m));
-            if let EdgeKind::Crease(f) = kind {
-                let start = i;
-                while i < d.nx && row_edge(s.get(i, m - 1), s.get(i, m)) == kind {
-                    i += 1;
-                }
-                let seg = [v.get(start, m), v.get(i, m)];
-                match f {
-                    CreaseKind::Mountain => mountains.push(seg),
-                    CreaseKind::Valley => valleys.push(seg),
-                }
-            } else {
-                i += 1;
-            }
+    fold_runs(s, |f, m, start, end| {
+        let seg = [v.get(start, m), v.get(end, m)];
+        match f {
+            CreaseKind::Mountain => mountains.push(seg),
+            CreaseKind::Valley => valleys.push(seg),
         }
-    }
+    });
     let sheet = sheet_frame(d, sheet_mm, margin_mm);
     Layout { dims: d, faces, patches, ground, backdrop, cuts, mountains, valleys, sheet }
 }
@@ -346,8 +334,50 @@ fn chain_cuts(g: &CutGraph, v: &Vertices) -> Vec<Vec<[f64; 2]>> {
     lines
 }
 
+/// Each fold of card `s`: a maximal run of one crease kind along a layout line s = m, as
+/// (kind, m, first column, one past the last).
+fn fold_runs(s: &Depths, mut each: impl FnMut(CreaseKind, i32, usize, usize)) {
+    let d = s.dims;
+    for m in d.m_min() + 1..d.m_end() {
+        let mut i = 0;
+        while i < d.nx {
+            let kind = row_edge(s.get(i, m - 1), s.get(i, m));
+            if let EdgeKind::Crease(f) = kind {
+                let start = i;
+                while i < d.nx && row_edge(s.get(i, m - 1), s.get(i, m)) == kind {
+                    i += 1;
+                }
+                each(f, m, start, i);
+            } else {
+                i += 1;
+            }
+        }
+    }
+}
+
+/// The folds (mountains and valleys) the layout of card `s` has, counted on its depths alone
+/// (the fold budget's measure, DESIGN §3.9).
+pub fn fold_count(s: &Depths) -> usize {
+    let mut n = 0;
+    fold_runs(s, |_, _, _, _| n += 1);
+    n
+}
+
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn folds_counted_on_the_depths_are_the_layouts() {
+        for m in [crate::sample::temple(), crate::sample::stepped_pyramid(4)] {
+            let o = crate::Options { resolution: 48, ..Default::default() };
+            let c = crate::pipeline::generate_mesh(&m, &o, &mut |_, _| {}).unwrap();
+            assert!(c.report.ok);
+            let n = c.layout.mountains.len() + c.layout.valleys.len();
+            assert!(n > 0);
+            assert_eq!(fold_count(&c.realized), n);
+        }
+    }
+
     use super::*;
     use crate::card::q_min;
 

@@ -101,55 +101,118 @@ pub struct Budget {
     pub tries: u32,
 }
 
-/// [`run`], again with a wider minimum feature (× 1.5 up to [`BUDGET_MAX_FEATURE_MM`]) and
-/// then a lower resolution (× ¾ down to [`BUDGET_MIN_RESOLUTION`], not when there are edits,
-/// which live on the grid) while the card has more folds than `options.max_folds`.
+/// The card, with a fold budget met if `options.max_folds` sets one (DESIGN §3.9): while the
+/// card has more folds than the budget, a wider minimum feature (× 1.5 up to
+/// [`BUDGET_MAX_FEATURE_MM`]) and then a lower resolution (× ¾ down to
+/// [`BUDGET_MIN_RESOLUTION`], not when there are edits, which live on the grid).
+///
+/// One pass, not a card per try: the grid, S0 and S (voxelize, visible, realize) do not depend
+/// on the minimum feature, so they are made once per resolution; a try is only the detail
+/// pass, the supports, the openings and the cut-outs ([`shape`]), and its folds are counted on
+/// its depths ([`layout::fold_count`], what the layout would count). The layout, the
+/// verifier, the colours and the view deviation are made once, for the try kept
+/// ([`finish`]). The card is the one the tries would each have made in full; its progress
+/// runs once from 0 to 1, and its timings add up every try.
 fn within_budget(
     mesh: &Mesh,
     options: &Options,
     progress: Progress<'_>,
     clock: &mut Clock,
 ) -> Result<Card> {
-    let mut card = run(mesh, options, progress, clock)?;
+    let mut grown = grow(mesh, options, progress, clock)?;
     let Some(max) = options.max_folds else {
-        return Ok(card);
+        let shaped = shape(&mut grown, options, progress, clock, 0.7, None)?;
+        return finish(mesh, &grown, shaped.expect("a shape"), options, progress, clock);
     };
-    let folds = |c: &Card| c.layout.mountains.len() + c.layout.valleys.len();
+    let over = |t: &Shaped| layout::fold_count(&t.s) > max as usize;
     let mut o = options.clone();
-    let mut kept = (o.min_feature_mm, o.resolution);
-    let mut tries = 1;
-    while folds(&card) > max as usize {
-        if o.min_feature_mm < BUDGET_MAX_FEATURE_MM {
-            o.min_feature_mm = (o.min_feature_mm.max(0.5) * 1.5).min(BUDGET_MAX_FEATURE_MM);
-            // The relief threshold rises with it where one is set (DESIGN §3.9).
-            if o.relief_mm > 0.0 {
-                o.relief_mm = (o.relief_mm * 1.5).min(BUDGET_MAX_FEATURE_MM);
-            }
-        } else if o.resolution > BUDGET_MIN_RESOLUTION && o.edits.is_empty() {
-            o.resolution = (o.resolution * 3 / 4).max(BUDGET_MIN_RESOLUTION);
-        } else {
-            break;
-        }
+    // The last try finished, with its options; and the options of the try before, if it was
+    // found hopeless (not finished).
+    let mut kept: Option<(Options, Shaped)> = None;
+    let mut skipped: Option<Options> = None;
+    let mut tries = 0u32;
+    loop {
         tries += 1;
-        // A card refused on the way (an edit that no longer fits the wider features, say)
-        // ends the search: the last good card is kept, over budget, rather than lost.
-        match run(mesh, &o, progress, clock) {
-            Ok(c) => {
-                card = c;
-                kept = (o.min_feature_mm, o.resolution);
+        // One progress bar for the whole answer: each try further along, never back.
+        let at = 0.7 + 0.1 * (1.0 - 0.8f64.powi(tries as i32 - 1));
+        if tries > 1 {
+            progress("fold budget", at);
+        }
+        let next = budget_step(&o);
+        // A try may be left unfinished only when another on the same grid follows it.
+        let hopeless = next.as_ref().filter(|n| n.resolution == o.resolution).map(|_| max);
+        match shape(&mut grown, &o, progress, clock, at, hopeless) {
+            Ok(Some(t)) => {
+                let done = !over(&t);
+                kept = Some((o.clone(), t));
+                skipped = None;
+                if done {
+                    break;
+                }
             }
+            Ok(None) => skipped = Some(o.clone()),
+            // The first card's refusal is the answer.
+            Err(e) if tries == 1 => return Err(e),
+            // A card refused on the way (an edit that no longer fits the wider features,
+            // say) ends the search: the last good card is kept, over budget, rather than lost.
             Err(_) => break,
         }
+        let Some(n) = next else { break };
+        if n.resolution != o.resolution {
+            // The last try was finished (`hopeless` is only for a try on the same grid).
+            match grow(mesh, &n, progress, clock) {
+                Ok(g) => grown = g,
+                Err(_) => {
+                    tries += 1;
+                    break;
+                }
+            }
+        }
+        o = n;
     }
+    // The try before a refused one was found hopeless: it is the last good one, finished now
+    // (on the same grid: a hopeless try is always followed by one on its grid).
+    if let Some(prev) = skipped.take() {
+        let t = shape(&mut grown, &prev, progress, clock, 0.8, None)?.expect("a shape");
+        kept = Some((prev, t));
+    }
+    let (o, shaped) = kept.expect("a try finished");
+    let met = !over(&shaped);
+    let mut card = finish(mesh, &grown, shaped, &o, progress, clock)?;
     card.budget = Some(Budget {
         max_folds: max,
-        met: folds(&card) <= max as usize,
-        min_feature_mm: kept.0,
-        resolution: kept.1,
+        met,
+        min_feature_mm: o.min_feature_mm,
+        resolution: o.resolution,
         tries,
     });
     Ok(card)
 }
+
+/// The fold budget's next try after `o` (DESIGN §3.9): the minimum feature (and the relief,
+/// where one is set) × 1.5 up to [`BUDGET_MAX_FEATURE_MM`], then the resolution × ¾ down to
+/// [`BUDGET_MIN_RESOLUTION`] (never with edits, which live on the grid); `None` after both.
+fn budget_step(o: &Options) -> Option<Options> {
+    let mut n = o.clone();
+    if o.min_feature_mm < BUDGET_MAX_FEATURE_MM {
+        n.min_feature_mm = (o.min_feature_mm.max(0.5) * 1.5).min(BUDGET_MAX_FEATURE_MM);
+        if o.relief_mm > 0.0 {
+            n.relief_mm = (o.relief_mm * 1.5).min(BUDGET_MAX_FEATURE_MM);
+        }
+    } else if o.resolution > BUDGET_MIN_RESOLUTION && o.edits.is_empty() {
+        n.resolution = (o.resolution * 3 / 4).max(BUDGET_MIN_RESOLUTION);
+    } else {
+        return None;
+    }
+    Some(n)
+}
+
+/// A fold budget's try whose strict detail pass leaves, after its rounds, more than the
+/// budget divided by this share of folds is not finished: the one-at-a-time part that
+/// follows was measured to leave at least 0.61 of the rounds' folds (the 200 k blob at
+/// N = 160, each try of the cutter preset: 0.87, 0.86, 0.87, 0.78, 0.61), so it could not
+/// bring them within the budget. Below this share, the try is finished and counted.
+pub const BUDGET_HOPELESS: f64 = 0.5;
 
 /// Runs import → place/voxelize → visible → realize → refine → layout → verify.
 pub fn generate(files: &[InputFile], options: &Options) -> Result<Card> {
@@ -182,7 +245,20 @@ pub fn generate_decoded(
     within_budget(&mesh, options, progress, &mut clock)
 }
 
-fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock) -> Result<Card> {
+/// What a card is grown from, whatever its minimum feature (DESIGN §3.2–3.4): the voxels, S0,
+/// S as region growing made it with the path weight of least error, the path prices for
+/// growing again, and the placed model.
+struct Grown {
+    vox: voxelize::Voxels,
+    s0: Depths,
+    s: Depths,
+    weight: f64,
+    memo: realize::PathMemo,
+    placed: Vec<[[f64; 3]; 3]>,
+}
+
+/// Place/voxelize → visible → realize.
+fn grow(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock) -> Result<Grown> {
     progress("voxelize", 0.1);
     let vox = voxelize::voxelize(mesh, options)?;
     clock.lap("voxelize");
@@ -209,7 +285,38 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         ));
     }
     clock.lap("realize");
-    progress("refine", 0.7);
+    let placed = placed_model(mesh, &vox.placement);
+    Ok(Grown { vox, s0, s, weight, memo, placed })
+}
+
+/// A card's depths once the detail pass, the supports, the openings and the cut-outs have
+/// changed them (what its folds depend on), and what they did.
+struct Shaped {
+    s: Depths,
+    slivers_merged: usize,
+    held: Vec<Held>,
+    openings: Vec<Opening>,
+    /// The openings' last accepted try, laid out and verified, when it may be the card's.
+    checked: Option<(Depths, layout::Layout, verify::Report)>,
+}
+
+/// Refine (the detail pass) → supports → openings → cut-outs, on `grown` with the detail
+/// settings of `options`; `at` is the share of the work done when it starts. With `hopeless`
+/// (a fold budget's try that is not the last), `None` when the rounds of the strict detail
+/// pass leave so many folds that its one-at-a-time part could not bring them within it
+/// ([`BUDGET_HOPELESS`]): the try is not finished.
+fn shape(
+    grown: &mut Grown,
+    options: &Options,
+    progress: Progress<'_>,
+    clock: &mut Clock,
+    at: f64,
+    hopeless: Option<u32>,
+) -> Result<Option<Shaped>> {
+    let Grown { vox, s0, s, weight, memo, placed } = grown;
+    let (s0, weight, placed) = (&*s0, *weight, &*placed);
+    let s = s.clone();
+    progress("refine", at);
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
     let mpc = layout::mm_per_cell(s.dims, sheet, options.margin_mm);
     let min_cells = (options.min_feature_mm / mpc).ceil().max(0.0) as usize;
@@ -221,15 +328,22 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         island_cells: (options.min_island_mm2 / (mpc * mpc)).ceil() as usize,
         strict: options.strict_feature,
     };
-    let (s, slivers_merged) = refine::merge_slivers(&s0, s, &detail, weight, &mut memo, |t| {
+    let accept = |t: &Depths| {
         verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
-    });
+    };
+    let (s, rounds) = refine::detail_rounds(s0, s, &detail, weight, memo, accept);
+    if detail.strict && hopeless.is_some_and(|max| layout::fold_count(&s) as f64 * BUDGET_HOPELESS > max as f64) {
+        clock.lap("refine");
+        return Ok(None);
+    }
+    let (s, one_by_one) = refine::one_by_one_after(s, &detail, accept);
+    let slivers_merged = rounds + one_by_one;
     clock.lap("refine");
     // Steps across the width held by supports at one end (DESIGN §3.5.1).
-    progress("support", 0.705);
+    progress("support", at + 0.005);
     let width = min_cells.max((SUPPORT_MIN_MM / mpc).ceil() as usize).max(2);
     let (mut s, held) = if options.supports {
-        support::hold_steps(&s0, s, width, |t| {
+        support::hold_steps(s0, s, width, |t| {
             let l = layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
             verify::verify(&l).ok
         })
@@ -240,11 +354,10 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
     // Automatic openings (DESIGN §3.8), kept only if the card then looks more like the model:
     // the view deviation no worse and the silhouette no smaller.
-    let placed = placed_model(mesh, &vox.placement);
     let mut openings = Vec::new();
     let mut checked: Option<(Depths, layout::Layout, verify::Report)> = None;
     if options.openings {
-        progress("openings", 0.71);
+        progress("openings", at + 0.01);
         let closed = &options.edits.closed_openings;
         let mut t = s.clone();
         // Both cards as their lattice layouts would show them, read from the depths: the one
@@ -253,7 +366,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         let (k, across) = (frame.mm_per_cell, view::PIXELS_ACROSS_QUICK);
         let looks_ok = |before: &Depths, after: &Depths| {
             let [a, b] =
-                view::lattice_view_deviations_on([after, before], k, &placed, &stage, across);
+                view::lattice_view_deviations_on([after, before], k, placed, &stage, across);
             a.mean_mm <= b.mean_mm && a.iou >= b.iou - 0.002
         };
         // Each try is checked as it would be laid out (its cut lines smoothed), and the last
@@ -261,7 +374,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         // edited, that is the card's layout, not made and verified a second time.
         let mut taken = 0;
         let o =
-            openings::open(&mut t, &vox, &frame, options.min_feature_mm, closed, looks_ok, |t| {
+            openings::open(&mut t, vox, &frame, options.min_feature_mm, closed, looks_ok, |t| {
                 let (v, g) = refine::place_with_graph(t, options.cut_lines());
                 let l = layout::build_on(t, &v, &g, sheet, options.margin_mm);
                 let r = verify::verify(&l);
@@ -284,7 +397,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     }
     let edits = &options.edits;
     for (k, poly) in edits.cutouts.iter().enumerate() {
-        progress("edit", 0.72);
+        progress("edit", at + 0.02);
         edit::cut_out(&mut s, &frame, poly, k)?;
         // Each cut-out is checked on its own, so a refusal names the one to blame.
         let plain = layout::build(&s, &Vertices::lattice(s.dims), sheet, options.margin_mm);
@@ -300,6 +413,30 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     if !edits.is_empty() {
         clock.lap("edit");
     }
+    if !edits.moves.is_empty() {
+        // Moved vertices that no longer fit this card refuse it here, as they would when it
+        // is laid out, so that a fold budget's try is refused where a full card would be.
+        let (mut v, _) = refine::place_with_graph(&s, options.cut_lines());
+        edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;
+    }
+    Ok(Some(Shaped { s, slivers_merged, held, openings, checked }))
+}
+
+/// Layout → verify → colour → view: the card of `shaped`, grown as `grown`.
+fn finish(
+    mesh: &Mesh,
+    grown: &Grown,
+    shaped: Shaped,
+    options: &Options,
+    progress: Progress<'_>,
+    clock: &mut Clock,
+) -> Result<Card> {
+    let Shaped { s, slivers_merged, held, openings, mut checked } = shaped;
+    let Grown { vox, s0, weight, placed, .. } = grown;
+    let (s0, placed) = (s0, placed.as_slice());
+    let sheet = [options.sheet_width_mm, options.sheet_height_mm];
+    let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
+    let edits = &options.edits;
     let mut warnings = Vec::new();
     let (layout, report) = match checked.take() {
         // The openings' card, already laid out and verified.
@@ -309,7 +446,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
                 let (mut v, g) = refine::place_with_graph(&s, cuts);
                 edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;
                 clock.lap("refine");
-                progress("layout", 0.75);
+                progress("layout", 0.82);
                 let layout = layout::build_on(&s, &v, &g, sheet, options.margin_mm);
                 clock.lap("layout");
                 progress("verify", 0.85);
@@ -339,14 +476,15 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     }
     let colours = if options.colour && mesh.surface.has_colour() {
         progress("colour", 0.9);
-        let c = colour::colour(&layout, &s0, &placed, &mesh.surface, options.paper_rgb()?);
+        let c = colour::colour(&layout, s0, placed, &mesh.surface, options.paper_rgb()?);
         clock.lap("colour");
         Some(c)
     } else {
         None
     };
-    let fidelity = fidelity::fidelity(&s, &s0);
-    let view = view::view_deviation(&layout, &placed);
+    let fidelity = fidelity::fidelity(&s, s0);
+    progress("view", 0.95);
+    let view = view::view_deviation(&layout, placed);
     clock.lap("view");
     let k = layout.sheet.mm_per_cell;
     let ghost: Vec<f32> = placed.iter().flatten().flatten().map(|c| (c * k) as f32).collect();
@@ -354,8 +492,8 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
     let cost = cost::cost(&layout);
     Ok(Card {
         cell_size: vox.placement.cell,
-        placement: vox.placement,
-        visible: s0,
+        placement: vox.placement.clone(),
+        visible: s0.clone(),
         realized: s,
         layout,
         fidelity,
@@ -368,7 +506,7 @@ fn run(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock
         openings,
         cost,
         budget: None,
-        path_weight: weight,
+        path_weight: *weight,
         ghost,
         colours,
         warnings: mesh.warnings.iter().cloned().chain(warnings).collect(),

@@ -272,6 +272,24 @@ pub const DETAIL_ROUNDS: usize = 3;
 /// patches were merged.
 pub fn merge_slivers(
     s0: &Depths,
+    s: Depths,
+    detail: &Detail,
+    path_weight: f64,
+    memo: &mut crate::realize::PathMemo,
+    accept: impl Fn(&Depths) -> bool,
+) -> (Depths, usize) {
+    let (s, merged) = detail_rounds(s0, s, detail, path_weight, memo, &accept);
+    if detail.strict && !detail.is_none() {
+        let (t, n) = one_by_one(s, detail, accept);
+        return (t, merged + n);
+    }
+    (s, merged)
+}
+
+/// The rounds of [`merge_slivers`] without its one-at-a-time part (with `detail.strict`,
+/// [`one_by_one_after`] does that): what the fold budget looks at before paying for it.
+pub(crate) fn detail_rounds(
+    s0: &Depths,
     mut s: Depths,
     detail: &Detail,
     path_weight: f64,
@@ -306,12 +324,21 @@ pub fn merge_slivers(
             crate::realize::realize_memo(&target, path_weight, memo).0
         };
     }
-    if detail.strict {
-        let (t, n) = one_by_one(s, detail, accept);
-        s = t;
-        merged += n;
-    }
     (s, merged)
+}
+
+/// The one-at-a-time part of [`merge_slivers`] after [`detail_rounds`] (only with
+/// `detail.strict`); returns the card and the patches merged.
+pub(crate) fn one_by_one_after(
+    s: Depths,
+    detail: &Detail,
+    accept: impl Fn(&Depths) -> bool,
+) -> (Depths, usize) {
+    if detail.strict && !detail.is_none() {
+        one_by_one(s, detail, accept)
+    } else {
+        (s, 0)
+    }
 }
 
 /// What the rounds leave (a patch that holds others up, grown again each round), one patch
