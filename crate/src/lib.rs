@@ -36,6 +36,7 @@ pub mod sample;
 pub mod fidelity;
 pub mod view;
 pub mod cost;
+pub mod par;
 pub mod pipeline;
 pub mod placement;
 

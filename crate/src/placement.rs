@@ -288,15 +288,19 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
     let mut tried = 0;
     let mut last_err = None;
     let mut round1 = Vec::new();
-    for &rotate_deg in &ROTATIONS {
-        let o = Options {
+    let tries: Vec<Options> = ROTATIONS
+        .iter()
+        .map(|&rotate_deg| Options {
             resolution: SEARCH_N_ROTATION.min(options.resolution),
             rotate_deg,
             openings: false,
             ..base.clone()
-        };
+        })
+        .collect();
+    // The candidates are grown in parallel natively (`par`), and taken in this order.
+    for r in crate::par::map(&tries, |o| try_one(mesh, o)) {
         tried += 1;
-        match try_one(mesh, &o) {
+        match r {
             Ok(c) => round1.push(c),
             Err(e) => last_err = Some(e),
         }
@@ -313,22 +317,25 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
         .map(|c| c.rotate_deg)
         .collect();
     let mut round2 = Vec::new();
+    let mut tries = Vec::new();
     for &rotate_deg in &rotations {
         for &backdrop in &BACKDROPS {
             for &ground in &GROUNDS {
-                let o = Options {
+                tries.push(Options {
                     resolution: SEARCH_N.min(options.resolution),
                     rotate_deg,
                     backdrop,
                     ground,
                     ..base.clone()
-                };
-                tried += 1;
-                match try_one(mesh, &o) {
-                    Ok(c) => round2.push(c),
-                    Err(e) => last_err = Some(e),
-                }
+                });
             }
+        }
+    }
+    for r in crate::par::map(&tries, |o| try_one(mesh, o)) {
+        tried += 1;
+        match r {
+            Ok(c) => round2.push(c),
+            Err(e) => last_err = Some(e),
         }
     }
     round2.sort_by(|a, b| a.score.total_cmp(&b.score));
@@ -373,13 +380,22 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
         .map(|c| c.apply(&plain))
         .chain(std::iter::once(plain.clone()))
         .collect();
+    // Each distinct pick grown once (in parallel natively), then taken in order as before.
+    let mut distinct: Vec<Options> = Vec::new();
+    for o in &picks {
+        if !distinct.contains(o) {
+            distinct.push(o.clone());
+        }
+    }
+    let grown = crate::par::map(&distinct, |o| try_one(mesh, o).ok());
     for o in picks {
         if confirmed.iter().any(|c| c.apply(&plain) == o) {
             continue;
         }
         tried += 1;
-        if let Ok(c) = try_one(mesh, &o) {
-            confirmed.push(c);
+        let k = distinct.iter().position(|d| *d == o).expect("each pick is among them");
+        if let Some(c) = &grown[k] {
+            confirmed.push(c.clone());
         }
     }
     // A placement only replaces the plain one if its card is no further from its visible

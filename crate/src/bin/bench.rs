@@ -66,6 +66,8 @@ fn main() {
     let mut json_out: Option<String> = None;
     let mut growth_svg: Option<String> = None;
     let mut colour_models: Option<Vec<String>> = None;
+    let mut presets_on: Option<Vec<String>> = None;
+    let mut threads = 0usize;
     let mut json_rows: Vec<String> = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -81,8 +83,16 @@ fn main() {
             "--json" => json_out = Some(v),
             "--growth" => growth_svg = Some(v),
             "--colour" => colour_models = Some(v.split(',').map(String::from).collect()),
+            "--presets" => {
+                presets_on = Some(if v == "all" {
+                    PRESET_MODELS.map(String::from).to_vec()
+                } else {
+                    v.split(',').map(String::from).collect()
+                })
+            }
+            "--threads" => threads = v.parse().expect("--threads N"),
             _ => {
-                eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic] [--json FILE] [--growth FILE.svg] [--no-search]");
+                eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic] [--json FILE] [--growth FILE.svg] [--no-search] [--presets all|MODEL,... [--threads N]]");
                 std::process::exit(2);
             }
         }
@@ -90,6 +100,16 @@ fn main() {
     let shared = format!("{}/../tests/models", env!("CARGO_MANIFEST_DIR"));
     if let Some(path) = growth_svg {
         growth(&shared, runs, &path);
+        return;
+    }
+    if let Some(m) = presets_on {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a pool");
+            pool.install(|| presets(&shared, runs, &m, rayon::current_num_threads()));
+        }
+        #[cfg(target_arch = "wasm32")]
+        presets(&shared, runs, &m, threads.max(1));
         return;
     }
     if let Some(m) = colour_models {
@@ -192,6 +212,84 @@ fn main() {
     }
     if let Some(path) = json_out {
         std::fs::write(&path, format!("[{}]", json_rows.join(","))).expect("write --json");
+    }
+}
+
+/// The models of `--presets all`: the shared models, the fixture buildings and the 200 k blob.
+const PRESET_MODELS: [&str; 11] = [
+    "building-garage",
+    "building-small-b",
+    "building-small-c",
+    "grass-trees-tall",
+    "colonnade",
+    "bridge",
+    "house",
+    "stair",
+    "pyramid",
+    "house-z",
+    "organic",
+];
+
+/// The whole answer as the command line gives it without a placement (`popup MODEL --for
+/// PRESET`, `popup MODEL`): the placement search, whose best card (at full resolution, with
+/// the fold budget) is the card; median of `runs` after one untimed run, wall and CPU time
+/// of the process (all threads), and what the card came to.
+fn presets(shared: &str, runs: usize, models: &[String], threads: usize) {
+    use popup::options::Preset;
+    println!("the whole answer (placement search + card with its fold budget), median of {runs}, {threads} thread(s); ms");
+    println!("| model | triangles | preset | wall ms | CPU ms | N | folds | budget | tries | narrowest mm | view mm | IoU |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for model in models {
+        let (_, mesh) = load(shared, model);
+        for preset in [Some(Preset::Hand), Some(Preset::Cutter), Some(Preset::Laser), None] {
+            let opts = preset.map_or_else(Options::default, |p| p.options());
+            let (mut wall, mut cpu) = (Vec::new(), Vec::new());
+            let mut card = None;
+            for run in 0..=runs {
+                let (t, c) = (std::time::Instant::now(), cpu_ms());
+                let mut s = popup::placement::search(&mesh, &opts, None).expect("placement search");
+                let got = s.candidates[0].card.take().expect("the best card");
+                assert!(got.report.ok, "{model}: the verifier refused the card");
+                if run > 0 {
+                    wall.push(t.elapsed().as_secs_f64() * 1e3);
+                    cpu.push(cpu_ms() - c);
+                }
+                card = Some(got);
+            }
+            let c = card.expect("a card");
+            let folds = c.layout.mountains.len() + c.layout.valleys.len();
+            let (budget, tries) = match &c.budget {
+                Some(b) => (
+                    format!("{} {} ({:.2} mm)", if b.met { "≤" } else { "NOT ≤" }, b.max_folds, b.min_feature_mm),
+                    b.tries.to_string(),
+                ),
+                None => ("-".into(), "-".into()),
+            };
+            println!(
+                "| {model} | {} | {} | {:.0} | {:.0} | {} | {folds} | {budget} | {tries} | {:.2} | {:.2} | {:.3} |",
+                mesh.triangles.len(),
+                preset.map_or("search (default)", |p| p.name()),
+                median(&mut wall),
+                median(&mut cpu),
+                c.budget.as_ref().map_or(opts.resolution, |b| b.resolution),
+                c.cost.narrowest_mm,
+                c.view.mean_mm,
+                c.view.iou
+            );
+        }
+    }
+}
+
+/// CPU time of this process so far (user + system, all threads), ms; 0 where unknown.
+fn cpu_ms() -> f64 {
+    // /proc/self/stat: fields 14 and 15 (utime, stime) in clock ticks (100 a second here).
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
+    let rest = stat.rsplit_once(')').map_or("", |r| r.1);
+    let f: Vec<f64> = rest.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+    // After the name: state (not a number, skipped), then ppid … utime is the 12th number.
+    match (f.get(10), f.get(11)) {
+        (Some(u), Some(s)) => (u + s) * 10.0,
+        _ => 0.0,
     }
 }
 
