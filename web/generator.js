@@ -20,7 +20,7 @@
  */
 
 /**
- * @typedef {{ id: number, resolve: (result: { card: CardResult, ms: number }) => void, reject: (err: RunError) => void }} Job
+ * @typedef {{ id: number, resolve: (result: { card: CardResult, ms: number, upAxis?: 'y' | 'z' }) => void, reject: (err: RunError) => void }} Job
  */
 
 /**
@@ -198,7 +198,7 @@ export class Generator {
       this.onProgress(msg.stage, msg.fraction);
     } else if (msg.type === 'result') {
       this.job = null;
-      job.resolve({ card: msg.card, ms: msg.ms });
+      job.resolve({ card: msg.card, ms: msg.ms, upAxis: msg.upAxis });
     } else if (msg.type === 'error') {
       this.job = null;
       if (msg.fatal) this.restart();
@@ -221,9 +221,11 @@ export class Generator {
    * search (rejected as `superseded`: the page may start it again after the card).
    * @param {InputFile[] | null} files the model's files (null: the sample)
    * @param {GenerateOptions} options
-   * @returns {Promise<{ card: CardResult, ms: number }>}
+   * @param {{ detect?: boolean }} [how] `detect`: the model's up axis detected first (its
+   *   `options.upAxis` replaced), and resolved as `upAxis`
+   * @returns {Promise<{ card: CardResult, ms: number, upAxis?: 'y' | 'z' }>}
    */
-  run(files, options) {
+  run(files, options, { detect = false } = {}) {
     if (this.job) this.cancel();
     else if (this.searchJob) this.stopSearch(true);
     if (this.dead) {
@@ -232,7 +234,7 @@ export class Generator {
     return new Promise((resolve, reject) => {
       const id = this.nextId++;
       this.job = { id, resolve, reject };
-      this.post({ type: 'run', id, files, options });
+      this.post({ type: 'run', id, files, options, ...(detect ? { detect } : {}) });
     });
   }
 

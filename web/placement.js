@@ -8,7 +8,7 @@
 
 import { $ } from './dom.js';
 import { state } from './state.js';
-import { candidateControls, candidateLabel, hasEdits, samePlacement, samePlacementControls } from './settings.js';
+import { PLAIN_PLACEMENT, candidateControls, candidateLabel, hasEdits, samePlacement, samePlacementControls } from './settings.js';
 import { readControls, writeControls } from './controls.js';
 import { runGenerator } from './run.js';
 
@@ -52,7 +52,9 @@ function dropUrls(info) {
 /**
  * Opens `model` (a new model, the sample, or a project's): its card is made, then its
  * placements are searched. `auto`: the best placement may be applied by itself (not for a
- * project, whose placement is the user's). Resolves to true when the card was shown.
+ * project, whose placement is the user's), and the first card starts fresh, with the plain
+ * placement and the detected up axis ({@link PLAIN_PLACEMENT}), not the previous model's;
+ * the other settings stay. Resolves to true when the card was shown.
  * @param {Model} model
  * @param {RunHow} [how]
  * @param {{ auto?: boolean }} [opts]
@@ -62,6 +64,7 @@ export async function loadModel(model, how = {}, { auto = true } = {}) {
   const before = infos.get(model);
   const info = freshInfo(auto);
   infos.set(model, info);
+  if (auto && !how.controls && !how.options) how = { ...how, controls: { ...readControls(), ...PLAIN_PLACEMENT } };
   const ok = await runGenerator(model, how);
   if (!ok && before && infos.get(model) === info && info.status === 'pending') {
     // A model on screen opened again, refused: as it was.

@@ -3,11 +3,12 @@
 // only: this module exports nothing at run time.
 //
 // Messages in:  {type: 'init', module?: WebAssembly.Module}
-//               {type: 'run', id, files?: InputFile[], options}   (no files: the sample temple)
+//               {type: 'run', id, files?: InputFile[], options, detect?}   (no files: the sample
+//                 temple; `detect`: the up axis detected first, `options.upAxis` replaced)
 //               {type: 'search', id, files?: InputFile[], options}  (the placement search)
 // Messages out: {type: 'ready', version}
 //               {type: 'progress', id, stage, fraction}
-//               {type: 'result', id, card, ms, memoryBytes}
+//               {type: 'result', id, card, ms, memoryBytes, upAxis?}   (`upAxis`: the one detected)
 //               {type: 'placement', id, search, ms, memoryBytes}
 //               {type: 'error', id, message, kind, fatal, memoryBytes?}
 // `memoryBytes` is the size of the worker's wasm memory after the job (it never shrinks; the
@@ -24,14 +25,14 @@
 
 /**
  * @typedef {{ type: 'init', module?: WebAssembly.Module }
- *   | { type: 'run', id: number, files?: InputFile[] | null, options: GenerateOptions }
+ *   | { type: 'run', id: number, files?: InputFile[] | null, options: GenerateOptions, detect?: boolean }
  *   | { type: 'search', id: number, files?: InputFile[] | null, options: GenerateOptions }} ToWorker
  */
 
 /**
  * @typedef {{ type: 'ready', version: string }
  *   | { type: 'progress', id: number, stage: string, fraction: number }
- *   | { type: 'result', id: number, card: CardResult, ms: number, memoryBytes: number }
+ *   | { type: 'result', id: number, card: CardResult, ms: number, memoryBytes: number, upAxis?: 'y' | 'z' }
  *   | { type: 'placement', id: number, search: PlacementSearch, ms: number, memoryBytes: number }
  *   | { type: 'error', id: number | null, message: string, kind: string, fatal: boolean, memoryBytes?: number }} FromWorker
  */

@@ -97,14 +97,20 @@ export async function runGenerator(model, how = {}) {
   let edits = how.edits ?? (state.shown && model === state.shown.model ? state.shown.edits : NO_EDITS);
   if (!how.edits && !how.options) edits = followSheet(edits, controls, state.shown, state.popup?.sheetFrame);
   const options = how.options ?? runOptions(controls, edits, state.shown?.options, model.detectedUp);
+  // A model whose up axis is not known yet, asked for 'auto': detected before its card.
+  const detect = !how.options && !model.detectedUp && controls['up-axis'] === 'auto';
   const seq = ++state.runSeq;
   // Settings changed while this runs apply to this model, not to the one on screen.
   state.model = model;
   showBusy(true);
   try {
-    const { card, ms } = await state.generator.run(model.files, options);
+    const { card, ms, upAxis } = await state.generator.run(model.files, options, { detect });
     if (!performance.getEntriesByName('popup:card-received').length) performance.mark('popup:card-received');
     if (seq !== state.runSeq) return false;
+    if (upAxis) {
+      model.detectedUp = upAxis;
+      options.upAxis = upAxis;
+    }
     /** @type {Shown} */
     const shown = { model, controls, edits, options, card, ms };
     state.shown = shown;

@@ -53,6 +53,14 @@ export function presetOf(c) {
 /** The controls that place the model (the placement search sets them). */
 export const PLACEMENT_IDS = /** @type {const} */ (['rotate', 'ground', 'backdrop', 'up-axis']);
 
+/**
+ * The placement a newly opened model starts from: turned as its file is, standing on its
+ * lowest point against a wall at its rearmost point, the up axis detected ('auto'). The
+ * other settings (the preset's N, minimum feature and fold budget) stay as the user set them.
+ * @type {Readonly<Record<typeof PLACEMENT_IDS[number], string>>}
+ */
+export const PLAIN_PLACEMENT = Object.freeze({ rotate: '0', ground: '0', backdrop: '0', 'up-axis': 'auto' });
+
 /** @typedef {typeof CONTROL_IDS[number]} ControlId */
 /**
  * The values of the settings controls, as the controls hold them (strings; a checkbox is

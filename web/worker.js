@@ -5,7 +5,7 @@
 // `fatal` means this worker cannot be used again (the module failed to load, or the wasm
 // trapped); the page then terminates it and starts a new one.
 
-import init, { generate, generateSample, modelImages, searchPlacement, version } from './pkg/popup.js';
+import init, { detectUp, generate, generateSample, modelImages, searchPlacement, version } from './pkg/popup.js';
 import { decodeImages } from './images.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
@@ -56,7 +56,7 @@ function transferables(card) {
 }
 
 /** @param {Extract<ToWorker, { type: 'run' }>} msg */
-async function run({ id, files, options }) {
+async function run({ id, files, options, detect }) {
   await start();
   if (broken) {
     post({ type: 'error', id, message: broken, kind: 'internal', fatal: true });
@@ -75,11 +75,14 @@ async function run({ id, files, options }) {
   };
   const t0 = performance.now();
   try {
+    // A newly opened model's up axis, detected before its first card (a coarse grid).
+    const upAxis = detect ? detectUp(files ?? null, options) : undefined;
+    if (upAxis) options = { ...options, upAxis };
     // The module has no image decoders: the browser decodes the model's textures first.
     const card = files
       ? generate(files, options, progress, await decodeImages(modelImages(files, options)))
       : generateSample(options, progress);
-    post({ type: 'result', id, card, ms: performance.now() - t0, memoryBytes: memoryBytes() }, transferables(card));
+    post({ type: 'result', id, card, ms: performance.now() - t0, memoryBytes: memoryBytes(), upAxis }, transferables(card));
   } catch (e) {
     failed(id, e);
   }

@@ -912,6 +912,28 @@ pub fn search_placement(
     Ok(out.into())
 }
 
+#[cfg(feature = "generator")]
+/// Which axis of the model's file points up, `"y"` or `"z"`, as the placement search would
+/// detect it (`placement::detect_up`, a coarse grid: milliseconds): `files` as for
+/// `searchPlacement` (`null`: the built-in sample). The page makes a newly opened model's
+/// first card with it. Throws as `generate` does on a model it cannot read.
+#[wasm_bindgen(js_name = detectUp, unchecked_return_type = "'y' | 'z'")]
+pub fn detect_up(
+    #[wasm_bindgen(unchecked_param_type = "InputFile[] | null")] files: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "GenerateOptions")] options: JsValue,
+) -> Result<JsValue, JsValue> {
+    install_panic_hook();
+    let options = read_options(&options)?;
+    let mesh = if files.is_null() || files.is_undefined() {
+        crate::sample::temple()
+    } else {
+        let files = read_files(&files)?;
+        crate::import::load_with(&files, &options.limits, false, DecodedImages::new())
+            .map_err(|e| js_error(&e))?
+    };
+    Ok(to_js(&crate::placement::detect_up(&mesh)))
+}
+
 /// The options of a preset (`"hand"`, `"cutter"` or `"laser"`), every field filled in:
 /// spread your own over them to override (`{...presetOptions("hand"), resolution: 96}`).
 #[wasm_bindgen(js_name = presetOptions, unchecked_return_type = "CardResult['options']")]

@@ -246,16 +246,22 @@ test('house-z.glb: the up axis is detected as Z and the best placement applied b
   assert.equal(c.options.upAxis, 'z', 'the card is made Z-up');
   assert.equal(await page.inputValue('#up-axis'), 'auto');
   assert.equal((await page.textContent('#up-axis option[value="auto"]')).trim(), 'auto (detected: z)');
-  // Two states: the first card (read Y-up, as glTF says), then the best placement.
-  assert.equal(c.history.index, before.index + 2);
-  const n = await h.cardsShown();
-  await page.click('#undo');
-  await h.waitForCard(n);
-  assert.equal((await summary()).options.upAxis, 'y', 'undo: the first card, read Y-up');
-  const m = await h.cardsShown();
-  await page.click('#redo');
-  await h.waitForCard(m);
-  assert.equal((await summary()).options.upAxis, 'z');
+  // The first card is made Z-up already (the axis detected before it); the best placement
+  // follows as a second state if it is another.
+  const states = c.history.index - before.index;
+  assert.ok(states === 1 || states === 2, `${states} states`);
+  if (states === 2) {
+    const n = await h.cardsShown();
+    await page.click('#undo');
+    await h.waitForCard(n);
+    const first = (await summary()).options;
+    assert.equal(first.upAxis, 'z', 'undo: the first card, read Z-up as detected');
+    assert.deepEqual([first.rotateDeg, first.ground, first.backdrop], [0, 0, 0], 'the plain placement');
+    const m = await h.cardsShown();
+    await page.click('#redo');
+    await h.waitForCard(m);
+    assert.equal((await summary()).options.upAxis, 'z');
+  }
 });
 
 /**
@@ -410,6 +416,65 @@ test('"Made for": a preset sets resolution, minimum feature and fold budget; the
   await h.waitForCard(n);
   assert.equal(await page.inputValue('#preset'), 'custom');
   assert.equal(await page.evaluate(() => window.__popup.card.options.straightCuts), false);
+});
+
+test('a new model starts fresh (the plain placement, its up axis detected, the settings kept), with one progress bar per card', { timeout: GEN_TIMEOUT * 3 }, async () => {
+  // The previous model turned by hand, the hand preset with a tight fold budget.
+  let n = await h.cardsShown();
+  await page.selectOption('#preset', 'hand');
+  await h.waitForCard(n);
+  n = await h.cardsShown();
+  await page.fill('#max-folds', '30');
+  await page.press('#max-folds', 'Enter');
+  await h.waitForCard(n);
+  n = await h.cardsShown();
+  await page.evaluate(() => {
+    const r = document.getElementById('rotate');
+    r.value = '30';
+    r.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  await h.waitForCard(n);
+  assert.equal((await summary()).options.rotateDeg, 30);
+  // Every card's options as it is shown, and the progress bar's stage and value as they change.
+  await page.evaluate(() => {
+    const w = /** @type {any} */ (window);
+    w.__cards = [];
+    w.__bar = [];
+    new MutationObserver(() => w.__cards.push({ options: { ...w.__popup.options }, budget: w.__popup.card.budget }))
+      .observe(document.body, { attributes: true, attributeFilter: ['data-cards'] });
+    const note = () => w.__bar.push({ busy: !document.getElementById('busy').hidden, stage: document.getElementById('progress-stage').textContent, value: document.getElementById('progress').value });
+    new MutationObserver(note).observe(document.getElementById('busy'), { attributes: true, attributeFilter: ['hidden'] });
+    new MutationObserver(note).observe(document.getElementById('progress-stage'), { childList: true, characterData: true, subtree: true });
+    new MutationObserver(note).observe(document.getElementById('progress'), { attributes: true });
+  });
+  await open(HOUSE_Z);
+  const { cards, bar } = await page.evaluate(() => ({ cards: window.__cards, bar: window.__bar }));
+  assert.ok(cards.length >= 1, 'a card');
+  const first = cards[0].options;
+  assert.deepEqual([first.rotateDeg, first.ground, first.backdrop], [0, 0, 0], 'the plain placement, not the previous model\'s');
+  assert.equal(first.upAxis, 'z', 'the up axis detected for the first card');
+  assert.deepEqual([first.resolution, first.minFeatureMm, first.maxFolds], [128, 2, 30], 'the settings as the user set them');
+  assert.ok(cards[0].budget.tries > 1, `the fold budget took several tries: ${JSON.stringify(cards[0].budget)}`);
+  // One bar per card: within each time the bar is up, its value never goes back and "Done"
+  // comes at most once, last.
+  const runs = [];
+  for (const e of bar) {
+    if (e.busy && (runs.length === 0 || runs[runs.length - 1].ended)) runs.push({ events: [], ended: false });
+    const run = runs[runs.length - 1];
+    if (!run) continue;
+    if (!e.busy) run.ended = true;
+    else run.events.push(e);
+  }
+  assert.ok(runs.length >= 1, 'the bar was shown');
+  for (const run of runs) {
+    const values = run.events.map((e) => e.value);
+    for (let k = 1; k < values.length; k++) assert.ok(values[k] >= values[k - 1], `the bar went back: ${JSON.stringify(run.events)}`);
+    const done = run.events.map((e, k) => (e.stage === 'Done' ? k : -1)).filter((k) => k >= 0);
+    assert.ok(done.length <= 1, `"Done" ${done.length} times: ${JSON.stringify(run.events)}`);
+    if (done.length) assert.ok(run.events.slice(done[0]).every((e) => e.stage === 'Done'), `a stage after "Done": ${JSON.stringify(run.events)}`);
+  }
+  // The fold budget's stage was shown in the first run.
+  assert.ok(runs[0].events.some((e) => e.stage === 'Fold budget'), JSON.stringify(runs[0].events));
 });
 
 test('no console errors, and no request outside the page\'s own origin', () => {
