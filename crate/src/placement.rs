@@ -440,15 +440,20 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
     let mut tried = 0;
     let mut last_err = None;
     let mut round1 = Vec::new();
-    for &rotate_deg in &rotations {
-        let o = Options {
+    let tries: Vec<Options> = rotations
+        .iter()
+        .map(|&rotate_deg| Options {
             resolution: SEARCH_N_ROTATION.min(options.resolution),
             rotate_deg,
             openings: false,
             ..base.clone()
-        };
+        })
+        .collect();
+    // The tries of a round are grown in parallel natively (`par`), and taken in this order:
+    // the same answer on any number of threads.
+    for r in crate::par::map(&tries, |o| try_one(mesh, o, turned(o.rotate_deg))) {
         tried += 1;
-        match try_one(mesh, &o, turned(rotate_deg)) {
+        match r {
             Ok(c) => round1.push(c),
             Err(e) => last_err = Some(e),
         }
@@ -483,12 +488,15 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
         }
     }
     let mut confirmed: Vec<Candidate> = Vec::new();
-    for (n, o) in picks.iter().enumerate() {
-        if picks[..n].contains(o) {
-            continue;
+    let mut distinct: Vec<Options> = Vec::new();
+    for o in picks {
+        if !distinct.contains(&o) {
+            distinct.push(o);
         }
+    }
+    for r in crate::par::map(&distinct, |o| try_one(mesh, o, turned(o.rotate_deg))) {
         tried += 1;
-        match try_one(mesh, o, turned(o.rotate_deg)) {
+        match r {
             Ok(c) => confirmed.push(c),
             Err(e) => last_err = Some(e),
         }
