@@ -101,6 +101,7 @@ export function showCard(card, model) {
   $('download-svg').disabled = false;
   $('download-fold').disabled = false;
   $('download-pdf').disabled = false;
+  $('download-dxf').disabled = false;
   $('save-project').disabled = false;
   showEditsList(state.shown?.edits ?? NO_EDITS);
   showOpeningsList(card);

@@ -1,5 +1,5 @@
 // @ts-check
-// Downloads: the card's SVG (in the chosen style), PDF and FOLD, and the project file.
+// Downloads: the card's SVG (in the chosen style), PDF, FOLD and DXF, and the project file.
 
 import { $ } from './dom.js';
 import { state } from './state.js';
@@ -8,7 +8,7 @@ import { download } from './save.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 
-/** Wires the SVG, PDF, FOLD and Save project buttons. */
+/** Wires the SVG, PDF, FOLD, DXF and Save project buttons. */
 export function attachDownloads() {
   $('download-svg').addEventListener('click', () => {
     const card = state.shown?.card;
@@ -27,6 +27,12 @@ export function attachDownloads() {
     const card = state.shown?.card;
     if (!card) return;
     download(card.fold, `${card.title}.fold`, 'application/json');
+  });
+
+  $('download-dxf').addEventListener('click', () => {
+    const card = state.shown?.card;
+    if (!card) return;
+    download(card.dxf, `${card.title}.dxf`, 'application/dxf');
   });
 
   $('save-project').addEventListener('click', () => {

@@ -1,7 +1,7 @@
 // Types of <popup-card> (popup-card.js). The generator's types are in pkg/popup.d.ts.
 import type { CardResult, GenerateOptions, InputFile } from './pkg/popup.js';
 
-export type DownloadKind = 'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold';
+export type DownloadKind = 'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold' | 'dxf';
 export type Source = string | File | Blob | ArrayBuffer | Uint8Array | File[] | InputFile[] | null;
 
 /** Attribute → generator option, and how the attribute's text is read. */
@@ -15,7 +15,7 @@ export interface PopupCardEventMap extends HTMLElementEventMap {
 
 export declare class PopupCard extends HTMLElement {
   static readonly observedAttributes: string[];
-  /** The card on screen: svg.{print,cutter,simulator}, fold, pdf, report, stats, … (null before the first). */
+  /** The card on screen: svg.{print,cutter,simulator}, fold, pdf, dxf, report, stats, … (null before the first). */
   readonly card: CardResult | null;
   /** A URL (the `src` attribute), or a File, Blob, bytes or files set from script; null: the sample. */
   src: Source | undefined;

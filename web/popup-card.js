@@ -29,7 +29,7 @@ import { download } from './save.js';
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
 /** @typedef {import('./wasm.js').Renderer} Renderer */
 /** @typedef {import('./generator.js').RunError} RunError */
-/** @typedef {'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold'} DownloadKind */
+/** @typedef {'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold' | 'dxf'} DownloadKind */
 /** @typedef {string | File | Blob | ArrayBuffer | Uint8Array | File[] | InputFile[] | null} Source */
 
 /**
@@ -219,7 +219,7 @@ export class PopupCard extends HTMLElement {
 
   /**
    * Saves the card: `svg` (print style; also `svg-print`, `svg-cutter`, `svg-simulator`),
-   * `pdf` or `fold`. Throws if there is no card yet.
+   * `pdf`, `fold` or `dxf`. Throws if there is no card yet.
    * @param {DownloadKind} [kind]
    */
   download(kind = 'svg') {
@@ -227,9 +227,10 @@ export class PopupCard extends HTMLElement {
     if (!card) throw new Error('popup-card: no card yet (wait for the "card" event)');
     if (kind === 'pdf') return download(card.pdf, `${card.title}.pdf`, 'application/pdf');
     if (kind === 'fold') return download(card.fold, `${card.title}.fold`, 'application/json');
+    if (kind === 'dxf') return download(card.dxf, `${card.title}.dxf`, 'application/dxf');
     const style = kind === 'svg' ? 'print' : kind.replace(/^svg-/, '');
     if (!(style in card.svg)) {
-      throw new Error(`popup-card: unknown download kind "${kind}": use svg, svg-cutter, svg-simulator, pdf or fold`);
+      throw new Error(`popup-card: unknown download kind "${kind}": use svg, svg-cutter, svg-simulator, pdf, fold or dxf`);
     }
     const svg = card.svg[/** @type {keyof CardResult['svg']} */ (style)];
     download(svg, `${card.title}-${style}.svg`, 'image/svg+xml');

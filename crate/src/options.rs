@@ -184,6 +184,9 @@ pub struct Options {
     pub limits: Limits,
     /// Cut-outs and moved cut-line vertices (paper §6), re-verified with the card.
     pub edits: Edits,
+    /// Fold lines as perforations in the cutter SVG and the DXF (`export::lines`, DESIGN §6):
+    /// `{dashMm, gapMm}`; `None`: fold lines. Changes only the outputs, not the card.
+    pub perforate: Option<crate::export::Perforation>,
 }
 
 impl Options {
@@ -217,6 +220,7 @@ impl Default for Options {
             paper: "#ffffff".into(),
             limits: Limits::default(),
             edits: Default::default(),
+            perforate: None,
         }
     }
 }
@@ -274,6 +278,9 @@ impl Options {
             ));
         }
         self.paper_rgb()?;
+        if let Some(p) = &self.perforate {
+            p.check()?;
+        }
         let f = self.min_feature_mm;
         if !(f.is_finite() && (0.0..=50.0).contains(&f)) {
             return Err(Error::options(format!(

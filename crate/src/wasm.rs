@@ -16,7 +16,7 @@
 #![cfg_attr(not(feature = "generator"), allow(dead_code, unused_imports))]
 
 use crate::error::{Error, ErrorKind};
-use crate::export;
+use crate::export::{self, Part};
 use crate::folded::{folded_mesh, FoldedMesh};
 use crate::import::surface::Image;
 use crate::import::DecodedImages;
@@ -130,6 +130,10 @@ export interface GenerateOptions {
   limits?: GenerateLimits;
   /** Hand edits, re-verified with the card; a cut-out that would break it is refused. */
   edits?: Edits;
+  /** Fold lines as perforations (dashed cuts, a gap at each end and junction) in
+   * `svg.cutter` and `dxf`: dash and gap in mm, each 0.1 to 100 (card stock: 1.5 and 1).
+   * Null or absent: fold lines. */
+  perforate?: { dashMm: number; gapMm: number } | null;
 }
 
 /** Hand edits of a card (paper §6). */
@@ -367,6 +371,9 @@ export interface CardResult {
   fold: string;
   /** The layout as a PDF the size of the sheet, to print at 100 % (print style, scale bar). */
   pdf: Uint8Array;
+  /** The layout as DXF (AutoCAD R12 ASCII, mm): layers OUTLINE (the card's outer edge), CUT,
+   * MOUNTAIN, VALLEY, straight runs as single segments, folds perforated with `perforate`. */
+  dxf: string;
   mesh: CardMesh;
   /** The placed model as a triangle soup at 90°, flattened xyz, mm. */
   ghost: Float32Array;
@@ -651,10 +658,13 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
 
     let image = card.colours.as_ref().map(|c| crate::colour::image(layout, c, export::COLOUR_DPI));
     let svg = Object::new();
+    let perforate = options.perforate.as_ref();
     for style in SvgStyle::ALL {
-        set(&svg, style.name(), export::svg_coloured(layout, style, title, image.as_ref()));
+        let text = export::svg_part(layout, style, title, image.as_ref(), perforate, Part::All);
+        set(&svg, style.name(), text);
     }
     set(&out, "svg", svg);
+    set(&out, "dxf", export::dxf(layout, perforate, Part::All));
     match (&card.colours, &image) {
         (Some(c), Some(img)) => {
             let o = Object::new();

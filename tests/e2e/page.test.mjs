@@ -215,6 +215,29 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
   const f = JSON.parse(fold.text);
   assert.ok(Array.isArray(f.vertices_coords) && f.vertices_coords.length > 0, 'FOLD vertices');
   assert.ok(Array.isArray(f.edges_assignment) && f.edges_assignment.includes('M') && f.edges_assignment.includes('V'));
+
+  // DXF: R12 in mm, its four layers, the card's cuts and folds on them.
+  const dxf = await downloadText(() => page.click('#download-dxf'));
+  assert.equal(dxf.name, 'building-small-b.dxf');
+  const lines = dxf.text.split('\n');
+  const pairs = [];
+  for (let k = 0; k + 1 < lines.length; k += 2) pairs.push([Number(lines[k].trim()), lines[k + 1]]);
+  const after = (name) => pairs[pairs.findIndex(([c, v]) => c === 9 && v === name) + 1];
+  assert.deepEqual(after('$ACADVER'), [1, 'AC1009']);
+  assert.deepEqual(after('$INSUNITS'), [70, '4']);
+  assert.deepEqual(pairs[pairs.length - 1], [0, 'EOF']);
+  const layerOf = (type) => pairs.flatMap(([c, v], k) => (c === 0 && v === type ? [pairs[k + 1][1]] : []));
+  for (const [name, colour] of [['OUTLINE', '1'], ['CUT', '1'], ['MOUNTAIN', '5'], ['VALLEY', '3']]) {
+    const k = pairs.findIndex(([c, v], j) => j > 0 && c === 2 && v === name && pairs[j - 1][1] === 'LAYER');
+    assert.ok(k > 0, `layer ${name}`);
+    assert.deepEqual(pairs[k + 2], [62, colour], `layer ${name} colour`);
+  }
+  const polylines = layerOf('POLYLINE');
+  assert.equal(polylines.filter((l) => l === 'OUTLINE').length, 1);
+  assert.equal(polylines.filter((l) => l === 'CUT').length, p.cut.children, 'one polyline per cut');
+  const segs = layerOf('LINE');
+  assert.equal(segs.filter((l) => l === 'VALLEY').length, p.valley.children, 'the valleys');
+  assert.equal(segs.filter((l) => l === 'MOUNTAIN').length, p.mountain.children, 'the mountains');
 });
 
 test('a corrupt file shows an error and keeps the previous card', { timeout: GEN_TIMEOUT }, async () => {

@@ -54,6 +54,13 @@ options:
   --style S          SVG style: print, cutter or simulator (default print)
   --fold PATH        write the card as FOLD 1.2 (crease pattern + folded form)
   --pdf PATH         write the layout as a PDF the size of the sheet (print at 100 %)
+  --dxf PATH         write the layout as DXF (AutoCAD R12, mm; layers OUTLINE, CUT, MOUNTAIN,
+                     VALLEY) for Silhouette Studio, laser software and CAD
+  --perforate P      fold lines as perforations (dashed cuts) in the cutter SVG and the DXF:
+                     DASH,GAP in mm, or card (1.5,1), heavy (3,1), paper (1,1.5)
+  --separate         also write the cut, score and print parts as their own files beside the
+                     SVG (NAME-cut.svg, NAME-score.svg, NAME-print.svg) and the DXF
+                     (NAME-cut.dxf, NAME-score.dxf)
   --max-triangles N  raise the triangle limit (default 4000000)
   --max-bytes N      raise the input size limit in bytes (default 268435456)
   --max-resolution N raise the resolution limit (default 512)
@@ -76,6 +83,9 @@ struct Args {
     glb: Option<PathBuf>,
     view_images: Option<String>,
     pdf: Option<PathBuf>,
+    dxf: Option<PathBuf>,
+    perforate: Option<export::Perforation>,
+    separate: bool,
 }
 
 fn parse_sheet(s: &str) -> Result<(f64, f64), String> {
@@ -121,6 +131,9 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
         glb: None,
         view_images: None,
         pdf: None,
+        dxf: None,
+        perforate: None,
+        separate: false,
     };
     let mut it = argv.into_iter();
     fn val(it: &mut impl Iterator<Item = String>, flag: &str) -> Result<String, String> {
@@ -184,6 +197,12 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             }
             "--write-glb" => a.glb = Some(val(&mut it, &arg)?.into()),
             "--pdf" => a.pdf = Some(val(&mut it, &arg)?.into()),
+            "--dxf" => a.dxf = Some(val(&mut it, &arg)?.into()),
+            "--perforate" => {
+                let v = val(&mut it, &arg)?;
+                a.perforate = Some(export::Perforation::parse(&v).map_err(|e| e.message)?);
+            }
+            "--separate" => a.separate = true,
             "--view-images" => a.view_images = Some(val(&mut it, &arg)?),
             "--style" => a.style = SvgStyle::parse(&val(&mut it, &arg)?).map_err(|e| e.message)?,
             s if s.starts_with('-') && s.len() > 1 => return Err(format!("unknown option {s}")),
@@ -192,6 +211,15 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
     }
     if a.files.is_empty() {
         return Err("no model given".into());
+    }
+    if a.separate && a.svg.is_none() && a.dxf.is_none() {
+        return Err("--separate splits the --svg or --dxf file: give one of them".into());
+    }
+    if a.separate && a.svg.is_some() && a.style == SvgStyle::Simulator {
+        return Err(
+            "--separate: Origami Simulator reads one whole file; use --style print or cutter"
+                .into(),
+        );
     }
     Ok(a)
 }
@@ -436,10 +464,41 @@ fn run(mut a: Args) -> Result<(), String> {
             .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote       {}", p.display());
     }
+    let write = |p: &Path, bytes: &[u8], what: &str| -> Result<(), String> {
+        std::fs::write(p, bytes).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        println!("wrote       {}{what}", p.display());
+        Ok(())
+    };
+    let perf = a.perforate.as_ref();
     if let Some(p) = &a.svg {
-        std::fs::write(p, export::svg_coloured(l, a.style, &title, image.as_ref()))
-            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
-        println!("wrote       {} ({} style)", p.display(), a.style.name());
+        let svg = |part| export::svg_part(l, a.style, &title, image.as_ref(), perf, part);
+        let note = match (perf, a.style) {
+            (Some(_), SvgStyle::Cutter) => ", folds perforated",
+            (Some(_), _) => ", folds as fold lines (perforations: --style cutter)",
+            _ => "",
+        };
+        write(p, svg(export::Part::All).as_bytes(), &format!(" ({} style{note})", a.style.name()))?;
+        if a.separate {
+            for (part, suffix) in export::Part::SEPARATE {
+                if part == export::Part::Print && image.is_none() {
+                    println!("            no {suffix} file: the card has no colours to print");
+                    continue;
+                }
+                write(&beside(p, suffix), svg(part).as_bytes(), &format!(" ({suffix} only)"))?;
+            }
+        }
+    }
+    if let Some(p) = &a.dxf {
+        let note = if perf.is_some() { " (folds perforated)" } else { "" };
+        write(p, export::dxf(l, perf, export::Part::All).as_bytes(), note)?;
+        if a.separate {
+            for (part, suffix) in export::Part::SEPARATE {
+                if part != export::Part::Print {
+                    let text = export::dxf(l, perf, part);
+                    write(&beside(p, suffix), text.as_bytes(), &format!(" ({suffix} only)"))?;
+                }
+            }
+        }
     }
     if let Some(p) = &a.fold {
         std::fs::write(p, export::fold_file_placed(l, &title, &card.placement))
@@ -447,6 +506,16 @@ fn run(mut a: Args) -> Result<(), String> {
         println!("wrote       {}", p.display());
     }
     Ok(())
+}
+
+/// `DIR/NAME-SUFFIX.EXT` for `DIR/NAME.EXT`.
+fn beside(p: &Path, suffix: &str) -> PathBuf {
+    let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = match p.extension() {
+        Some(e) => format!("{stem}-{suffix}.{}", e.to_string_lossy()),
+        None => format!("{stem}-{suffix}"),
+    };
+    p.with_file_name(name)
 }
 
 fn main() -> ExitCode {

@@ -1,5 +1,6 @@
-//! Exports of a finished layout (DESIGN §6): SVG in three styles ([`svg`]) and FOLD 1.2 JSON
-//! ([`fold_file`]).
+//! Exports of a finished layout (DESIGN §6): SVG in three styles ([`svg`]), PDF ([`pdf`]),
+//! DXF ([`dxf`]) and FOLD 1.2 JSON ([`fold_file`]), their lines made machine-ready by
+//! [`lines`] (straight runs as single segments, perforated folds).
 //!
 //! All output is in millimetres ([`SheetFrame::to_mm`]); numbers carry at most three
 //! decimals.
@@ -28,21 +29,44 @@
 //! [`SheetFrame::to_mm`]: crate::layout::SheetFrame::to_mm
 //! [`folded_mesh`]: crate::folded::folded_mesh
 
+mod dxf;
 mod fold_file;
+pub mod lines;
 mod pdf;
 mod svg;
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod test_layouts;
 
+pub use dxf::{dxf, DXF_CUT, DXF_MOUNTAIN, DXF_OUTLINE, DXF_VALLEY};
 pub use fold_file::{fold_file, fold_file_placed, model_to_folded};
+pub use lines::Perforation;
 pub use pdf::{pdf, pdf_coloured, PT_PER_MM, SCALE_BAR_MM};
+use svg::num;
 pub use svg::{
-    svg, svg_coloured, COLOUR_DPI, CUTTER_CUT, CUTTER_MOUNTAIN, CUTTER_VALLEY, CUTTER_WIDTH_MM,
-    PRINT_MOUNTAIN_DASH, PRINT_VALLEY_DASH, PRINT_WIDTH_MM,
+    svg, svg_coloured, svg_part, COLOUR_DPI, CUTTER_CUT, CUTTER_MOUNTAIN, CUTTER_VALLEY,
+    CUTTER_WIDTH_MM, PRINT_MOUNTAIN_DASH, PRINT_VALLEY_DASH, PRINT_WIDTH_MM,
 };
 
 use crate::layout::Layout;
 use crate::options::SvgStyle;
+
+/// What a file holds, for cutting and scoring in separate runs of the machine (DESIGN §6):
+/// everything, the cut lines only (outline and cuts), the score lines only (mountain and
+/// valley folds, or their perforations), or the colour print only.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Part {
+    #[default]
+    All,
+    Cut,
+    Score,
+    Print,
+}
+
+impl Part {
+    /// The parts written as separate files, and the suffix of each file's name.
+    pub const SEPARATE: [(Part, &'static str); 3] =
+        [(Part::Cut, "cut"), (Part::Score, "score"), (Part::Print, "print")];
+}
 
 /// Sizes of what the page builds from every card, in bytes.
 #[derive(Debug, Clone, Copy, Default)]

@@ -124,11 +124,10 @@ pub fn pdf_coloured(layout: &Layout, title: &str, colour: Option<&ColourImage>) 
     c.set_stroke_rgb(0.0, 0.0, 0.0);
     let (x0, y0, x1, y1) = card_rect_mm(layout);
     c.rect(x0 as f32, y0 as f32, (x1 - x0) as f32, (y1 - y0) as f32).stroke();
-    for line in layout.cuts.iter().filter(|l| l.len() >= 2) {
-        let p = sheet.to_mm(line[0]);
-        c.move_to(p[0] as f32, p[1] as f32);
+    // Cuts with their straight runs as single segments (`lines`).
+    for line in &super::lines::sheet_lines(layout).cuts {
+        c.move_to(line[0][0] as f32, line[0][1] as f32);
         for q in &line[1..] {
-            let q = sheet.to_mm(*q);
             c.line_to(q[0] as f32, q[1] as f32);
         }
         c.stroke();
@@ -223,12 +222,13 @@ mod tests {
                 (b[0] - a[0] - SCALE_BAR_MM).abs() < 1e-4 && (b[1] - a[1]).abs() < 1e-6,
                 "{a:?} {b:?}"
             );
-            // Every cut segment and fold is drawn: one line-to per segment.
-            let segs: usize =
-                l.cuts.iter().filter(|c| c.len() >= 2).map(|c| c.len() - 1).sum::<usize>()
-                    + l.mountains.len()
-                    + l.valleys.len()
-                    + 3;
+            // Every cut segment (straight runs as one) and fold is drawn: one line-to per
+            // segment.
+            let cuts = crate::export::lines::sheet_lines(&l).cuts;
+            let segs: usize = cuts.iter().map(|c| c.len() - 1).sum::<usize>()
+                + l.mountains.len()
+                + l.valleys.len()
+                + 3;
             assert_eq!(li.len(), segs, "{name}");
             assert!(text.contains("print at 100 %"));
             assert!(text.contains("a card ? with a dash"), "non-ASCII replaced");

@@ -1,7 +1,8 @@
 //! The SVG writer: the layout in sheet millimetres, in the print, cutter and Origami Simulator
 //! styles.
 
-use super::{card_rect_mm, round3};
+use super::lines::{perforated, sheet_lines, Perforation};
+use super::{card_rect_mm, round3, Part};
 use crate::colour::ColourImage;
 use crate::layout::Layout;
 use crate::options::SvgStyle;
@@ -105,13 +106,34 @@ pub fn svg_coloured(
     title: &str,
     colours: Option<&ColourImage>,
 ) -> String {
+    svg_part(layout, style, title, colours, None, Part::All)
+}
+
+/// [`svg_coloured`], or one [`Part`] of it, with the folds as perforations when `perforation`
+/// is given (the cutter style only: the print style stays the guide to fold by, the simulator
+/// style folds). Cut and perforation lines are written with straight runs as single segments
+/// ([`super::lines`]). The simulator style is always whole.
+///
+/// - [`Part::Cut`]: the `outline` and `cut` layers.
+/// - [`Part::Score`]: the `mountain` and `valley` layers (scored, or perforated).
+/// - [`Part::Print`]: the print style's `colour` layer alone (an empty sheet without colours).
+pub fn svg_part(
+    layout: &Layout,
+    style: SvgStyle,
+    title: &str,
+    colours: Option<&ColourImage>,
+    perforation: Option<&Perforation>,
+    part: Part,
+) -> String {
     let sheet = &layout.sheet;
+    let part = if style == SvgStyle::Simulator { Part::All } else { part };
     let (w, h) = (sheet.width_mm, sheet.height_mm);
     let mut out =
         String::with_capacity(4096 + 64 * (layout.mountains.len() + layout.valleys.len()));
     out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = write!(out, r#"<svg xmlns="{SVG_NS}""#);
-    let colours = colours.filter(|_| style == SvgStyle::Print);
+    let colours =
+        colours.filter(|_| (style == SvgStyle::Print && part == Part::All) || part == Part::Print);
     if style != SvgStyle::Simulator {
         let _ = write!(out, r#" xmlns:inkscape="{INKSCAPE_NS}""#);
     }
@@ -135,37 +157,45 @@ pub fn svg_coloured(
         if let Some(c) = colours {
             colour_layer(&mut out, c);
         }
+        let lines = sheet_lines(layout);
         let (x0, y0, x1, y1) = card_rect_mm(layout);
-        open_layer(&mut out, "outline", &outline);
-        let _ = writeln!(
-            out,
-            r#"<rect x="{}" y="{}" width="{}" height="{}"/>"#,
-            num(x0),
-            num(y0),
-            num(x1 - x0),
-            num(y1 - y0)
-        );
-        out.push_str("</g>\n");
-        open_layer(&mut out, "cut", &cut);
-        for c in layout.cuts.iter().filter(|c| c.len() >= 2) {
-            out.push_str(r#"<polyline points=""#);
-            for (k, p) in c.iter().enumerate() {
-                let p = sheet.to_mm(*p);
-                let _ = write!(out, "{}{},{}", if k > 0 { " " } else { "" }, num(p[0]), num(p[1]));
-            }
-            out.push_str("\"/>\n");
-        }
-        out.push_str("</g>\n");
-        for (id, stroke, segs) in
-            [("mountain", &mountain, &layout.mountains), ("valley", &valley, &layout.valleys)]
-        {
-            open_layer(&mut out, id, stroke);
-            for s in segs {
-                line(&mut out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), "");
+        if matches!(part, Part::All | Part::Cut) {
+            open_layer(&mut out, "outline", &outline);
+            let _ = writeln!(
+                out,
+                r#"<rect x="{}" y="{}" width="{}" height="{}"/>"#,
+                num(x0),
+                num(y0),
+                num(x1 - x0),
+                num(y1 - y0)
+            );
+            out.push_str("</g>\n");
+            open_layer(&mut out, "cut", &cut);
+            for c in &lines.cuts {
+                out.push_str(r#"<polyline points=""#);
+                for (k, p) in c.iter().enumerate() {
+                    let sep = if k > 0 { " " } else { "" };
+                    let _ = write!(out, "{sep}{},{}", num(p[0]), num(p[1]));
+                }
+                out.push_str("\"/>\n");
             }
             out.push_str("</g>\n");
         }
-        if style == SvgStyle::Print {
+        if matches!(part, Part::All | Part::Score) {
+            let perforation = perforation.filter(|_| style == SvgStyle::Cutter);
+            let (m, v) = match perforation {
+                Some(p) => perforated(&lines, p),
+                None => (lines.mountains, lines.valleys),
+            };
+            for (id, stroke, segs) in [("mountain", &mountain, &m), ("valley", &valley, &v)] {
+                open_layer(&mut out, id, stroke);
+                for s in segs {
+                    line(&mut out, s[0], s[1], "");
+                }
+                out.push_str("</g>\n");
+            }
+        }
+        if style == SvgStyle::Print && part == Part::All {
             legend(
                 &mut out,
                 layout,
@@ -181,13 +211,6 @@ pub fn svg_coloured(
 /// The flat `<line>` list Origami Simulator reads, in [`SIMULATOR_UNITS_PER_MM`] units.
 fn simulator_body(out: &mut String, layout: &Layout) {
     let k = SIMULATOR_UNITS_PER_MM;
-    let frame = &layout.sheet;
-    let sheet = crate::layout::SheetFrame {
-        mm_per_cell: frame.mm_per_cell * k,
-        origin_mm: [frame.origin_mm[0] * k, frame.origin_mm[1] * k],
-        ..*frame
-    };
-    let sheet = &sheet;
     let (x0, y0, x1, y1) = card_rect_mm(layout);
     let (x0, y0, x1, y1) = (x0 * k, y0 * k, x1 * k, y1 * k);
     let border = r##" stroke="#000" stroke-width="20""##;
@@ -196,18 +219,20 @@ fn simulator_body(out: &mut String, layout: &Layout) {
     {
         line(out, a, b, border);
     }
+    let lines = sheet_lines(layout);
+    let at = |p: [f64; 2]| [p[0] * k, p[1] * k];
     let mountain = r##" stroke="#f00" stroke-opacity="0.5" stroke-width="20""##;
-    for s in &layout.mountains {
-        line(out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), mountain);
+    for s in &lines.mountains {
+        line(out, at(s[0]), at(s[1]), mountain);
     }
     let valley = r##" stroke="#00f" stroke-opacity="0.5" stroke-width="20""##;
-    for s in &layout.valleys {
-        line(out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), valley);
+    for s in &lines.valleys {
+        line(out, at(s[0]), at(s[1]), valley);
     }
     let cut = r##" stroke="#0f0" stroke-width="20""##;
-    for c in &layout.cuts {
+    for c in &lines.cuts {
         for s in c.windows(2) {
-            line(out, sheet.to_mm(s[0]), sheet.to_mm(s[1]), cut);
+            line(out, at(s[0]), at(s[1]), cut);
         }
     }
 }
@@ -366,7 +391,7 @@ fn legend(out: &mut String, layout: &Layout, title: &str, kinds: [(&str, Stroke)
 /// A number with at most three decimals, without trailing zeros (and never "-0"): the
 /// digits of [`round3`] written from its integer thousandths (a layout has thousands of them;
 /// float formatting is the slow way to the same text).
-fn num(v: f64) -> String {
+pub(super) fn num(v: f64) -> String {
     let k = if v.is_finite() { (v * 1000.0).round() } else { 0.0 };
     if k.abs() >= 1e15 {
         // Thousandths past the integers a double holds exactly: float formatting.

@@ -92,12 +92,10 @@ fn print_and_cutter_layers_have_their_strokes_and_all_segments() {
             }
             let cut = children(group(&doc, "cut"), "polyline");
             assert_eq!(cut.len(), l.cuts.len(), "{name}");
-            for (c, pl) in l.cuts.iter().zip(&cut) {
-                let want: Vec<String> = c
-                    .iter()
-                    .map(|p| l.sheet.to_mm(*p))
-                    .map(|p| format!("{},{}", num(p[0]), num(p[1])))
-                    .collect();
+            let lines = crate::export::lines::sheet_lines(&l);
+            for (c, pl) in lines.cuts.iter().zip(&cut) {
+                let want: Vec<String> =
+                    c.iter().map(|p| format!("{},{}", num(p[0]), num(p[1]))).collect();
                 assert_eq!(pl.attribute("points"), Some(want.join(" ").as_str()));
             }
             assert_eq!(
@@ -227,7 +225,11 @@ fn simulator_svg_is_flat_lines_in_its_colours() {
             count.get(&(s.to_string(), o.map(String::from))).copied().unwrap_or(0)
         };
         let half = Some("0.5");
-        let cut_segments: usize = l.cuts.iter().map(|c| c.len().saturating_sub(1)).sum();
+        let cut_segments: usize = crate::export::lines::sheet_lines(&l)
+            .cuts
+            .iter()
+            .map(|c| c.len().saturating_sub(1))
+            .sum();
         assert_eq!(get("#000", None), 4, "{name}");
         assert_eq!(get("#f00", half), l.mountains.len(), "{name}");
         assert_eq!(get("#00f", half), l.valleys.len(), "{name}");

@@ -1,0 +1,225 @@
+//! Machine-ready outputs of real cards (issue 24): every output read back by a reader nobody
+//! here wrote — the DXF by the `dxf` crate, the SVG by roxmltree, the PDF's operators by
+//! hand — and compared: the same cut lines, straight runs as single segments, perforations
+//! with the asked dash and gap. Every card goes through the verifier.
+#![cfg(not(target_arch = "wasm32"))]
+
+use dxf::entities::EntityType;
+use popup::export::{self, Part, Perforation};
+use popup::options::{Preset, SvgStyle};
+use popup::pipeline::{generate, Card};
+use popup::verify;
+
+mod common;
+use common::shared;
+
+fn card(name: &str, n: u32) -> Card {
+    let o = popup::Options { resolution: n, ..Preset::Cutter.options() };
+    let c = generate(&[shared(name)], &o).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let r = verify::verify(&c.layout);
+    assert!(r.ok, "{name}: verifier: {:?}", r.problems);
+    c
+}
+
+type Pt = [f64; 2];
+
+fn len(p: &[Pt]) -> f64 {
+    p.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum()
+}
+
+/// The DXF's polylines and lines by layer, in the SVG frame (y down).
+fn read_dxf(text: &str, h: f64) -> (Vec<(String, Vec<Pt>, bool)>, Vec<(String, [Pt; 2])>) {
+    let d = dxf::Drawing::load(&mut text.as_bytes()).expect("the dxf crate reads it");
+    assert_eq!(d.header.default_drawing_units, dxf::enums::Units::Millimeters);
+    let (mut polys, mut lines) = (Vec::new(), Vec::new());
+    for e in d.entities() {
+        let down = |p: &dxf::Point| [p.x, h - p.y];
+        match &e.specific {
+            EntityType::Polyline(p) => polys.push((
+                e.common.layer.clone(),
+                p.vertices().map(|v| down(&v.location)).collect(),
+                p.is_closed(),
+            )),
+            EntityType::Line(l) => lines.push((e.common.layer.clone(), [down(&l.p1), down(&l.p2)])),
+            other => panic!("unexpected {other:?}"),
+        }
+    }
+    (polys, lines)
+}
+
+/// The SVG's cut polylines (layer `cut`) and fold lines (layers `mountain`, `valley`).
+fn read_svg(text: &str) -> (Vec<Vec<Pt>>, Vec<[Pt; 2]>) {
+    let doc = roxmltree::Document::parse(text).expect("well-formed");
+    let mut cuts = Vec::new();
+    let mut folds = Vec::new();
+    for g in doc.descendants().filter(|n| n.has_tag_name("g")) {
+        match g.attribute("id") {
+            Some("cut") => {
+                for n in g.children().filter(|n| n.has_tag_name("polyline")) {
+                    let v: Vec<f64> = n
+                        .attribute("points")
+                        .unwrap()
+                        .split([' ', ','])
+                        .map(|t| t.parse().unwrap())
+                        .collect();
+                    cuts.push(v.chunks(2).map(|c| [c[0], c[1]]).collect());
+                }
+            }
+            Some("mountain" | "valley") => {
+                for n in g.children().filter(|n| n.has_tag_name("line")) {
+                    let a = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap();
+                    folds.push([[a("x1"), a("y1")], [a("x2"), a("y2")]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    (cuts, folds)
+}
+
+/// Inner vertices of `cuts` lying on the straight segment between their neighbours (within
+/// `tol` mm) where no other line meets them.
+fn collinear(cuts: &[Vec<Pt>], folds: &[[Pt; 2]], tol: f64) -> usize {
+    let near = |p: Pt, q: Pt| (p[0] - q[0]).abs() < 1e-3 && (p[1] - q[1]).abs() < 1e-3;
+    let on_fold = |p: Pt| {
+        folds.iter().any(|f| {
+            (f[0][1] - p[1]).abs() < 1e-3
+                && (f[1][1] - p[1]).abs() < 1e-3
+                && p[0] >= f[0][0].min(f[1][0]) - 1e-3
+                && p[0] <= f[0][0].max(f[1][0]) + 1e-3
+        })
+    };
+    let ends: Vec<Pt> = cuts.iter().flat_map(|c| [c[0], c[c.len() - 1]]).collect();
+    let mut n = 0;
+    for c in cuts {
+        for w in c.windows(3) {
+            let (a, b, d) = (w[0], w[1], w[2]);
+            let v = [d[0] - a[0], d[1] - a[1]];
+            let e = [b[0] - a[0], b[1] - a[1]];
+            let l2 = v[0] * v[0] + v[1] * v[1];
+            let off = (v[0] * e[1] - v[1] * e[0]).abs() / l2.sqrt();
+            let t = (v[0] * e[0] + v[1] * e[1]) / l2;
+            let junction = on_fold(b) || ends.iter().any(|&q| near(q, b));
+            if off <= tol && t > 0.0 && t < 1.0 && !junction {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn dxf_and_svg_cut_the_same_lines_with_straight_runs_as_single_segments() {
+    for name in ["building-small-b.glb", "grass-trees-tall.glb"] {
+        let c = card(name, 64);
+        let l = &c.layout;
+        let h = l.sheet.height_mm;
+        // Before: the layout's cut polylines, a point every cell.
+        let raw: Vec<Vec<Pt>> =
+            l.cuts.iter().map(|c| c.iter().map(|p| l.sheet.to_mm(*p)).collect()).collect();
+        let raw_folds: Vec<[Pt; 2]> = l
+            .mountains
+            .iter()
+            .chain(&l.valleys)
+            .map(|s| [l.sheet.to_mm(s[0]), l.sheet.to_mm(s[1])])
+            .collect();
+        let before = collinear(&raw, &raw_folds, 1e-6);
+        assert!(before > 0, "{name}: the layout has straight runs to merge");
+        let raw_len: f64 = raw.iter().map(|c| len(c)).sum();
+        for style in [SvgStyle::Print, SvgStyle::Cutter] {
+            let (cuts, folds) = read_svg(&export::svg(l, style, "t"));
+            // Written at three decimals: a dropped vertex would be within 1e-3 of the line.
+            assert_eq!(collinear(&cuts, &folds, 1e-4), 0, "{name} {style:?}");
+            let n: usize = cuts.iter().map(Vec::len).sum();
+            let n_raw: usize = raw.iter().map(Vec::len).sum();
+            assert!(n < n_raw, "{name}: {n} points, {n_raw} before");
+            let total: f64 = cuts.iter().map(|c| len(c)).sum();
+            assert!((total - raw_len).abs() < 0.01 + 1e-3 * n_raw as f64, "{name}");
+        }
+        let (svg_cuts, svg_folds) = read_svg(&export::svg(l, SvgStyle::Cutter, "t"));
+        let (polys, lines) = read_dxf(&export::dxf(l, None, Part::All), h);
+        let dxf_cuts: Vec<Vec<Pt>> = polys
+            .iter()
+            .filter(|p| p.0 == "CUT")
+            .map(|p| if p.2 { [&p.1[..], &p.1[..1]].concat() } else { p.1.clone() })
+            .collect();
+        assert_eq!(dxf_cuts.len(), svg_cuts.len(), "{name}");
+        let (a, b): (f64, f64) =
+            (dxf_cuts.iter().map(|c| len(c)).sum(), svg_cuts.iter().map(|c| len(c)).sum());
+        assert!((a - b).abs() < 0.01, "{name}: DXF {a} mm of cut, SVG {b} mm");
+        assert_eq!(collinear(&dxf_cuts, &svg_folds, 1e-4), 0, "{name}: DXF");
+        for (p, q) in dxf_cuts.iter().zip(&svg_cuts) {
+            assert_eq!(p.len(), q.len());
+            assert!((len(p) - len(q)).abs() < 0.01);
+        }
+        let dxf_folds: Vec<[Pt; 2]> = lines.iter().filter(|x| x.0 != "CUT").map(|x| x.1).collect();
+        assert_eq!(dxf_folds.len(), svg_folds.len(), "{name}: same folds");
+        for (p, q) in dxf_folds.iter().zip(&svg_folds) {
+            for k in 0..2 {
+                assert!((p[k][0] - q[k][0]).abs() < 1e-6 && (p[k][1] - q[k][1]).abs() < 1e-6);
+            }
+        }
+        // The separate files hold the whole between them.
+        let (cut_polys, cut_lines) = read_dxf(&export::dxf(l, None, Part::Cut), h);
+        let (score_polys, score_lines) = read_dxf(&export::dxf(l, None, Part::Score), h);
+        assert!(cut_lines.is_empty() && score_polys.is_empty(), "{name}");
+        assert_eq!((cut_polys, score_lines), (polys, lines), "{name}");
+    }
+}
+
+#[test]
+fn perforated_folds_of_a_card_have_the_dash_and_gap_and_stop_short_of_junctions() {
+    let c = card("building-small-b.glb", 64);
+    let l = &c.layout;
+    let h = l.sheet.height_mm;
+    let (plain_polys, plain_lines) = read_dxf(&export::dxf(l, None, Part::All), h);
+    for p in [Perforation::CARD, Perforation { dash_mm: 4.0, gap_mm: 0.5 }] {
+        let (polys, lines) = read_dxf(&export::dxf(l, Some(&p), Part::All), h);
+        assert_eq!(polys, plain_polys, "the cuts stay");
+        let svg = export::svg_part(l, SvgStyle::Cutter, "t", None, Some(&p), Part::All);
+        let (_, svg_dashes) = read_svg(&svg);
+        assert_eq!(svg_dashes.len(), lines.len(), "the SVG has the DXF's dashes");
+        let stops: Vec<Pt> = plain_polys
+            .iter()
+            .flat_map(|x| x.1.clone())
+            .chain(plain_lines.iter().flat_map(|x| x.1))
+            .collect();
+        let mut perforated = 0;
+        for (layer, f) in &plain_lines {
+            let along = |q: Pt| (q[0] - f[0][0]) * (f[1][0] - f[0][0]).signum();
+            let flen = (f[1][0] - f[0][0]).abs();
+            assert!((f[0][1] - f[1][1]).abs() < 1e-9, "folds are horizontal on the sheet");
+            let mut on: Vec<(f64, f64)> = lines
+                .iter()
+                .filter(|(k, d)| {
+                    k == layer
+                        && d.iter().all(|q| {
+                            (q[1] - f[0][1]).abs() < 1e-3
+                                && along(*q) > -1e-3
+                                && along(*q) < flen + 1e-3
+                        })
+                })
+                .map(|(_, d)| (along(d[0]).min(along(d[1])), along(d[0]).max(along(d[1]))))
+                .collect();
+            on.sort_by(|a, b| a.0.total_cmp(&b.0));
+            if flen >= p.dash_mm + 2.0 * p.gap_mm + 0.01 {
+                assert!(!on.is_empty(), "a fold of {flen} mm has a dash");
+            }
+            perforated += on.len();
+            for &(a, b) in &on {
+                assert!((b - a - p.dash_mm).abs() < 2e-3, "dash {}", b - a);
+                // A gap from the ends of the fold and from every point where a line meets it.
+                for q in stops.iter().filter(|q| (q[1] - f[0][1]).abs() < 1e-3) {
+                    let s = along(*q);
+                    if (-1e-3..=flen + 1e-3).contains(&s) {
+                        assert!(s <= a - p.gap_mm + 2e-3 || s >= b + p.gap_mm - 2e-3, "{q:?}");
+                    }
+                }
+            }
+            for w in on.windows(2) {
+                assert!(w[1].0 - w[0].1 >= p.gap_mm - 2e-3, "gap {}", w[1].0 - w[0].1);
+            }
+        }
+        assert_eq!(perforated, lines.len(), "every dash lies on a fold of its layer");
+    }
+}
