@@ -77,9 +77,9 @@ fn read_svg(text: &str) -> (Vec<Vec<Pt>>, Vec<[Pt; 2]>) {
     (cuts, folds)
 }
 
-/// Inner vertices of `cuts` lying on the straight segment between their neighbours (within
-/// `tol` mm) where no other line meets them.
-fn collinear(cuts: &[Vec<Pt>], folds: &[[Pt; 2]], tol: f64) -> usize {
+/// Inner vertices (polyline, index) of `cuts` lying on the straight segment between their
+/// neighbours (within `tol` mm) where no other line meets them.
+fn collinear(cuts: &[Vec<Pt>], folds: &[[Pt; 2]], tol: f64) -> Vec<(usize, usize)> {
     let near = |p: Pt, q: Pt| (p[0] - q[0]).abs() < 1e-3 && (p[1] - q[1]).abs() < 1e-3;
     let on_fold = |p: Pt| {
         folds.iter().any(|f| {
@@ -90,9 +90,9 @@ fn collinear(cuts: &[Vec<Pt>], folds: &[[Pt; 2]], tol: f64) -> usize {
         })
     };
     let ends: Vec<Pt> = cuts.iter().flat_map(|c| [c[0], c[c.len() - 1]]).collect();
-    let mut n = 0;
-    for c in cuts {
-        for w in c.windows(3) {
+    let mut n = Vec::new();
+    for (i, c) in cuts.iter().enumerate() {
+        for (j, w) in c.windows(3).enumerate() {
             let (a, b, d) = (w[0], w[1], w[2]);
             let v = [d[0] - a[0], d[1] - a[1]];
             let e = [b[0] - a[0], b[1] - a[1]];
@@ -101,7 +101,7 @@ fn collinear(cuts: &[Vec<Pt>], folds: &[[Pt; 2]], tol: f64) -> usize {
             let t = (v[0] * e[0] + v[1] * e[1]) / l2;
             let junction = on_fold(b) || ends.iter().any(|&q| near(q, b));
             if off <= tol && t > 0.0 && t < 1.0 && !junction {
-                n += 1;
+                n.push((i, j + 1));
             }
         }
     }
@@ -123,13 +123,28 @@ fn dxf_and_svg_cut_the_same_lines_with_straight_runs_as_single_segments() {
             .chain(&l.valleys)
             .map(|s| [l.sheet.to_mm(s[0]), l.sheet.to_mm(s[1])])
             .collect();
-        let before = collinear(&raw, &raw_folds, 1e-6);
+        let before = collinear(&raw, &raw_folds, 1e-6).len();
         assert!(before > 0, "{name}: the layout has straight runs to merge");
+        // The lines every export writes, unrounded: no vertex on a straight run is left.
+        let kept = export::lines::sheet_lines(l);
+        assert_eq!(collinear(&kept.cuts, &raw_folds, 1e-6), vec![], "{name}");
         let raw_len: f64 = raw.iter().map(|c| len(c)).sum();
         for style in [SvgStyle::Print, SvgStyle::Cutter] {
             let (cuts, folds) = read_svg(&export::svg(l, style, "t"));
-            // Written at three decimals: a dropped vertex would be within 1e-3 of the line.
-            assert_eq!(collinear(&cuts, &folds, 1e-4), 0, "{name} {style:?}");
+            // Written at three decimals, a vertex that looks straight in the file is one of
+            // the lines kept (the same polyline and index), off its run by more than the
+            // tolerance before rounding.
+            assert_eq!(cuts.len(), kept.cuts.len());
+            for (i, j) in collinear(&cuts, &folds, 1e-3) {
+                assert_eq!(cuts[i].len(), kept.cuts[i].len(), "{name}");
+                let k = &kept.cuts[i];
+                let q = &cuts[i][j];
+                assert!(
+                    (k[j][0] - q[0]).abs() <= 5e-4 + 1e-9 && (k[j][1] - q[1]).abs() <= 5e-4 + 1e-9
+                );
+                let tri = vec![k[j - 1], k[j], k[j + 1]];
+                assert!(collinear(&[tri], &raw_folds, 1e-6).is_empty(), "{name}: {q:?} on a run");
+            }
             let n: usize = cuts.iter().map(Vec::len).sum();
             let n_raw: usize = raw.iter().map(Vec::len).sum();
             assert!(n < n_raw, "{name}: {n} points, {n_raw} before");
@@ -147,7 +162,11 @@ fn dxf_and_svg_cut_the_same_lines_with_straight_runs_as_single_segments() {
         let (a, b): (f64, f64) =
             (dxf_cuts.iter().map(|c| len(c)).sum(), svg_cuts.iter().map(|c| len(c)).sum());
         assert!((a - b).abs() < 0.01, "{name}: DXF {a} mm of cut, SVG {b} mm");
-        assert_eq!(collinear(&dxf_cuts, &svg_folds, 1e-4), 0, "{name}: DXF");
+        assert_eq!(
+            collinear(&dxf_cuts, &svg_folds, 1e-3),
+            collinear(&svg_cuts, &svg_folds, 1e-3),
+            "{name}: the DXF's vertices are the SVG's"
+        );
         for (p, q) in dxf_cuts.iter().zip(&svg_cuts) {
             assert_eq!(p.len(), q.len());
             assert!((len(p) - len(q)).abs() < 0.01);
