@@ -122,6 +122,62 @@ fn errors_exit_non_zero_with_a_message() {
     }
 }
 
+/// `--dxf`, `--perforate` and `--separate`: the files are written, the DXF read back by the
+/// `dxf` crate, the separate files hold the whole between them; bad values are errors.
+#[test]
+fn writes_dxf_perforations_and_separate_files() {
+    let (svg, dxf) = (tmp("m.svg"), tmp("m.dxf"));
+    let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+        .args([&model("building-small-b.glb"), "--resolution", "64", "--style", "cutter"])
+        .args(["--perforate", "2,1", "--separate", "--svg"])
+        .arg(&svg)
+        .arg("--dxf")
+        .arg(&dxf)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("verifier    pass"), "{text}");
+    let read = |name: &str| {
+        let t = std::fs::read_to_string(tmp(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let d = dxf::Drawing::load(&mut t.as_bytes()).unwrap();
+        let mut layers: Vec<String> = d.entities().map(|e| e.common.layer.clone()).collect();
+        layers.dedup();
+        (d.entities().count(), layers)
+    };
+    let (all, layers) = read("m.dxf");
+    let (cut, cut_layers) = read("m-cut.dxf");
+    let (score, score_layers) = read("m-score.dxf");
+    assert_eq!(cut + score, all);
+    assert!(cut_layers.iter().all(|l| l == "OUTLINE" || l == "CUT"), "{cut_layers:?}");
+    assert!(score_layers.iter().all(|l| l == "MOUNTAIN" || l == "VALLEY"), "{score_layers:?}");
+    assert!(layers.contains(&"MOUNTAIN".to_string()) || layers.contains(&"VALLEY".to_string()));
+    // The perforations: every fold line of the score file is a dash of 2 mm.
+    let t = std::fs::read_to_string(tmp("m-score.dxf")).unwrap();
+    let d = dxf::Drawing::load(&mut t.as_bytes()).unwrap();
+    for e in d.entities() {
+        let dxf::entities::EntityType::Line(l) = &e.specific else { panic!("{e:?}") };
+        let len = (l.p2.x - l.p1.x).hypot(l.p2.y - l.p1.y);
+        assert!((len - 2.0).abs() < 2e-3, "dash {len}");
+    }
+    for part in ["m-cut.svg", "m-score.svg"] {
+        let t = std::fs::read_to_string(tmp(part)).unwrap();
+        roxmltree::Document::parse(&t).expect("well-formed");
+    }
+    // No colours in this model without its texture: no print file, and it says so.
+    assert!(text.contains("no print file"), "{text}");
+    for args in [
+        vec![model("building-garage.glb"), "--perforate".into(), "2".into()],
+        vec![model("building-garage.glb"), "--perforate".into(), "0,1".into()],
+        vec![model("building-garage.glb"), "--separate".into()],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_popup")).args(&args).output().unwrap();
+        assert!(!out.status.success(), "{args:?} should fail");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.starts_with("popup: ") && err.len() > 20, "{args:?}: {err}");
+    }
+}
+
 /// The minimum feature width, measured on the output: a box with a pillar 0.04 wide in front
 /// of it, about 10 mm on the sheet. With a 12 mm minimum every patch but ground and backdrop
 /// is at least 12 mm across on the sheet, both ways; with none, the pillar stays.

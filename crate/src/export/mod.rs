@@ -73,11 +73,13 @@ impl Part {
 pub struct OutputSizes {
     pub svg_print: usize,
     pub fold: usize,
+    pub dxf: usize,
     pub mesh: usize,
 }
 
 /// Builds everything the page builds from a card — the SVG in all three styles, the FOLD
-/// file and the folded 3D mesh — and drops it again, returning the sizes (for the benchmarks).
+/// file, the DXF and the folded 3D mesh — and drops it again, returning the sizes (for the
+/// benchmarks).
 pub fn page_outputs(
     layout: &Layout,
     colours: Option<&crate::colour::Colours>,
@@ -92,6 +94,7 @@ pub fn page_outputs(
         }
     }
     out.fold = fold_file(layout, title).len();
+    out.dxf = dxf(layout, None, Part::All).len();
     let m = crate::folded::folded_mesh(layout, colours);
     out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len())
         + m.orientation.len()
