@@ -11,8 +11,25 @@
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
   'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'min-island', 'strict-feature', 'straight-cuts',
-  'openings', 'supports', 'max-folds', 'preset', 'model-colours', 'paper',
+  'openings', 'supports', 'max-folds', 'preset', 'model-colours', 'paper', 'perforate',
 ]);
+
+/**
+ * Perforated folds for machines without a scoring tool (the generator's `perforate`, DESIGN §6):
+ * dash and gap in mm, by the control's value; '' is scored fold lines.
+ * @type {Record<'card' | 'heavy' | 'paper', { dashMm: number, gapMm: number }>}
+ */
+export const PERFORATIONS = {
+  card: { dashMm: 1.5, gapMm: 1 },
+  heavy: { dashMm: 3, gapMm: 1 },
+  paper: { dashMm: 1, gapMm: 1.5 },
+};
+
+/**
+ * The perforation a control value names, or null (fold lines).
+ * @param {string | undefined} v
+ */
+const perforationOf = (v) => (v && Object.hasOwn(PERFORATIONS, v) ? { ...PERFORATIONS[/** @type {keyof typeof PERFORATIONS} */ (v)] } : null);
 
 /** The paper colour when none is given: white. */
 export const WHITE = '#ffffff';
@@ -129,6 +146,7 @@ export function toOptions(c, detected) {
     maxFolds: c['max-folds'] === undefined || c['max-folds'] === '' ? null : Number(c['max-folds']),
     colour: c['model-colours'] !== 'false',
     paper: /^#[0-9a-fA-F]{6}$/.test(c.paper ?? '') ? c.paper.toLowerCase() : WHITE,
+    perforate: perforationOf(c.perforate),
   };
 }
 
@@ -189,6 +207,7 @@ export function controlsFromOptions(options, defaults = {}) {
     'max-folds': d.maxFolds == null ? '' : String(d.maxFolds),
     'model-colours': String(d.colour !== false),
     paper: typeof d.paper === 'string' && /^#[0-9a-fA-F]{6}$/.test(d.paper) ? d.paper.toLowerCase() : WHITE,
+    perforate: Object.entries(PERFORATIONS).find(([, p]) => d.perforate?.dashMm === p.dashMm && d.perforate?.gapMm === p.gapMm)?.[0] ?? '',
   };
   return { ...c, preset: presetOf(c) };
 }

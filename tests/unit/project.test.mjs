@@ -72,6 +72,9 @@ test('readProject says what is wrong with a file that is not a project it can re
   bad(project({ options: { straightCuts: 'yes' } }), /"options.straightCuts" must be true or false/);
   bad(project({ options: { colour: 1 } }), /"options.colour" must be true or false/);
   bad(project({ options: { paper: 'white' } }), /"options.paper" must be a colour/);
+  bad(project({ options: { perforate: { dashMm: '1' } } }), /"options.perforate" must be null or/);
+  assert.doesNotThrow(() => readProject(project({ options: { perforate: { dashMm: 1.5, gapMm: 1 } } })));
+  assert.doesNotThrow(() => readProject(project({ options: { perforate: null } })));
   assert.doesNotThrow(() => readProject(project({ options: { edits: {} } })));
 });
 
@@ -80,7 +83,7 @@ const START = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
   'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', openings: 'true', supports: 'true', 'max-folds': '',
-  preset: 'custom', 'model-colours': 'true', paper: '#ffffff',
+  preset: 'custom', 'model-colours': 'true', paper: '#ffffff', perforate: '',
 });
 
 test('a project keeps the colour choice and the paper colour, both ways', () => {
