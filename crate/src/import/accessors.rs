@@ -3,7 +3,7 @@
 
 use super::buffers::Buffers;
 use super::container::u32_at;
-use super::document::Doc;
+use super::json::Doc;
 use super::to_usize;
 use crate::error::{Error, Result};
 use gj::accessor::{ComponentType, Type};

@@ -1,7 +1,7 @@
 //! The buffers (glTF §3.6.1): the GLB blob, base64 data URIs, and dropped files matched by the
 //! URI's name.
 
-use super::document::{compressed_error, Doc};
+use super::json::{compressed_error, Doc};
 use super::{to_usize, InputFile};
 use crate::error::{Error, Result};
 use base64::Engine as _;

@@ -13,14 +13,16 @@ mod buffers;
 mod container;
 mod document;
 mod images;
+mod json;
 pub mod surface;
 
 use buffers::Buffers;
 use container::{choose_model, split_container};
-use document::{Doc, Draw};
+use document::Draw;
 #[cfg(feature = "decoders")]
 pub use images::decode as decode_image;
 pub use images::{header as image_header, DecodedImages, EncodedImage};
+use json::Doc;
 pub use surface::Surface;
 
 /// One input file: its name (used to match external buffers of a `.gltf`) and its bytes.
