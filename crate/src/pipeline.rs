@@ -14,7 +14,7 @@ use crate::options::Options;
 use crate::support::{self, Held};
 use crate::verify::Report;
 use crate::view::{self, ViewDeviation};
-use crate::voxelize::Placement;
+use crate::voxelize::{GridFit, Placement};
 use crate::{edit, fidelity, layout, realize, refine, verify, visible, voxelize};
 use serde::Serialize;
 
@@ -25,6 +25,8 @@ pub struct Card {
     pub cell_size: f64,
     /// How the model was placed on the grid.
     pub placement: Placement,
+    /// How the grid was laid on the model's planes (DESIGN §3.2.1).
+    pub grid_fit: GridFit,
     /// The visible surface S0 (paper §5.1).
     pub visible: Depths,
     /// The realizable surface S (paper §5.2).
@@ -493,6 +495,7 @@ fn finish(
     Ok(Card {
         cell_size: vox.placement.cell,
         placement: vox.placement.clone(),
+        grid_fit: vox.fit,
         visible: s0.clone(),
         realized: s,
         layout,

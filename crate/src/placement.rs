@@ -182,7 +182,7 @@ pub fn walls(mesh: &Mesh, up: UpAxis) -> Option<Walls> {
 /// orientations (the tests below); a model symmetric in both readings stays Y.
 pub fn detect_up(mesh: &Mesh) -> UpAxis {
     let o = Options { resolution: 32, ..Options::default() };
-    let Ok(vox) = voxelize::voxelize(mesh, &o) else {
+    let Ok(vox) = voxelize::voxelize_closed(mesh, &o) else {
         return UpAxis::Y;
     };
     let d = vox.dims;

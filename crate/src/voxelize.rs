@@ -11,11 +11,26 @@ use crate::import::Mesh;
 use crate::num::{ceil, floor};
 use crate::options::{Options, UpAxis};
 
+mod fit;
+pub use fit::{fit_grid, GridFit};
+
 /// Empty cells kept left and right of the model (a vertex on a cell boundary touches both
 /// neighbours, so two cells keep the outermost column empty).
 pub const MARGIN_X: usize = 2;
 /// Empty cells kept in front of and above the model.
 pub const MARGIN_FRONT_TOP: usize = 1;
+/// The model is voxelized half a cell back in Y and Z: a cell (i, j, k) takes what lies
+/// within half a cell of its front face (y = j + 1) or its top (z = k + 1), so a wall or a
+/// roof stands on the grid plane nearest to it, not on the next one out (DESIGN §3.2). The
+/// shift is along (0, 1, 1), the line of sight: the layout (x, y − z) does not move.
+pub const ROUND: f64 = 0.5;
+/// What a column ignores at each side line, in cells: numerical noise of a vertex that lies
+/// on the line.
+const X_SLACK: f64 = 1e-6;
+/// Grid coordinates are multiples of 1 / SNAP cells.
+const SNAP: f64 = 65536.0;
+/// How far the cell may stray from size / N to lay the grid on the model's planes.
+pub const FIT_RANGE: f64 = 0.06;
 
 /// How model coordinates map onto the grid: card-frame point p lies at grid coordinate
 /// (p − origin) / cell.
@@ -68,6 +83,8 @@ pub struct Voxels {
     bits: Vec<u64>,
     /// Triangles that touched the grid (degenerate ones dropped).
     pub triangles: usize,
+    /// How the grid was laid on the model's planes (DESIGN §3.2.1).
+    pub fit: GridFit,
 }
 
 impl Voxels {
@@ -79,6 +96,7 @@ impl Voxels {
             placement: Placement { origin: [0.0; 3], cell: 1.0, rotate: 0.0, up: UpAxis::Y },
             bits: vec![0; n.div_ceil(64)],
             triangles: 0,
+            fit: GridFit { cell: 1.0, phase: 0.0, misfit_before: 0.0, misfit: 0.0 },
         }
     }
     #[inline]
@@ -125,6 +143,7 @@ impl Voxels {
         let mut out = Voxels::empty(dims);
         out.placement = Placement { cell: self.placement.cell * f as f64, ..self.placement };
         out.triangles = self.triangles;
+        out.fit = GridFit { cell: self.fit.cell * f as f64, ..self.fit };
         // The coarse index of each fine one, per axis (no division per cell).
         let ci: Vec<usize> = (0..d.nx)
             .map(|i| if i < mx { i } else { mx + (i - mx) / f }.min(dims.nx - 2))
@@ -260,8 +279,29 @@ pub fn for_bits(bits: &[u64], mut f: impl FnMut(usize)) {
     }
 }
 
-/// Places the model on the card and voxelizes it.
+/// Places the model on the card and voxelizes it: the grid laid on the model's planes, each
+/// surface on the grid plane nearest to it (DESIGN §3.2, §3.2.1).
 pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
+    voxelize_as(mesh, opts, Lay::Fitted)
+}
+
+/// Places the model and marks every cell its surface touches, on the grid of size / N as it
+/// falls: the closed, outward voxelization, for judging the model's shape (its up axis) rather
+/// than making a card.
+pub fn voxelize_closed(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
+    voxelize_as(mesh, opts, Lay::Closed)
+}
+
+/// How [`voxelize_as`] lays the grid and marks it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Lay {
+    /// [`fit_grid`], surfaces rounded to the nearest grid plane, columns by their middles.
+    Fitted,
+    /// The grid of size / N, every cell a surface touches.
+    Closed,
+}
+
+fn voxelize_as(mesh: &Mesh, opts: &Options, lay: Lay) -> Result<Voxels> {
     let rot = opts.rotate_deg.to_radians();
     // Bounds of the non-degenerate triangles in the card frame.
     let mut lo = [f64::INFINITY; 3];
@@ -316,9 +356,16 @@ pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
     if !(cell.is_finite() && cell > 0.0) {
         return Err(Error::input("the model has no extent to place on the card"));
     }
+    // The grid laid on the model's main planes (DESIGN §3.2.1): the cell within a few per
+    // cent of size / N, the columns shifted by a fraction `phase` of a cell.
+    let fit = match lay {
+        Lay::Fitted => fit_grid(&tris, [lo[0], backdrop, ground], cell),
+        Lay::Closed => GridFit { cell, phase: 0.0, misfit_before: 0.0, misfit: 0.0 },
+    };
+    let GridFit { cell, phase, .. } = fit;
     let cells = |e: f64| (e / cell).floor() as usize + 1;
     let dims = GridDims {
-        nx: cells(ext[0]) + 2 * MARGIN_X,
+        nx: ((ext[0] / cell + phase).floor() as usize + 1) + 2 * MARGIN_X,
         ny: cells(ext[1]) + MARGIN_FRONT_TOP,
         nz: cells(ext[2]) + MARGIN_FRONT_TOP,
     };
@@ -331,7 +378,7 @@ pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
     }
     // Voxelizing costs each triangle the grid columns its bounding box spans: bound the sum
     // before the work, or a small file repeating huge triangles would run for hours.
-    let o = [lo[0] - MARGIN_X as f64 * cell, backdrop, ground];
+    let o = [lo[0] - (MARGIN_X as f64 + phase) * cell, backdrop, ground];
     let mut work: u64 = 0;
     for t in &tris {
         let (mut x0, mut x1, mut y0, mut y1) =
@@ -352,21 +399,35 @@ pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
         )));
     }
     let placement = Placement {
-        origin: [lo[0] - MARGIN_X as f64 * cell, backdrop, ground],
+        origin: o,
         cell,
         rotate: rot,
         up: opts.up_axis,
     };
     let mut vox = Voxels::empty(dims);
     vox.placement = placement;
-    let mut used = 0;
-    for t in &tris {
-        let g = t.map(|p| [(p[0] - o[0]) / cell, (p[1] - o[1]) / cell, (p[2] - o[2]) / cell]);
-        if mark_triangle(&mut vox, &g) {
-            used += 1;
-        }
-    }
-    vox.triangles = used;
+    vox.fit = fit;
+    // Y and Z half a cell back: a surface marks the cells whose front or top face is the
+    // grid plane nearest to it (DESIGN §3.2).
+    // Snapped to 2⁻¹⁶ of a cell: a vertex that the fit put on a grid plane, or half a cell
+    // off one, lies exactly there, whatever the last bits of the file's floats.
+    // (The closed voxelization takes the floats as they are: snapped, a vertex on a grid
+    // plane would touch the cells on both sides.)
+    let (snap_to, shift) = if lay == Lay::Fitted { (SNAP, ROUND) } else { (0.0, 0.0) };
+    let snap = |v: f64| if snap_to > 0.0 { crate::num::round(v * snap_to) / snap_to } else { v };
+    let grid = tris.iter().map(|t| {
+        t.map(|p| {
+            [
+                snap((p[0] - o[0]) / cell),
+                snap((p[1] - o[1]) / cell) - shift,
+                snap((p[2] - o[2]) / cell) - shift,
+            ]
+        })
+    });
+    vox.triangles = match lay {
+        Lay::Fitted => mark_all(&mut vox, grid),
+        Lay::Closed => grid.filter(|g| mark_triangle(&mut vox, dims, g, Columns::Closed)).count(),
+    };
     Ok(vox)
 }
 
@@ -476,6 +537,20 @@ fn clip_half<P: Polygon>(poly: &[[f64; 3]], axis: usize, at: f64, sign: f64, out
     }
 }
 
+/// Range of columns [lo, hi] whose extent [c, c+1], less [`X_SLACK`] at each side, meets
+/// [a, b], clamped to [0, n): what only touches a column's side line (a side wall on a grid
+/// line, the end of a front wall) does not mark it.
+#[inline]
+fn column_range(a: f64, b: f64, n: usize) -> Option<(usize, usize)> {
+    let lo = ceil(a - 1.0 + X_SLACK).max(0.0);
+    let hi = floor(b - X_SLACK).min(n as f64 - 1.0);
+    if hi < lo {
+        None
+    } else {
+        Some((lo as usize, hi as usize))
+    }
+}
+
 /// Range of cells [lo, hi] whose closed extent [c, c+1] meets [a, b], clamped to [0, n).
 #[inline]
 fn cell_range(a: f64, b: f64, n: usize) -> Option<(usize, usize)> {
@@ -493,35 +568,144 @@ fn bounds(poly: &[[f64; 3]], axis: usize) -> (f64, f64) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p[axis]), h.max(p[axis])))
 }
 
-/// Marks every cell the triangle touches; exact for closed cells: the triangle's part inside
-/// a column is convex and connected, so it meets exactly the cells its z-range spans.
-fn mark_triangle(vox: &mut Voxels, t: &[[f64; 3]; 3]) -> bool {
-    match mark_triangle_in::<Poly, true>(vox, t) {
+/// Where marking writes: the grid itself, or a list of runs to look at first.
+trait Sink {
+    fn run(&mut self, i: usize, j: usize, k0: usize, k1: usize);
+}
+
+impl Sink for Voxels {
+    #[inline]
+    fn run(&mut self, i: usize, j: usize, k0: usize, k1: usize) {
+        if k0 == k1 {
+            self.set(i, j, k0);
+        } else {
+            self.set_run(i, j, k0, k1);
+        }
+    }
+}
+
+/// Runs (i, j, k0, k1) of cells, in the order marked.
+impl Sink for Vec<[usize; 4]> {
+    #[inline]
+    fn run(&mut self, i: usize, j: usize, k0: usize, k1: usize) {
+        self.push([i, j, k0, k1]);
+    }
+}
+
+/// Which columns a triangle meets (DESIGN §3.2): each column is the model's section through
+/// its middle, x = i + ½ (`Middles`), so a wall ending between two middles ends on the column
+/// line nearest to it; or, for what lies between two middles, every column whose extent less
+/// [`X_SLACK`] it meets (`Slabs`); or every column whose closed extent it touches
+/// (`Closed`, [`voxelize_closed`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Columns {
+    Middles,
+    Slabs,
+    Closed,
+}
+
+/// The columns whose middle x = i + ½ lies in [a, b], clamped to [0, n).
+#[inline]
+fn middle_range(a: f64, b: f64, n: usize) -> Option<(usize, usize)> {
+    let lo = ceil(a - 0.5).max(0.0);
+    let hi = floor(b - 0.5).min(n as f64 - 1.0);
+    if hi < lo {
+        None
+    } else {
+        Some((lo as usize, hi as usize))
+    }
+}
+
+/// Marks every cell of the columns `cols` the triangle meets; exact for closed cells: the
+/// triangle's part inside a column (or on its middle plane) is convex and connected, so it
+/// meets exactly the cells its z-range spans.
+fn mark_triangle<S: Sink>(vox: &mut S, d: GridDims, t: &[[f64; 3]; 3], cols: Columns) -> bool {
+    match mark_triangle_in::<Poly, S, true>(vox, d, t, cols) {
         // A polygon overflowed: what was marked is a subset of the true cells (bounds of a
         // subset of the vertices), and clipping into `Vec`s marks the rest.
-        None => mark_triangle_in::<Vec<[f64; 3]>, true>(vox, t).unwrap_or(false),
+        None => mark_triangle_in::<Vec<[f64; 3]>, S, true>(vox, d, t, cols).unwrap_or(false),
         Some(any) => any,
     }
 }
 
+/// Marks the triangles of the model (grid coordinates, Y and Z already shifted by [`ROUND`])
+/// and returns how many it used: marked a cell, or lie where the cells beside them stand for
+/// them (below). A triangle spanning a column's middle is marked
+/// there. One lying between two middles (a small triangle of a fine mesh, a thin post) marks
+/// the cells of its column that no section marked beside it, in that column or the next
+/// ones: the end of a finely meshed wall stays where the sections put it, a post thinner
+/// than a cell is kept. Such a triangle facing sideways (within 60° of ±X) is a side wall,
+/// whose sections the walls it joins already give, and marks nothing.
+fn mark_all(vox: &mut Voxels, tris: impl Iterator<Item = [[f64; 3]; 3]>) -> usize {
+    let d = vox.dims;
+    let mut used = 0;
+    let mut between: Vec<[[f64; 3]; 3]> = Vec::new();
+    for g in tris {
+        let (x0, x1) = bounds(&g, 0);
+        if middle_range(x0, x1, d.nx).is_some() {
+            if mark_triangle(vox, d, &g, Columns::Middles) {
+                used += 1;
+            }
+        } else {
+            between.push(g);
+        }
+    }
+    let (mut runs, mut keep): (Vec<[usize; 4]>, Vec<[usize; 3]>) = (Vec::new(), Vec::new());
+    for g in &between {
+        let (u, v) = (sub(g[1], g[0]), sub(g[2], g[0]));
+        let n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+        if n[0].abs() >= 0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() {
+            used += 1;
+            continue;
+        }
+        runs.clear();
+        if !mark_triangle(&mut runs, d, g, Columns::Slabs) {
+            continue;
+        }
+        used += 1;
+        for &[i, j, k0, k1] in &runs {
+            for k in k0..=k1 {
+                let beside = (i.saturating_sub(1)..=(i + 1).min(d.nx - 1)).any(|c| vox.get(c, j, k));
+                if !beside {
+                    keep.push([i, j, k]);
+                }
+            }
+        }
+    }
+    for [i, j, k] in keep {
+        vox.set(i, j, k);
+    }
+    used
+}
+
 /// [`mark_triangle`] with polygons of type P; None if one of them overflowed. `FLAT`: mark a
 /// slab lying inside one layer of cells without clipping it column by column.
-fn mark_triangle_in<P: Polygon, const FLAT: bool>(
-    vox: &mut Voxels,
+fn mark_triangle_in<P: Polygon, S: Sink, const FLAT: bool>(
+    vox: &mut S,
+    d: GridDims,
     t: &[[f64; 3]; 3],
+    cols: Columns,
 ) -> Option<bool> {
-    let d = vox.dims;
     let (x0, x1) = bounds(t, 0);
-    let Some((i0, i1)) = cell_range(x0, x1, d.nx) else { return Some(false) };
+    let range = match cols {
+        Columns::Middles => middle_range(x0, x1, d.nx),
+        Columns::Slabs => column_range(x0, x1, d.nx),
+        Columns::Closed => cell_range(x0, x1, d.nx),
+    };
+    let Some((i0, i1)) = range else { return Some(false) };
     let mut any = false;
     let (mut slab, mut col, mut tmp) = (P::default(), P::default(), P::default());
     for i in i0..=i1 {
-        if x0 >= i as f64 && x1 <= i as f64 + 1.0 {
+        let (a, b) = match cols {
+            Columns::Middles => (i as f64 + 0.5, i as f64 + 0.5),
+            Columns::Slabs | Columns::Closed => (i as f64, i as f64 + 1.0),
+        };
+        if x0 >= a && x1 <= b {
             // Inside the slab's closed x-range (a side wall): the triangle is its own clip.
             slab.clear();
             t.iter().for_each(|&p| slab.push(p));
         } else {
-            clip(t, 0, i as f64, i as f64 + 1.0, &mut tmp, &mut slab);
+            clip(t, 0, a, b, &mut tmp, &mut slab);
         }
         if tmp.overflowed() || slab.overflowed() {
             return None;
@@ -543,7 +727,7 @@ fn mark_triangle_in<P: Polygon, const FLAT: bool>(
         let k = floor(z0);
         if FLAT && z0 >= k + 1e-6 && z1 <= k + 1.0 - 1e-6 && k >= 0.0 && (k as usize) < d.nz {
             for j in j0..=j1 {
-                vox.set(i, j, k as usize);
+                vox.run(i, j, k as usize, k as usize);
             }
             any = true;
             continue;
@@ -555,7 +739,7 @@ fn mark_triangle_in<P: Polygon, const FLAT: bool>(
             if z1 > 0.0 {
                 if let Some((k0, k1)) = cell_range(z0, z1, d.nz) {
                     for j in j0..=j1 {
-                        vox.set_run(i, j, k0, k1);
+                        vox.run(i, j, k0, k1);
                     }
                     any = true;
                 }
@@ -579,7 +763,7 @@ fn mark_triangle_in<P: Polygon, const FLAT: bool>(
                 continue;
             }
             if let Some((k0, k1)) = cell_range(z0, z1, d.nz) {
-                vox.set_run(i, j, k0, k1);
+                vox.run(i, j, k0, k1);
                 any = true;
             }
         }
@@ -627,11 +811,13 @@ pub(crate) mod tests {
         for _ in 0..2000 {
             let t = [[r(), r(), r()], [r(), r(), r()], [r(), r(), r()]];
             let dims = GridDims { nx: 7, ny: 7, nz: 7 };
-            let (mut a, mut b) = (Voxels::empty(dims), Voxels::empty(dims));
-            let fast = mark_triangle_in::<Poly, true>(&mut a, &t);
-            let slow = mark_triangle_in::<Vec<[f64; 3]>, false>(&mut b, &t);
-            assert_eq!(fast, slow);
-            assert_eq!(a.bits, b.bits);
+            for cols in [Columns::Middles, Columns::Slabs, Columns::Closed] {
+                let (mut a, mut b) = (Voxels::empty(dims), Voxels::empty(dims));
+                let fast = mark_triangle_in::<Poly, Voxels, true>(&mut a, dims, &t, cols);
+                let slow = mark_triangle_in::<Vec<[f64; 3]>, Voxels, false>(&mut b, dims, &t, cols);
+                assert_eq!(fast, slow);
+                assert_eq!(a.bits, b.bits);
+            }
         }
     }
 
@@ -651,11 +837,13 @@ pub(crate) mod tests {
             // column at a point or along an edge.
             let mut c = |n: usize| if n % 5 < 2 { (r(8.0) as i32) as f64 } else { r(8.0) };
             let t = [[c(n), c(n), z], [c(n + 1), c(n + 2), z + tilt], [c(n + 3), c(n + 4), z]];
-            let (mut a, mut b) = (Voxels::empty(dims), Voxels::empty(dims));
-            let fast = mark_triangle_in::<Poly, true>(&mut a, &t);
-            let slow = mark_triangle_in::<Vec<[f64; 3]>, false>(&mut b, &t);
-            assert_eq!(fast, slow, "{t:?}");
-            assert_eq!(a.bits, b.bits, "{t:?}");
+            for cols in [Columns::Middles, Columns::Slabs, Columns::Closed] {
+                let (mut a, mut b) = (Voxels::empty(dims), Voxels::empty(dims));
+                let fast = mark_triangle_in::<Poly, Voxels, true>(&mut a, dims, &t, cols);
+                let slow = mark_triangle_in::<Vec<[f64; 3]>, Voxels, false>(&mut b, dims, &t, cols);
+                assert_eq!(fast, slow, "{t:?}");
+                assert_eq!(a.bits, b.bits, "{t:?}");
+            }
         }
     }
 
@@ -751,11 +939,17 @@ pub(crate) mod tests {
         let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 1.0, 1.0])]);
         let v = voxelize(&mesh, &opts(16)).unwrap();
         assert_eq!(v.dims, GridDims { nx: 17 + 4, ny: 18, nz: 18 });
-        // The surface is marked, the inside is not (only faces are triangles).
-        assert!(v.get(MARGIN_X, 0, 0));
+        // The surface is marked, the inside is not (only faces are triangles). Each face
+        // marks the cells whose front or top face it lies in: the box is exactly its cells.
+        assert!(v.get(MARGIN_X, 0, 15), "the top's back-left cell");
+        assert!(!v.get(MARGIN_X - 1, 0, 15), "the left side lies on a column line");
+        assert!(!v.get(MARGIN_X + 16, 8, 8), "the right side lies on a column line");
+        assert!(v.get(MARGIN_X + 15, 15, 15));
         assert!(v.get(MARGIN_X + 8, 15, 0), "the front wall reaches the ground");
         assert!(!v.get(MARGIN_X + 8, 8, 0), "the bottom face lies in the ground plane: no slab");
-        assert!(v.get(MARGIN_X + 8, 16, 8)); // front face (y = 16 touches cells 15 and 16)
+        assert!(v.get(MARGIN_X + 8, 15, 8)); // the front face (y = 16): cells 15 only
+        assert!(!v.get(MARGIN_X + 8, 16, 8));
+        assert!(!v.get(MARGIN_X + 8, 8, 16), "nothing above the top (z = 16)");
         assert!(!v.get(MARGIN_X + 8, 8, 8));
         // Margins stay empty.
         for j in 0..v.dims.ny {
@@ -773,26 +967,46 @@ pub(crate) mod tests {
         }
     }
 
+    /// Marks a triangle (grid coordinates) by the columns' middles.
+    fn mark(v: &mut Voxels, t: &[[f64; 3]; 3]) -> bool {
+        let d = v.dims;
+        mark_triangle(v, d, t, Columns::Middles)
+    }
+
     #[test]
-    fn a_diagonal_triangle_marks_exactly_the_cells_it_touches() {
-        // Compare against brute-force sampling on a tilted triangle: every sampled cell must
-        // be marked, and every marked cell must be within one cell of the triangle.
+    fn a_diagonal_triangle_marks_exactly_the_cells_its_sections_touch() {
+        // Compare against brute-force sampling of the triangle's sections through the
+        // columns' middles: every sampled cell must be marked, only columns whose middle the
+        // triangle spans are, and every marked cell must be within one cell of the triangle.
         let d = GridDims { nx: 12, ny: 12, nz: 12 };
         let mut v = Voxels::empty(d);
         let t = [[1.3, 2.2, 1.1], [9.7, 3.9, 6.4], [4.4, 10.1, 9.8]];
-        assert!(mark_triangle(&mut v, &t));
-        let steps = 400;
-        for a in 0..=steps {
-            for b in 0..=(steps - a) {
-                let (u, w) = (a as f64 / steps as f64, b as f64 / steps as f64);
-                let p: Vec<f64> = (0..3)
-                    .map(|c| t[0][c] + u * (t[1][c] - t[0][c]) + w * (t[2][c] - t[0][c]))
-                    .collect();
-                let (i, j, k) =
-                    (p[0].floor() as usize, p[1].floor() as usize, p[2].floor() as usize);
-                assert!(v.get(i, j, k), "sampled point in unmarked cell {i} {j} {k}");
+        assert!(mark(&mut v, &t));
+        let mut sampled = 0;
+        for i in 1..=9 {
+            // The section through x = i + ½: where the plane crosses the triangle's edges.
+            let c = i as f64 + 0.5;
+            let mut ends = Vec::new();
+            for e in 0..3 {
+                let (a, b) = (t[e], t[(e + 1) % 3]);
+                if (a[0] - c) * (b[0] - c) <= 0.0 && a[0] != b[0] {
+                    let s = (c - a[0]) / (b[0] - a[0]);
+                    ends.push([c, a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2])]);
+                }
+            }
+            assert!(ends.len() >= 2, "column {i}");
+            let (p, q) = (ends[0], ends[1]);
+            for n in 0..=2000 {
+                let s = n as f64 / 2000.0;
+                let (y, z) = (p[1] + s * (q[1] - p[1]), p[2] + s * (q[2] - p[2]));
+                let (j, k) = (y.floor() as usize, z.floor() as usize);
+                assert!(v.get(i, j, k), "section point ({c}, {y}, {z}) in unmarked cell {i} {j} {k}");
+                sampled += 1;
             }
         }
+        assert!(sampled > 500);
+        // Columns 1 and 10: the triangle spans x ∈ [1.3, 9.7], so middles 1.5 … 9.5.
+        v.for_each(|i, _, _| assert!((1..=9).contains(&i), "column {i} marked"));
         // Marked cells far from the plane would be a bug: check the plane distance of centres.
         let n = {
             let u = sub(t[1], t[0]);
@@ -830,11 +1044,11 @@ pub(crate) mod tests {
     #[test]
     fn a_surface_in_the_ground_or_backdrop_plane_marks_nothing() {
         let mut v = Voxels::empty(GridDims { nx: 8, ny: 8, nz: 8 });
-        assert!(!mark_triangle(&mut v, &[[1.0, 1.0, 0.0], [5.0, 1.0, 0.0], [1.0, 5.0, 0.0]]));
-        assert!(!mark_triangle(&mut v, &[[1.0, 0.0, 1.0], [5.0, 0.0, 1.0], [1.0, 0.0, 5.0]]));
+        assert!(!mark(&mut v, &[[1.0, 1.0, 0.0], [5.0, 1.0, 0.0], [1.0, 5.0, 0.0]]));
+        assert!(!mark(&mut v, &[[1.0, 0.0, 1.0], [5.0, 0.0, 1.0], [1.0, 0.0, 5.0]]));
         assert_eq!(v.count(), 0);
         // Just above the ground it is a slab one cell high.
-        assert!(mark_triangle(&mut v, &[[1.0, 1.0, 0.01], [5.0, 1.0, 0.01], [1.0, 5.0, 0.01]]));
+        assert!(mark(&mut v, &[[1.0, 1.0, 0.01], [5.0, 1.0, 0.01], [1.0, 5.0, 0.01]]));
     }
 
     #[test]
@@ -843,7 +1057,8 @@ pub(crate) mod tests {
         let o = Options { ground: 0.5, backdrop: 0.5, ..opts(16) };
         let v = voxelize(&mesh, &o).unwrap();
         assert_eq!((v.dims.ny, v.dims.nz), (10, 10)); // 8 cells + 1 touching + margin
-        assert!(v.get(MARGIN_X + 4, 8, 0)); // the front face, cut at the ground
+        // The front face (y = 8 cells), cut at the ground: the cells behind it.
+        assert!(v.get(MARGIN_X + 4, 7, 0) && !v.get(MARGIN_X + 4, 8, 0));
     }
 
     #[test]

@@ -336,8 +336,14 @@ fn run(mut a: Args) -> Result<(), String> {
         a.files[0].file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     println!("model       {} ({} triangles)", a.files[0].display(), card.triangles);
     println!(
-        "grid        {} × {} × {} cells of {:.4} model units (N = {})",
-        l.dims.nx, l.dims.ny, l.dims.nz, card.cell_size, a.opts.resolution
+        "grid        {} × {} × {} cells of {:.4} model units (N = {}), laid on the model's planes: {:.2} cells from grid planes (rms; {:.2} at size / N)",
+        l.dims.nx,
+        l.dims.ny,
+        l.dims.nz,
+        card.cell_size,
+        a.opts.resolution,
+        card.grid_fit.misfit.sqrt(),
+        card.grid_fit.misfit_before.sqrt()
     );
     match &search_line {
         Some(line) => println!("{line}"),

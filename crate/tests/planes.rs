@@ -1,0 +1,93 @@
+//! The card's planes against the model's (issue 23, DESIGN §3.2.1): a box on the ground
+//! against the backdrop, with its faces on the grid's lines and off them, measured from the
+//! FOLD file — its folded form and the `popup:modelToFolded` matrix — never from the
+//! generator's own numbers.
+#![cfg(not(target_arch = "wasm32"))]
+
+use popup::export::fold_file_placed;
+use popup::pipeline::{generate_mesh, Card};
+use popup::{sample, verify, Options};
+use serde_json::Value;
+
+fn card(size: [f32; 3], n: u32) -> Card {
+    let mesh = sample::boxes(&[([0.0; 3], size)]);
+    let o = Options { resolution: n, ..Options::default() };
+    let c = generate_mesh(&mesh, &o, &mut |_, _| {}).expect("the box makes a card");
+    let r = verify::verify(&c.layout);
+    assert!(r.ok, "verifier: {:?}", r.problems);
+    c
+}
+
+fn nums(v: &Value) -> Vec<f64> {
+    v.as_array().expect("an array").iter().map(|x| x.as_f64().expect("a number")).collect()
+}
+
+/// The folded form's planes off the ground and the backdrop, mm: the depths of its vertical
+/// faces and the heights of its horizontal ones; and the box's front depth and top height
+/// mapped into the same frame.
+fn planes(fold: &str, size: [f32; 3]) -> (Vec<f64>, Vec<f64>, f64, f64) {
+    let j: Value = serde_json::from_str(fold).expect("FOLD is JSON");
+    let p3: Vec<Vec<f64>> =
+        j["file_frames"][0]["vertices_coords"].as_array().unwrap().iter().map(nums).collect();
+    let m: Vec<Vec<f64>> = j["popup:modelToFolded"].as_array().unwrap().iter().map(nums).collect();
+    let map = |p: [f64; 3]| -> Vec<f64> {
+        (0..3).map(|r| (0..3).map(|c| m[r][c] * p[c]).sum::<f64>() + m[r][3]).collect()
+    };
+    let [w, h, d] = size.map(f64::from);
+    let front = map([w / 2.0, h / 2.0, d])[2];
+    let top = map([w / 2.0, h, d / 2.0])[1];
+    let (mut depths, mut heights) = (Vec::new(), Vec::new());
+    for f in j["faces_vertices"].as_array().unwrap() {
+        let vs: Vec<&Vec<f64>> =
+            f.as_array().unwrap().iter().map(|v| &p3[v.as_u64().unwrap() as usize]).collect();
+        let flat = |k: usize| vs.iter().all(|v| (v[k] - vs[0][k]).abs() < 1e-6);
+        if flat(2) && vs[0][2] > 0.01 {
+            depths.push(vs[0][2]);
+        } else if flat(1) && vs[0][1] > 0.01 {
+            heights.push(vs[0][1]);
+        }
+    }
+    (depths, heights, front, top)
+}
+
+/// Every vertical face off the backdrop within `tol` mm of the box's front, every horizontal
+/// face off the ground within `tol` of its top, and the view deviation under 0.3 mm.
+fn assert_box(size: [f32; 3], n: u32, tol: f64) {
+    let c = card(size, n);
+    let fold = fold_file_placed(&c.layout, "box", &c.placement);
+    let (depths, heights, front, top) = planes(&fold, size);
+    assert!(!depths.is_empty() && !heights.is_empty(), "N = {n}: the card has a front and a top");
+    let worst = |v: &[f64], at: f64| v.iter().map(|z| (z - at).abs()).fold(0.0, f64::max);
+    eprintln!(
+        "box {size:?} N = {n}: wall {:.3} mm, roof {:.3} mm off; view deviation {:.3} mm",
+        worst(&depths, front),
+        worst(&heights, top),
+        c.view.mean_mm
+    );
+    for z in &depths {
+        assert!((z - front).abs() <= tol, "N = {n}: a wall at {z:.3} mm, the box's front at {front:.3}");
+    }
+    for y in &heights {
+        assert!((y - top).abs() <= tol, "N = {n}: a roof at {y:.3} mm, the box's top at {top:.3}");
+    }
+    assert!(c.view.mean_mm < 0.3, "N = {n}: view deviation {:.2} mm", c.view.mean_mm);
+}
+
+#[test]
+fn a_box_on_the_grid_lines_is_reproduced_within_005_mm() {
+    for n in [64, 128, 256] {
+        assert_box([2.0, 1.0, 1.5], n, 0.05);
+        assert_box([2.0, 1.5, 1.0], n, 0.05);
+    }
+}
+
+/// Off the lines, one cell within [`popup::voxelize::FIT_RANGE`] of what N asks cannot put
+/// both the front (1.37) and the top (0.93) exactly on grid planes: what is left is under
+/// 0.1 mm at N = 128 and 256 (at N = 64 no cell in the range fits both: 1.05 mm of view
+/// deviation). Issue 23's 0.05 mm needs planes placed continuously (DESIGN §3.2.1).
+#[test]
+fn a_box_off_the_grid_lines_is_reproduced_within_01_mm() {
+    for n in [128, 256] {
+        assert_box([2.0, 0.93, 1.37], n, 0.1);
+    }
+}
