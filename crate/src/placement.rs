@@ -15,13 +15,13 @@
 //! the front (a plain back wall is easy to match and says nothing of the building); other
 //! sides are offered as alternatives.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::import::Mesh;
 use crate::options::{Options, UpAxis};
 use crate::pipeline::{self, Card};
 use crate::view::{self, Stage, ViewDeviation};
 use crate::voxelize;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Resolution of the cards compared for rotation (round 1).
 pub const SEARCH_N_ROTATION: u32 = 32;
@@ -54,7 +54,7 @@ pub const E_TOLERANCE: f64 = 1.0;
 pub const ALTERNATIVES: usize = 4;
 
 /// One placement and how close its card came.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct Candidate {
     pub up_axis: UpAxis,
@@ -72,12 +72,37 @@ pub struct Candidate {
     /// The resolution the card was grown at: the options' own for the confirmed cards (the
     /// best comes first), coarser for the rounds before.
     pub resolution: u32,
-    /// The card's layout, for a thumbnail (print-style SVG).
+    /// The card's mean deviation from its visible surface (Eq. 3 per base face), mm on the
+    /// sheet: a placement further from it than the plain one ranks after it.
+    pub e_mm: f64,
+    /// The card's layout as a thumbnail (print-style SVG), where the try was grown in wasm
+    /// (natively: `card`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub svg: Option<String>,
+    /// The card, where the try was grown here.
     #[serde(skip)]
     pub card: Option<Card>,
 }
 
 impl Candidate {
+    /// This candidate without its card (its figures and thumbnail only).
+    pub fn without_card(&self) -> Candidate {
+        Candidate {
+            up_axis: self.up_axis,
+            rotate_deg: self.rotate_deg,
+            ground: self.ground,
+            backdrop: self.backdrop,
+            score: self.score,
+            view: self.view.clone(),
+            folds: self.folds,
+            hand_minutes: self.hand_minutes,
+            resolution: self.resolution,
+            e_mm: self.e_mm,
+            svg: self.svg.clone(),
+            card: None,
+        }
+    }
+
     /// `options` with this placement.
     pub fn apply(&self, options: &Options) -> Options {
         Options {
@@ -107,7 +132,7 @@ pub struct Search {
 
 /// The model's dominant wall direction (DESIGN §1.1), read in the card frame of `up` before
 /// any rotation.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct Walls {
     /// The rotation (degrees, in (−45, 45], to a tenth) that turns the walls
@@ -320,7 +345,10 @@ pub fn against_whole(card: &Card, mesh: &Mesh) -> (ViewDeviation, f64) {
     (view::view_deviation_on(&card.layout, &placed, &stage, view::PIXELS_ACROSS_QUICK), size)
 }
 
-fn try_one(mesh: &Mesh, o: &Options, side: bool) -> Result<Candidate> {
+/// Grows one placement's card and ranks it as seen from the front (its score without
+/// [`TURN_PENALTY`], which [`step`] applies): one try of the search, what [`Step::Grow`] asks
+/// for, each on its own (natively in parallel, on the page in a pool of workers).
+pub fn grow(mesh: &Mesh, o: &Options) -> Result<Candidate> {
     let card = pipeline::generate_mesh(mesh, o, &mut |_, _| {})?;
     let (view, size) = against_whole(&card, mesh);
     let k = card.layout.sheet.mm_per_cell;
@@ -331,11 +359,13 @@ fn try_one(mesh: &Mesh, o: &Options, side: bool) -> Result<Candidate> {
         rotate_deg: o.rotate_deg,
         ground: o.ground,
         backdrop: o.backdrop,
-        score: score(&view, size, side, k, hand_minutes),
+        score: score(&view, size, false, k, hand_minutes),
         view,
         folds,
         hand_minutes,
         resolution: o.resolution,
+        e_mm: card.fidelity.mean_deviation * k,
+        svg: None,
         card: Some(card),
     })
 }
@@ -363,11 +393,68 @@ pub fn dominates(a: &Candidate, b: &Candidate) -> bool {
     a.folds < b.folds && a.view.mean_mm < b.view.mean_mm
 }
 
+/// What the search works from besides the tries' outcomes ([`step`]): the settings, the up
+/// axis and the model's walls, read once from the model ([`plan`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Plan {
+    pub options: Options,
+    pub up_axis: UpAxis,
+    pub walls: Option<Walls>,
+}
+
+/// The [`Plan`] of a search of `mesh` with `options`; `up` fixes the up axis, or it is
+/// detected.
+pub fn plan(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Plan> {
+    options.validate()?;
+    let up_axis = up.unwrap_or_else(|| detect_up(mesh));
+    Ok(Plan { options: options.clone(), up_axis, walls: walls(mesh, up_axis) })
+}
+
+/// What the search does next ([`step`]).
+#[derive(Debug)]
+pub enum Step {
+    /// Grow each of these placements ([`grow`]) and call [`step`] again with their outcomes,
+    /// in this order, as one more round.
+    Grow(Vec<Options>),
+    /// The answer (its `ms` 0, for the caller; its candidates without their cards), and where
+    /// each candidate came from: (round, index in the round).
+    Done(Search, Vec<(usize, usize)>),
+}
+
 /// Searches placements for `mesh` with the other settings of `options` (sheet, margin,
-/// minimum feature, openings); `up` fixes the up axis, or it is detected. The *front*: when
-/// a wall direction dominates ([`walls`], [`WALLS_DOMINATE`]), the rotation that puts the
-/// walls along the fold nearest the file's front (both, when they are 45° off it); otherwise
-/// every rotation within 45° of the file's front. In two rounds:
+/// minimum feature, openings); `up` fixes the up axis, or it is detected: [`plan`], then the
+/// rounds of [`step`], each round's tries grown in parallel natively ([`crate::par`]) and
+/// taken in their order, so that the answer is the same on any number of threads, and the
+/// same as the page's pool of workers gets driving [`step`] itself.
+pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Search> {
+    let t0 = crate::pipeline::now_ms();
+    let plan = plan(mesh, options, up)?;
+    let mut rounds: Vec<Vec<Result<Candidate>>> = Vec::new();
+    loop {
+        match step(&plan, &rounds)? {
+            Step::Grow(tries) => rounds.push(crate::par::map(&tries, |o| grow(mesh, o))),
+            Step::Done(mut s, from) => {
+                for (c, &(r, k)) in s.candidates.iter_mut().zip(&from) {
+                    if let Ok(g) = &mut rounds[r][k] {
+                        c.card = g.card.take();
+                    }
+                }
+                s.ms = crate::pipeline::now_ms() - t0;
+                return Ok(s);
+            }
+        }
+    }
+}
+
+/// The search as steps: given the outcomes of the rounds so far (`rounds`, each in the order
+/// this asked for its tries, as [`grow`] gives them), the tries of the next round, or the
+/// answer. Ranking only: nothing here needs the model, so whoever grows the tries (rayon
+/// natively, the page's pool of workers in wasm) gets the same answer.
+///
+/// The *front*: when a wall direction dominates ([`walls`], [`WALLS_DOMINATE`]), the rotation
+/// that puts the walls along the fold nearest the file's front (both, when they are 45° off
+/// it); otherwise every rotation within 45° of the file's front. In two rounds:
 /// 1. with the backdrop and the ground at the model's back and foot, at N =
 ///    [`SEARCH_N_ROTATION`], openings off: walls dominating, the front, its other three
 ///    sides and the turns [`WALL_ALTERNATIVES`] off it; otherwise every rotation of
@@ -385,11 +472,9 @@ pub fn dominates(a: &Candidate, b: &Candidate) -> bool {
 /// The first card is the default, at the full resolution; the alternatives (up to
 /// [`ALTERNATIVES`]) are the next two cards of round 2, the other sides and turns of round 1
 /// with their coarse cards, then the rest of round 2.
-pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Search> {
-    let t0 = crate::pipeline::now_ms();
+pub fn step(plan: &Plan, rounds: &[Vec<Result<Candidate>>]) -> Result<Step> {
+    let (options, up_axis, walls) = (&plan.options, plan.up_axis, plan.walls);
     options.validate()?;
-    let up_axis = up.unwrap_or_else(|| detect_up(mesh));
-    let walls = walls(mesh, up_axis);
     let dominant = walls.filter(Walls::dominate);
     // The front rotations (walls dominating) and round 1's rotations.
     let (front, rotations): (Vec<f64>, Vec<f64>) = match dominant {
@@ -426,6 +511,14 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
             r.rem_euclid(360.0) != 0.0
         }
     };
+    // An outcome of `grow` as ranked here, and where it came from.
+    let ranked = |c: &Candidate, at: (usize, usize)| {
+        let mut c = c.without_card();
+        if turned(c.rotate_deg) {
+            c.score *= TURN_PENALTY;
+        }
+        (c, at)
+    };
     let base = Options {
         up_axis,
         edits: Default::default(),
@@ -440,34 +533,36 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
     let mut tried = 0;
     let mut last_err = None;
     let mut round1 = Vec::new();
-    let tries: Vec<Options> = rotations
-        .iter()
-        .map(|&rotate_deg| Options {
-            resolution: SEARCH_N_ROTATION.min(options.resolution),
-            rotate_deg,
-            openings: false,
-            ..base.clone()
-        })
-        .collect();
-    // The tries of a round are grown in parallel natively (`par`), and taken in this order:
-    // the same answer on any number of threads.
-    for r in crate::par::map(&tries, |o| try_one(mesh, o, turned(o.rotate_deg))) {
+    let Some(outcomes) = rounds.first() else {
+        return Ok(Step::Grow(
+            rotations
+                .iter()
+                .map(|&rotate_deg| Options {
+                    resolution: SEARCH_N_ROTATION.min(options.resolution),
+                    rotate_deg,
+                    openings: false,
+                    ..base.clone()
+                })
+                .collect(),
+        ));
+    };
+    for (k, r) in outcomes.iter().enumerate() {
         tried += 1;
         match r {
-            Ok(c) => round1.push(c),
-            Err(e) => last_err = Some(e),
+            Ok(c) => round1.push(ranked(c, (0, k))),
+            Err(e) => last_err = Some(e.clone()),
         }
     }
-    round1.sort_by(|a, b| a.score.total_cmp(&b.score));
+    round1.sort_by(|a, b| a.0.score.total_cmp(&b.0.score));
     if round1.is_empty() {
-        return Err(last_err.expect("a placement was tried"));
+        return Err(last_err.unwrap_or_else(|| Error::internal("the search tried no placement")));
     }
     // The rotation: the best of round 1 on the front (walls dominating: the walls' own, or
     // the better of two 45° off), or within 45° of the file's front.
     let rotation = round1
         .iter()
-        .find(|c| is_front(c.rotate_deg))
-        .map_or(if dominant.is_some() { front[0] } else { 0.0 }, |c| c.rotate_deg);
+        .find(|c| is_front(c.0.rotate_deg))
+        .map_or(if dominant.is_some() { front[0] } else { 0.0 }, |c| c.0.rotate_deg);
     // Round 2: every depth of that rotation at the full resolution (a coarse card does not
     // always foretell the fine one: region growing can lay a short building flat at one
     // resolution and not at another, and a depth that saves folds on a coarse grid may not
@@ -487,57 +582,63 @@ pub fn search(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Sear
             picks.push(Options { rotate_deg: rotation, backdrop, ground, ..full.clone() });
         }
     }
-    let mut confirmed: Vec<Candidate> = Vec::new();
     let mut distinct: Vec<Options> = Vec::new();
     for o in picks {
         if !distinct.contains(&o) {
             distinct.push(o);
         }
     }
-    for r in crate::par::map(&distinct, |o| try_one(mesh, o, turned(o.rotate_deg))) {
+    let Some(outcomes) = rounds.get(1) else {
+        return Ok(Step::Grow(distinct));
+    };
+    if outcomes.len() != distinct.len() {
+        return Err(Error::internal(format!(
+            "the search's second round has {} outcomes for {} tries: give one per try, in order",
+            outcomes.len(),
+            distinct.len()
+        )));
+    }
+    let mut confirmed = Vec::new();
+    for (k, r) in outcomes.iter().enumerate() {
         tried += 1;
         match r {
-            Ok(c) => confirmed.push(c),
-            Err(e) => last_err = Some(e),
+            Ok(c) => confirmed.push(ranked(c, (1, k))),
+            Err(e) => last_err = Some(e.clone()),
         }
     }
     if confirmed.is_empty() {
-        return Err(last_err.expect("a placement was tried"));
+        return Err(last_err.unwrap_or_else(|| Error::internal("the search tried no placement")));
     }
     // A placement only replaces the plain one if its card is no further from its visible
     // surface either (the mean deviation of Eq. 3 per base face, in mm on the sheet).
-    let e_mm = |c: &Candidate| {
-        c.card
-            .as_ref()
-            .map_or(f64::INFINITY, |k| k.fidelity.mean_deviation * k.layout.sheet.mm_per_cell)
-    };
-    let plain_e = confirmed.iter().find(|c| c.apply(&full) == plain).map(e_mm);
+    let plain_e = confirmed.iter().find(|c| c.0.apply(&full) == plain).map(|c| c.0.e_mm);
     confirmed.sort_by(|a, b| {
-        let bad = |c: &Candidate| plain_e.is_some_and(|p| e_mm(c) > p * E_TOLERANCE);
-        bad(a).cmp(&bad(b)).then(a.score.total_cmp(&b.score))
+        let bad = |c: &Candidate| plain_e.is_some_and(|p| c.e_mm > p * E_TOLERANCE);
+        bad(&a.0).cmp(&bad(&b.0)).then(a.0.score.total_cmp(&b.0.score))
     });
     // A card that is simpler and closer never loses: while a confirmed card has fewer folds
     // and a lower view deviation than the first, the best-scored such card comes first (the
     // folds fall each time, so this ends).
     while let Some(i) = (1..confirmed.len())
-        .filter(|&i| dominates(&confirmed[i], &confirmed[0]))
-        .min_by(|&i, &j| confirmed[i].score.total_cmp(&confirmed[j].score))
+        .filter(|&i| dominates(&confirmed[i].0, &confirmed[0].0))
+        .min_by(|&i, &j| confirmed[i].0.score.total_cmp(&confirmed[j].0.score))
     {
         let c = confirmed.remove(i);
         confirmed.insert(0, c);
     }
     // Alternatives: the next two depths, then the other sides and turns of round 1 (with
     // their coarse cards), then the remaining depths.
-    let mut all: Vec<Candidate> = confirmed.drain(..1).collect();
-    let rest: Vec<Candidate> = confirmed.drain(..2.min(confirmed.len())).collect();
-    let others = round1.into_iter().filter(|c| !is_front(c.rotate_deg));
+    let mut all: Vec<(Candidate, (usize, usize))> = confirmed.drain(..1).collect();
+    let rest: Vec<_> = confirmed.drain(..2.min(confirmed.len())).collect();
+    let others = round1.into_iter().filter(|c| !is_front(c.0.rotate_deg));
     for c in rest.into_iter().chain(others).chain(confirmed) {
         if all.len() > ALTERNATIVES {
             break;
         }
         all.push(c);
     }
-    Ok(Search { up_axis, candidates: all, walls, tried, ms: crate::pipeline::now_ms() - t0 })
+    let (candidates, from) = all.into_iter().unzip();
+    Ok(Step::Done(Search { up_axis, candidates, walls, tried, ms: 0.0 }, from))
 }
 
 #[cfg(test)]
@@ -656,3 +757,7 @@ mod shared {
         }
     }
 }
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+#[path = "placement_steps_test.rs"]
+mod steps_test;

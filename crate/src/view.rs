@@ -17,7 +17,8 @@
 
 use crate::card::{lift, plane, Depths, GridDims, HOLE};
 use crate::layout::Layout;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
 /// The two views: (name, degrees above the horizontal).
 pub const VIEWS: [(&str, f64); 2] = [("front", 0.0), ("above", 20.0)];
@@ -28,10 +29,10 @@ pub const PIXELS_ACROSS: f64 = 160.0;
 pub const PIXELS_ACROSS_QUICK: f64 = 96.0;
 
 /// The figures of one view.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 #[serde(rename_all = "camelCase")]
 pub struct ViewFigure {
-    pub view: &'static str,
+    pub view: Cow<'static, str>,
     pub elevation_deg: f64,
     /// Mean |Δdepth| over the union of the silhouettes, mm on the sheet.
     pub mean_mm: f64,
@@ -40,7 +41,7 @@ pub struct ViewFigure {
 }
 
 /// The view deviation of a card: the mean of its views, and each view.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 #[serde(rename_all = "camelCase")]
 pub struct ViewDeviation {
     /// Mean over the views of the mean |Δdepth|, mm on the sheet.
@@ -488,7 +489,7 @@ fn deviations_of<const C: usize>(
                 }
             }
             views.push(ViewFigure {
-                view: name,
+                view: name.into(),
                 elevation_deg: elev,
                 mean_mm: sum / union.max(1) as f64 * k,
                 iou: if union == 0 { 1.0 } else { inter as f64 / union as f64 },
