@@ -52,7 +52,9 @@ async function main() {
   const popupLoad = renderModule(renderBuild(prefer));
   const moduleLoad = generatorModule();
   // The worker starts now and gets the module once it is compiled.
-  state.generator = new Generator(moduleLoad, { onProgress: showProgress, onFatal: showError });
+  // `?search-workers=N`: the placement search's pool of N workers (default: one per processor).
+  const searchWorkers = Number(new URLSearchParams(location.search).get('search-workers')) || undefined;
+  state.generator = new Generator(moduleLoad, { onProgress: showProgress, onFatal: showError, searchWorkers });
   state.model = SAMPLE;
   const firstCard = loadModel(SAMPLE);
   try {

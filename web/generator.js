@@ -1,8 +1,8 @@
 // @ts-check
-// The generator worker, seen from the page: one card at a time, and one placement search
-// after it, each cancelled by restarting the worker (which stops both); a worker that dies is
-// restarted (three failed starts in a row give up). A new card stops a search in progress: the
-// card comes first. WebAssembly memory never shrinks, so a worker whose memory has grown past
+// The generator worker, seen from the page: one card at a time, cancelled by restarting the
+// worker; a worker that dies is restarted (three failed starts in a row give up). The placement
+// search runs on a pool of workers of its own (pool.js); a new card stops a search in
+// progress: the card comes first. WebAssembly memory never shrinks, so a worker whose memory has grown past
 // MEMORY_RECYCLE_BYTES (after an N = 512 card, say) is replaced by a fresh one once it is idle.
 
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
@@ -11,6 +11,8 @@
 /** @typedef {import('./pkg/popup.js').PlacementSearch} PlacementSearch */
 /** @typedef {import('./protocol.js').FromWorker} FromWorker */
 /** @typedef {import('./protocol.js').ToWorker} ToWorker */
+
+import { SearchPool, poolSize } from './pool.js';
 
 /**
  * A failed run: `kind` is the generator's (PopupError), `cancelled` a cancelled run (a search
@@ -23,9 +25,6 @@
  * @typedef {{ id: number, resolve: (result: { card: CardResult, ms: number, upAxis?: 'y' | 'z' }) => void, reject: (err: RunError) => void }} Job
  */
 
-/**
- * @typedef {{ id: number, resolve: (result: { search: PlacementSearch, ms: number }) => void, reject: (err: RunError) => void }} SearchJob
- */
 
 /** A worker idle with more wasm memory than this is restarted (its memory given back), bytes. */
 export const MEMORY_RECYCLE_BYTES = 256 * 1024 * 1024;
@@ -53,9 +52,10 @@ export class Generator {
    *   onProgress: (stage: string, fraction: number) => void,
    *   onFatal: (message: string) => void,
    *   onReady?: (version: string) => void,
-   * }} hooks
+   *   searchWorkers?: number,
+   * }} hooks `searchWorkers`: the placement search's workers (default: `poolSize`)
    */
-  constructor(module, { onProgress, onFatal, onReady }) {
+  constructor(module, { onProgress, onFatal, onReady, searchWorkers }) {
     this.module = module;
     this.onProgress = onProgress;
     this.onFatal = onFatal;
@@ -63,8 +63,8 @@ export class Generator {
     this.nextId = 1;
     /** @type {Job | null} */
     this.job = null;
-    /** @type {SearchJob | null} */
-    this.searchJob = null;
+    /** The placement search's workers (started with the first search, or `warmSearch`). */
+    this.pool = new SearchPool(module, searchWorkers ?? poolSize(typeof navigator === 'undefined' ? undefined : navigator.hardwareConcurrency));
     this.failedStarts = 0;
     /** Set once the worker could not be started three times in a row. */
     this.dead = false;
@@ -106,9 +106,8 @@ export class Generator {
           this.dead = true;
           worker.terminate();
           const message = `could not load the generator: ${err?.message ?? err}`;
-          for (const job of [this.job, this.searchJob]) job?.reject(Object.assign(new Error(message), { reported: true }));
+          this.job?.reject(Object.assign(new Error(message), { reported: true }));
           this.job = null;
-          this.searchJob = null;
         },
       );
     } else {
@@ -132,22 +131,18 @@ export class Generator {
   /** @param {string} message */
   died(message) {
     const job = this.job;
-    const searchJob = this.searchJob;
     this.job = null;
-    this.searchJob = null;
     this.failedStarts += this.readyOnce ? 0 : 1;
     this.worker.terminate();
     if (this.failedStarts >= 3) {
       this.dead = true;
       this.onFatal(`${message}. The generator could not be started; reload the page.`);
       if (job) job.reject(Object.assign(new Error(message), { reported: true }));
-      if (searchJob) searchJob.reject(Object.assign(new Error(message), { reported: true }));
       return;
     }
     this.start();
-    if (searchJob) searchJob.reject(new Error(message));
     if (job) job.reject(new Error(message));
-    else if (!searchJob) this.onFatal(`${message}; it was restarted.`);
+    else this.onFatal(`${message}; it was restarted.`);
   }
 
   /** @param {FromWorker} msg */
@@ -162,7 +157,7 @@ export class Generator {
 
   /** Restarts an idle worker whose memory has grown past {@link MEMORY_RECYCLE_BYTES}. */
   recycleIfLarge() {
-    if (this.memory.bytes > MEMORY_RECYCLE_BYTES && !this.job && !this.searchJob && !this.dead) {
+    if (this.memory.bytes > MEMORY_RECYCLE_BYTES && !this.job && !this.dead) {
       this.memory.recycled++;
       this.restart();
     }
@@ -178,18 +173,6 @@ export class Generator {
     }
     if (msg.type === 'error' && msg.id === null) {
       this.died(msg.message);
-      return;
-    }
-    const searchJob = this.searchJob;
-    if (searchJob && msg.id === searchJob.id) {
-      if (msg.type === 'placement') {
-        this.searchJob = null;
-        searchJob.resolve({ search: msg.search, ms: msg.ms });
-      } else if (msg.type === 'error') {
-        this.searchJob = null;
-        if (msg.fatal) this.restart();
-        searchJob.reject(Object.assign(new Error(msg.message), { kind: msg.kind }));
-      }
       return;
     }
     const job = this.job;
@@ -213,7 +196,7 @@ export class Generator {
 
   /** Whether a placement search is running or queued. */
   get searching() {
-    return this.searchJob !== null;
+    return this.pool.running;
   }
 
   /**
@@ -227,7 +210,7 @@ export class Generator {
    */
   run(files, options, { detect = false } = {}) {
     if (this.job) this.cancel();
-    else if (this.searchJob) this.stopSearch(true);
+    else if (this.pool.running) this.stopSearch(true);
     if (this.dead) {
       return Promise.reject(Object.assign(new Error('the generator could not be started; reload the page'), { reported: true }));
     }
@@ -239,49 +222,40 @@ export class Generator {
   }
 
   /**
-   * Searches placements of the model (`searchPlacement`), after the card being made if there is
-   * one; a search already running is stopped first.
+   * Searches placements of the model on the pool of workers (pool.js; the answer of
+   * `searchPlacement`); a search already running is stopped first.
    * @param {InputFile[] | null} files the model's files (null: the sample)
    * @param {GenerateOptions} options
-   * @returns {Promise<{ search: PlacementSearch, ms: number }>}
+   * @param {(stage: string, fraction: number) => void} [onProgress] the whole search's progress, one run 0..1
+   * @returns {Promise<{ search: PlacementSearch, ms: number, workers: number }>}
    */
-  search(files, options) {
-    if (this.searchJob) this.stopSearch(true);
+  search(files, options, onProgress) {
     if (this.dead) {
       return Promise.reject(Object.assign(new Error('the generator could not be started; reload the page'), { reported: true }));
     }
-    return new Promise((resolve, reject) => {
-      const id = this.nextId++;
-      this.searchJob = { id, resolve, reject };
-      this.post({ type: 'search', id, files, options });
-    });
+    return this.pool.search(files, options, onProgress);
+  }
+
+  /** Starts the search's workers now (a model was opened: its search follows its first card). */
+  warmSearch() {
+    if (!this.dead) this.pool.warm();
   }
 
   /**
-   * Stops a placement search (and so a card being made, if any: the worker restarts).
+   * Stops a placement search (its workers end; they start again with the next).
    * @param {boolean} [superseded] stopped for other work, not by the user
    */
   stopSearch(superseded = false) {
-    const searchJob = this.searchJob;
-    if (!searchJob) return;
-    if (this.job) {
-      this.cancel();
-      return;
-    }
-    this.searchJob = null;
-    this.restart();
-    searchJob.reject(Object.assign(new Error('cancelled'), { cancelled: true, superseded }));
+    this.pool.cancel(superseded);
   }
 
   /** Stops the running job and any placement search by terminating the worker and starting a fresh one. */
   cancel() {
     const job = this.job;
-    const searchJob = this.searchJob;
-    if (!job && !searchJob) return;
+    this.pool.cancel();
+    if (!job) return;
     this.job = null;
-    this.searchJob = null;
     this.restart();
-    if (searchJob) searchJob.reject(Object.assign(new Error('cancelled'), { cancelled: true }));
-    if (job) job.reject(Object.assign(new Error('cancelled'), { cancelled: true }));
+    job.reject(Object.assign(new Error('cancelled'), { cancelled: true }));
   }
 }

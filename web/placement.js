@@ -10,7 +10,7 @@ import { $ } from './dom.js';
 import { state } from './state.js';
 import { PLAIN_PLACEMENT, candidateControls, candidateLabel, hasEdits, samePlacement, samePlacementControls } from './settings.js';
 import { readControls, writeControls } from './controls.js';
-import { runGenerator } from './run.js';
+import { runGenerator, stageLabel } from './run.js';
 
 /** @typedef {import('./state.js').Model} Model */
 /** @typedef {import('./state.js').Controls} Controls */
@@ -29,11 +29,12 @@ export const MAX_CANDIDATES = 5;
  * - `auto`: the best is still to be applied by itself (a model opened, not a project);
  * - `baseline`: the controls of the model's first card (a placement control changed since
  *   means the user has placed the model);
- * - `urls`: the thumbnails' blob URLs.
+ * - `urls`: the thumbnails' blob URLs;
+ * - `stage`, `fraction`: the running search's progress (one bar for the whole search).
  * @typedef {{
  *   status: 'pending' | 'searching' | 'superseded' | 'stopped' | 'done' | 'failed',
  *   auto: boolean, baseline: Controls | null, search: PlacementSearch | null, ms: number,
- *   message: string, urls: string[],
+ *   message: string, urls: string[], stage: string, fraction: number,
  * }} PlacementInfo
  */
 
@@ -41,7 +42,16 @@ export const MAX_CANDIDATES = 5;
 const infos = new WeakMap();
 
 /** @param {boolean} auto @returns {PlacementInfo} */
-const freshInfo = (auto) => ({ status: 'pending', auto, baseline: null, search: null, ms: 0, message: '', urls: [] });
+const freshInfo = (auto) => ({ status: 'pending', auto, baseline: null, search: null, ms: 0, message: '', urls: [], stage: '', fraction: 0 });
+
+/** The search's bar and stage, shown while it runs. @param {PlacementInfo | undefined} info */
+function showSearchProgress(info) {
+  const on = info?.status === 'searching';
+  $('placement-progress-wrap').hidden = !on;
+  if (!on || !info) return;
+  $('placement-stage').textContent = stageLabel(info.stage || 'starting');
+  /** @type {HTMLProgressElement} */ ($('placement-progress')).value = info.fraction;
+}
 
 /** @param {PlacementInfo | undefined} info */
 function dropUrls(info) {
@@ -65,6 +75,8 @@ export async function loadModel(model, how = {}, { auto = true } = {}) {
   const info = freshInfo(auto);
   infos.set(model, info);
   if (auto && !how.controls && !how.options) how = { ...how, controls: { ...readControls(), ...PLAIN_PLACEMENT } };
+  // The search's workers start while the first card is made.
+  state.generator?.warmSearch();
   const ok = await runGenerator(model, how);
   if (!ok && before && infos.get(model) === info && info.status === 'pending') {
     // A model on screen opened again, refused: as it was.
@@ -106,8 +118,17 @@ function startSearch(model, info) {
   delete options.edits;
   info.status = 'searching';
   info.message = '';
+  info.stage = '';
+  info.fraction = 0;
   flag('searching');
-  state.generator.search(model.files, options).then(
+  /** The whole search's progress, one bar (the pool's workers report to it together). @param {string} stage @param {number} fraction */
+  const onProgress = (stage, fraction) => {
+    if (infos.get(model) !== info || info.status !== 'searching') return;
+    info.stage = stage;
+    info.fraction = fraction;
+    if (state.shown?.model === model) showSearchProgress(info);
+  };
+  state.generator.search(model.files, options, onProgress).then(
     ({ search, ms }) => {
       if (infos.get(model) !== info) return; // opened again since
       dropUrls(info);
@@ -177,6 +198,7 @@ export function showPlacement() {
   const list = $('placement-list');
   $('placement').hidden = !info;
   $('placement-stop').hidden = info?.status !== 'searching';
+  showSearchProgress(info);
   $('placement-retry').hidden = !(info && ['stopped', 'failed', 'superseded'].includes(info.status));
   status.classList.toggle('bad', info?.status === 'failed');
   if (!info || !shown || !model) {
@@ -235,7 +257,7 @@ export function attachPlacement() {
       get() {
         const model = state.shown?.model;
         const info = model ? infos.get(model) : undefined;
-        return info ? { status: info.status, search: info.search, detectedUp: model?.detectedUp ?? null } : null;
+        return info ? { status: info.status, search: info.search, detectedUp: model?.detectedUp ?? null, workers: state.generator?.pool.size ?? 0 } : null;
       },
     });
   }

@@ -6,10 +6,15 @@
 //               {type: 'run', id, files?: InputFile[], options, detect?}   (no files: the sample
 //                 temple; `detect`: the up axis detected first, `options.upAxis` replaced)
 //               {type: 'search', id, files?: InputFile[], options}  (the placement search)
+//               {type: 'plan', id, key, files?, options}   (the pool's search in steps, pool.js:
+//               {type: 'step', id, plan, rounds}            the model read once per worker and
+//               {type: 'grow', id, key, files?, options}    search `key`; options: a try's)
 // Messages out: {type: 'ready', version}
 //               {type: 'progress', id, stage, fraction}
 //               {type: 'result', id, card, ms, memoryBytes, upAxis?}   (`upAxis`: the one detected)
 //               {type: 'placement', id, search, ms, memoryBytes}
+//               {type: 'planned', id, plan, memoryBytes} · {type: 'stepped', id, step, memoryBytes}
+//               {type: 'grown', id, candidate, memoryBytes}
 //               {type: 'error', id, message, kind, fatal, memoryBytes?}
 // `memoryBytes` is the size of the worker's wasm memory after the job (it never shrinks; the
 // page restarts a worker that has grown past a bound, between jobs).
@@ -22,11 +27,19 @@
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./pkg/popup.js').PlacementSearch} PlacementSearch */
+/** @typedef {import('./pkg/popup.js').PlacementPlan} PlacementPlan */
+/** @typedef {import('./pkg/popup.js').PlacementTry} PlacementTry */
+/** @typedef {import('./pkg/popup.js').PlacementStep} PlacementStep */
+/** @typedef {import('./pkg/popup.js').PlacementCandidate} PlacementCandidate */
+/** @typedef {import('./pkg/popup.js').PlacementOutcome} PlacementOutcome */
 
 /**
  * @typedef {{ type: 'init', module?: WebAssembly.Module }
  *   | { type: 'run', id: number, files?: InputFile[] | null, options: GenerateOptions, detect?: boolean }
- *   | { type: 'search', id: number, files?: InputFile[] | null, options: GenerateOptions }} ToWorker
+ *   | { type: 'search', id: number, files?: InputFile[] | null, options: GenerateOptions }
+ *   | { type: 'plan', id: number, key: number, files?: InputFile[] | null, options: GenerateOptions }
+ *   | { type: 'step', id: number, plan: PlacementPlan, rounds: PlacementOutcome[][] }
+ *   | { type: 'grow', id: number, key: number, files?: InputFile[] | null, options: PlacementTry }} ToWorker
  */
 
 /**
@@ -34,6 +47,9 @@
  *   | { type: 'progress', id: number, stage: string, fraction: number }
  *   | { type: 'result', id: number, card: CardResult, ms: number, memoryBytes: number, upAxis?: 'y' | 'z' }
  *   | { type: 'placement', id: number, search: PlacementSearch, ms: number, memoryBytes: number }
+ *   | { type: 'planned', id: number, plan: PlacementPlan, memoryBytes: number }
+ *   | { type: 'stepped', id: number, step: PlacementStep, memoryBytes: number }
+ *   | { type: 'grown', id: number, candidate: PlacementCandidate, memoryBytes: number }
  *   | { type: 'error', id: number | null, message: string, kind: string, fatal: boolean, memoryBytes?: number }} FromWorker
  */
 

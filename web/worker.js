@@ -5,7 +5,7 @@
 // `fatal` means this worker cannot be used again (the module failed to load, or the wasm
 // trapped); the page then terminates it and starts a new one.
 
-import init, { detectUp, generate, generateSample, modelImages, searchPlacement, version } from './pkg/popup.js';
+import init, { PlacementModel, detectUp, generate, generateSample, modelImages, searchPlacement, searchStep, version } from './pkg/popup.js';
 import { decodeImages } from './images.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
@@ -104,6 +104,41 @@ async function search({ id, files, options }) {
   }
 }
 
+/** The model of the pool's search this worker last read (`key`: which search's). @type {{ key: number, model: PlacementModel } | null} */
+let placementModel = null;
+
+/** The model of search `key`, read from `files` unless this worker has it already. @param {number} key @param {import('./pkg/popup.js').InputFile[] | null | undefined} files @param {import('./pkg/popup.js').GenerateOptions} options */
+function modelFor(key, files, options) {
+  if (placementModel?.key !== key) {
+    placementModel?.model.free();
+    placementModel = null;
+    placementModel = { key, model: new PlacementModel(files ?? null, options) };
+  }
+  return placementModel.model;
+}
+
+/** One job of the pool's placement search (pool.js): plan, step or grow. @param {Extract<ToWorker, { type: 'plan' | 'step' | 'grow' }>} msg */
+async function searchPart(msg) {
+  await start();
+  if (broken) {
+    post({ type: 'error', id: msg.id, message: broken, kind: 'internal', fatal: true });
+    return;
+  }
+  try {
+    if (msg.type === 'plan') {
+      const plan = modelFor(msg.key, msg.files, msg.options).plan(msg.options);
+      post({ type: 'planned', id: msg.id, plan, memoryBytes: memoryBytes() });
+    } else if (msg.type === 'step') {
+      post({ type: 'stepped', id: msg.id, step: searchStep(msg.plan, msg.rounds), memoryBytes: memoryBytes() });
+    } else {
+      const candidate = modelFor(msg.key, msg.files, msg.options).grow(msg.options);
+      post({ type: 'grown', id: msg.id, candidate, memoryBytes: memoryBytes() });
+    }
+  } catch (e) {
+    failed(msg.id, e);
+  }
+}
+
 /** Reports a failed job. @param {number} id @param {unknown} e */
 function failed(id, e) {
   const err = /** @type {{ message?: string, kind?: string } | null | undefined} */ (e);
@@ -127,4 +162,5 @@ self.onmessage = (e) => {
   if (msg?.type === 'init') start(msg.module);
   else if (msg?.type === 'run') queue = queue.then(() => run(msg));
   else if (msg?.type === 'search') queue = queue.then(() => search(msg));
+  else if (msg?.type === 'plan' || msg?.type === 'step' || msg?.type === 'grow') queue = queue.then(() => searchPart(msg));
 };

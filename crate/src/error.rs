@@ -3,7 +3,7 @@
 use std::fmt;
 
 /// What went wrong, broadly; the message says exactly what.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub enum ErrorKind {
     /// The input files are not a model we can read (corrupt, truncated, not glTF, ...).

@@ -231,6 +231,8 @@ export interface PlacementCandidate {
   handMinutes: number;
   /** The resolution its card was grown at (the first: the options' own). */
   resolution: number;
+  /** Its card's mean deviation from its visible surface, mm on the sheet. */
+  eMm: number;
   /** Its card's layout (print style), for a thumbnail. */
   svg: string;
 }
@@ -245,6 +247,24 @@ export interface PlacementSearch {
   tried: number;
   ms: number;
 }
+
+/** What a placement search in steps works from (`PlacementModel.plan`). */
+export interface PlacementPlan {
+  options: GenerateOptions;
+  upAxis: "y" | "z";
+  walls: { rotateDeg: number; strength: number } | null;
+}
+
+/** One try of the placement search: the full options of one card (`searchStep`). */
+export type PlacementTry = GenerateOptions & { resolution: number; rotateDeg: number };
+
+/** A try's outcome handed back to `searchStep`. */
+export type PlacementOutcome =
+  | { candidate: PlacementCandidate }
+  | { error: string; kind: "input" | "unsupported" | "limit" | "options" | "internal" };
+
+/** The next step of the placement search: tries to grow, or the answer. */
+export type PlacementStep = { grow: PlacementTry[]; done?: undefined } | { done: PlacementSearch; grow?: undefined };
 
 /** Lattice vertex (col, row) of the layout moved to `toMm` on the sheet. */
 export interface VertexMove {
@@ -952,6 +972,115 @@ pub fn detect_up(
             .map_err(|e| js_error(&e))?
     };
     Ok(to_js(&crate::placement::detect_up(&mesh)))
+}
+
+#[cfg(feature = "generator")]
+/// A model read once for the placement search run in steps (the page's pool of workers, each
+/// with one of these): `plan` starts a search, `searchStep` ranks, `grow` makes one try.
+#[wasm_bindgen]
+#[derive(Debug)]
+pub struct PlacementModel {
+    mesh: crate::import::Mesh,
+}
+
+#[cfg(feature = "generator")]
+#[wasm_bindgen]
+impl PlacementModel {
+    /// Reads `files` as `generate` does (`null`: the built-in sample); throws as it does on a
+    /// model it cannot read.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "InputFile[] | null")] files: JsValue,
+        #[wasm_bindgen(unchecked_optional_param_type = "GenerateOptions")] options: JsValue,
+    ) -> Result<PlacementModel, JsValue> {
+        install_panic_hook();
+        let options = read_options(&options)?;
+        let mesh = if files.is_null() || files.is_undefined() {
+            crate::sample::temple()
+        } else {
+            let files = read_files(&files)?;
+            // The search's cards are not coloured: no image is read.
+            crate::import::load_with(&files, &options.limits, false, DecodedImages::new())
+                .map_err(|e| js_error(&e))?
+        };
+        Ok(PlacementModel { mesh })
+    }
+
+    /// What a search with `options` works from (the up axis detected, the walls read): pass
+    /// it to `searchStep`.
+    #[wasm_bindgen(unchecked_return_type = "PlacementPlan")]
+    pub fn plan(
+        &self,
+        #[wasm_bindgen(unchecked_optional_param_type = "GenerateOptions")] options: JsValue,
+    ) -> Result<JsValue, JsValue> {
+        install_panic_hook();
+        let options = read_options(&options)?;
+        let plan = crate::placement::plan(&self.mesh, &options, None).map_err(|e| js_error(&e))?;
+        Ok(to_js(&plan))
+    }
+
+    /// Grows one try of `searchStep` (its options exactly as given there) and ranks it: the
+    /// candidate, with its layout as a thumbnail (`svg`).
+    #[wasm_bindgen(unchecked_return_type = "PlacementCandidate")]
+    pub fn grow(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "PlacementTry")] options: JsValue,
+    ) -> Result<JsValue, JsValue> {
+        install_panic_hook();
+        let o: Options = serde_wasm_bindgen::from_value(options).map_err(|e| {
+            options_err(format!("a placement try is not as searchStep gave it: {e}"))
+        })?;
+        let mut c = crate::placement::grow(&self.mesh, &o).map_err(|e| js_error(&e))?;
+        if let Some(card) = c.card.take() {
+            c.svg = Some(export::svg(&card.layout, SvgStyle::Print, ""));
+        }
+        Ok(to_js(&c))
+    }
+}
+
+#[cfg(feature = "generator")]
+/// One outcome of a placement try as the page hands it back: the candidate `grow` gave, or
+/// the error it threw (a worker that stopped: `kind` "internal").
+#[derive(serde::Deserialize)]
+#[serde(untagged)]
+enum Outcome {
+    Grown { candidate: Box<crate::placement::Candidate> },
+    Failed { error: String, kind: ErrorKind },
+}
+
+#[cfg(feature = "generator")]
+/// The placement search in steps (DESIGN §1.1; the same answer as `searchPlacement`): given
+/// the `plan` and the outcomes of the rounds so far (each round's in the order of its tries),
+/// `{grow: tries}` to grow next (`PlacementModel.grow`, in any worker) or `{done: search}`,
+/// the answer (its `ms` 0: the caller times it). Ranking only: milliseconds.
+#[wasm_bindgen(js_name = searchStep, unchecked_return_type = "PlacementStep")]
+pub fn search_step(
+    #[wasm_bindgen(unchecked_param_type = "PlacementPlan")] plan: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "PlacementOutcome[][]")] rounds: JsValue,
+) -> Result<JsValue, JsValue> {
+    install_panic_hook();
+    let plan: crate::placement::Plan = serde_wasm_bindgen::from_value(plan)
+        .map_err(|e| options_err(format!("the placement plan is not as plan() gave it: {e}")))?;
+    let rounds: Vec<Vec<Outcome>> = serde_wasm_bindgen::from_value(rounds).map_err(|e| {
+        options_err(format!("the placement outcomes are not candidates or errors: {e}"))
+    })?;
+    let rounds: Vec<Vec<crate::error::Result<crate::placement::Candidate>>> = rounds
+        .into_iter()
+        .map(|r| {
+            r.into_iter()
+                .map(|o| match o {
+                    Outcome::Grown { candidate } => Ok(*candidate),
+                    Outcome::Failed { error, kind } => Err(Error::new(kind, error)),
+                })
+                .collect()
+        })
+        .collect();
+    let out = Object::new();
+    match crate::placement::step(&plan, &rounds).map_err(|e| js_error(&e))? {
+        crate::placement::Step::Grow(tries) => set(&out, "grow", to_js(&tries)),
+        crate::placement::Step::Done(s, _) => set(&out, "done", to_js(&s)),
+    }
+    Ok(out.into())
 }
 
 /// The options of a preset (`"hand"`, `"cutter"` or `"laser"`), every field filled in:

@@ -424,7 +424,7 @@ test('a new model starts fresh (the plain placement, its up axis detected, the s
   await page.selectOption('#preset', 'hand');
   await h.waitForCard(n);
   n = await h.cardsShown();
-  await page.fill('#max-folds', '30');
+  await page.fill('#max-folds', '15');
   await page.press('#max-folds', 'Enter');
   await h.waitForCard(n);
   n = await h.cardsShown();
@@ -453,7 +453,7 @@ test('a new model starts fresh (the plain placement, its up axis detected, the s
   const first = cards[0].options;
   assert.deepEqual([first.rotateDeg, first.ground, first.backdrop], [0, 0, 0], 'the plain placement, not the previous model\'s');
   assert.equal(first.upAxis, 'z', 'the up axis detected for the first card');
-  assert.deepEqual([first.resolution, first.minFeatureMm, first.maxFolds], [128, 2, 30], 'the settings as the user set them');
+  assert.deepEqual([first.resolution, first.minFeatureMm, first.maxFolds], [128, 2, 15], 'the settings as the user set them');
   assert.ok(cards[0].budget.tries > 1, `the fold budget took several tries: ${JSON.stringify(cards[0].budget)}`);
   // One bar per card: within each time the bar is up, its value never goes back and "Done"
   // comes at most once, last.
@@ -469,12 +469,68 @@ test('a new model starts fresh (the plain placement, its up axis detected, the s
   for (const run of runs) {
     const values = run.events.map((e) => e.value);
     for (let k = 1; k < values.length; k++) assert.ok(values[k] >= values[k - 1], `the bar went back: ${JSON.stringify(run.events)}`);
-    const done = run.events.map((e, k) => (e.stage === 'Done' ? k : -1)).filter((k) => k >= 0);
+    // (each change is seen by two observers, the stage's and the value's: count arrivals at "Done")
+    const done = run.events.map((e, k) => (e.stage === 'Done' && (k === 0 || run.events[k - 1].stage !== 'Done') ? k : -1)).filter((k) => k >= 0);
     assert.ok(done.length <= 1, `"Done" ${done.length} times: ${JSON.stringify(run.events)}`);
     if (done.length) assert.ok(run.events.slice(done[0]).every((e) => e.stage === 'Done'), `a stage after "Done": ${JSON.stringify(run.events)}`);
   }
   // The fold budget's stage was shown in the first run.
   assert.ok(runs[0].events.some((e) => e.stage === 'Fold budget'), JSON.stringify(runs[0].events));
+});
+
+test('the placement search on the pool of workers picks what one worker picks, with one progress bar', { timeout: GEN_TIMEOUT * 3 }, async () => {
+  const model = join(ROOT, 'tests/models/building-small-c.glb');
+  await page.evaluate(() => {
+    const w = /** @type {any} */ (window);
+    w.__cards = [];
+    w.__searchBar = [];
+    new MutationObserver(() => w.__cards.push({ options: { ...w.__popup.options } }))
+      .observe(document.body, { attributes: true, attributeFilter: ['data-cards'] });
+    const note = () => w.__searchBar.push({
+      shown: !document.getElementById('placement-progress-wrap').hidden,
+      stage: document.getElementById('placement-stage').textContent,
+      value: document.getElementById('placement-progress').value,
+    });
+    for (const id of ['placement-progress-wrap', 'placement-progress']) new MutationObserver(note).observe(document.getElementById(id), { attributes: true });
+    new MutationObserver(note).observe(document.getElementById('placement-stage'), { childList: true, characterData: true, subtree: true });
+  });
+  await open(model);
+  const { cards, bar, placement, shown, workers } = await page.evaluate(() => ({
+    cards: window.__cards,
+    bar: window.__searchBar,
+    placement: window.__popup.placement,
+    shown: window.__popup.options,
+    workers: window.__popup.placement.workers,
+  }));
+  assert.equal(placement.status, 'done');
+  assert.ok(workers >= 2, `the search ran on ${workers} workers`);
+  // The same search in one instance of the module (searchPlacement, on this thread) with the
+  // first card's options.
+  const options = { ...cards[0].options };
+  delete options.edits;
+  const bytes = [...readFileSync(model)];
+  const one = await page.evaluate(async ({ bytes, options }) => {
+    const m = await import('/web/pkg/popup.js');
+    await m.default({ module_or_path: '/web/pkg/popup_bg.wasm' });
+    const s = m.searchPlacement([{ name: 'building-small-c.glb', bytes: new Uint8Array(bytes) }], options);
+    return { upAxis: s.upAxis, tried: s.tried, walls: s.walls, candidates: s.candidates.map(({ svg, ...rest }) => ({ ...rest, svg: svg.length > 0 })) };
+  }, { bytes, options });
+  const pool = placement.search;
+  assert.equal(pool.tried, one.tried);
+  assert.deepEqual(pool.walls, one.walls);
+  assert.deepEqual(pool.candidates.map(({ svg, ...rest }) => ({ ...rest, svg: svg.length > 0 })), one.candidates, 'the same candidates, figure for figure');
+  // The searched card on screen: the best placement, at the full resolution.
+  const best = one.candidates[0];
+  assert.deepEqual([deg(shown.rotateDeg), shown.ground, shown.backdrop, shown.upAxis], [deg(best.rotateDeg), best.ground, best.backdrop, best.upAxis]);
+  assert.equal(best.resolution, shown.resolution);
+  // One bar for the whole search: shown once, its value never going back, through both rounds.
+  const shows = bar.filter((e, k) => e.shown && (k === 0 || !bar[k - 1].shown)).length;
+  assert.equal(shows, 1, `the search's bar came ${shows} times: ${JSON.stringify(bar)}`);
+  const values = bar.filter((e) => e.shown).map((e) => e.value);
+  for (let k = 1; k < values.length; k++) assert.ok(values[k] >= values[k - 1], `the bar went back: ${JSON.stringify(bar)}`);
+  const stages = bar.map((e) => e.stage);
+  assert.ok(stages.some((x) => /^Placement: rotations/.test(x)) && stages.some((x) => /^Placement: depths/.test(x)), JSON.stringify(stages));
+  assert.equal(await page.isVisible('#placement-progress-wrap'), false, 'the bar goes when the search is done');
 });
 
 test('no console errors, and no request outside the page\'s own origin', () => {
