@@ -260,5 +260,7 @@ export function attachPlacement() {
         return info ? { status: info.status, search: info.search, detectedUp: model?.detectedUp ?? null, workers: state.generator?.pool.size ?? 0 } : null;
       },
     });
+    // The search's pool itself, for tests that stop one of its workers.
+    Object.defineProperty(exposed, 'searchPool', { get: () => state.generator?.pool ?? null });
   }
 }

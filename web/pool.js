@@ -86,7 +86,7 @@ export class SearchProgress {
  * @typedef {{
  *   worker: Worker, ready: boolean, busy: boolean, memoryBytes: number,
  *   waiting: ToWorker[] | null,
- *   call: { id: number, resolve: (msg: FromWorker) => void, reject: (err: RunError) => void } | null,
+ *   call: { id: number, type: string, resolve: (msg: FromWorker) => void, reject: (err: RunError) => void } | null,
  * }} PoolWorker
  */
 
@@ -206,7 +206,7 @@ export class SearchPool {
     return new Promise((resolve, reject) => {
       const id = this.nextId++;
       w.busy = true;
-      w.call = { id, resolve, reject };
+      w.call = { id, type: msg.type, resolve, reject };
       const full = /** @type {ToWorker} */ (/** @type {unknown} */ ({ ...msg, id }));
       if (w.waiting) w.waiting.push(full);
       else w.worker.postMessage(full);

@@ -478,6 +478,9 @@ test('a new model starts fresh (the plain placement, its up axis detected, the s
   assert.ok(runs[0].events.some((e) => e.stage === 'Fold budget'), JSON.stringify(runs[0].events));
 });
 
+/** The single-instance search of building-small-c (the test below), for the one after it. */
+let onePick;
+
 test('the placement search on the pool of workers picks what one worker picks, with one progress bar', { timeout: GEN_TIMEOUT * 3 }, async () => {
   const model = join(ROOT, 'tests/models/building-small-c.glb');
   await page.evaluate(() => {
@@ -516,6 +519,7 @@ test('the placement search on the pool of workers picks what one worker picks, w
     return { upAxis: s.upAxis, tried: s.tried, walls: s.walls, candidates: s.candidates.map(({ svg, ...rest }) => ({ ...rest, svg: svg.length > 0 })) };
   }, { bytes, options });
   const pool = placement.search;
+  onePick = one;
   assert.equal(pool.tried, one.tried);
   assert.deepEqual(pool.walls, one.walls);
   assert.deepEqual(pool.candidates.map(({ svg, ...rest }) => ({ ...rest, svg: svg.length > 0 })), one.candidates, 'the same candidates, figure for figure');
@@ -531,6 +535,47 @@ test('the placement search on the pool of workers picks what one worker picks, w
   const stages = bar.map((e) => e.stage);
   assert.ok(stages.some((x) => /^Placement: rotations/.test(x)) && stages.some((x) => /^Placement: depths/.test(x)), JSON.stringify(stages));
   assert.equal(await page.isVisible('#placement-progress-wrap'), false, 'the bar goes when the search is done');
+});
+
+test('a search worker that stops in the middle of a try is replaced and the try grown again: the same answer, the card kept', { timeout: GEN_TIMEOUT * 3 }, async () => {
+  assert.ok(onePick, 'the test before ran');
+  const before = await page.evaluate(() => window.__popup.card.stats.folds);
+  // The moment a worker of the pool grows a try, it stops (as a trap or a crash shows itself).
+  await page.evaluate(() => {
+    const w = /** @type {any} */ (window);
+    w.__crashed = null;
+    const pool = w.__popup.searchPool;
+    const started = pool.started;
+    const tick = () => {
+      const victim = pool.workers.find((x) => x.call?.type === 'grow');
+      if (!victim) {
+        setTimeout(tick, 2);
+        return;
+      }
+      w.__crashed = { started };
+      victim.worker.dispatchEvent(new ErrorEvent('error', { message: 'stopped by the test' }));
+    };
+    const mo = new MutationObserver(() => {
+      if (document.body.dataset.placement === 'searching') {
+        mo.disconnect();
+        tick();
+      }
+    });
+    mo.observe(document.body, { attributes: true, attributeFilter: ['data-placement'] });
+  });
+  await open(join(ROOT, 'tests/models/building-small-c.glb'));
+  const { crashed, started, placement, folds } = await page.evaluate(() => ({
+    crashed: window.__crashed,
+    started: window.__popup.searchPool.started,
+    placement: window.__popup.placement,
+    folds: window.__popup.card.stats.folds,
+  }));
+  assert.ok(crashed, 'a worker was stopped in a try');
+  assert.ok(started > crashed.started, 'a fresh worker took its place');
+  assert.equal(placement.status, 'done');
+  assert.deepEqual(placement.search.candidates.map(({ svg, ...rest }) => ({ ...rest, svg: svg.length > 0 })), onePick.candidates, 'the same answer');
+  assert.equal(folds, before, 'the searched card is the one before');
+  assert.equal(await page.isVisible('#error'), false);
 });
 
 test('no console errors, and no request outside the page\'s own origin', () => {
