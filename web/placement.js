@@ -75,8 +75,9 @@ export async function loadModel(model, how = {}, { auto = true } = {}) {
   const info = freshInfo(auto);
   infos.set(model, info);
   if (auto && !how.controls && !how.options) how = { ...how, controls: { ...readControls(), ...PLAIN_PLACEMENT } };
-  // The search's workers start while the first card is made.
-  state.generator?.warmSearch();
+  // The search's workers start while the first card is made (not for the page's first card:
+  // the page loading has enough to do).
+  if (state.shown) state.generator?.warmSearch();
   const ok = await runGenerator(model, how);
   if (!ok && before && infos.get(model) === info && info.status === 'pending') {
     // A model on screen opened again, refused: as it was.

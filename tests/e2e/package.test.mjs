@@ -38,7 +38,7 @@ after(() => {
 
 test('the tarball holds the element, the worker and both wasm modules, and a package.json with exports, types and files', () => {
   const files = packed.files.map((f) => f.path);
-  for (const f of ['package.json', 'popup-card.js', 'popup-card.d.ts', 'generator.js', 'worker.js', 'images.js', 'images.d.ts', 'wasm.js', 'orbit.js', 'save.js',
+  for (const f of ['package.json', 'popup-card.js', 'popup-card.d.ts', 'generator.js', 'pool.js', 'worker.js', 'images.js', 'images.d.ts', 'wasm.js', 'orbit.js', 'save.js',
     'pkg/popup.js', 'pkg/popup.d.ts', 'pkg/popup_bg.wasm', 'pkg-webgpu/popup_webgpu.js', 'pkg-webgpu/popup_webgpu_bg.wasm',
     'pkg-webgl/popup_webgl.js', 'pkg-webgl/popup_webgl_bg.wasm']) {
     assert.ok(files.includes(f), `${f} is in the tarball (${files.join(', ')})`);
