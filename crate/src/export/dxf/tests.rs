@@ -170,6 +170,7 @@ fn separate_dxf_parts_hold_their_lines() {
 /// segment between its neighbours unless another line meets it there.
 #[test]
 fn straight_runs_are_single_segments_in_every_output() {
+    let (mut raw_all, mut written_all) = (0, 0);
     for (name, l) in cards() {
         let h = l.sheet.height_mm;
         let (_, r) = read(&dxf(&l, None, Part::All), h);
@@ -187,10 +188,12 @@ fn straight_runs_are_single_segments_in_every_output() {
         );
         let dxf_cuts: Vec<Vec<[f64; 2]>> =
             r.polylines.iter().filter(|p| p.0 == "CUT").map(|p| p.1.clone()).collect();
-        // The layout itself has vertices on straight runs (a point every cell).
+        // The layouts have vertices on straight runs (a point every cell; a card whose cuts
+        // are all corners keeps them all): never more written, fewer over all the cards.
         let raw: usize = l.cuts.iter().map(|c| c.len()).sum();
         let written: usize = svg_cuts.iter().map(Vec::len).sum();
-        assert!(l.cuts.is_empty() || written < raw, "{name}: {written} of {raw} points");
+        assert!(written <= raw, "{name}: {written} of {raw} points");
+        (raw_all, written_all) = (raw_all + raw, written_all + written);
         for c in svg_cuts.iter().chain(&dxf_cuts) {
             for w in c.windows(3) {
                 let (a, b, c) = (w[0], w[1], w[2]);
@@ -209,6 +212,7 @@ fn straight_runs_are_single_segments_in_every_output() {
             }
         }
     }
+    assert!(written_all < raw_all, "{written_all} of {raw_all} points written");
 }
 
 #[test]
