@@ -219,3 +219,77 @@ fn no_patch_is_narrower_than_the_minimum_feature_width() {
     assert!(merged > 0);
     assert!(cleaned >= 12.0, "a patch {cleaned} mm wide remains");
 }
+
+/// Models as people get them, through the command line: an OBJ given alone, its MTL (in the
+/// folder) and texture (in a subfolder) found by the names the files give; an ASCII STL, with
+/// the warning naming the unit assumed and how to set the size; the STL in a zip. All from the
+/// mesh of a shared model, every card verified.
+#[test]
+fn reads_obj_with_its_mtl_and_texture_stl_and_zip() {
+    let m = popup::import::load(
+        &[common::shared("building-small-b.glb"), common::shared("Textures/colormap.png")],
+        &Default::default(),
+    )
+    .unwrap();
+    let dir = tmp("obj-model");
+    std::fs::create_dir_all(dir.join("tex")).unwrap();
+    let (mut obj, mut stl) =
+        ("mtllib house.mtl\nusemtl paint\n".to_string(), "solid\n".to_string());
+    for (t, uv) in m.triangles.iter().zip(&m.surface.uv) {
+        for (p, q) in t.iter().zip(uv) {
+            obj += &format!("v {} {} {}\nvt {} {}\n", p[0], p[1], p[2], q[0], 1.0 - q[1]);
+        }
+        obj += "f -3/-3 -2/-2 -1/-1\n";
+        stl += "facet normal 0 0 0\nouter loop\n";
+        for p in t {
+            stl += &format!("vertex {} {} {}\n", p[0] * 1e3, p[1] * 1e3, p[2] * 1e3);
+        }
+        stl += "endloop\nendfacet\n";
+    }
+    stl += "endsolid\n";
+    std::fs::write(dir.join("house.obj"), &obj).unwrap();
+    std::fs::write(
+        dir.join("house.mtl"),
+        "newmtl paint\nKd 1 1 1\nmap_Kd -s 1 1 1 tex\\colormap.png\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("tex/colormap.png"), common::model_bytes("Textures/colormap.png"))
+        .unwrap();
+    std::fs::write(dir.join("house.stl"), &stl).unwrap();
+    let mut z = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    z.start_file("model/house.stl", zip::write::SimpleFileOptions::default()).unwrap();
+    std::io::Write::write_all(&mut z, stl.as_bytes()).unwrap();
+    std::fs::write(dir.join("house.zip"), z.finish().unwrap().into_inner()).unwrap();
+    let run = |name: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+            .arg(dir.join(name))
+            .args(["--resolution", "64"])
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        assert!(out.status.success(), "{name}: {text}\n{}", String::from_utf8_lossy(&out.stderr));
+        assert!(text.contains("verifier    pass"), "{name}: {text}");
+        text
+    };
+    let text = run("house.obj");
+    assert!(!text.contains("warning"), "{text}");
+    assert!(!text.contains("colour      none"), "the texture was found: {text}");
+    for name in ["house.stl", "house.zip"] {
+        let text = run(name);
+        assert!(text.contains("colour      none"), "{text}");
+        assert!(
+            text.contains("were taken as millimetres") && text.contains("--sheet"),
+            "{name}: {text}"
+        );
+    }
+    // A zip bomb on the command line: refused, naming the entry.
+    let mut z = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let o = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    z.start_file("scene.bin", o).unwrap();
+    std::io::Write::write_all(&mut z, &vec![0u8; 32 << 20]).unwrap();
+    std::fs::write(dir.join("bomb.zip"), z.finish().unwrap().into_inner()).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_popup")).arg(dir.join("bomb.zip")).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("'bomb.zip/scene.bin'"), "{err}");
+}

@@ -1,4 +1,5 @@
-//! `popup MODEL [MORE FILES...] [options]`: a pop-up card from a glTF model, on the command line.
+//! `popup MODEL [MORE FILES...] [options]`: a pop-up card from a glTF, OBJ or STL model (or a
+//! zip of one), on the command line.
 
 use popup::export;
 use popup::options::{SvgStyle, UpAxis};
@@ -18,7 +19,9 @@ mod allocator;
 const USAGE: &str = "\
 usage: popup MODEL [MORE FILES...] [options]
 
-MODEL is a .glb, or a .gltf with its .bin files given as MORE FILES (or found beside it), or
+MODEL is a .glb, or a .gltf with its .bin files given as MORE FILES (or found beside it); an
+.obj with its .mtl files and textures (given, or found beside it); an .stl, binary or ASCII
+(read as millimetres: STL has no units); a .zip of any of them (a Sketchfab download); or
 sample:NAME for a built-in procedural model (temple, organic — the benchmark's 200,000-triangle
 blob —, colonnade, bridge, house, stair, pyramid, house-z, or the benchmark's deep
 building and wedge: deep, wedge).
@@ -224,7 +227,34 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
     Ok(a)
 }
 
-/// Reads the named files, and for a lone .gltf also the .bin files its folder holds.
+/// Reads the named files; for a lone .gltf also the .bin files its folder holds, for a lone
+/// .obj the material libraries it names (`mtllib`) and the textures they name (`map_Kd`),
+/// relative to the file that names them, each under the name it is given there.
+/// The file names given by the lines of `text` starting with `keyword` (`mtllib`, `map_Kd`):
+/// the rest of the line, options (`-s 1 1 1`) and all; [`named_file`] tries its last word too.
+fn companions(text: &str, keyword: &str) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        if words.next() != Some(keyword) {
+            continue;
+        }
+        let rest = line.trim_start()[keyword.len()..].trim().to_string();
+        if !rest.is_empty() && !out.contains(&rest) {
+            out.push(rest);
+        }
+    }
+    out
+}
+
+/// The existing file `name` names relative to `dir` (`\\` read as `/`), and the name that
+/// found it: the whole name, else its last word.
+fn named_file(dir: &Path, name: &str) -> Option<(PathBuf, String)> {
+    let name = name.replace('\\', "/");
+    let last = name.split_whitespace().last()?.to_string();
+    [name.clone(), last].into_iter().map(|n| (dir.join(&n), n)).find(|(p, _)| p.is_file())
+}
+
 fn read_inputs(paths: &[PathBuf]) -> Result<Vec<InputFile>, String> {
     let mut files = Vec::new();
     let read = |p: &Path, name: String| -> Result<InputFile, String> {
@@ -243,6 +273,25 @@ fn read_inputs(paths: &[PathBuf]) -> Result<Vec<InputFile>, String> {
                 if p.extension().is_some_and(|x| x.eq_ignore_ascii_case("bin")) {
                     let name = e.file_name().to_string_lossy().into_owned();
                     files.push(read(&p, name)?);
+                }
+            }
+        }
+    }
+    if paths.len() == 1 && paths[0].extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) {
+        let dir = paths[0].parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let obj = String::from_utf8_lossy(&files[0].bytes).into_owned();
+        for lib in companions(&obj, "mtllib") {
+            // A library or texture that is not there is the reader's warning, not an error.
+            let Some((path, lib)) = named_file(dir, &lib) else { continue };
+            let mtl = read(&path, lib)?;
+            let mtl_dir = path.parent().unwrap_or(dir).to_path_buf();
+            let text = String::from_utf8_lossy(&mtl.bytes).into_owned();
+            files.push(mtl);
+            for tex in companions(&text, "map_Kd") {
+                if let Some((path, tex)) = named_file(&mtl_dir, &tex) {
+                    if !files.iter().any(|f| f.name == tex) {
+                        files.push(read(&path, tex)?);
+                    }
                 }
             }
         }

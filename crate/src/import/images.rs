@@ -87,6 +87,15 @@ pub(super) fn source<'a>(
             )
         }
     };
+    check(label, bytes, limits)
+}
+
+/// An image's bytes checked against the limits and its header read; or why it cannot be used.
+pub(super) fn check<'a>(
+    label: String,
+    bytes: Cow<'a, [u8]>,
+    limits: &Limits,
+) -> std::result::Result<Source<'a>, String> {
     if bytes.len() as u64 > limits.max_image_bytes {
         let why = format!(
             "it is {} bytes, above the limit of {} bytes (raise limits.maxImageBytes to use it)",
@@ -116,7 +125,17 @@ pub(super) fn load_image(
     limits: &Limits,
     decoded: &mut DecodedImages,
 ) -> std::result::Result<Image, String> {
-    let src = source(buffers, i, limits)?;
+    finish(source(buffers, i, limits)?, i, limits, decoded)
+}
+
+/// Image `i` from its checked source: its pixels from `decoded` where they are there (checked
+/// against the header), else decoded here.
+pub(super) fn finish(
+    src: Source<'_>,
+    i: usize,
+    limits: &Limits,
+    decoded: &mut DecodedImages,
+) -> std::result::Result<Image, String> {
     match decoded.remove(&i) {
         Some(Ok(img)) => {
             if (img.width, img.height) != (src.width as usize, src.height as usize) {

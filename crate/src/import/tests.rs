@@ -539,8 +539,11 @@ fn real_models() {
 
 #[test]
 fn not_gltf_and_empty() {
-    let e = load_err(vec![file("model.obj", b"v 0 0 0\nf 1 1 1\n".to_vec())]);
-    assert_err(&e, ErrorKind::Input, &["not a glTF model", "model.obj", ".glb"]);
+    let e = load_err(vec![file("model.txt", b"v 0 0 0\nf 1 1 1\n".to_vec())]);
+    assert_err(&e, ErrorKind::Input, &["not a glTF model", "model.txt", ".glb", ".obj", ".stl"]);
+    // An OBJ is read as OBJ: one without faces says so.
+    let e = load_err(vec![file("model.obj", b"v 0 0 0\nv 1 0 0\n".to_vec())]);
+    assert_err(&e, ErrorKind::Input, &["'model.obj' has no faces"]);
     let e = load_err(vec![file("cube.glb", vec![])]);
     assert_err(&e, ErrorKind::Input, &["empty", "cube.glb"]);
     let e = load_err(vec![file("x", vec![])]);
