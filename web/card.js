@@ -102,6 +102,7 @@ export function showCard(card, model) {
   $('download-fold').disabled = false;
   $('download-pdf').disabled = false;
   $('download-dxf').disabled = false;
+  $('download-separate').disabled = false;
   $('save-project').disabled = false;
   showEditsList(state.shown?.edits ?? NO_EDITS);
   showOpeningsList(card);

@@ -27,7 +27,7 @@ export const SVG_NS = 'http://www.w3.org/2000/svg';
  *   'smoothing-out': HTMLOutputElement,
  *   'svg-style': HTMLSelectElement, 'download-svg': HTMLButtonElement,
  *   'download-fold': HTMLButtonElement, 'download-pdf': HTMLButtonElement,
- *   'download-dxf': HTMLButtonElement, 'perforate': HTMLSelectElement,
+ *   'download-dxf': HTMLButtonElement, 'download-separate': HTMLButtonElement, 'perforate': HTMLSelectElement,
  *   'view3d-wrap': HTMLDivElement, 'view3d': HTMLCanvasElement, 'backend': HTMLSpanElement,
  *   'plane-badge': HTMLSpanElement, 'angle': HTMLInputElement, 'angle-out': HTMLOutputElement,
  *   'play': HTMLButtonElement, 'ghost': HTMLInputElement, 'reset-view': HTMLButtonElement,

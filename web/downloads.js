@@ -1,5 +1,6 @@
 // @ts-check
-// Downloads: the card's SVG (in the chosen style), PDF, FOLD and DXF, and the project file.
+// Downloads: the card's SVG (in the chosen style), PDF, FOLD and DXF, the separate cut, score
+// and print files in one zip, and the project file.
 
 import { $ } from './dom.js';
 import { state } from './state.js';
@@ -33,6 +34,12 @@ export function attachDownloads() {
     const card = state.shown?.card;
     if (!card) return;
     download(card.dxf, `${card.title}.dxf`, 'application/dxf');
+  });
+
+  $('download-separate').addEventListener('click', () => {
+    const card = state.shown?.card;
+    if (!card) return;
+    download(card.separate, `${card.title}-separate.zip`, 'application/zip');
   });
 
   $('save-project').addEventListener('click', () => {

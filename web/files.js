@@ -11,21 +11,22 @@ import { showError } from './messages.js';
 import { loadModel } from './placement.js';
 
 /**
- * Opens dropped or picked files: a model (a .glb, or a .gltf with its .bin files), or else a
+ * Opens dropped or picked files: a model (a .glb, a .gltf with its .bin files, an .obj with its
+ * .mtl files and textures, an .stl, or a .zip of one such as a Sketchfab download), or else a
  * project (.json).
  * @param {Iterable<File>} fileList
  */
 export async function openFiles(fileList) {
   const files = [...fileList];
   if (files.length === 0) return;
-  const main = files.find((f) => /\.(glb|gltf)$/i.test(f.name));
+  const main = files.find((f) => /\.(glb|gltf)$/i.test(f.name)) ?? files.find((f) => /\.(obj|stl|zip)$/i.test(f.name));
   const project = files.find((f) => /\.json$/i.test(f.name));
   if (!main && project) {
     await openProject(project);
     return;
   }
   if (!main) {
-    showError(`No model among ${files.map((f) => f.name).join(', ')}: open a .glb, a .gltf with its .bin files, or a .popup.json project.`);
+    showError(`No model among ${files.map((f) => f.name).join(', ')}: open a .glb, a .gltf with its .bin files, an .obj with its .mtl, an .stl, a .zip of one, or a .popup.json project.`);
     return;
   }
   let inputs;

@@ -1,7 +1,7 @@
 // Types of <popup-card> (popup-card.js). The generator's types are in pkg/popup.d.ts.
 import type { CardResult, GenerateOptions, InputFile } from './pkg/popup.js';
 
-export type DownloadKind = 'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold' | 'dxf';
+export type DownloadKind = 'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold' | 'dxf' | 'separate';
 export type Source = string | File | Blob | ArrayBuffer | Uint8Array | File[] | InputFile[] | null;
 
 /** Attribute → generator option, and how the attribute's text is read. */

@@ -29,7 +29,7 @@ import { download } from './save.js';
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
 /** @typedef {import('./wasm.js').Renderer} Renderer */
 /** @typedef {import('./generator.js').RunError} RunError */
-/** @typedef {'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold' | 'dxf'} DownloadKind */
+/** @typedef {'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold' | 'dxf' | 'separate'} DownloadKind */
 /** @typedef {string | File | Blob | ArrayBuffer | Uint8Array | File[] | InputFile[] | null} Source */
 
 /**
@@ -219,7 +219,8 @@ export class PopupCard extends HTMLElement {
 
   /**
    * Saves the card: `svg` (print style; also `svg-print`, `svg-cutter`, `svg-simulator`),
-   * `pdf`, `fold` or `dxf`. Throws if there is no card yet.
+   * `pdf`, `fold`, `dxf` or `separate` (the cut, score and print files in one zip). Throws if there is
+   * no card yet.
    * @param {DownloadKind} [kind]
    */
   download(kind = 'svg') {
@@ -228,9 +229,10 @@ export class PopupCard extends HTMLElement {
     if (kind === 'pdf') return download(card.pdf, `${card.title}.pdf`, 'application/pdf');
     if (kind === 'fold') return download(card.fold, `${card.title}.fold`, 'application/json');
     if (kind === 'dxf') return download(card.dxf, `${card.title}.dxf`, 'application/dxf');
+    if (kind === 'separate') return download(card.separate, `${card.title}-separate.zip`, 'application/zip');
     const style = kind === 'svg' ? 'print' : kind.replace(/^svg-/, '');
     if (!(style in card.svg)) {
-      throw new Error(`popup-card: unknown download kind "${kind}": use svg, svg-cutter, svg-simulator, pdf, fold or dxf`);
+      throw new Error(`popup-card: unknown download kind "${kind}": use svg, svg-cutter, svg-simulator, pdf, fold, dxf or separate`);
     }
     const svg = card.svg[/** @type {keyof CardResult['svg']} */ (style)];
     download(svg, `${card.title}-${style}.svg`, 'image/svg+xml');
@@ -324,11 +326,14 @@ export class PopupCard extends HTMLElement {
     if (typeof src === 'string') return fetchModel(new URL(src, document.baseURI));
     if (src instanceof ArrayBuffer || ArrayBuffer.isView(src)) {
       const bytes = src instanceof ArrayBuffer ? new Uint8Array(src) : new Uint8Array(src.buffer, src.byteOffset, src.byteLength);
-      return [{ name: 'model.glb', bytes: bytes.slice() }];
+      return [{ name: nameOf(bytes), bytes: bytes.slice() }];
     }
     const list = Array.isArray(src) ? src : [src];
     return Promise.all(list.map(async (f) => {
-      if (f instanceof Blob) return { name: f instanceof File ? f.name : 'model.glb', bytes: new Uint8Array(await f.arrayBuffer()) };
+      if (f instanceof Blob) {
+        const bytes = new Uint8Array(await f.arrayBuffer());
+        return { name: f instanceof File ? f.name : nameOf(bytes), bytes };
+      }
       return /** @type {InputFile} */ (f);
     }));
   }
@@ -435,8 +440,22 @@ export class PopupCard extends HTMLElement {
 }
 
 /**
- * Fetches a model: a .glb, or a .gltf and the buffers it names (relative to it; data: URIs
- * stay inside the file).
+ * A name for a model given as bytes, by its first bytes: a zip archive, an STL (ASCII, or
+ * binary by its size) or else a GLB.
+ * @param {Uint8Array} b
+ */
+function nameOf(b) {
+  if (b[0] === 0x50 && b[1] === 0x4b) return 'model.zip';
+  const head = new TextDecoder().decode(b.subarray(0, 5));
+  const count = b.length >= 84 ? new DataView(b.buffer, b.byteOffset, b.byteLength).getUint32(80, true) : -1;
+  if (b.length === 84 + 50 * count || head === 'solid') return 'model.stl';
+  return 'model.glb';
+}
+
+/**
+ * Fetches a model: a .glb, a .zip or an .stl; a .gltf and the buffers it names; an .obj, the
+ * .mtl files it names and the textures they name (all relative to it; data: URIs stay inside
+ * the file).
  * @param {URL} url
  * @returns {Promise<InputFile[]>}
  */
@@ -460,6 +479,23 @@ async function fetchModel(url) {
     for (const b of json.buffers ?? []) {
       if (b.uri && !b.uri.startsWith('data:')) {
         files.push({ name: decodeURIComponent(b.uri), bytes: await get(new URL(b.uri, url)) });
+      }
+    }
+  }
+  if (/\.obj$/i.test(name)) {
+    /** @param {Uint8Array} text @param {RegExp} re */
+    const named = (text, re) => [...new TextDecoder().decode(text).matchAll(re)].map((m) => m[1].trim());
+    for (const lib of named(bytes, /^\s*mtllib\s+(.+)$/gm)) {
+      const libUrl = new URL(lib, url);
+      const libRes = await fetch(libUrl);
+      // A missing .mtl or texture is the generator's warning (no colour from it), not an error.
+      if (!libRes.ok) continue;
+      const mtl = new Uint8Array(await libRes.arrayBuffer());
+      files.push({ name: lib, bytes: mtl });
+      for (const tex of new Set(named(mtl, /^\s*map_Kd\s+(?:-\S+(?:\s+[-\d.]+)*\s+)*(.+)$/gm))) {
+        const texUrl = new URL(tex.replaceAll('\\', '/'), libUrl);
+        const res = await fetch(texUrl);
+        if (res.ok) files.push({ name: tex, bytes: new Uint8Array(await res.arrayBuffer()) });
       }
     }
   }

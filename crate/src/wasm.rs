@@ -383,6 +383,10 @@ export interface CardResult {
   /** The layout as DXF (AutoCAD R12 ASCII, mm): layers OUTLINE (the card's outer edge), CUT,
    * MOUNTAIN, VALLEY, straight runs as single segments, folds perforated with `perforate`. */
   dxf: string;
+  /** The cut, score and (with colours) print parts as separate files in one zip archive:
+   * TITLE-cut.svg, TITLE-score.svg, TITLE-print.svg (cutter style), TITLE-cut.dxf,
+   * TITLE-score.dxf, for machines that cut whatever one file holds. */
+  separate: Uint8Array;
   mesh: CardMesh;
   /** The placed model as a triangle soup at 90°, flattened xyz, mm. */
   ghost: Float32Array;
@@ -472,7 +476,7 @@ fn read_files(files: &JsValue) -> Result<Vec<InputFile>, JsValue> {
         return Err(input_err("no files given: pass an array of {name, bytes} objects"));
     };
     if list.is_empty() {
-        return Err(input_err("no files given: drop a .glb, or a .gltf with its .bin files"));
+        return Err(input_err("no files given: drop a .glb, a .gltf with its .bin files, an .obj with its .mtl, an .stl, or a .zip of one"));
     }
     let mut out = Vec::with_capacity(list.len());
     for (i, item) in list.iter().enumerate() {
@@ -610,13 +614,16 @@ fn read_options(options: &JsValue) -> Result<Options, JsValue> {
     Ok(opts)
 }
 
-/// The model's name without directory and extension: the `.gltf` or `.glb` among the files.
+/// The model's name without directory and extension: the `.gltf`, `.glb`, `.obj`, `.stl` or
+/// `.zip` among the files (the first kind found, in that order).
 fn title_of(files: &[InputFile]) -> String {
-    let pick = files
+    let pick = [[".gltf", ".glb"], [".obj", ".stl"], [".zip", ".zip"]]
         .iter()
-        .find(|f| {
-            let n = f.name.to_ascii_lowercase();
-            n.ends_with(".gltf") || n.ends_with(".glb")
+        .find_map(|exts| {
+            files.iter().find(|f| {
+                let n = f.name.to_ascii_lowercase();
+                exts.iter().any(|e| n.ends_with(e))
+            })
         })
         .or(files.first());
     let name = pick.map(|f| f.name.as_str()).unwrap_or("card");
@@ -674,6 +681,8 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     }
     set(&out, "svg", svg);
     set(&out, "dxf", export::dxf(layout, perforate, Part::All));
+    let zip = export::separate_zip(layout, title, image.as_ref(), perforate);
+    set(&out, "separate", Uint8Array::from(&zip[..]));
     match (&card.colours, &image) {
         (Some(c), Some(img)) => {
             let o = Object::new();

@@ -245,3 +245,54 @@ fn perforated_folds_of_a_card_have_the_dash_and_gap_and_stop_short_of_junctions(
         assert_eq!(perforated, lines.len(), "every dash lies on a fold of its layer");
     }
 }
+
+/// The separate files in one zip (the page's download), of a real coloured card, read back
+/// with the `zip` crate: cut, score and print SVG and cut and score DXF; the cut files hold the
+/// whole card's cuts and no fold, the score files its folds and no cut, the print file the
+/// colour image and no line.
+#[test]
+fn the_separate_zip_splits_a_coloured_card_into_cut_score_and_print() {
+    let o = popup::Options { resolution: 64, ..Preset::Cutter.options() };
+    let files = [shared("building-small-b.glb"), shared("Textures/colormap.png")];
+    let c = generate(&files, &o).unwrap();
+    let r = verify::verify(&c.layout);
+    assert!(r.ok, "verifier: {:?}", r.problems);
+    let l = &c.layout;
+    let image = c.colours.as_ref().map(|k| popup::colour::image(l, k, export::COLOUR_DPI));
+    assert!(image.is_some(), "the card is coloured");
+    let p = Perforation::CARD;
+    let bytes = export::separate_zip(l, "house", image.as_ref(), Some(&p));
+    let mut z = zip::ZipArchive::new(std::io::Cursor::new(&bytes)).expect("the zip crate reads it");
+    let mut got = std::collections::BTreeMap::new();
+    for i in 0..z.len() {
+        let mut f = z.by_index(i).unwrap();
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut f, &mut text).unwrap();
+        got.insert(f.name().unwrap().into_owned(), text);
+    }
+    let names: Vec<&str> = got.keys().map(String::as_str).collect();
+    assert_eq!(
+        names,
+        ["house-cut.dxf", "house-cut.svg", "house-print.svg", "house-score.dxf", "house-score.svg"]
+    );
+    let (all_cuts, _) = read_svg(&export::svg(l, SvgStyle::Cutter, "house"));
+    let (cuts, folds) = read_svg(&got["house-cut.svg"]);
+    assert!(folds.is_empty() && !cuts.is_empty());
+    assert_eq!(cuts, all_cuts);
+    let (cuts, folds) = read_svg(&got["house-score.svg"]);
+    assert!(cuts.is_empty() && !folds.is_empty());
+    let (cuts, folds) = read_svg(&got["house-print.svg"]);
+    assert!(cuts.is_empty() && folds.is_empty());
+    assert!(got["house-print.svg"].contains("<image"), "the print file holds the colours");
+    let h = l.sheet.height_mm;
+    let (polys, lines) = read_dxf(&got["house-cut.dxf"], h);
+    assert!(lines.is_empty() && polys.iter().all(|p| p.0 == "CUT" || p.0 == "OUTLINE"));
+    let (polys, lines) = read_dxf(&got["house-score.dxf"], h);
+    assert!(polys.is_empty() && !lines.is_empty());
+    assert!(lines.iter().all(|s| s.0 == "MOUNTAIN" || s.0 == "VALLEY"));
+    // The perforations: every fold of the score DXF is a dash of 1.5 mm.
+    for (_, s) in &lines {
+        let len = (s[1][0] - s[0][0]).hypot(s[1][1] - s[0][1]);
+        assert!((len - p.dash_mm).abs() < 2e-3, "dash {len}");
+    }
+}

@@ -1,6 +1,7 @@
 //! Exports of a finished layout (DESIGN §6): SVG in three styles ([`svg`]), PDF ([`pdf`]),
 //! DXF ([`dxf`]) and FOLD 1.2 JSON ([`fold_file`]), their lines made machine-ready by
-//! [`lines`] (straight runs as single segments, perforated folds).
+//! [`lines`] (straight runs as single segments, perforated folds); the cut, score and print
+//! parts as separate files in one zip ([`separate_zip`]).
 //!
 //! All output is in millimetres ([`SheetFrame::to_mm`]); numbers carry at most three
 //! decimals.
@@ -29,6 +30,7 @@
 //! [`SheetFrame::to_mm`]: crate::layout::SheetFrame::to_mm
 //! [`folded_mesh`]: crate::folded::folded_mesh
 
+mod archive;
 mod dxf;
 mod fold_file;
 pub mod lines;
@@ -37,6 +39,7 @@ mod svg;
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod test_layouts;
 
+pub use archive::{file_stem, separate_files, separate_zip};
 pub use dxf::{dxf, DXF_CUT, DXF_MOUNTAIN, DXF_OUTLINE, DXF_VALLEY};
 pub use fold_file::{fold_file, fold_file_placed, model_to_folded};
 pub use lines::Perforation;
