@@ -33,7 +33,12 @@ fn assert_same(a: &Card, b: &Card, what: &str) {
         "{what}: the cut sheets differ"
     );
     let faces = |c: &Card| c.colours.as_ref().map(|c| c.faces.clone());
-    assert_eq!(faces(a), faces(b), "{what}: the colours differ");
+    let (fa, fb) = (faces(a), faces(b));
+    if fa != fb {
+        let (fa, fb) = (fa.unwrap_or_default(), fb.unwrap_or_default());
+        let differ = fa.iter().zip(&fb).filter(|(x, y)| x != y).count();
+        panic!("{what}: the colours differ: {} and {} faces, {differ} differ", fa.len(), fb.len());
+    }
 }
 
 fn zip_of(entries: &[(&str, &[u8])]) -> Vec<u8> {

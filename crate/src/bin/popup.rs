@@ -20,11 +20,13 @@ const USAGE: &str = "\
 usage: popup MODEL [MORE FILES...] [options]
 
 MODEL is a .glb, or a .gltf with its .bin files given as MORE FILES (or found beside it); an
-.obj with its .mtl files and textures (given, or found beside it); an .stl, binary or ASCII
-(read as millimetres: STL has no units); a .zip of any of them (a Sketchfab download); or
-sample:NAME for a built-in procedural model (temple, organic — the benchmark's 200,000-triangle
-blob —, colonnade, bridge, house, stair, pyramid, house-z, or the benchmark's deep
-building and wedge: deep, wedge).
+.obj with its .mtl files and textures (given, or found by the names the .obj and .mtl give);
+an .stl, binary or ASCII (STL has no units: read as millimetres; the card is scaled to the
+sheet, so --sheet and --margin set its size); a .zip of any of them, such as a Sketchfab
+download (at most 1000 entries, unpacking within --max-bytes, no entry over 1 MiB inflating
+more than 100 times: a zip bomb is refused); or sample:NAME for a built-in procedural model
+(temple, organic — the benchmark's 200,000-triangle blob —, colonnade, bridge, house, stair,
+pyramid, house-z, or the benchmark's deep building and wedge: deep, wedge).
 
 options:
   --resolution N     cells along the model's largest extent, 16 to 512 (default 128)
