@@ -267,10 +267,17 @@ fn random_bytes_are_not_gltf() {
 fn a_text_file_is_not_gltf() {
     let text = b"solid cube\n  facet normal 0 0 1\n    outer loop\n".to_vec();
     expect_error(
+        vec![file("cube.txt", text.clone())],
+        &opts(32),
+        ErrorKind::Input,
+        &["not a glTF model", "cube.txt"],
+    );
+    // Named .stl it is read as STL: cut off in its first facet, it says so.
+    expect_error(
         vec![file("cube.stl", text)],
         &opts(32),
         ErrorKind::Input,
-        &["not a glTF model", "cube.stl"],
+        &["'cube.stl' cannot be read as STL at triangle 1"],
     );
     let obj = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_vec();
     expect_error(vec![file("model.gltf", obj)], &opts(32), ErrorKind::Input, &["malformed"]);
