@@ -499,7 +499,7 @@ fn finish(
     let cost = cost::cost(&layout);
     Ok(Card {
         cell_size: vox.placement.cell,
-        placement: vox.placement.clone(),
+        placement: vox.placement,
         visible: s0.clone(),
         realized: s,
         layout,
