@@ -258,7 +258,12 @@ struct Grown {
 }
 
 /// Place/voxelize → visible → realize.
-fn grow(mesh: &Mesh, options: &Options, progress: Progress<'_>, clock: &mut Clock) -> Result<Grown> {
+fn grow(
+    mesh: &Mesh,
+    options: &Options,
+    progress: Progress<'_>,
+    clock: &mut Clock,
+) -> Result<Grown> {
     progress("voxelize", 0.1);
     let vox = voxelize::voxelize(mesh, options)?;
     clock.lap("voxelize");
@@ -332,7 +337,9 @@ fn shape(
         verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
     };
     let (s, rounds) = refine::detail_rounds(s0, s, &detail, weight, memo, accept);
-    if detail.strict && hopeless.is_some_and(|max| layout::fold_count(&s) as f64 * BUDGET_HOPELESS > max as f64) {
+    if detail.strict
+        && hopeless.is_some_and(|max| layout::fold_count(&s) as f64 * BUDGET_HOPELESS > max as f64)
+    {
         clock.lap("refine");
         return Ok(None);
     }
@@ -492,7 +499,7 @@ fn finish(
     let cost = cost::cost(&layout);
     Ok(Card {
         cell_size: vox.placement.cell,
-        placement: vox.placement.clone(),
+        placement: vox.placement,
         visible: s0.clone(),
         realized: s,
         layout,

@@ -105,7 +105,8 @@ fn main() {
     if let Some(m) = presets_on {
         #[cfg(not(target_arch = "wasm32"))]
         {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a pool");
+            let pool =
+                rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a pool");
             pool.install(|| presets(&shared, runs, &m, rayon::current_num_threads()));
         }
         #[cfg(target_arch = "wasm32")]
@@ -260,7 +261,12 @@ fn presets(shared: &str, runs: usize, models: &[String], threads: usize) {
             let folds = c.layout.mountains.len() + c.layout.valleys.len();
             let (budget, tries) = match &c.budget {
                 Some(b) => (
-                    format!("{} {} ({:.2} mm)", if b.met { "≤" } else { "NOT ≤" }, b.max_folds, b.min_feature_mm),
+                    format!(
+                        "{} {} ({:.2} mm)",
+                        if b.met { "≤" } else { "NOT ≤" },
+                        b.max_folds,
+                        b.min_feature_mm
+                    ),
                     b.tries.to_string(),
                 ),
                 None => ("-".into(), "-".into()),

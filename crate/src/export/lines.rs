@@ -205,7 +205,7 @@ impl Perforation {
         let (dash, gap) = (self.dash_mm, self.gap_mm);
         // n dashes take n·dash + (n − 1)·gap, plus a gap at each end.
         let n = ((len - gap) / (dash + gap) + 1e-9).floor();
-        if !(n >= 1.0) {
+        if n.is_nan() || n < 1.0 {
             return;
         }
         let end = (len - n * dash - (n - 1.0) * gap) / 2.0;
@@ -268,8 +268,11 @@ impl Perforation {
     }
 }
 
+/// Straight segments on the sheet, mm: the dashes of a perforation.
+pub type Dashes = Vec<[[f64; 2]; 2]>;
+
 /// The folds of `lines` as perforations with `p`: (mountain dashes, valley dashes).
-pub fn perforated(lines: &SheetLines, p: &Perforation) -> (Vec<[[f64; 2]; 2]>, Vec<[[f64; 2]; 2]>) {
+pub fn perforated(lines: &SheetLines, p: &Perforation) -> (Dashes, Dashes) {
     (
         p.perforate(&lines.mountains, &lines.valleys, &lines.cuts),
         p.perforate(&lines.valleys, &lines.mountains, &lines.cuts),
