@@ -26,5 +26,5 @@ echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|-
 node tests/bench/wasm-bench.mjs "$json" --runs "$RUNS"
 rm -f "$json"
 echo
-echo "## growth after voxelization, native (chart: target/growth.svg; the README shows docs/growth.svg)"
+echo "## growth after voxelization, native (chart: target/growth.svg; docs/growth.svg, shown in docs/performance.md, is a copy)"
 ./target/release/popup-bench --runs "$RUNS" --growth target/growth.svg
