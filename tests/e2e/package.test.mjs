@@ -1,7 +1,8 @@
 // The npm package and <popup-card>, as a site would use them: `npm pack` of the built web/
 // (scripts/test.sh builds it first), installed offline from the tarball into an empty project,
 // the example shop page (examples/shop) copied next to it and served with node_modules, then
-// loaded in headless Chromium, on a desktop window and on a phone.
+// loaded in headless Chromium, on a desktop window and on a phone; and the same example served
+// from this repository (examples/shop/shop.js loads the element from ../../web/ there).
 //
 //   cd tests && node --test e2e/package.test.mjs
 
@@ -184,6 +185,34 @@ test('on a phone the example page stacks the cards, each fits the screen and the
     assert.ok(b.top >= a.bottom, 'stacked');
     assert.ok(a.bottom <= 844 && a.slider <= 844, `the first card and its slider are in the first screen: ${JSON.stringify(a)}`);
     assert.deepEqual(h.consoleErrors, []);
+  } finally {
+    await h.close();
+  }
+});
+
+test('served from the repository, the example shop page finds the element in web/ and the model in tests/models', async () => {
+  const h = await launch();
+  try {
+    const { page } = h;
+    const missing = [];
+    page.on('response', (r) => {
+      if (r.status() === 404) missing.push(new URL(r.url()).pathname);
+    });
+    await page.goto(new URL('examples/shop/', h.url).href);
+    await page.waitForFunction(() => [...document.querySelectorAll('popup-card')].every((e) => Number(e.dataset.shown ?? 0) >= 1) || document.querySelector('.missing'), null, { timeout: GEN_TIMEOUT });
+    assert.equal(await page.$('.missing'), null, 'no "could not be loaded" message');
+    const cards = await page.evaluate(() => [...document.querySelectorAll('popup-card')].map((e) => ({
+      title: e.card.title, ok: e.card.report.ok, patches: e.card.stats.patches, src: e.getAttribute('src'),
+    })));
+    assert.deepEqual(cards.map((c) => [c.title, c.ok]), [['building-small-b', true], ['temple', true]]);
+    for (const c of cards) assert.ok(c.patches > 5, `a real card: ${JSON.stringify(c)}`);
+    assert.equal(cards[0].src, '../../tests/models/building-small-b.glb');
+    // The one expected miss: the installed package it looks for first (a 404, nothing else).
+    assert.deepEqual(missing, ['/examples/shop/node_modules/popup-card/popup-card.js']);
+    // The browser reports that miss as a failed request and as a console error: nothing else.
+    const other = h.consoleErrors.filter((e) => !e.includes('/examples/shop/node_modules/popup-card/popup-card.js') && !/Failed to load resource: .*404/.test(e));
+    assert.deepEqual(other, [], 'no console error but that miss');
+    assert.deepEqual(h.foreignRequests, []);
   } finally {
     await h.close();
   }
