@@ -21,6 +21,31 @@ function fmt(n, digits = 2) {
 let cardsShown = 0;
 
 /**
+ * Under the fold budget's field: what the card took to keep within it. The budget widens the
+ * minimum feature (and the relief), then lowers the resolution, on the card only: the fields
+ * keep what was set, so the note says what was reached beside what was set.
+ * @param {CardResult['budget']} b @param {number} folds
+ * @param {{ minFeatureMm?: number, resolution?: number } | undefined} asked
+ */
+function showBudget(b, folds, asked) {
+  const note = $('budget-note');
+  note.hidden = !b;
+  note.classList.toggle('bad', Boolean(b && !b.met));
+  if (!b) {
+    note.textContent = '';
+    return;
+  }
+  const mm = (/** @type {number} */ v) => `${Number(v.toFixed(2))} mm`;
+  const setMf = asked?.minFeatureMm;
+  const widened = Number.isFinite(setMf) && b.minFeatureMm > /** @type {number} */ (setMf) + 1e-9;
+  const lowered = Number.isFinite(asked?.resolution) && b.resolution !== asked?.resolution;
+  const reached = `min. feature ${mm(b.minFeatureMm)}${widened ? ` (set: ${mm(/** @type {number} */ (setMf))})` : ''}, N = ${b.resolution}${lowered ? ` (set: ${asked?.resolution})` : ''}`;
+  if (!b.met) note.textContent = `Over the budget: ${folds} folds of ${b.maxFolds}, even at ${reached}.`;
+  else if (widened || lowered) note.textContent = `${folds} of ${b.maxFolds} folds, reached at ${reached}.`;
+  else note.textContent = `${folds} of ${b.maxFolds} folds with these settings.`;
+}
+
+/**
  * Shows `card` (made from `model`) everywhere on the page. `state.shown` is already this card.
  * @param {CardResult} card
  * @param {Model} model
@@ -45,6 +70,7 @@ export function showCard(card, model) {
   }
   const b = card.budget;
   if (b) $('stat-folds').title += `; budget ${b.maxFolds}: ${b.met ? 'met' : 'not met'} (min. feature ${b.minFeatureMm.toFixed(2)} mm, N = ${b.resolution})`;
+  showBudget(b, st.folds, state.shown?.options);
   $('stat-triangles').textContent = String(st.triangles);
   $('stat-grid').textContent = `${st.grid.nx}×${st.grid.ny}×${st.grid.nz}`;
   $('stat-grid').title = `resolution N = ${st.resolution}`;

@@ -7,7 +7,7 @@ import { SAMPLE, state } from './state.js';
 import { NO_EDITS, controlsFromOptions, editsOf } from './settings.js';
 import { writeControls } from './controls.js';
 import { readProject } from './project.js';
-import { showError } from './messages.js';
+import { aboutFile, showError } from './messages.js';
 import { loadModel } from './placement.js';
 
 /**
@@ -49,7 +49,7 @@ export async function openProject(file) {
   try {
     project = readProject(await file.text());
   } catch (err) {
-    showError(`${file.name}: ${/** @type {Error} */ (err).message}`);
+    showError(aboutFile(file.name, /** @type {Error} */ (err).message));
     return false;
   }
   const { model, options } = project;

@@ -133,7 +133,7 @@ export function readProject(text) {
   if (options.paper !== undefined && (typeof options.paper !== 'string' || !/^#[0-9a-fA-F]{6}$/.test(options.paper))) {
     throw new Error('the project\'s "options.paper" must be a colour such as "#ffffff"');
   }
-  const perf = options.perforate;
+  const perf = /** @type {{ dashMm?: unknown, gapMm?: unknown } | null | undefined} */ (options.perforate);
   if (perf != null && (typeof perf !== 'object' || !Number.isFinite(perf.dashMm) || !Number.isFinite(perf.gapMm))) {
     throw new Error('the project\'s "options.perforate" must be null or {"dashMm": 1.5, "gapMm": 1} (mm)');
   }

@@ -7,7 +7,7 @@ import { state } from './state.js';
 import { NO_EDITS, followSheet, runOptions } from './settings.js';
 import { readControls, writeControls } from './controls.js';
 import { canRedo, canUndo, pruneHistory, pushHistory, replaceHistory } from './history.js';
-import { clearError, showError } from './messages.js';
+import { aboutFile, clearError, showError } from './messages.js';
 
 /** @typedef {import('./state.js').Model} Model */
 /** @typedef {import('./state.js').Shown} Shown */
@@ -131,7 +131,7 @@ export async function runGenerator(model, how = {}) {
     // The previous card stays, and so do the settings that made it.
     restoreShown();
     if (!err.cancelled && !err.reported) {
-      showError(`${how.label ?? model.name}: ${err.message}`);
+      showError(aboutFile(how.label ?? model.name, err.message));
     } else if (err.reported) {
       showError(err.message);
     }

@@ -248,6 +248,7 @@ test('a corrupt file shows an error and keeps the previous card', { timeout: GEN
   await page.waitForSelector('#error:not([hidden])', { timeout: GEN_TIMEOUT });
   const message = (await page.textContent('#error-text')).trim();
   assert.match(message, /corrupt\.glb/);
+  assert.equal(message.split('corrupt.glb').length - 1, 1, `the message names the file once: ${message}`);
   assert.ok(message.length > 'corrupt.glb: '.length + 5, `a useful message: ${message}`);
   assert.equal(await page.getAttribute('#error', 'role'), 'alert');
   assert.equal(await cardsShown(), n, 'no new card');
