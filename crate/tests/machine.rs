@@ -27,8 +27,13 @@ fn len(p: &[Pt]) -> f64 {
     p.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum()
 }
 
+/// A DXF polyline: its layer, its points and whether it is closed.
+type Poly = (String, Vec<Pt>, bool);
+/// A DXF line: its layer and its ends.
+type Line = (String, [Pt; 2]);
+
 /// The DXF's polylines and lines by layer, in the SVG frame (y down).
-fn read_dxf(text: &str, h: f64) -> (Vec<(String, Vec<Pt>, bool)>, Vec<(String, [Pt; 2])>) {
+fn read_dxf(text: &str, h: f64) -> (Vec<Poly>, Vec<Line>) {
     let d = dxf::Drawing::load(&mut text.as_bytes()).expect("the dxf crate reads it");
     assert_eq!(d.header.default_drawing_units, dxf::enums::Units::Millimeters);
     let (mut polys, mut lines) = (Vec::new(), Vec::new());

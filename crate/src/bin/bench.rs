@@ -88,7 +88,7 @@ fn main() {
                     PRESET_MODELS.map(String::from).to_vec()
                 } else {
                     v.split(',').map(String::from).collect()
-                })
+                });
             }
             "--threads" => threads = v.parse().expect("--threads N"),
             _ => {
