@@ -167,6 +167,11 @@ pub struct Options {
     /// merging and, for what is left, one patch at a time (slower; the hand and cutter presets
     /// set it). Otherwise one round on the grid's cells.
     pub strict_feature: bool,
+    /// Lay the grid on the model's planes (DESIGN §3.2.1, issue 23): the cell within 6 % of
+    /// size / N and the columns' phase chosen so that walls, roofs and ledges fall on grid
+    /// planes, where each surface is put on its nearest grid plane instead of the cells it
+    /// touches. Off: the grid of size / N and the closed voxelization (§3.2).
+    pub fit_grid: bool,
     /// Cut automatic openings where the model is open behind the card (`openings`).
     pub openings: bool,
     /// Hold steps across the width (stairs, stepped roofs) by supports at one end
@@ -213,6 +218,7 @@ impl Default for Options {
             relief_mm: 0.0,
             min_island_mm2: 0.0,
             strict_feature: false,
+            fit_grid: false,
             openings: true,
             supports: true,
             max_folds: None,

@@ -863,9 +863,8 @@ mod tests {
         // A wall against the backdrop with a pilaster one cell proud of it.
         let (s0, s) =
             grown(&[([0.0, 0.0, 0.0], [1.0, 0.8, 0.3]), ([0.3, 0.0, 0.3], [0.7, 0.6, 0.34])]);
-        // The wall's front (y = 0.3) on plane 9 of the grid laid on it, the pilaster's on 10.
-        let wall = (Orientation::Vertical, 9);
-        let panel = (Orientation::Vertical, 10);
+        let wall = (Orientation::Vertical, 10);
+        let panel = (Orientation::Vertical, 11);
         assert!(planes(&s).contains(&panel) && planes(&s).contains(&wall), "{:?}", planes(&s));
         let memo = &mut crate::realize::PathMemo::default();
         let flat = Detail { relief_cells: 1, ..Detail::default() };
@@ -891,7 +890,7 @@ mod tests {
         assert!(n > 0 && verified(&t));
         assert!(patches(&t) < patches(&s), "{} → {}", patches(&s), patches(&t));
         // The wall is no island.
-        assert!(planes(&t).contains(&(Orientation::Vertical, 9)), "{:?}", planes(&t));
+        assert!(planes(&t).contains(&(Orientation::Vertical, 10)), "{:?}", planes(&t));
     }
 
     #[test]

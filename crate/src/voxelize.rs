@@ -96,7 +96,7 @@ impl Voxels {
             placement: Placement { origin: [0.0; 3], cell: 1.0, rotate: 0.0, up: UpAxis::Y },
             bits: vec![0; n.div_ceil(64)],
             triangles: 0,
-            fit: GridFit { cell: 1.0, phase: 0.0, misfit_before: 0.0, misfit: 0.0 },
+            fit: GridFit { cell: 1.0, phase: 0.0, misfit_before: 0.0, misfit: 0.0, planar: 0.0 },
         }
     }
     #[inline]
@@ -279,10 +279,14 @@ pub fn for_bits(bits: &[u64], mut f: impl FnMut(usize)) {
     }
 }
 
-/// Places the model on the card and voxelizes it: the grid laid on the model's planes, each
-/// surface on the grid plane nearest to it (DESIGN §3.2, §3.2.1).
+/// Places the model on the card and voxelizes it: with `fit_grid`, the grid laid on the
+/// model's planes, each surface on the grid plane nearest to it (DESIGN §3.2.1); otherwise
+/// the closed voxelization on the grid of size / N (§3.2).
+/// Under this share of its area facing an axis a model is not fitted (DESIGN §3.2.1).
+pub const MIN_PLANAR: f64 = 0.25;
+
 pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
-    voxelize_as(mesh, opts, Lay::Fitted)
+    voxelize_as(mesh, opts, if opts.fit_grid { Lay::Fitted } else { Lay::Closed })
 }
 
 /// Places the model and marks every cell its surface touches, on the grid of size / N as it
@@ -358,9 +362,16 @@ fn voxelize_as(mesh: &Mesh, opts: &Options, lay: Lay) -> Result<Voxels> {
     }
     // The grid laid on the model's main planes (DESIGN §3.2.1): the cell within a few per
     // cent of size / N, the columns shifted by a fraction `phase` of a cell.
+    // A model with few planes (an organic one) has nothing to lay the grid on: it keeps the
+    // grid of size / N and the closed voxelization, whose outward cells keep thin parts.
     let fit = match lay {
         Lay::Fitted => fit_grid(&tris, [lo[0], backdrop, ground], cell),
-        Lay::Closed => GridFit { cell, phase: 0.0, misfit_before: 0.0, misfit: 0.0 },
+        Lay::Closed => GridFit { cell, phase: 0.0, misfit_before: 0.0, misfit: 0.0, planar: 0.0 },
+    };
+    let (lay, fit) = if lay == Lay::Fitted && fit.planar < MIN_PLANAR {
+        (Lay::Closed, GridFit { cell, phase: 0.0, misfit_before: 0.0, misfit: 0.0, ..fit })
+    } else {
+        (lay, fit)
     };
     let GridFit { cell, phase, .. } = fit;
     let cells = |e: f64| (e / cell).floor() as usize + 1;
@@ -398,12 +409,7 @@ fn voxelize_as(mesh: &Mesh, opts: &Options, lay: Lay) -> Result<Voxels> {
             opts.limits.max_voxel_work
         )));
     }
-    let placement = Placement {
-        origin: o,
-        cell,
-        rotate: rot,
-        up: opts.up_axis,
-    };
+    let placement = Placement { origin: o, cell, rotate: rot, up: opts.up_axis };
     let mut vox = Voxels::empty(dims);
     vox.placement = placement;
     vox.fit = fit;
@@ -665,7 +671,8 @@ fn mark_all(vox: &mut Voxels, tris: impl Iterator<Item = [[f64; 3]; 3]>) -> usiz
         used += 1;
         for &[i, j, k0, k1] in &runs {
             for k in k0..=k1 {
-                let beside = (i.saturating_sub(1)..=(i + 1).min(d.nx - 1)).any(|c| vox.get(c, j, k));
+                let beside =
+                    (i.saturating_sub(1)..=(i + 1).min(d.nx - 1)).any(|c| vox.get(c, j, k));
                 if !beside {
                     keep.push([i, j, k]);
                 }
@@ -935,9 +942,9 @@ pub(crate) mod tests {
 
     #[test]
     fn unit_cube_fills_its_cells_and_keeps_the_margin() {
-        // A 1 m cube at N = 16: 16 model cells per axis plus the margins.
+        // A 1 m cube at N = 16, the grid laid on it: 16 model cells per axis plus the margins.
         let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 1.0, 1.0])]);
-        let v = voxelize(&mesh, &opts(16)).unwrap();
+        let v = voxelize(&mesh, &Options { fit_grid: true, ..opts(16) }).unwrap();
         assert_eq!(v.dims, GridDims { nx: 17 + 4, ny: 18, nz: 18 });
         // The surface is marked, the inside is not (only faces are triangles). Each face
         // marks the cells whose front or top face it lies in: the box is exactly its cells.
@@ -1000,7 +1007,10 @@ pub(crate) mod tests {
                 let s = n as f64 / 2000.0;
                 let (y, z) = (p[1] + s * (q[1] - p[1]), p[2] + s * (q[2] - p[2]));
                 let (j, k) = (y.floor() as usize, z.floor() as usize);
-                assert!(v.get(i, j, k), "section point ({c}, {y}, {z}) in unmarked cell {i} {j} {k}");
+                assert!(
+                    v.get(i, j, k),
+                    "section point ({c}, {y}, {z}) in unmarked cell {i} {j} {k}"
+                );
                 sampled += 1;
             }
         }
@@ -1054,9 +1064,10 @@ pub(crate) mod tests {
     #[test]
     fn ground_and_backdrop_clip_the_model() {
         let mesh = sample::boxes(&[([0.0, 0.0, 0.0], [1.0, 1.0, 1.0])]);
-        let o = Options { ground: 0.5, backdrop: 0.5, ..opts(16) };
+        let o = Options { ground: 0.5, backdrop: 0.5, fit_grid: true, ..opts(16) };
         let v = voxelize(&mesh, &o).unwrap();
-        assert_eq!((v.dims.ny, v.dims.nz), (10, 10)); // 8 cells + 1 touching + margin
+        // 8 cells + 1 touching + margin.
+        assert_eq!((v.dims.ny, v.dims.nz), (10, 10));
         // The front face (y = 8 cells), cut at the ground: the cells behind it.
         assert!(v.get(MARGIN_X + 4, 7, 0) && !v.get(MARGIN_X + 4, 8, 0));
     }

@@ -69,7 +69,6 @@ fn a_box_away_from_the_backdrop_is_lowered_to_meet_it() {
     ]);
     let c = card(&mesh, &opts(40));
     let col = middle(&c);
-    eprintln!("DEBUG cell {} fit {:?} col {:?}", c.placement.cell, c.grid_fit, col);
     let top = *col.iter().filter(|q| *q % 2 == 0).max().unwrap();
     let h = (0.6f64 * 40.0 / 1.0) as i32; // cells: the largest extent is the width, 1.0
     let gap = (0.2f64 * 40.0) as i32;

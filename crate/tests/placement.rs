@@ -135,7 +135,10 @@ fn a_model_turned_in_its_file_is_turned_back_and_gives_the_same_card() {
                     c.rotate_deg, f.rotate_deg
                 ));
             }
+            // At 45° the other quarter turn shows the building's other face: another card,
+            // not to be compared with the unturned one's.
             if same_card.contains(&name)
+                && undone == 0.0
                 && (c.folds.abs_diff(f.folds) > 2
                     || (c.view.mean_mm - f.view.mean_mm).abs() > 0.5
                     || (c.backdrop, c.ground) != (f.backdrop, f.ground))

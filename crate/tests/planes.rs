@@ -4,6 +4,8 @@
 //! generator's own numbers.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use popup::export::fold_file_placed;
 use popup::pipeline::{generate_mesh, Card};
 use popup::{sample, verify, Options};
@@ -11,7 +13,7 @@ use serde_json::Value;
 
 fn card(size: [f32; 3], n: u32) -> Card {
     let mesh = sample::boxes(&[([0.0; 3], size)]);
-    let o = Options { resolution: n, ..Options::default() };
+    let o = Options { resolution: n, fit_grid: true, ..Options::default() };
     let c = generate_mesh(&mesh, &o, &mut |_, _| {}).expect("the box makes a card");
     let r = verify::verify(&c.layout);
     assert!(r.ok, "verifier: {:?}", r.problems);
@@ -65,7 +67,10 @@ fn assert_box(size: [f32; 3], n: u32, tol: f64) {
         c.view.mean_mm
     );
     for z in &depths {
-        assert!((z - front).abs() <= tol, "N = {n}: a wall at {z:.3} mm, the box's front at {front:.3}");
+        assert!(
+            (z - front).abs() <= tol,
+            "N = {n}: a wall at {z:.3} mm, the box's front at {front:.3}"
+        );
     }
     for y in &heights {
         assert!((y - top).abs() <= tol, "N = {n}: a roof at {y:.3} mm, the box's top at {top:.3}");
@@ -90,4 +95,33 @@ fn a_box_off_the_grid_lines_is_reproduced_within_01_mm() {
     for n in [128, 256] {
         assert_box([2.0, 0.93, 1.37], n, 0.1);
     }
+}
+
+/// Laid on the model's planes, a building's card no longer changes with where the grid
+/// happens to fall: building-small-b at N = 124 … 136 (a few per cent apart) is one card. On
+/// the plain grid the same N give cards of 55 to 61 folds, 8.4 to 11.5 mm of view deviation
+/// (issue 23); that plain cards differ is checked too, so this test fails if the fit stops
+/// doing its work.
+#[test]
+fn a_building_laid_on_its_planes_is_the_same_card_for_nearby_n() {
+    let cards = |fit_grid: bool| -> Vec<Card> {
+        [124, 128, 132, 136]
+            .into_iter()
+            .map(|n| {
+                let o = Options { fit_grid, ..common::opts(n) };
+                let c = popup::pipeline::generate(&[common::shared("building-small-b.glb")], &o)
+                    .expect("a card");
+                let r = verify::verify(&c.layout);
+                assert!(r.ok, "verifier: {:?}", r.problems);
+                c
+            })
+            .collect()
+    };
+    let fitted = cards(true);
+    for c in &fitted[1..] {
+        assert_eq!(c.realized, fitted[0].realized, "N = 124 and another N give other cards");
+        assert_eq!(c.layout.mountains.len(), fitted[0].layout.mountains.len());
+    }
+    let plain = cards(false);
+    assert!(plain.windows(2).any(|w| w[0].realized != w[1].realized), "the plain grid");
 }

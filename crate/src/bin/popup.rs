@@ -34,6 +34,11 @@ options:
   --up y|z           which axis of the file points up (default: detected)
   --ground F         ground height as a fraction of the model's height, 0 to <1 (default: searched)
   --backdrop F       backdrop depth as a fraction of the model's depth, 0 to <1 (default: searched)
+  --fit-grid         lay the grid on the model's planes: the cell within 6 % of size / N
+                     and the columns shifted so that walls, roofs and ledges fall on grid
+                     planes, each surface on its nearest one (boxes exact; the same card
+                     for nearby N; models with under 25 % of their area facing an axis
+                     keep the plain grid)
   --no-search        no placement search: rotation 0, up y, ground and backdrop 0 unless given
   --smoothing N      Laplacian smoothing passes over the cut lines (default 20; 0 = none)
   --straight-cuts    straighten the cut lines after smoothing: few straight segments
@@ -163,6 +168,7 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--relief" => a.opts.relief_mm = num(&val(&mut it, &arg)?, &arg)?,
             "--min-island" => a.opts.min_island_mm2 = num(&val(&mut it, &arg)?, &arg)?,
             "--straight-cuts" => a.opts.straight_cuts = true,
+            "--fit-grid" => a.opts.fit_grid = true,
             "--smooth-cuts" => a.opts.straight_cuts = false,
             "--strict-feature" => a.opts.strict_feature = true,
             "--loose-feature" => a.opts.strict_feature = false,
@@ -386,15 +392,25 @@ fn run(mut a: Args) -> Result<(), String> {
     let title =
         a.files[0].file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     println!("model       {} ({} triangles)", a.files[0].display(), card.triangles);
+    let f = &card.grid_fit;
+    let laid = if !a.opts.fit_grid {
+        "as it falls (--fit-grid lays it on the model's planes)".to_string()
+    } else if f.planar >= popup::voxelize::MIN_PLANAR {
+        format!(
+            "laid on the model's planes ({:.0} % of its area): {:.2} cells from grid planes (rms; {:.2} at size / N)",
+            100.0 * f.planar,
+            f.misfit.sqrt(),
+            f.misfit_before.sqrt()
+        )
+    } else {
+        format!(
+            "as it falls: {:.0} % of the model's area faces an axis, too little to lay it on",
+            100.0 * f.planar
+        )
+    };
     println!(
-        "grid        {} × {} × {} cells of {:.4} model units (N = {}), laid on the model's planes: {:.2} cells from grid planes (rms; {:.2} at size / N)",
-        l.dims.nx,
-        l.dims.ny,
-        l.dims.nz,
-        card.cell_size,
-        a.opts.resolution,
-        card.grid_fit.misfit.sqrt(),
-        card.grid_fit.misfit_before.sqrt()
+        "grid        {} × {} × {} cells of {:.4} model units (N = {}), {laid}",
+        l.dims.nx, l.dims.ny, l.dims.nz, card.cell_size, a.opts.resolution
     );
     match &search_line {
         Some(line) => println!("{line}"),

@@ -20,6 +20,9 @@ pub struct GridFit {
     pub phase: f64,
     pub misfit_before: f64,
     pub misfit: f64,
+    /// The share of the model's area that faces an axis (within 1°): what the grid can be
+    /// laid on. Under [`super::MIN_PLANAR`] the grid is not laid on it (an organic model).
+    pub planar: f64,
 }
 
 /// A plane facing along one axis: its offset from that axis's origin (model units) and the
@@ -49,7 +52,7 @@ pub fn fit_grid(tris: &[[[f64; 3]; 3]], origin: [f64; 3], h0: f64) -> GridFit {
     let planes = planes(tris, origin, h0);
     let area: f64 = planes.iter().flatten().map(|p| p.area).sum();
     if area <= 0.0 {
-        return GridFit { cell: h0, phase: 0.0, misfit_before: 0.0, misfit: 0.0 };
+        return GridFit { cell: h0, phase: 0.0, misfit_before: 0.0, misfit: 0.0, planar: 0.0 };
     }
     let [xs, ys, zs] = &planes;
     let cost = |h: f64| -> (f64, f64) {
@@ -90,6 +93,26 @@ pub fn fit_grid(tris: &[[[f64; 3]; 3]], origin: [f64; 3], h0: f64) -> GridFit {
         phase,
         misfit_before: misfit(h0, 0.0),
         misfit: misfit(cell, phase),
+        planar: planar_share(tris),
+    }
+}
+
+/// The share of the area of `tris` whose triangles face an axis within 1°.
+pub fn planar_share(tris: &[[[f64; 3]; 3]]) -> f64 {
+    let (mut facing, mut total) = (0.0, 0.0);
+    for t in tris {
+        let (u, v) = (sub(t[1], t[0]), sub(t[2], t[0]));
+        let n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        total += len;
+        if n.iter().any(|c| c.abs() >= FACING * len) {
+            facing += len;
+        }
+    }
+    if total > 0.0 {
+        facing / total
+    } else {
+        0.0
     }
 }
 
@@ -137,10 +160,9 @@ fn best_phase(xs: &[Plane], h: f64) -> (f64, f64) {
 /// mirror-symmetric about the middle of their extent: nine tenths of their area has a
 /// partner of like area at the mirrored place.
 fn mirror(xs: &[Plane]) -> Option<f64> {
-    let (a, b) = xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-        (a.min(p.at), b.max(p.at))
-    });
-    if !(b > a) {
+    let (a, b) =
+        xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.at), b.max(p.at)));
+    if b.is_nan() || a.is_nan() || b <= a {
         return None;
     }
     let c = 0.5 * (a + b);

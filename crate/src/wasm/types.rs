@@ -63,6 +63,9 @@ export interface GenerateOptions {
   backdrop?: number;
   /** Laplacian smoothing passes over the cut lines (0 keeps the grid's stairs). */
   smoothing?: number;
+  /** Lay the grid on the model's planes (walls, roofs and ledges on grid planes, each
+   * surface on its nearest one; DESIGN §3.2.1). Default false. */
+  fitGrid?: boolean;
   /** Straighten the cut lines after smoothing them: few straight segments between junctions
    * (the hand and cutter presets set it; default false). */
   straightCuts?: boolean;
