@@ -21,6 +21,7 @@ export const SVG_NS = 'http://www.w3.org/2000/svg';
  *   'sheet-h': HTMLInputElement, 'margin': HTMLInputElement, 'min-feature': HTMLInputElement,
  *   'relief': HTMLInputElement, 'min-island': HTMLInputElement, 'strict-feature': HTMLInputElement,
  *   'straight-cuts': HTMLInputElement,
+ *   'fit-grid': HTMLInputElement,
  *   'max-folds': HTMLInputElement, 'preset': HTMLSelectElement, 'budget-note': HTMLParagraphElement,
  *   'resolution-out': HTMLOutputElement, 'rotate-out': HTMLOutputElement,
  *   'ground-out': HTMLOutputElement, 'backdrop-out': HTMLOutputElement,

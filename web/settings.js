@@ -11,7 +11,7 @@
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
   'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'min-island', 'strict-feature', 'straight-cuts',
-  'openings', 'supports', 'max-folds', 'preset', 'model-colours', 'paper', 'perforate',
+  'fit-grid', 'openings', 'supports', 'max-folds', 'preset', 'model-colours', 'paper', 'perforate',
 ]);
 
 /**
@@ -149,6 +149,7 @@ export function toOptions(c, detected) {
     minIslandMm2: Number(c['min-island'] ?? 0),
     strictFeature: c['strict-feature'] === 'true',
     straightCuts: c['straight-cuts'] === 'true',
+    fitGrid: c['fit-grid'] === 'true',
     openings: c.openings !== 'false',
     supports: c.supports !== 'false',
     maxFolds: c['max-folds'] === undefined || c['max-folds'] === '' ? null : Number(c['max-folds']),
@@ -210,6 +211,7 @@ export function controlsFromOptions(options, defaults = {}) {
     'min-island': String(d.minIslandMm2 ?? 0),
     'strict-feature': String(d.strictFeature === true),
     'straight-cuts': String(d.straightCuts === true),
+    'fit-grid': String(d.fitGrid === true),
     openings: String(d.openings !== false),
     supports: String(d.supports !== false),
     'max-folds': d.maxFolds == null ? '' : String(d.maxFolds),

@@ -416,6 +416,20 @@ test('"Made for": a preset sets resolution, minimum feature and fold budget; the
   await h.waitForCard(n);
   assert.equal(await page.inputValue('#preset'), 'custom');
   assert.equal(await page.evaluate(() => window.__popup.card.options.straightCuts), false);
+  // The grid on the model's planes: a new card, verified, drawn otherwise; off again, the
+  // card before it.
+  const plain = await page.evaluate(() => window.__popup.card.svg.print);
+  n = await h.cardsShown();
+  await page.check('#fit-grid');
+  await h.waitForCard(n);
+  const fitted = await page.evaluate(() => ({ on: window.__popup.card.options.fitGrid, ok: window.__popup.card.report.ok, svg: window.__popup.card.svg.print }));
+  assert.equal(fitted.on, true);
+  assert.equal(fitted.ok, true, 'the verifier passes the fitted card');
+  assert.notEqual(fitted.svg, plain, 'the grid laid on the planes draws another card');
+  n = await h.cardsShown();
+  await page.uncheck('#fit-grid');
+  await h.waitForCard(n);
+  assert.equal(await page.evaluate(() => window.__popup.card.svg.print), plain);
 });
 
 test('a new model starts fresh (the plain placement, its up axis detected, the settings kept), with one progress bar per card', { timeout: GEN_TIMEOUT * 3 }, async () => {

@@ -13,7 +13,7 @@ import {
 const DEFAULT_CONTROLS = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', openings: 'true', supports: 'true', 'max-folds': '',
+  'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'fit-grid': 'false', openings: 'true', supports: 'true', 'max-folds': '',
   preset: 'custom', 'model-colours': 'true', paper: '#ffffff', perforate: '',
 });
 const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
@@ -39,21 +39,24 @@ test('toOptions converts every control to the option the generator takes', () =>
   const o = toOptions(controls({
     resolution: '200', rotate: '-45', ground: '0.25', backdrop: '0.5', smoothing: '3',
     'up-axis': 'z', orientation: 'landscape', margin: '7.5', 'min-feature': '0.4', openings: 'false',
-    supports: 'false', 'model-colours': 'false', paper: '#FFEEDD', 'straight-cuts': 'true',
+    supports: 'false', 'model-colours': 'false', paper: '#FFEEDD', 'straight-cuts': 'true', 'fit-grid': 'true',
   }));
   assert.deepEqual(o, {
     resolution: 200, rotateDeg: -45, ground: 0.25, backdrop: 0.5, smoothing: 3, upAxis: 'z',
     sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, reliefMm: 0,
-    minIslandMm2: 0, strictFeature: false, straightCuts: true, openings: false, supports: false, maxFolds: null,
+    minIslandMm2: 0, strictFeature: false, straightCuts: true, fitGrid: true, openings: false, supports: false, maxFolds: null,
     colour: false, paper: '#ffeedd', perforate: null,
   });
-  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'straightCuts', 'maxFolds', 'colour', 'paper', 'perforate'].includes(k)) assert.equal(typeof v, 'number', k);
+  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'straightCuts', 'fitGrid', 'maxFolds', 'colour', 'paper', 'perforate'].includes(k)) assert.equal(typeof v, 'number', k);
   assert.equal(toOptions(controls()).colour, true, 'the model\'s colours are on by default');
   assert.equal(toOptions(controls({ paper: 'red' })).paper, '#ffffff', 'a colour the generator cannot read is white');
   assert.equal(toOptions(controls({ 'max-folds': '150' })).maxFolds, 150, 'a fold budget');
   assert.equal(toOptions(controls()).openings, true, 'automatic openings are on by default');
   assert.equal(toOptions(controls()).supports, true, 'supports are on by default');
   assert.equal(toOptions(controls()).straightCuts, false, 'the cut lines are smoothed by default');
+  assert.equal(toOptions(controls()).fitGrid, false, 'the plain grid by default');
+  assert.equal(controlsFromOptions({ fitGrid: true }, {})['fit-grid'], 'true', 'a project with the grid on its planes');
+  assert.equal(controlsFromOptions({ resolution: 64 }, {})['fit-grid'], 'false', 'options written before it: the plain grid');
   assert.equal(toOptions(controls()).perforate, null, 'fold lines by default');
   assert.deepEqual(toOptions(controls({ perforate: 'card' })).perforate, { dashMm: 1.5, gapMm: 1 });
   assert.equal(toOptions(controls({ perforate: 'toString' })).perforate, null, 'only the presets');
