@@ -222,10 +222,7 @@ fn a_diagonal_triangle_marks_exactly_the_cells_its_sections_touch() {
             let s = n as f64 / 2000.0;
             let (y, z) = (p[1] + s * (q[1] - p[1]), p[2] + s * (q[2] - p[2]));
             let (j, k) = (y.floor() as usize, z.floor() as usize);
-            assert!(
-                v.get(i, j, k),
-                "section point ({c}, {y}, {z}) in unmarked cell {i} {j} {k}"
-            );
+            assert!(v.get(i, j, k), "section point ({c}, {y}, {z}) in unmarked cell {i} {j} {k}");
             sampled += 1;
         }
     }
@@ -236,8 +233,7 @@ fn a_diagonal_triangle_marks_exactly_the_cells_its_sections_touch() {
     let n = {
         let u = sub(t[1], t[0]);
         let w = sub(t[2], t[0]);
-        let c =
-            [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+        let c = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
         let l = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
         c.map(|x| x / l)
     };
