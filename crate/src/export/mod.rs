@@ -1,7 +1,7 @@
 //! Exports of a finished layout (DESIGN §6): SVG in three styles ([`svg`]), PDF ([`pdf`]),
 //! DXF ([`dxf`]) and FOLD 1.2 JSON ([`fold_file`]), their lines made machine-ready by
 //! [`lines`] (straight runs as single segments, perforated folds); the cut, score and print
-//! parts as separate files in one zip ([`separate_zip`]).
+//! parts as separate files in one zip ([`separate_zip`]); print then cut ([`print_cut`]).
 //!
 //! All output is in millimetres ([`SheetFrame::to_mm`]); numbers carry at most three
 //! decimals.
@@ -35,6 +35,7 @@ mod dxf;
 mod fold_file;
 pub mod lines;
 mod pdf;
+pub mod print_cut;
 mod svg;
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod test_layouts;
@@ -44,6 +45,7 @@ pub use dxf::{dxf, DXF_CUT, DXF_MOUNTAIN, DXF_OUTLINE, DXF_VALLEY};
 pub use fold_file::{fold_file, fold_file_placed, model_to_folded};
 pub use lines::Perforation;
 pub use pdf::{pdf, pdf_coloured, PT_PER_MM, SCALE_BAR_MM};
+pub use print_cut::{print_cut, print_cut_zip, Machine as PrintCutMachine, PrintCutFiles};
 use svg::num;
 pub use svg::{
     svg, svg_coloured, svg_part, COLOUR_DPI, CUTTER_CUT, CUTTER_MOUNTAIN, CUTTER_VALLEY,

@@ -61,6 +61,18 @@ fn png_parts(png: &[u8]) -> Option<PngParts> {
 
 /// [`pdf`], with the colour layer (`colour::image`) beneath the lines when given.
 pub fn pdf_coloured(layout: &Layout, title: &str, colour: Option<&ColourImage>) -> Vec<u8> {
+    pdf_with(layout, title, colour, None)
+}
+
+/// [`pdf_coloured`]; with `marks` (print then cut, [`super::print_cut`]) the registration
+/// marks, filled black polygons in sheet mm, drawn after the lines, and no scale bar or note
+/// (the marks hold the scale, and nothing else may lie near them).
+pub(super) fn pdf_with(
+    layout: &Layout,
+    title: &str,
+    colour: Option<&ColourImage>,
+    marks: Option<&[Vec<[f64; 2]>]>,
+) -> Vec<u8> {
     let sheet = &layout.sheet;
     let (w, h) = (sheet.width_mm, sheet.height_mm);
     let (catalog, tree, page, font, content_id) =
@@ -142,6 +154,20 @@ pub fn pdf_coloured(layout: &Layout, title: &str, colour: Option<&ColourImage>) 
         }
     }
     c.set_dash_pattern([], 0.0);
+    if let Some(marks) = marks {
+        c.set_fill_rgb(0.0, 0.0, 0.0);
+        for m in marks.iter().filter(|m| !m.is_empty()) {
+            c.move_to(m[0][0] as f32, m[0][1] as f32);
+            for q in &m[1..] {
+                c.line_to(q[0] as f32, q[1] as f32);
+            }
+            c.close_path();
+            c.fill_nonzero();
+        }
+        c.restore_state();
+        pdf.stream(content_id, &c.finish());
+        return pdf.finish();
+    }
     // The scale bar, in the bottom margin (or the top one when there is no room below).
     let below = h - y1;
     let base = if below >= 8.0 { y1 + below.min(14.0) - 3.0 } else { (y0 - 3.0).max(4.0) };

@@ -125,6 +125,22 @@ pub fn svg_part(
     perforation: Option<&Perforation>,
     part: Part,
 ) -> String {
+    svg_with(layout, style, title, colours, perforation, part, true, &[])
+}
+
+/// [`svg_part`], with the legend or without it, and with `marks` (filled black polygons in
+/// sheet mm, a `registration` layer above the lines: print then cut, [`super::print_cut`]).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn svg_with(
+    layout: &Layout,
+    style: SvgStyle,
+    title: &str,
+    colours: Option<&ColourImage>,
+    perforation: Option<&Perforation>,
+    part: Part,
+    legend_shown: bool,
+    marks: &[Vec<[f64; 2]>],
+) -> String {
     let sheet = &layout.sheet;
     let part = if style == SvgStyle::Simulator { Part::All } else { part };
     let (w, h) = (sheet.width_mm, sheet.height_mm);
@@ -195,7 +211,22 @@ pub fn svg_part(
                 out.push_str("</g>\n");
             }
         }
-        if style == SvgStyle::Print && part == Part::All {
+        if !marks.is_empty() {
+            out.push_str(
+                r##"<g id="registration" inkscape:groupmode="layer" inkscape:label="registration" fill="#000000" stroke="none">"##,
+            );
+            out.push('\n');
+            for m in marks {
+                out.push_str(r#"<polygon points=""#);
+                for (k, p) in m.iter().enumerate() {
+                    let sep = if k > 0 { " " } else { "" };
+                    let _ = write!(out, "{sep}{},{}", num(p[0]), num(p[1]));
+                }
+                out.push_str("\"/>\n");
+            }
+            out.push_str("</g>\n");
+        }
+        if style == SvgStyle::Print && part == Part::All && legend_shown {
             legend(
                 &mut out,
                 layout,
