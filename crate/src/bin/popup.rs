@@ -71,6 +71,12 @@ options:
   --separate         also write the cut, score and print parts as their own files beside the
                      SVG (NAME-cut.svg, NAME-score.svg, NAME-print.svg) and the DXF
                      (NAME-cut.dxf, NAME-score.dxf)
+  --print-cut M      print then cut for silhouette (Silhouette Studio's Print & Cut: the print
+                     with Type 1 registration marks, the card kept clear of them: --margin 31)
+                     or cricut (Design Space's Print Then Cut: no marks, the card within
+                     6.75 x 9.25 in); writes PREFIX-print.svg, PREFIX-print.pdf (print at
+                     100 %), PREFIX-cut.svg and PREFIX-cut.dxf, all in the sheet's frame
+  --print-cut-out P  the PREFIX of --print-cut's files (default: the model's name)
   --max-triangles N  raise the triangle limit (default 4000000)
   --max-bytes N      raise the input size limit in bytes (default 268435456)
   --max-resolution N raise the resolution limit (default 512)
@@ -96,6 +102,8 @@ struct Args {
     dxf: Option<PathBuf>,
     perforate: Option<export::Perforation>,
     separate: bool,
+    print_cut: Option<export::PrintCutMachine>,
+    print_cut_out: Option<String>,
 }
 
 fn parse_sheet(s: &str) -> Result<(f64, f64), String> {
@@ -144,6 +152,8 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
         dxf: None,
         perforate: None,
         separate: false,
+        print_cut: None,
+        print_cut_out: None,
     };
     let mut it = argv.into_iter();
     fn val(it: &mut impl Iterator<Item = String>, flag: &str) -> Result<String, String> {
@@ -214,6 +224,11 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
                 a.perforate = Some(export::Perforation::parse(&v).map_err(|e| e.message)?);
             }
             "--separate" => a.separate = true,
+            "--print-cut" => {
+                let v = val(&mut it, &arg)?;
+                a.print_cut = Some(export::PrintCutMachine::parse(&v).map_err(|e| e.message)?);
+            }
+            "--print-cut-out" => a.print_cut_out = Some(val(&mut it, &arg)?),
             "--view-images" => a.view_images = Some(val(&mut it, &arg)?),
             "--style" => a.style = SvgStyle::parse(&val(&mut it, &arg)?).map_err(|e| e.message)?,
             s if s.starts_with('-') && s.len() > 1 => return Err(format!("unknown option {s}")),
@@ -225,6 +240,9 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
     }
     if a.separate && a.svg.is_none() && a.dxf.is_none() {
         return Err("--separate splits the --svg or --dxf file: give one of them".into());
+    }
+    if a.print_cut_out.is_some() && a.print_cut.is_none() {
+        return Err("--print-cut-out names the files of --print-cut: give --print-cut too".into());
     }
     if a.separate && a.svg.is_some() && a.style == SvgStyle::Simulator {
         return Err(
@@ -541,6 +559,14 @@ fn run(mut a: Args) -> Result<(), String> {
         }
     }
     let image = card.colours.as_ref().map(|c| popup::colour::image(l, c, export::COLOUR_DPI));
+    let perf = a.perforate.as_ref();
+    // Print then cut first: a card it cannot take is an error before any file is written.
+    let print_cut = match a.print_cut {
+        Some(m) => {
+            Some((m, export::print_cut(l, &title, image.as_ref(), perf, m).map_err(|e| e.message)?))
+        }
+        None => None,
+    };
     if let Some(p) = &a.pdf {
         std::fs::write(p, export::pdf_coloured(l, &title, image.as_ref()))
             .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
@@ -551,7 +577,6 @@ fn run(mut a: Args) -> Result<(), String> {
         println!("wrote       {}{what}", p.display());
         Ok(())
     };
-    let perf = a.perforate.as_ref();
     if let Some(p) = &a.svg {
         let svg = |part| export::svg_part(l, a.style, &title, image.as_ref(), perf, part);
         let note = match (perf, a.style) {
@@ -582,12 +607,39 @@ fn run(mut a: Args) -> Result<(), String> {
             }
         }
     }
+    if let Some((m, files)) = print_cut {
+        let prefix = a.print_cut_out.clone().unwrap_or_else(|| export::file_stem(&title));
+        let (x0, y0) = card_origin_mm(l);
+        match m {
+            export::PrintCutMachine::Silhouette => {
+                use export::print_cut::*;
+                println!(
+                    "print-cut   Silhouette Studio: page {} × {} mm, Registration Marks on, Type 1, inset {} mm, length {} mm, thickness {} mm; the cut's outline at ({x0:.2}, {y0:.2}) mm from the page's top-left corner",
+                    l.sheet.width_mm, l.sheet.height_mm, SILHOUETTE_INSET_MM, SILHOUETTE_LENGTH_MM, SILHOUETTE_THICKNESS_MM
+                );
+            }
+            export::PrintCutMachine::Cricut => println!(
+                "print-cut   Cricut Design Space: upload the print as a Print Then Cut image and the cut, both at 100 %; line them up by the card's outline and Attach them"
+            ),
+        }
+        for (name, bytes) in export::print_cut::print_cut_named(files, "") {
+            let p = PathBuf::from(format!("{prefix}{name}"));
+            write(&p, &bytes, &format!(" (print then cut, {})", m.name()))?;
+        }
+    }
     if let Some(p) = &a.fold {
         std::fs::write(p, export::fold_file_placed(l, &title, &card.placement))
             .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote       {}", p.display());
     }
     Ok(())
+}
+
+/// The top-left corner of the card's outline on the sheet, mm (x right, y down).
+fn card_origin_mm(l: &popup::layout::Layout) -> (f64, f64) {
+    let (lo, hi) = l.bounds();
+    let (a, b) = (l.sheet.to_mm(lo), l.sheet.to_mm(hi));
+    (a[0].min(b[0]), a[1].min(b[1]))
 }
 
 /// `DIR/NAME-SUFFIX.EXT` for `DIR/NAME.EXT`.
