@@ -298,3 +298,128 @@ fn the_separate_zip_splits_a_coloured_card_into_cut_score_and_print() {
         assert!((len - p.dash_mm).abs() < 2e-3, "dash {len}");
     }
 }
+
+/// The filled polygons of the print SVG's `registration` layer, and its outline rect.
+fn read_marks(text: &str) -> (Vec<Vec<Pt>>, [f64; 4]) {
+    let doc = roxmltree::Document::parse(text).expect("well-formed");
+    let (mut marks, mut rect) = (Vec::new(), [f64::NAN; 4]);
+    for n in doc.descendants().filter(|n| n.is_element()) {
+        let parent = n.parent().and_then(|p| p.attribute("id"));
+        match (parent, n.tag_name().name()) {
+            (Some("registration"), "polygon") => {
+                let v: Vec<f64> = n
+                    .attribute("points")
+                    .unwrap()
+                    .split([' ', ','])
+                    .map(|t| t.parse().unwrap())
+                    .collect();
+                marks.push(v.chunks(2).map(|c| [c[0], c[1]]).collect());
+            }
+            (Some("outline"), "rect") => {
+                let a = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap();
+                rect = [a("x"), a("y"), a("x") + a("width"), a("y") + a("height")];
+            }
+            _ => {}
+        }
+    }
+    (marks, rect)
+}
+
+#[test]
+fn print_then_cut_of_a_coloured_card_puts_the_marks_and_the_cut_in_one_frame() {
+    let files = [shared("building-small-b.glb"), shared("Textures/colormap.png")];
+    let mut o = popup::Options { resolution: 64, ..Preset::Cutter.options() };
+    o.margin_mm = 31.0;
+    let c = generate(&files, &o).unwrap();
+    let r = verify::verify(&c.layout);
+    assert!(r.ok, "verifier: {:?}", r.problems);
+    let l = &c.layout;
+    let (w, h) = (l.sheet.width_mm, l.sheet.height_mm);
+    let image = c.colours.as_ref().map(|k| popup::colour::image(l, k, export::COLOUR_DPI));
+    assert!(image.is_some(), "the card is coloured");
+    let bytes = export::print_cut_zip(
+        l,
+        "house",
+        image.as_ref(),
+        None,
+        export::PrintCutMachine::Silhouette,
+    )
+    .expect("clear of the marks at a 31 mm margin");
+    let mut z = zip::ZipArchive::new(std::io::Cursor::new(&bytes)).expect("the zip crate reads it");
+    let mut got = std::collections::BTreeMap::new();
+    for i in 0..z.len() {
+        let mut f = z.by_index(i).unwrap();
+        let mut data = Vec::new();
+        std::io::Read::read_to_end(&mut f, &mut data).unwrap();
+        got.insert(f.name().unwrap().into_owned(), data);
+    }
+    let names: Vec<&str> = got.keys().map(String::as_str).collect();
+    assert_eq!(names, ["house-cut.dxf", "house-cut.svg", "house-print.pdf", "house-print.svg"]);
+    let text = |n: &str| String::from_utf8(got[n].clone()).unwrap();
+    let (print, cut) = (text("house-print.svg"), text("house-cut.svg"));
+    assert!(print.contains("<image"), "the print keeps the colours");
+    // The marks: Type 1 at Silhouette Studio's defaults, within 0.01 mm.
+    let (marks, outline) = read_marks(&print);
+    assert_eq!(marks.len(), 3);
+    let bbox = |p: &[Pt]| {
+        p.iter().fold([f64::MAX, f64::MAX, f64::MIN, f64::MIN], |b, q| {
+            [b[0].min(q[0]), b[1].min(q[1]), b[2].max(q[0]), b[3].max(q[1])]
+        })
+    };
+    let want = [
+        [10.0, 10.0, 15.0, 15.0],
+        [w - 30.0, 10.0, w - 10.0, 30.0],
+        [10.0, h - 30.0, 30.0, h - 10.0],
+    ];
+    for (m, b) in marks.iter().zip(want) {
+        let got = bbox(m);
+        assert!(got.iter().zip(b).all(|(x, y)| (x - y).abs() <= 0.01), "{got:?} {b:?}");
+    }
+    // The same page, the same cut lines; the card clear of each mark's 21 mm zone.
+    let size = |t: &str| {
+        let d = roxmltree::Document::parse(t).unwrap();
+        let r = d.root_element();
+        ["width", "height", "viewBox"].map(|k| r.attribute(k).unwrap().to_string())
+    };
+    assert_eq!(size(&print), size(&cut));
+    let ((pc, _), (cc, cf)) = (read_svg(&print), read_svg(&cut));
+    assert!(!cc.is_empty() && !cf.is_empty(), "the cut file holds the cuts and the folds");
+    assert_eq!(pc.len(), cc.len());
+    for (a, b) in pc.iter().zip(&cc) {
+        assert!(
+            a.len() == b.len()
+                && a.iter().zip(b).all(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]) <= 0.01)
+        );
+    }
+    let (polys, _) = read_dxf(&text("house-cut.dxf"), h);
+    let dxf_cuts: Vec<&Vec<Pt>> = polys.iter().filter(|p| p.0 == "CUT").map(|p| &p.1).collect();
+    assert_eq!(dxf_cuts.len(), cc.len());
+    for (a, b) in dxf_cuts.iter().zip(&cc) {
+        let n = b.len() - usize::from(a.len() < b.len()); // a closed loop drops its repeat
+        assert!(a.iter().take(n).zip(b).all(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]) <= 0.01));
+    }
+    let [x0, y0, x1, y1] = outline;
+    for zone in [
+        [10.0, 10.0, 31.0, 31.0],
+        [w - 31.0, 10.0, w - 10.0, 31.0],
+        [10.0, h - 31.0, 31.0, h - 10.0],
+    ] {
+        assert!(
+            !(x0 < zone[2] && x1 > zone[0] && y0 < zone[3] && y1 > zone[1]),
+            "{outline:?} {zone:?}"
+        );
+    }
+    let pdf = String::from_utf8_lossy(&got["house-print.pdf"]);
+    assert!(pdf.contains("/Subtype /Image"), "the PDF print keeps the colours");
+    let filled = pdf.lines().filter(|t| *t == "f").count();
+    assert_eq!(filled, 3, "three filled marks, nothing else filled");
+    // At the usual 10 mm margin the card is 277 mm tall on A4: too tall for Cricut's area.
+    let o = popup::Options { resolution: 64, ..Preset::Cutter.options() };
+    let c = generate(&files, &o).unwrap();
+    assert!(verify::verify(&c.layout).ok);
+    let e = export::print_cut(&c.layout, "house", None, None, export::PrintCutMachine::Cricut)
+        .expect_err("taller than 9.25 in");
+    for want in ["Cricut", "171.45 × 234.95 mm", "--sheet", "--margin"] {
+        assert!(e.message.contains(want), "{want}: {}", e.message);
+    }
+}
