@@ -301,6 +301,22 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     set(&out, "dxf", export::dxf(layout, perforate, Part::All));
     let zip = export::separate_zip(layout, title, image.as_ref(), perforate);
     set(&out, "separate", Uint8Array::from(&zip[..]));
+    let print_cut = Object::new();
+    for m in export::PrintCutMachine::ALL {
+        let o = Object::new();
+        match export::print_cut_zip(layout, title, image.as_ref(), perforate, m) {
+            Ok(zip) => {
+                set(&o, "zip", Uint8Array::from(&zip[..]));
+                set(&o, "error", JsValue::NULL);
+            }
+            Err(e) => {
+                set(&o, "zip", JsValue::NULL);
+                set(&o, "error", e.message);
+            }
+        }
+        set(&print_cut, m.name(), o);
+    }
+    set(&out, "printCut", print_cut);
     match (&card.colours, &image) {
         (Some(c), Some(img)) => {
             let o = Object::new();

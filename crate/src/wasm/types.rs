@@ -361,6 +361,12 @@ export interface CardColour {
   dpi: number;
 }
 
+/** One machine's print-then-cut files as a zip, or why the card cannot take them. */
+export interface PrintCutZip {
+  zip: Uint8Array | null;
+  error: string | null;
+}
+
 /** A finished, verified card. */
 export interface CardResult {
   /** The model's name without extension ("temple" for the sample). */
@@ -377,6 +383,12 @@ export interface CardResult {
    * TITLE-cut.svg, TITLE-score.svg, TITLE-print.svg (cutter style), TITLE-cut.dxf,
    * TITLE-score.dxf, for machines that cut whatever one file holds. */
   separate: Uint8Array;
+  /** Print then cut (DESIGN §6.1), one zip for each machine's software: TITLE-print.svg,
+   * TITLE-print.pdf (the colour print; Silhouette's Type 1 registration marks on it),
+   * TITLE-cut.svg and TITLE-cut.dxf (cutter style, no marks), all in the sheet's frame. `zip`
+   * is null and `error` says why (the figures and what to change) when the card overlaps
+   * Silhouette's marks or exceeds Cricut's 6.75 × 9.25 in Print Then Cut area. */
+  printCut: { silhouette: PrintCutZip; cricut: PrintCutZip };
   mesh: CardMesh;
   /** The placed model as a triangle soup at 90°, flattened xyz, mm. */
   ghost: Float32Array;
