@@ -129,6 +129,14 @@ export function showCard(card, model) {
   $('download-pdf').disabled = false;
   $('download-dxf').disabled = false;
   $('download-separate').disabled = false;
+  for (const m of /** @type {const} */ (['silhouette', 'cricut'])) {
+    // Disabled, with the reason as its tooltip, when the card cannot be printed and cut so.
+    const button = /** @type {HTMLButtonElement} */ ($(`download-print-cut-${m}`));
+    const pc = card.printCut[m];
+    button.disabled = !pc.zip;
+    if (!button.dataset.hint) button.dataset.hint = button.title;
+    button.title = pc.error ?? button.dataset.hint;
+  }
   $('save-project').disabled = false;
   showEditsList(state.shown?.edits ?? NO_EDITS);
   showOpeningsList(card);

@@ -1,6 +1,7 @@
 // @ts-check
 // Downloads: the card's SVG (in the chosen style), PDF, FOLD and DXF, the separate cut, score
-// and print files in one zip, and the project file.
+// and print files in one zip, print then cut for Silhouette and Cricut (zips), and the project
+// file.
 
 import { $ } from './dom.js';
 import { state } from './state.js';
@@ -41,6 +42,13 @@ export function attachDownloads() {
     if (!card) return;
     download(card.separate, `${card.title}-separate.zip`, 'application/zip');
   });
+
+  for (const m of /** @type {const} */ (['silhouette', 'cricut'])) {
+    $(`download-print-cut-${m}`).addEventListener('click', () => {
+      const zip = state.shown?.card.printCut[m].zip;
+      if (zip) download(zip, `${state.shown?.card.title}-print-cut-${m}.zip`, 'application/zip');
+    });
+  }
 
   $('save-project').addEventListener('click', () => {
     const shown = state.shown;

@@ -29,7 +29,7 @@ import { download } from './save.js';
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
 /** @typedef {import('./wasm.js').Renderer} Renderer */
 /** @typedef {import('./generator.js').RunError} RunError */
-/** @typedef {'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold' | 'dxf' | 'separate'} DownloadKind */
+/** @typedef {'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold' | 'dxf' | 'separate' | 'print-cut-silhouette' | 'print-cut-cricut'} DownloadKind */
 /** @typedef {string | File | Blob | ArrayBuffer | Uint8Array | File[] | InputFile[] | null} Source */
 
 /**
@@ -220,8 +220,9 @@ export class PopupCard extends HTMLElement {
 
   /**
    * Saves the card: `svg` (print style; also `svg-print`, `svg-cutter`, `svg-simulator`),
-   * `pdf`, `fold`, `dxf` or `separate` (the cut, score and print files in one zip). Throws if there is
-   * no card yet.
+   * `pdf`, `fold`, `dxf`, `separate` (the cut, score and print files in one zip) or
+   * `print-cut-silhouette` / `print-cut-cricut` (print then cut, one zip). Throws if there is
+   * no card yet, or if the card cannot be printed and cut for that machine (the reason).
    * @param {DownloadKind} [kind]
    */
   download(kind = 'svg') {
@@ -231,9 +232,14 @@ export class PopupCard extends HTMLElement {
     if (kind === 'fold') return download(card.fold, `${card.title}.fold`, 'application/json');
     if (kind === 'dxf') return download(card.dxf, `${card.title}.dxf`, 'application/dxf');
     if (kind === 'separate') return download(card.separate, `${card.title}-separate.zip`, 'application/zip');
+    if (kind === 'print-cut-silhouette' || kind === 'print-cut-cricut') {
+      const pc = card.printCut[kind === 'print-cut-silhouette' ? 'silhouette' : 'cricut'];
+      if (!pc.zip) throw new Error(`popup-card: ${pc.error}`);
+      return download(pc.zip, `${card.title}-${kind}.zip`, 'application/zip');
+    }
     const style = kind === 'svg' ? 'print' : kind.replace(/^svg-/, '');
     if (!(style in card.svg)) {
-      throw new Error(`popup-card: unknown download kind "${kind}": use svg, svg-cutter, svg-simulator, pdf, fold, dxf or separate`);
+      throw new Error(`popup-card: unknown download kind "${kind}": use svg, svg-cutter, svg-simulator, pdf, fold, dxf, separate, print-cut-silhouette or print-cut-cricut`);
     }
     const svg = card.svg[/** @type {keyof CardResult['svg']} */ (style)];
     download(svg, `${card.title}-${style}.svg`, 'image/svg+xml');
