@@ -293,3 +293,41 @@ fn reads_obj_with_its_mtl_and_texture_stl_and_zip() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("'bomb.zip/scene.bin'"), "{err}");
 }
+
+#[test]
+fn print_cut_writes_four_files_or_refuses_the_card_with_the_figures() {
+    let prefix = tmp("pc");
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_popup"))
+            .args([&model("building-small-b.glb"), "--resolution", "64", "--no-search"])
+            .args(args)
+            .arg("--print-cut-out")
+            .arg(&prefix)
+            .output()
+            .unwrap()
+    };
+    let out = run(&["--margin", "31", "--print-cut", "silhouette"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("verifier    pass"), "{text}");
+    assert!(text.contains("Type 1, inset 10 mm, length 20 mm, thickness 0.5 mm"), "{text}");
+    let file = |s: &str| std::path::PathBuf::from(format!("{}-{s}", prefix.display()));
+    let (print, cut) = (file("print.svg"), file("cut.svg"));
+    let (print, cut) =
+        (std::fs::read_to_string(print).unwrap(), std::fs::read_to_string(cut).unwrap());
+    assert_eq!(root_size(&print), root_size(&cut));
+    assert!(print.contains(r#"<g id="registration""#) && !cut.contains("registration"));
+    assert!(std::fs::read(file("print.pdf")).unwrap().starts_with(b"%PDF-"));
+    assert!(std::fs::read_to_string(file("cut.dxf")).unwrap().contains("AC1009"));
+    // On A3 at a 10 mm margin the card fills 277 × 400 mm one way: too large for Cricut,
+    // nothing written, the figures.
+    std::fs::remove_file(file("print.svg")).unwrap();
+    let out = run(&["--sheet", "a3", "--print-cut", "cricut"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("171.45 × 234.95 mm") && err.contains("--sheet"), "{err}");
+    assert!(!file("print.svg").exists(), "no file written for a refused card");
+    let out = run(&["--print-cut", "brother"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("silhouette"));
+}

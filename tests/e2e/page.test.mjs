@@ -238,6 +238,23 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
   const segs = layerOf('LINE');
   assert.equal(segs.filter((l) => l === 'VALLEY').length, p.valley.children, 'the valleys');
   assert.equal(segs.filter((l) => l === 'MOUNTAIN').length, p.mountain.children, 'the mountains');
+
+  // Print then cut: each machine's button saves its zip of four files, or is disabled with
+  // the reason (the figures and what to change) as its tooltip.
+  for (const m of ['silhouette', 'cricut']) {
+    const button = `#download-print-cut-${m}`;
+    if (await page.isDisabled(button)) {
+      const why = await page.getAttribute(button, 'title');
+      assert.match(why, m === 'cricut' ? /Cricut.*171\.45 × 234\.95 mm.*--sheet/ : /Silhouette.*--margin \d+/, why);
+      continue;
+    }
+    const zip = await downloadText(() => page.click(button));
+    assert.equal(zip.name, `building-small-b-print-cut-${m}.zip`);
+    assert.ok(zip.text.startsWith('PK'), 'a zip');
+    for (const f of ['print.svg', 'print.pdf', 'cut.svg', 'cut.dxf']) {
+      assert.ok(zip.text.includes(`building-small-b-${f}`), f);
+    }
+  }
 });
 
 test('a corrupt file shows an error and keeps the previous card', { timeout: GEN_TIMEOUT }, async () => {
