@@ -110,10 +110,11 @@ pub fn check(layout: &Layout, machine: Machine) -> Result<()> {
             let i = SILHOUETTE_INSET_MM;
             let z = i + SILHOUETTE_LENGTH_MM + MARK_CLEARANCE_MM;
             let clear = format!(
-                "Silhouette's Type 1 registration marks sit {} mm in from the edges, {} mm long, and the card keeps {} mm from them: give --margin {} (or more) so that the card stays clear of them",
+                "Silhouette's Type 1 registration marks sit {} mm in from the edges, {} mm long, and the card keeps {} mm from them: give a margin of {} mm or more (--margin {}, the page's Margin) so that the card stays clear of them",
                 mm(i),
                 mm(SILHOUETTE_LENGTH_MM),
                 mm(MARK_CLEARANCE_MM),
+                mm(z),
                 mm(z)
             );
             if x0 < i || y0 < i || x1 > w - i || y1 > h - i {
@@ -140,7 +141,7 @@ pub fn check(layout: &Layout, machine: Machine) -> Result<()> {
                 return Ok(());
             }
             Err(Error::options(format!(
-                "print then cut (Cricut): the card's printed area is {} × {} mm, larger than Design Space's Print Then Cut area of {} × {} mm (6.75 × 9.25 in, either way round); make the card smaller: a smaller sheet (--sheet a5 is 148 × 210 mm) or a larger --margin",
+                "print then cut (Cricut): the card's printed area is {} × {} mm, larger than Design Space's Print Then Cut area of {} × {} mm (6.75 × 9.25 in, either way round); make the card smaller: a smaller sheet (--sheet a5, the page's Sheet: A5 is 148 × 210 mm) or a larger margin (--margin, Margin)",
                 mm(cw), mm(ch), mm(mw), mm(mh)
             )))
         }
