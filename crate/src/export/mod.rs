@@ -80,11 +80,15 @@ pub struct OutputSizes {
     pub fold: usize,
     pub dxf: usize,
     pub mesh: usize,
+    /// The separate files' zip.
+    pub separate: usize,
+    /// The print-then-cut zips of every machine the card fits (DESIGN §6.1).
+    pub print_cut: usize,
 }
 
 /// Builds everything the page builds from a card — the SVG in all three styles, the FOLD
-/// file, the DXF and the folded 3D mesh — and drops it again, returning the sizes (for the
-/// benchmarks).
+/// file, the DXF, the separate files' and the print-then-cut zips and the folded 3D mesh —
+/// and drops it again, returning the sizes (for the benchmarks).
 pub fn page_outputs(
     layout: &Layout,
     colours: Option<&crate::colour::Colours>,
@@ -100,6 +104,12 @@ pub fn page_outputs(
     }
     out.fold = fold_file(layout, title).len();
     out.dxf = dxf(layout, None, Part::All).len();
+    out.separate = separate_zip(layout, title, image.as_ref(), None).len();
+    out.print_cut = PrintCutMachine::ALL
+        .iter()
+        .filter_map(|&m| print_cut_zip(layout, title, image.as_ref(), None, m).ok())
+        .map(|z| z.len())
+        .sum();
     let m = crate::folded::folded_mesh(layout, colours);
     out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len())
         + m.orientation.len()
