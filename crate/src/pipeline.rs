@@ -334,6 +334,7 @@ fn shape(
         relief_cells: (options.relief_mm / mpc).floor() as i32,
         island_cells: (options.min_island_mm2 / (mpc * mpc)).ceil() as usize,
         strict: options.strict_feature,
+        exact_planes: vox.fit.planar >= crate::voxelize::MIN_PLANAR,
     };
     let accept = |t: &Depths| {
         verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok

@@ -249,6 +249,11 @@ pub struct Detail {
     pub relief_cells: i32,
     pub island_cells: usize,
     pub strict: bool,
+    /// The grid lies on the model's planes (DESIGN §3.2.1): a relief one cell deep is a real
+    /// step, so a round the verifier refuses is done again without reliefs rather than
+    /// growing S again around them (grown again, a flattened roof can take the front wall
+    /// with it while E(S, S0) hardly changes: a vertical face turned horizontal costs 1).
+    pub exact_planes: bool,
 }
 
 impl Detail {
@@ -301,28 +306,38 @@ pub(crate) fn detail_rounds(
     }
     let mut merged = 0;
     let mut target = s0.clone();
+    let hard = Detail { relief_cells: 0, ..*detail };
+    let mut reliefs = true;
     for _ in 0..if detail.strict { DETAIL_ROUNDS } else { 1 } {
-        let mut direct = s.clone();
-        let mut n = 0;
-        for faces in &to_merge(&s, detail) {
-            if let Some(q_of) = widest_neighbour(&s, faces) {
-                n += 1;
-                for &(i, m) in faces {
-                    let q = q_of(i, m);
-                    direct.set(i, m, q);
-                    target.set(i, m, q);
+        let merge = |s: &Depths, detail: &Detail, target: &mut Depths| {
+            let mut direct = s.clone();
+            let mut n = 0;
+            for faces in &to_merge(s, detail) {
+                if let Some(q_of) = widest_neighbour(s, faces) {
+                    n += 1;
+                    for &(i, m) in faces {
+                        let q = q_of(i, m);
+                        direct.set(i, m, q);
+                        target.set(i, m, q);
+                    }
                 }
             }
+            (direct, n)
+        };
+        let before = target.clone();
+        let (mut direct, mut n) = merge(&s, if reliefs { detail } else { &hard }, &mut target);
+        let mut ok = direct != s && accept(&direct);
+        if !ok && reliefs && detail.exact_planes && detail.relief_cells > 0 {
+            reliefs = false;
+            target = before;
+            (direct, n) = merge(&s, &hard, &mut target);
+            ok = direct != s && accept(&direct);
         }
         if direct == s {
             break;
         }
         merged += n;
-        s = if accept(&direct) {
-            direct
-        } else {
-            crate::realize::realize_memo(&target, path_weight, memo).0
-        };
+        s = if ok { direct } else { crate::realize::realize_memo(&target, path_weight, memo).0 };
     }
     (s, merged)
 }

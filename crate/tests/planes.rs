@@ -125,3 +125,29 @@ fn a_building_laid_on_its_planes_is_the_same_card_for_nearby_n() {
     let plain = cards(false);
     assert!(plain.windows(2).any(|w| w[0].realized != w[1].realized), "the plain grid");
 }
+
+/// The columns of `s` that differ from their mirror image across the card's middle.
+fn unmirrored(s: &popup::card::Depths) -> usize {
+    let n = s.cols();
+    (0..n / 2).filter(|&i| s.column(i) != s.column(n - 1 - i)).count()
+}
+
+/// A model mirror-symmetric across X has a mirror-symmetric visible surface S0 when the grid
+/// is laid on its planes: the fit snaps the columns' phase so that the mirror plane lies on a
+/// column line or a column's middle (DESIGN §3.2.1). On the plain grid S0 is not symmetric
+/// (16 to 45 columns differ from their mirror). The realized card is not symmetric yet either
+/// way: region growing takes ties in heap order (temple at N = 128: 14 columns).
+#[test]
+fn a_symmetric_model_laid_on_its_planes_is_seen_symmetric() {
+    for (name, mesh) in [("temple", sample::temple()), ("colonnade", sample::colonnade(6))] {
+        for n in [64, 128, 256] {
+            let o = Options { resolution: n, fit_grid: true, ..Options::default() };
+            let c = generate_mesh(&mesh, &o, &mut |_, _| {}).expect("a card");
+            assert!(verify::verify(&c.layout).ok);
+            assert_eq!(unmirrored(&c.visible), 0, "{name} at N = {n}: S0 is not symmetric");
+            let plain = Options { fit_grid: false, ..o };
+            let p = generate_mesh(&mesh, &plain, &mut |_, _| {}).expect("a card");
+            assert!(unmirrored(&p.visible) > 0, "{name} at N = {n}: the plain grid is symmetric");
+        }
+    }
+}
