@@ -265,6 +265,10 @@ impl Detail {
     }
 }
 
+/// How many times the minimum feature a sliver must be long to be spared by the rounds on a
+/// fitted grid ([`to_merge`]).
+const LONG: usize = 4;
+
 /// Rounds of the detail pass: merging or growing again may leave new patches to merge.
 pub const DETAIL_ROUNDS: usize = 3;
 
@@ -312,7 +316,7 @@ pub(crate) fn detail_rounds(
         let merge = |s: &Depths, detail: &Detail, target: &mut Depths| {
             let mut direct = s.clone();
             let mut n = 0;
-            for faces in &to_merge(s, detail) {
+            for faces in &to_merge(s, detail, detail.exact_planes) {
                 if let Some(q_of) = widest_neighbour(s, faces) {
                     n += 1;
                     for &(i, m) in faces {
@@ -365,7 +369,7 @@ pub(crate) fn one_by_one_after(
 fn one_by_one(mut s: Depths, detail: &Detail, accept: impl Fn(&Depths) -> bool) -> (Depths, usize) {
     let budget = one_by_one_budget(s.dims);
     let hard = Detail { relief_cells: 0, ..*detail };
-    let mut left = to_merge(&s, &hard);
+    let mut left = to_merge(&s, &hard, false);
     let mut failed: std::collections::HashSet<Vec<(usize, i32)>> = Default::default();
     let (mut kept, mut looked, mut verified) = (0, 0, 0);
     'named: loop {
@@ -382,7 +386,7 @@ fn one_by_one(mut s: Depths, detail: &Detail, accept: impl Fn(&Depths) -> bool) 
                 if looked > 2 * budget || verified >= budget {
                     break 'named;
                 }
-                let after = to_merge(&t, &hard);
+                let after = to_merge(&t, &hard, false);
                 if after.len() >= left.len() {
                     continue;
                 }
@@ -465,17 +469,26 @@ pub fn one_by_one_budget(d: crate::card::GridDims) -> usize {
 /// the back onto the front.
 fn candidates(s: &Depths, faces: &[(usize, i32)], detail: &Detail) -> Vec<Depths> {
     let d = s.dims;
-    let mut out: Vec<Depths> = neighbour_planes(s, faces)
-        .into_iter()
-        .map(|p| {
-            let mut t = s.clone();
-            for &(i, m) in faces {
-                t.set(i, m, in_plane(p, m, d));
-            }
-            t
-        })
-        .collect();
-    out.extend([true, false].into_iter().filter_map(|forward| widened(s, faces, detail, forward)));
+    // On a grid laid on the model's planes a thin part is as thin as the model's: widening
+    // it keeps it (an eave), merging it loses it.
+    let wide: Vec<Depths> = if detail.exact_planes {
+        [true, false].into_iter().filter_map(|forward| widened(s, faces, detail, forward)).collect()
+    } else {
+        Vec::new()
+    };
+    let mut out: Vec<Depths> = wide;
+    out.extend(neighbour_planes(s, faces).into_iter().map(|p| {
+        let mut t = s.clone();
+        for &(i, m) in faces {
+            t.set(i, m, in_plane(p, m, d));
+        }
+        t
+    }));
+    if !detail.exact_planes {
+        out.extend(
+            [true, false].into_iter().filter_map(|forward| widened(s, faces, detail, forward)),
+        );
+    }
     out.extend(
         [true, false].into_iter().filter_map(|onto_back| flattened_step(s, faces, onto_back)),
     );
@@ -520,8 +533,10 @@ fn widened(s: &Depths, faces: &[(usize, i32)], detail: &Detail, forward: bool) -
     Some(t)
 }
 
-/// The faces of every patch (other than ground and backdrop) that `detail` merges.
-fn to_merge(s: &Depths, detail: &Detail) -> Vec<Vec<(usize, i32)>> {
+/// The faces of every patch (other than ground and backdrop) that `detail` merges. With
+/// `spare_long`, a sliver at least [`LONG`] times the minimum long (an eave, a sill, a
+/// cornice) is left for the one-at-a-time part, which tries widening it first.
+fn to_merge(s: &Depths, detail: &Detail, spare_long: bool) -> Vec<Vec<(usize, i32)>> {
     let d = s.dims;
     let rows = d.rows();
     let (ids, count) = patch_ids(s);
@@ -548,9 +563,9 @@ fn to_merge(s: &Depths, detail: &Detail) -> Vec<Vec<(usize, i32)>> {
     }
     let mut merge: Vec<bool> = (0..count)
         .map(|p| {
-            run_x[p] < detail.min_cells
-                || run_s[p] < detail.min_cells
-                || faces[p] < detail.island_cells
+            let sliver = run_x[p] < detail.min_cells || run_s[p] < detail.min_cells;
+            let long = run_x[p].max(run_s[p]) >= LONG * detail.min_cells.max(1);
+            (sliver && !(spare_long && long)) || faces[p] < detail.island_cells
         })
         .collect();
     if detail.strict && detail.min_width > 0.0 {
@@ -571,7 +586,9 @@ fn to_merge(s: &Depths, detail: &Detail) -> Vec<Vec<(usize, i32)>> {
             }
         }
         for p in 0..count {
-            merge[p] |= (hi[p][0] - lo[p][0]).min(hi[p][1] - lo[p][1]) < detail.min_width;
+            let (a, b) = (hi[p][0] - lo[p][0], hi[p][1] - lo[p][1]);
+            let long = a.max(b) >= LONG as f64 * detail.min_width;
+            merge[p] |= a.min(b) < detail.min_width && !(spare_long && long);
         }
     }
     let (ground, backdrop) = (at(0, rows - 1), at(0, 0));
@@ -820,7 +837,7 @@ mod tests {
         let s0 = crate::visible::visible(&vox);
         let (s, _) = crate::realize::realize(&s0);
         let three = Detail { min_cells: 3, ..Detail::default() };
-        let slivers = |s: &Depths, d: &Detail| to_merge(s, d).len();
+        let slivers = |s: &Depths, d: &Detail| to_merge(s, d, false).len();
         assert!(slivers(&s, &three) > 0, "the pillar is a sliver at 3 cells");
         let ok = |t: &Depths| {
             crate::verify::verify(&crate::layout::build(
@@ -921,7 +938,7 @@ mod tests {
             strict: true,
             ..Detail::default()
         };
-        let before = to_merge(&s, &detail).len();
+        let before = to_merge(&s, &detail, false).len();
         let calls = std::cell::Cell::new(0);
         let (t, kept) = one_by_one(s.clone(), &detail, |t| {
             calls.set(calls.get() + 1);
@@ -930,9 +947,9 @@ mod tests {
         assert!(kept > 0 && verified(&t));
         // Each change kept names at least one patch fewer.
         assert!(
-            to_merge(&t, &detail).len() + kept <= before,
+            to_merge(&t, &detail, false).len() + kept <= before,
             "{before} → {}",
-            to_merge(&t, &detail).len()
+            to_merge(&t, &detail, false).len()
         );
         assert!(calls.get() <= one_by_one_budget(s.dims));
         // Nothing is kept that the verifier refuses.

@@ -151,3 +151,27 @@ fn a_symmetric_model_laid_on_its_planes_is_seen_symmetric() {
         }
     }
 }
+
+/// Thin parts laid exactly as thin as the model has them (the eaves of the house, a cell
+/// thick) are widened to the hand preset's 2 mm, not merged away: the house's hand card with
+/// the grid on its planes is within 10 % of the plain grid's view deviation (merged, it was
+/// 22.4 mm against 15.0) and keeps the minimum feature.
+#[test]
+fn thin_eaves_on_a_fitted_grid_are_widened_by_hand_not_lost() {
+    let mesh = sample::hard_building("house").expect("the house");
+    let hand = popup::options::Preset::Hand.options();
+    let make = |fit_grid: bool| {
+        let o = Options { fit_grid, ..hand.clone() };
+        let c = generate_mesh(&mesh, &o, &mut |_, _| {}).expect("a card");
+        assert!(verify::verify(&c.layout).ok);
+        c
+    };
+    let (fitted, plain) = (make(true), make(false));
+    assert!(fitted.cost.narrowest_mm >= 2.0, "narrowest {} mm", fitted.cost.narrowest_mm);
+    assert!(
+        fitted.view.mean_mm <= 1.1 * plain.view.mean_mm,
+        "fitted {:.2} mm, plain {:.2} mm",
+        fitted.view.mean_mm,
+        plain.view.mean_mm
+    );
+}
