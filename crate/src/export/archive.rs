@@ -57,7 +57,8 @@ pub fn separate_zip(
 ) -> Vec<u8> {
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
+        .compression_method(zip::CompressionMethod::Deflated)
+        .compression_level(Some(1));
     for (name, text) in separate_files(layout, title, colours, perforation) {
         // Writing into memory fails only on a name the archive refuses; the names are ours.
         if zip.start_file(name, opts).is_ok() {

@@ -214,7 +214,8 @@ pub fn print_cut_zip(
     let files = print_cut(layout, title, colours, perforation, machine)?;
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
+        .compression_method(zip::CompressionMethod::Deflated)
+        .compression_level(Some(1));
     for (name, bytes) in print_cut_named(files, &super::file_stem(title)) {
         zip.start_file(name, opts).map_err(|e| Error::internal(format!("zip: {e}")))?;
         zip.write_all(&bytes).map_err(|e| Error::internal(format!("zip: {e}")))?;
