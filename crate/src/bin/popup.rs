@@ -61,7 +61,8 @@ options:
   --no-colour        print the card without the model's colours
   --paper #RRGGBB    the paper's colour: ground, backdrop, what the model leaves (default #ffffff)
   --svg PATH         write the layout as SVG
-  --style S          SVG style: print, cutter or simulator (default print)
+  --style S          SVG style: print, cutter or simulator (default print); simulator also
+                     writes the FOLD file for Origami Simulator (every face a triangle)
   --fold PATH        write the card as FOLD 1.2 (crease pattern + folded form)
   --pdf PATH         write the layout as a PDF the size of the sheet (print at 100 %)
   --dxf PATH         write the layout as DXF (AutoCAD R12, mm; layers OUTLINE, CUT, MOUNTAIN,
@@ -628,8 +629,12 @@ fn run(mut a: Args) -> Result<(), String> {
         }
     }
     if let Some(p) = &a.fold {
-        std::fs::write(p, export::fold_file_placed(l, &title, &card.placement))
-            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        let text = if a.style == SvgStyle::Simulator {
+            export::fold_file_simulator(l, &title, Some(&card.placement))
+        } else {
+            export::fold_file_placed(l, &title, &card.placement)
+        };
+        std::fs::write(p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
         println!("wrote       {}", p.display());
     }
     Ok(())

@@ -66,6 +66,12 @@ pub(super) fn graph(layout: &Layout) -> Graph {
 
 /// The crease pattern of `layout` with a vertex at every lattice vertex on a face's outline.
 pub(super) fn lattice_graph(layout: &Layout) -> Graph {
+    lattice_graph_merged(layout, true)
+}
+
+/// [`lattice_graph`], patches written as one polygon when `merge`, else always one
+/// quadrilateral per layout face (`F` joins between them).
+fn lattice_graph_merged(layout: &Layout, merge: bool) -> Graph {
     let dims = layout.dims;
     let (nx, rows, m0, m1) = (dims.nx, dims.rows(), dims.m_min(), dims.m_end());
     let nf = nx * rows;
@@ -179,7 +185,7 @@ pub(super) fn lattice_graph(layout: &Layout) -> Graph {
             let n = classes.len();
             classes.sort_unstable();
             classes.dedup();
-            polygon[p] = classes.len() == n && n >= 3;
+            polygon[p] = merge && classes.len() == n && n >= 3;
         }
     }
     let merged = |f: usize| polygon.get(layout.faces[f].patch as usize).copied().unwrap_or(false);
@@ -423,6 +429,75 @@ pub(super) fn straighten(g: &mut Graph) {
     }
 }
 
+/// The crease pattern of `layout` for Origami Simulator: every face a triangle, made here
+/// (DESIGN §6, "Origami Simulator"). Each layout face is a quadrilateral split along the
+/// diagonal that gives the larger smallest angle, the diagonal an `F` edge; the simulator
+/// then keeps the triangles as they are (its `triangulatePolys` ear-cuts only faces of more
+/// than four vertices), so it makes no sliver of in-line or nearly in-line points, and every
+/// vertex is a corner of some triangle.
+pub(super) fn simulator_graph(layout: &Layout) -> Graph {
+    let mut g = lattice_graph_merged(layout, false);
+    let quads = std::mem::take(&mut g.faces);
+    if quads.iter().any(|f| f.len() != 4) {
+        g.faces = quads;
+        return g;
+    }
+    let c = |v: u32| g.coords[v as usize];
+    // The smallest angle of triangle (a, b, c), as its sine-free proxy: the smallest of
+    // twice the area over the product of the two sides at each corner.
+    let quality = |t: [u32; 3]| {
+        let p = t.map(c);
+        let d = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+        let area2 = ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1])
+            - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]))
+            .abs();
+        let (ab, bc, ca) = (d(p[0], p[1]), d(p[1], p[2]), d(p[2], p[0]));
+        (area2 / (ab * ca)).min(area2 / (ab * bc)).min(area2 / (bc * ca))
+    };
+    let mut tris: Vec<Vec<u32>> = Vec::with_capacity(2 * quads.len());
+    // The diagonal of each quadrilateral: corners 0 and 2 (`false`) or 1 and 3 (`true`).
+    let mut other = Vec::with_capacity(quads.len());
+    for q in &quads {
+        let [a, b, cc, d] = [q[0], q[1], q[2], q[3]];
+        let first = quality([a, b, cc]).min(quality([a, cc, d]));
+        let second = quality([a, b, d]).min(quality([b, cc, d]));
+        other.push(second > first);
+    }
+    for (f, q) in quads.iter().enumerate() {
+        let [a, b, cc, d] = [q[0], q[1], q[2], q[3]];
+        let (t0, t1) = (2 * f as u32, 2 * f as u32 + 1);
+        if other[f] {
+            tris.push(vec![a, b, d]);
+            tris.push(vec![b, cc, d]);
+            // b → d has [b, c, d] on its left.
+            g.edges.push([b, d]);
+            g.edges_faces.push([t1, t0]);
+        } else {
+            tris.push(vec![a, b, cc]);
+            tris.push(vec![a, cc, d]);
+            // a → c has [a, c, d] on its left.
+            g.edges.push([a, cc]);
+            g.edges_faces.push([t1, t0]);
+        }
+        g.assignment.push(b'F');
+    }
+    let n_old = g.edges.len() - quads.len();
+    for e in 0..n_old {
+        let [u, v] = g.edges[e];
+        for s in 0..2 {
+            let f = g.edges_faces[e][s];
+            if f == NO_FACE {
+                continue;
+            }
+            let t = 2 * f;
+            let has = |t: u32| tris[t as usize].contains(&u) && tris[t as usize].contains(&v);
+            g.edges_faces[e][s] = if has(t) { t } else { t + 1 };
+        }
+    }
+    g.faces = tris;
+    g
+}
+
 #[derive(Serialize)]
 struct FoldFile<'a> {
     file_spec: f64,
@@ -600,6 +675,15 @@ pub fn fold_file(layout: &Layout, title: &str) -> String {
 /// measure the card against the model.
 pub fn fold_file_placed(layout: &Layout, title: &str, placement: &Placement) -> String {
     write(&graph(layout), title, Some(model_to_folded(placement, layout.sheet.mm_per_cell)))
+}
+
+/// [`fold_file`] for Origami Simulator: every face a triangle made here, one quadrilateral
+/// per layout face split along its better diagonal (an `F` edge), so that the simulator's
+/// importer ear-cuts nothing (DESIGN §6, "Origami Simulator"); the placement recorded when
+/// given. Larger than [`fold_file`]: interior lattice vertices are written.
+pub fn fold_file_simulator(layout: &Layout, title: &str, placement: Option<&Placement>) -> String {
+    let m = placement.map(|p| model_to_folded(p, layout.sheet.mm_per_cell));
+    write(&simulator_graph(layout), title, m)
 }
 
 /// The matrix of [`fold_file_placed`]: the file's axes mapped into the card frame and turned

@@ -42,7 +42,7 @@ mod test_layouts;
 
 pub use archive::{file_stem, separate_files, separate_zip};
 pub use dxf::{dxf, DXF_CUT, DXF_MOUNTAIN, DXF_OUTLINE, DXF_VALLEY};
-pub use fold_file::{fold_file, fold_file_placed, model_to_folded};
+pub use fold_file::{fold_file, fold_file_placed, fold_file_simulator, model_to_folded};
 pub use lines::Perforation;
 pub use pdf::{pdf, pdf_coloured, PT_PER_MM, SCALE_BAR_MM};
 pub use print_cut::{print_cut, print_cut_zip, Machine as PrintCutMachine, PrintCutFiles};
