@@ -469,9 +469,9 @@ pub(super) fn simulator_graph(layout: &Layout) -> Graph {
         if other[f] {
             tris.push(vec![a, b, d]);
             tris.push(vec![b, cc, d]);
-            // b → d has [b, c, d] on its left.
+            // b → d has [a, b, d] on its left.
             g.edges.push([b, d]);
-            g.edges_faces.push([t1, t0]);
+            g.edges_faces.push([t0, t1]);
         } else {
             tris.push(vec![a, b, cc]);
             tris.push(vec![a, cc, d]);

@@ -797,3 +797,68 @@ fn fold_title_is_json_escaped_and_bad_layouts_do_not_panic() {
     assert_eq!(arr(&j["faces_vertices"]).len(), 0);
     let _ = svg(&l, SvgStyle::Print, "broken");
 }
+
+/// The simulator's FOLD file (`fold_file_simulator`): every face a counter-clockwise
+/// triangle with positive area, the paper of the polygon file; every edge between the faces
+/// `edges_faces` names, the first on its left; the folds and cuts of the polygon file, and
+/// one `F` diagonal per layout face.
+#[test]
+fn fold_for_the_simulator_is_triangles_of_the_same_paper() {
+    let mut layouts = vec![built(&box_against()), built(&box_away())];
+    layouts.extend((0..6).map(|seed| layout_of(&random_depths(seed), seed % 2 == 1)));
+    let mut d = flat_depths(6, 4, 4);
+    d.set(2, -2, card::HOLE);
+    layouts.push(built(&d));
+    for (k, l) in layouts.iter().enumerate() {
+        let j: Value = serde_json::from_str(&fold_file_simulator(l, "t", None)).unwrap();
+        let p: Vec<Vec<f64>> = arr(&j["vertices_coords"]).iter().map(nums).collect();
+        let fv: Vec<Vec<usize>> = arr(&j["faces_vertices"]).iter().map(idx).collect();
+        let ev: Vec<Vec<usize>> = arr(&j["edges_vertices"]).iter().map(idx).collect();
+        let ef: Vec<Vec<usize>> = arr(&j["edges_faces"]).iter().map(idx).collect();
+        let ea: Vec<&str> =
+            arr(&j["edges_assignment"]).iter().map(|a| a.as_str().unwrap()).collect();
+        let present = l.faces.iter().filter(|f| f.q != card::HOLE).count();
+        assert_eq!(fv.len(), 2 * present, "layout {k}");
+        let mut area = 0.0;
+        for f in &fv {
+            assert_eq!(f.len(), 3);
+            let a = shoelace(&f.iter().map(|&v| [p[v][0], p[v][1]]).collect::<Vec<_>>());
+            assert!(a > 0.0, "layout {k}: a triangle of area {a}");
+            area += a;
+        }
+        // The polygon file's paper.
+        let jp: Value = serde_json::from_str(&fold_file(l, "t")).unwrap();
+        let pp: Vec<Vec<f64>> = arr(&jp["vertices_coords"]).iter().map(nums).collect();
+        let want: f64 = arr(&jp["faces_vertices"])
+            .iter()
+            .map(|f| shoelace(&idx(f).iter().map(|&v| [pp[v][0], pp[v][1]]).collect::<Vec<_>>()))
+            .sum();
+        assert!((area - want).abs() < 1e-6 * want.max(1.0), "layout {k}: {area} against {want}");
+        // Each edge a side of its faces: u → v in the first, v → u in the second.
+        let runs =
+            |f: &[usize], u: usize, v: usize| (0..3).any(|i| f[i] == u && f[(i + 1) % 3] == v);
+        let mut sides = 0;
+        for (e, uv) in ev.iter().enumerate() {
+            let (u, v) = (uv[0], uv[1]);
+            assert!(runs(&fv[ef[e][0]], u, v), "layout {k}: edge {e} not on its first face's left");
+            if let Some(&g) = ef[e].get(1) {
+                assert!(runs(&fv[g], v, u), "layout {k}: edge {e}");
+            }
+            sides += ef[e].len();
+        }
+        assert_eq!(sides, 3 * fv.len(), "layout {k}: every side of every triangle an edge");
+        let count = |s: &str, a: &[&str]| a.iter().filter(|&&x| x == s).count();
+        let pa: Vec<&str> =
+            arr(&jp["edges_assignment"]).iter().map(|a| a.as_str().unwrap()).collect();
+        let lattice = |s: &str| {
+            let g = lattice_graph(l);
+            g.assignment.iter().filter(|&&a| a == s.as_bytes()[0]).count()
+        };
+        // Folds and the paper's edge lattice segment by lattice segment, as on the lattice.
+        for s in ["M", "V", "B"] {
+            assert_eq!(count(s, &ea), lattice(s), "layout {k}: {s}");
+            assert!(count(s, &pa) <= count(s, &ea));
+        }
+        assert!(count("F", &ea) >= present, "layout {k}");
+    }
+}
