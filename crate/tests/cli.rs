@@ -49,6 +49,28 @@ fn writes_svg_and_fold_and_reports_a_verified_card() {
     assert_eq!(fold["file_spec"], 1.2);
 }
 
+/// `--style simulator` writes the FOLD file for Origami Simulator too: every face a triangle,
+/// the placement recorded, the card verified.
+#[test]
+fn the_simulator_style_writes_a_triangulated_fold() {
+    let fold = tmp("sim.fold");
+    let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+        .args([&model("building-small-b.glb"), "--resolution", "64", "--style", "simulator"])
+        .arg("--fold")
+        .arg(&fold)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("verifier    pass"), "{text}");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&fold).unwrap()).unwrap();
+    assert_eq!(j["file_spec"], 1.2);
+    let faces = j["faces_vertices"].as_array().unwrap();
+    assert!(faces.len() > 1000 && faces.iter().all(|f| f.as_array().unwrap().len() == 3));
+    assert!(j["popup:modelToFolded"].is_array());
+}
+
 #[test]
 fn the_sheet_option_sets_the_svg_size() {
     for (sheet, w, h) in [
