@@ -25,6 +25,7 @@
 //!   lengths ℓ (`axialStiffness` = 20, `Beam.getK`). Stable (ω dt < 2) needs
 //!   √(0.7 L) / h < 2 / dt, i.e. **h > dt √(0.7 L) / 2**. A sliver (three nearly in-line
 //!   points) has a moment arm of micrometres over a crease of centimetres and fails it.
+#![cfg(not(target_arch = "wasm32"))]
 
 use popup::pipeline::{generate, generate_mesh, Card};
 use popup::{export, sample, verify};
