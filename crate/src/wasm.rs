@@ -549,14 +549,7 @@ pub fn search_placement(
 ) -> Result<JsValue, JsValue> {
     install_panic_hook();
     let options = read_options(&options)?;
-    let mesh = if files.is_null() || files.is_undefined() {
-        crate::sample::temple()
-    } else {
-        let files = read_files(&files)?;
-        // The search's cards are not coloured: no image is read.
-        crate::import::load_with(&files, &options.limits, false, DecodedImages::new())
-            .map_err(|e| js_error(&e))?
-    };
+    let mesh = shape_of(&files, &options)?;
     let s = crate::placement::search(&mesh, &options, None).map_err(|e| js_error(&e))?;
     let out = Object::new();
     set(&out, "upAxis", to_js(&s.up_axis));
@@ -576,6 +569,18 @@ pub fn search_placement(
 }
 
 #[cfg(feature = "generator")]
+/// The model of `files` (`null`: the built-in sample) without its colours, for the placement
+/// search and the up axis: their cards are not coloured, so no image is read.
+fn shape_of(files: &JsValue, options: &Options) -> Result<crate::import::Mesh, JsValue> {
+    if files.is_null() || files.is_undefined() {
+        return Ok(crate::sample::temple());
+    }
+    let files = read_files(files)?;
+    crate::import::load_with(&files, &options.limits, false, DecodedImages::new())
+        .map_err(|e| js_error(&e))
+}
+
+#[cfg(feature = "generator")]
 /// Which axis of the model's file points up, `"y"` or `"z"`, as the placement search would
 /// detect it (`placement::detect_up`, a coarse grid: milliseconds): `files` as for
 /// `searchPlacement` (`null`: the built-in sample). The page makes a newly opened model's
@@ -587,13 +592,7 @@ pub fn detect_up(
 ) -> Result<JsValue, JsValue> {
     install_panic_hook();
     let options = read_options(&options)?;
-    let mesh = if files.is_null() || files.is_undefined() {
-        crate::sample::temple()
-    } else {
-        let files = read_files(&files)?;
-        crate::import::load_with(&files, &options.limits, false, DecodedImages::new())
-            .map_err(|e| js_error(&e))?
-    };
+    let mesh = shape_of(&files, &options)?;
     Ok(to_js(&crate::placement::detect_up(&mesh)))
 }
 
@@ -618,14 +617,7 @@ impl PlacementModel {
     ) -> Result<PlacementModel, JsValue> {
         install_panic_hook();
         let options = read_options(&options)?;
-        let mesh = if files.is_null() || files.is_undefined() {
-            crate::sample::temple()
-        } else {
-            let files = read_files(&files)?;
-            // The search's cards are not coloured: no image is read.
-            crate::import::load_with(&files, &options.limits, false, DecodedImages::new())
-                .map_err(|e| js_error(&e))?
-        };
+        let mesh = shape_of(&files, &options)?;
         Ok(PlacementModel { mesh })
     }
 
