@@ -419,20 +419,28 @@ fn voxelize_as(mesh: &Mesh, opts: &Options, lay: Lay) -> Result<Voxels> {
     // off one, lies exactly there, whatever the last bits of the file's floats.
     // (The closed voxelization takes the floats as they are: snapped, a vertex on a grid
     // plane would touch the cells on both sides.)
-    let (snap_to, shift) = if lay == Lay::Fitted { (SNAP, ROUND) } else { (0.0, 0.0) };
-    let snap = |v: f64| if snap_to > 0.0 { crate::num::round(v * snap_to) / snap_to } else { v };
-    let grid = tris.iter().map(|t| {
-        t.map(|p| {
-            [
-                snap((p[0] - o[0]) / cell),
-                snap((p[1] - o[1]) / cell) - shift,
-                snap((p[2] - o[2]) / cell) - shift,
-            ]
-        })
-    });
     vox.triangles = match lay {
-        Lay::Fitted => mark_all(&mut vox, grid),
-        Lay::Closed => grid.filter(|g| mark_triangle(&mut vox, dims, g, Columns::Closed)).count(),
+        Lay::Fitted => {
+            let snap = |v: f64| crate::num::round(v * SNAP) / SNAP;
+            let grid = tris.iter().map(|t| {
+                t.map(|p| {
+                    [
+                        snap((p[0] - o[0]) / cell),
+                        snap((p[1] - o[1]) / cell) - ROUND,
+                        snap((p[2] - o[2]) / cell) - ROUND,
+                    ]
+                })
+            });
+            mark_all(&mut vox, grid)
+        }
+        Lay::Closed => tris
+            .iter()
+            .filter(|t| {
+                let g =
+                    t.map(|p| [(p[0] - o[0]) / cell, (p[1] - o[1]) / cell, (p[2] - o[2]) / cell]);
+                mark_triangle(&mut vox, dims, &g, Columns::Closed)
+            })
+            .count(),
     };
     Ok(vox)
 }
@@ -624,7 +632,8 @@ fn middle_range(a: f64, b: f64, n: usize) -> Option<(usize, usize)> {
 
 /// Marks every cell of the columns `cols` the triangle meets; exact for closed cells: the
 /// triangle's part inside a column (or on its middle plane) is convex and connected, so it
-/// meets exactly the cells its z-range spans.
+/// meets exactly the cells its z-range spans. Inlined, so each caller's `cols` is a constant.
+#[inline(always)]
 fn mark_triangle<S: Sink>(vox: &mut S, d: GridDims, t: &[[f64; 3]; 3], cols: Columns) -> bool {
     match mark_triangle_in::<Poly, S, true>(vox, d, t, cols) {
         // A polygon overflowed: what was marked is a subset of the true cells (bounds of a
@@ -687,6 +696,7 @@ fn mark_all(vox: &mut Voxels, tris: impl Iterator<Item = [[f64; 3]; 3]>) -> usiz
 
 /// [`mark_triangle`] with polygons of type P; None if one of them overflowed. `FLAT`: mark a
 /// slab lying inside one layer of cells without clipping it column by column.
+#[inline(always)]
 fn mark_triangle_in<P: Polygon, S: Sink, const FLAT: bool>(
     vox: &mut S,
     d: GridDims,
