@@ -19,7 +19,7 @@ export const SVG_NS = 'http://www.w3.org/2000/svg';
  *   'backdrop': HTMLInputElement, 'smoothing': HTMLInputElement, 'up-axis': HTMLSelectElement,
  *   'sheet': HTMLSelectElement, 'orientation': HTMLSelectElement, 'sheet-w': HTMLInputElement,
  *   'sheet-h': HTMLInputElement, 'margin': HTMLInputElement, 'min-feature': HTMLInputElement,
- *   'relief': HTMLInputElement, 'min-island': HTMLInputElement, 'strict-feature': HTMLInputElement,
+ *   'relief': HTMLInputElement, 'step': HTMLInputElement, 'min-island': HTMLInputElement, 'strict-feature': HTMLInputElement,
  *   'straight-cuts': HTMLInputElement,
  *   'fit-grid': HTMLInputElement,
  *   'max-folds': HTMLInputElement, 'preset': HTMLSelectElement, 'budget-note': HTMLParagraphElement,

@@ -50,6 +50,7 @@ export const OPTIONS = {
   margin: ['marginMm', 'number'],
   'min-feature': ['minFeatureMm', 'number'],
   relief: ['reliefMm', 'number'],
+  step: ['stepMm', 'number'],
   'min-island': ['minIslandMm2', 'number'],
   'strict-feature': ['strictFeature', 'bool'],
   openings: ['openings', 'bool'],

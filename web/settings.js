@@ -10,7 +10,7 @@
 /** The ids of the settings controls, which are also the keys of {@link Controls}. */
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
-  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'min-island', 'strict-feature', 'straight-cuts',
+  'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'step', 'min-island', 'strict-feature', 'straight-cuts',
   'fit-grid', 'openings', 'supports', 'max-folds', 'preset', 'model-colours', 'paper', 'perforate',
 ]);
 
@@ -40,13 +40,13 @@ export const WHITE = '#ffffff';
  * @type {Record<'hand' | 'cutter' | 'laser', Record<typeof PRESET_KEYS[number], string>>}
  */
 export const PRESETS = {
-  hand: { resolution: '128', 'min-feature': '2', relief: '1.5', 'min-island': '25', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '150' },
-  cutter: { resolution: '160', 'min-feature': '1', relief: '0', 'min-island': '4', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '600' },
-  laser: { resolution: '256', 'min-feature': '0.3', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'max-folds': '' },
+  hand: { resolution: '128', 'min-feature': '2', relief: '1.5', step: '5', 'min-island': '25', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '150' },
+  cutter: { resolution: '160', 'min-feature': '1', relief: '0', step: '4', 'min-island': '4', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '600' },
+  laser: { resolution: '256', 'min-feature': '0.3', relief: '0', step: '3', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'max-folds': '' },
 };
 
 /** The controls a preset sets. */
-const PRESET_KEYS = /** @type {const} */ (['resolution', 'min-feature', 'relief', 'min-island', 'strict-feature', 'straight-cuts', 'max-folds']);
+const PRESET_KEYS = /** @type {const} */ (['resolution', 'min-feature', 'relief', 'step', 'min-island', 'strict-feature', 'straight-cuts', 'max-folds']);
 
 /**
  * The preset whose settings the controls hold, or 'custom'.
@@ -59,7 +59,7 @@ export function presetOf(c) {
   const same = (/** @type {string} */ a, /** @type {string | undefined} */ b, /** @type {string} */ k) => {
     if (k === 'max-folds') return String(a) === String(b ?? '');
     if (k === 'strict-feature' || k === 'straight-cuts') return a === (b ?? 'false');
-    return Number(a) === Number(b ?? (k === 'relief' || k === 'min-island' ? '0' : NaN));
+    return Number(a) === Number(b ?? (k === 'relief' || k === 'step' || k === 'min-island' ? '0' : NaN));
   };
   for (const [name, p] of Object.entries(PRESETS)) {
     if (PRESET_KEYS.every((k) => same(p[k], c[k], k))) return name;
@@ -146,6 +146,7 @@ export function toOptions(c, detected) {
     marginMm: Number(c.margin),
     minFeatureMm: Number(c['min-feature']),
     reliefMm: Number(c.relief ?? 0),
+    stepMm: Number(c.step ?? 0),
     minIslandMm2: Number(c['min-island'] ?? 0),
     strictFeature: c['strict-feature'] === 'true',
     straightCuts: c['straight-cuts'] === 'true',
@@ -208,6 +209,7 @@ export function controlsFromOptions(options, defaults = {}) {
     margin: String(d.marginMm),
     'min-feature': String(d.minFeatureMm),
     relief: String(d.reliefMm ?? 0),
+    step: String(d.stepMm ?? 0),
     'min-island': String(d.minIslandMm2 ?? 0),
     'strict-feature': String(d.strictFeature === true),
     'straight-cuts': String(d.straightCuts === true),

@@ -21,6 +21,7 @@ pub mod card;
 pub mod import;
 pub mod voxelize;
 pub mod visible;
+pub mod steps;
 pub mod realize;
 pub mod lattice;
 pub mod refine;

@@ -111,15 +111,17 @@ impl Preset {
     }
     /// The default options with this preset's settings.
     pub fn options(self) -> Options {
-        let (resolution, min_feature_mm, relief_mm, min_island_mm2, max_folds) = match self {
-            Preset::Hand => (128, 2.0, 1.5, 25.0, Some(150)),
-            Preset::Cutter => (160, 1.0, 0.0, 4.0, Some(600)),
-            Preset::Laser => (256, 0.3, 0.0, 0.0, None),
+        let (resolution, min_feature_mm, relief_mm, step_mm, min_island_mm2, max_folds) = match self
+        {
+            Preset::Hand => (128, 2.0, 1.5, 5.0, 25.0, Some(150)),
+            Preset::Cutter => (160, 1.0, 0.0, 4.0, 4.0, Some(600)),
+            Preset::Laser => (256, 0.3, 0.0, 3.0, 0.0, None),
         };
         Options {
             resolution,
             min_feature_mm,
             relief_mm,
+            step_mm,
             min_island_mm2,
             strict_feature: self != Preset::Laser,
             straight_cuts: self != Preset::Laser,
@@ -172,6 +174,9 @@ pub struct Options {
     /// planes, where each surface is put on its nearest grid plane instead of the cells it
     /// touches. Off: the grid of size / N and the closed voxelization (§3.2).
     pub fit_grid: bool,
+    /// Slopes as designed steps (DESIGN §3.3.1, issue 23): a roof's or a ramp's one-cell
+    /// stairs are drawn as steps of about this size on the sheet (mm); 0: one-cell steps.
+    pub step_mm: f64,
     /// Cut automatic openings where the model is open behind the card (`openings`).
     pub openings: bool,
     /// Hold steps across the width (stairs, stepped roofs) by supports at one end
@@ -219,6 +224,7 @@ impl Default for Options {
             min_island_mm2: 0.0,
             strict_feature: false,
             fit_grid: false,
+            step_mm: 0.0,
             openings: true,
             supports: true,
             max_folds: None,
@@ -297,6 +303,12 @@ impl Options {
         if !(r.is_finite() && (0.0..=50.0).contains(&r)) {
             return Err(Error::options(format!(
                 "relief depth {r} mm is out of range: use 0 (keep all relief) to 50 mm"
+            )));
+        }
+        let st = self.step_mm;
+        if !(st.is_finite() && (0.0..=50.0).contains(&st)) {
+            return Err(Error::options(format!(
+                "step size {st} mm is out of range: use 0 (one-cell steps) to 50 mm"
             )));
         }
         let a = self.min_island_mm2;

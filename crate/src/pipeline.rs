@@ -41,6 +41,8 @@ pub struct Card {
     pub triangles: usize,
     /// Patches narrower than the minimum feature width that were merged away.
     pub slivers_merged: usize,
+    /// The slopes of S0 drawn as designed steps (`options.step_mm`, DESIGN §3.3.1).
+    pub steps: crate::steps::Stepped,
     /// Steps held by supports (DESIGN §3.5.1).
     pub held: Vec<Held>,
     /// The openings cut automatically (DESIGN §3.8).
@@ -254,6 +256,7 @@ struct Grown {
     vox: voxelize::Voxels,
     s0: Depths,
     s: Depths,
+    stepped: crate::steps::Stepped,
     weight: f64,
     memo: realize::PathMemo,
     placed: Vec<[[f64; 3]; 3]>,
@@ -272,6 +275,20 @@ fn grow(
     progress("visible", 0.3);
     let s0 = visible::visible(&vox);
     clock.lap("visible");
+    // Slopes as designed steps (DESIGN §3.3.1): S0 redrawn before it is grown; a building's
+    // roofs (walls that dominate, DESIGN §1.1), not the curves of a tree or a blob.
+    let placed = placed_model(mesh, &vox.placement);
+    let sheet = [options.sheet_width_mm, options.sheet_height_mm];
+    let walls = || crate::placement::walls(mesh, options.up_axis);
+    let step = if options.step_mm > 0.0 && walls().is_some_and(|w| w.dominate()) {
+        (options.step_mm / layout::mm_per_cell(s0.dims, sheet, options.margin_mm)).round()
+    } else {
+        0.0
+    };
+    let (s0, stepped) = crate::steps::design_steps(&s0, step as i32);
+    if stepped.cells >= 2 {
+        clock.lap("steps");
+    }
     progress("realize", 0.35);
     // Path prices are kept for the growing that follows: other weights, and the sliver pass.
     let mut memo = realize::PathMemo::default();
@@ -283,6 +300,7 @@ fn grow(
         // model (a fraction of the work), then the card is grown once at full resolution.
         let f = options.resolution.div_ceil(WEIGHT_SEARCH_MAX_N) as usize;
         let c0 = visible::visible(&vox.downsample(f));
+        let c0 = crate::steps::design_steps(&c0, (step / f as f64).round() as i32).0;
         let w = realize::realize_best(&c0, &realize::PATH_WEIGHTS).2;
         (realize::realize_memo(&s0, w, &mut memo).0, w)
     };
@@ -292,8 +310,7 @@ fn grow(
         ));
     }
     clock.lap("realize");
-    let placed = placed_model(mesh, &vox.placement);
-    Ok(Grown { vox, s0, s, weight, memo, placed })
+    Ok(Grown { vox, s0, s, stepped, weight, memo, placed })
 }
 
 /// A card's depths once the detail pass, the supports, the openings and the cut-outs have
@@ -320,7 +337,7 @@ fn shape(
     at: f64,
     hopeless: Option<u32>,
 ) -> Result<Option<Shaped>> {
-    let Grown { vox, s0, s, weight, memo, placed } = grown;
+    let Grown { vox, s0, s, weight, memo, placed, .. } = grown;
     let (s0, weight, placed) = (&*s0, *weight, &*placed);
     let s = s.clone();
     progress("refine", at);
@@ -442,7 +459,7 @@ fn finish(
     clock: &mut Clock,
 ) -> Result<Card> {
     let Shaped { s, slivers_merged, held, openings, mut checked } = shaped;
-    let Grown { vox, s0, weight, placed, .. } = grown;
+    let Grown { vox, s0, weight, placed, stepped, .. } = grown;
     let (s0, placed) = (s0, placed.as_slice());
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
     let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
@@ -513,6 +530,7 @@ fn finish(
         timings: std::mem::take(&mut clock.laps),
         triangles: vox.triangles,
         slivers_merged,
+        steps: *stepped,
         held,
         openings,
         cost,

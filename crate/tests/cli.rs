@@ -71,6 +71,36 @@ fn the_simulator_style_writes_a_triangulated_fold() {
     assert!(j["popup:modelToFolded"].is_array());
 }
 
+/// `--step MM` draws the eaves house's roof as steps (DESIGN §3.3.1): fewer folds than its
+/// one-cell stairs, said on the "steps" line; a step out of range is refused by name.
+#[test]
+fn the_step_option_draws_roofs_as_steps() {
+    let run = |step: &str| {
+        let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+            .args(["sample:house", "--backdrop", "0.5", "--step", step])
+            .output()
+            .unwrap();
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let folds = |text: &str| -> usize {
+        let line = text.lines().find(|l| l.starts_with("folds")).expect("a folds line");
+        line.split(|c: char| !c.is_ascii_digit()).filter_map(|w| w.parse::<usize>().ok()).sum()
+    };
+    let (ok0, plain, e0) = run("0");
+    let (ok5, stepped, e5) = run("5");
+    assert!(ok0 && ok5, "{e0}{e5}");
+    assert!(stepped.contains("verifier    pass") && plain.contains("verifier    pass"));
+    assert!(!plain.contains("steps       "), "{plain}");
+    assert!(stepped.contains("steps       ") && stepped.contains("cells (5.7 mm)"), "{stepped}");
+    assert!(2 * folds(&stepped) <= folds(&plain) + 4, "{stepped}\n{plain}");
+    let (ok, _, err) = run("80");
+    assert!(!ok && err.contains("step size 80 mm is out of range"), "{err}");
+}
+
 #[test]
 fn the_sheet_option_sets_the_svg_size() {
     for (sheet, w, h) in [

@@ -13,7 +13,7 @@ import {
 const DEFAULT_CONTROLS = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'fit-grid': 'false', openings: 'true', supports: 'true', 'max-folds': '',
+  'min-feature': '1', relief: '0', step: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'fit-grid': 'false', openings: 'true', supports: 'true', 'max-folds': '',
   preset: 'custom', 'model-colours': 'true', paper: '#ffffff', perforate: '',
 });
 const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
@@ -43,7 +43,7 @@ test('toOptions converts every control to the option the generator takes', () =>
   }));
   assert.deepEqual(o, {
     resolution: 200, rotateDeg: -45, ground: 0.25, backdrop: 0.5, smoothing: 3, upAxis: 'z',
-    sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, reliefMm: 0,
+    sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, reliefMm: 0, stepMm: 0,
     minIslandMm2: 0, strictFeature: false, straightCuts: true, fitGrid: true, openings: false, supports: false, maxFolds: null,
     colour: false, paper: '#ffeedd', perforate: null,
   });
@@ -144,7 +144,7 @@ test('presets: the controls each sets, found again from the values; by hand they
   }
   assert.equal(presetOf(controls()), 'custom', 'the page starts on its own settings');
   assert.equal(presetOf(controls({ ...PRESETS.hand, resolution: '96' })), 'custom', 'one value changed by hand');
-  assert.deepEqual(PRESETS.hand, { resolution: '128', 'min-feature': '2', relief: '1.5', 'min-island': '25', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '150' });
+  assert.deepEqual(PRESETS.hand, { resolution: '128', 'min-feature': '2', relief: '1.5', step: '5', 'min-island': '25', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '150' });
   // Straight cut lines: by hand and on a cutter, not on a laser (the generator's `Preset::options`).
   assert.deepEqual(Object.fromEntries(Object.entries(PRESETS).map(([name, p]) => [name, toOptions(controls(p)).straightCuts])), { hand: true, cutter: true, laser: false });
   assert.equal(presetOf(controls({ ...PRESETS.cutter, 'straight-cuts': 'false' })), 'custom', 'the cut lines are part of it');
@@ -152,7 +152,9 @@ test('presets: the controls each sets, found again from the values; by hand they
   assert.equal(presetOf({ ...PRESETS.laser, 'straight-cuts': undefined }), 'laser', 'a checkbox left out is off');
   assert.equal(presetOf(controls({ ...PRESETS.hand, relief: '1' })), 'custom', 'the relief is part of it');
   const o = toOptions(controls(PRESETS.hand));
-  assert.deepEqual([o.reliefMm, o.minIslandMm2], [1.5, 25]);
+  assert.deepEqual([o.reliefMm, o.stepMm, o.minIslandMm2], [1.5, 5, 25]);
+  assert.equal(presetOf(controls({ ...PRESETS.hand, step: '0' })), 'custom', 'the roof steps are part of it');
+  assert.equal(controlsFromOptions({ resolution: 64 }, {}).step, '0', 'options written before it: one-cell stairs');
   assert.equal(toOptions(controls(PRESETS.laser)).maxFolds, null, 'the laser has no fold limit');
 });
 

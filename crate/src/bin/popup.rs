@@ -48,12 +48,15 @@ options:
   --margin MM        empty border around the card on the sheet (default 10)
   --min-feature MM   merge patches narrower than this on the sheet (default 1)
   --relief MM        flatten relief shallower than this into the plane behind (default 0)
+  --step MM          draw slopes (roofs, ramps) as steps of about this size on the sheet
+                     instead of one-cell stairs (default 0: one-cell stairs)
   --min-island MM2   merge patches smaller than this area into their neighbours (default 0)
   --strict-feature   keep the minimum feature on the cut sheet, after smoothing (slower; set
                      by --for hand and cutter); --loose-feature: one pass on grid cells
-  --for TOOL         preset for the tool: hand (2 mm, at most 150 folds, straight cuts),
-                     cutter (1 mm, 600 folds, N = 160, straight cuts) or laser (0.3 mm, no
-                     limit, N = 256, smoothed cuts); options after it win
+  --for TOOL         preset for the tool: hand (2 mm, at most 150 folds, straight cuts,
+                     5 mm roof steps), cutter (1 mm, 600 folds, N = 160, straight cuts,
+                     4 mm steps) or laser (0.3 mm, no limit, N = 256, smoothed cuts, 3 mm
+                     steps); options after it win
   --max-folds N      fold budget: raise the minimum feature, then lower N, until the card has
                      at most N folds (none: no budget)
   --no-openings      do not cut automatic openings (arches, gaps between columns)
@@ -177,6 +180,7 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--margin" => a.opts.margin_mm = num(&val(&mut it, &arg)?, &arg)?,
             "--min-feature" => a.opts.min_feature_mm = num(&val(&mut it, &arg)?, &arg)?,
             "--relief" => a.opts.relief_mm = num(&val(&mut it, &arg)?, &arg)?,
+            "--step" => a.opts.step_mm = num(&val(&mut it, &arg)?, &arg)?,
             "--min-island" => a.opts.min_island_mm2 = num(&val(&mut it, &arg)?, &arg)?,
             "--straight-cuts" => a.opts.straight_cuts = true,
             "--fit-grid" => a.opts.fit_grid = true,
@@ -487,6 +491,15 @@ fn run(mut a: Args) -> Result<(), String> {
         why += &format!(", islands under {} mm²", a.opts.min_island_mm2);
     }
     println!("detail      {} patches merged ({why})", card.slivers_merged);
+    if card.steps.cells >= 2 {
+        println!(
+            "steps       {} slopes drawn as steps of {} cells ({:.1} mm), {} folds fewer in S0",
+            card.steps.runs,
+            card.steps.cells,
+            card.steps.cells as f64 * card.layout.sheet.mm_per_cell,
+            card.steps.creases_saved
+        );
+    }
     println!(
         "fidelity    E(S,S0) = {:.1} cells, mean deviation {:.3} cells per base face, S = S0 on {:.1} %",
         card.fidelity.error,

@@ -80,6 +80,9 @@ export interface GenerateOptions {
   /** Relief shallower than this (mm on the sheet) is flattened into the plane behind it
    * (default 0: none). */
   reliefMm?: number;
+  /** Slopes (roofs, ramps) drawn as steps of about this size on the sheet, mm, instead of
+   * one-cell stairs (default 0: one-cell stairs; the presets set 5, 4 and 3). */
+  stepMm?: number;
   /** Patches smaller than this (mm² on the sheet) are merged into their neighbours (default 0). */
   minIslandMm2?: number;
   /** Keep the minimum feature on the cut sheet, measured after smoothing (slower; the hand
