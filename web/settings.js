@@ -40,9 +40,9 @@ export const WHITE = '#ffffff';
  * @type {Record<'hand' | 'cutter' | 'laser', Record<typeof PRESET_KEYS[number], string>>}
  */
 export const PRESETS = {
-  hand: { resolution: '128', 'min-feature': '2', relief: '1.5', step: '5', 'min-island': '25', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '150' },
-  cutter: { resolution: '160', 'min-feature': '1', relief: '0', step: '4', 'min-island': '4', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '600' },
-  laser: { resolution: '256', 'min-feature': '0.3', relief: '0', step: '3', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'max-folds': '' },
+  hand: { resolution: '128', 'min-feature': '2', relief: '1.5', step: '0', 'min-island': '25', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '150' },
+  cutter: { resolution: '160', 'min-feature': '1', relief: '0', step: '0', 'min-island': '4', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '600' },
+  laser: { resolution: '256', 'min-feature': '0.3', relief: '0', step: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'max-folds': '' },
 };
 
 /** The controls a preset sets. */

@@ -111,17 +111,15 @@ impl Preset {
     }
     /// The default options with this preset's settings.
     pub fn options(self) -> Options {
-        let (resolution, min_feature_mm, relief_mm, step_mm, min_island_mm2, max_folds) = match self
-        {
-            Preset::Hand => (128, 2.0, 1.5, 5.0, 25.0, Some(150)),
-            Preset::Cutter => (160, 1.0, 0.0, 4.0, 4.0, Some(600)),
-            Preset::Laser => (256, 0.3, 0.0, 3.0, 0.0, None),
+        let (resolution, min_feature_mm, relief_mm, min_island_mm2, max_folds) = match self {
+            Preset::Hand => (128, 2.0, 1.5, 25.0, Some(150)),
+            Preset::Cutter => (160, 1.0, 0.0, 4.0, Some(600)),
+            Preset::Laser => (256, 0.3, 0.0, 0.0, None),
         };
         Options {
             resolution,
             min_feature_mm,
             relief_mm,
-            step_mm,
             min_island_mm2,
             strict_feature: self != Preset::Laser,
             straight_cuts: self != Preset::Laser,

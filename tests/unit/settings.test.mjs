@@ -144,7 +144,7 @@ test('presets: the controls each sets, found again from the values; by hand they
   }
   assert.equal(presetOf(controls()), 'custom', 'the page starts on its own settings');
   assert.equal(presetOf(controls({ ...PRESETS.hand, resolution: '96' })), 'custom', 'one value changed by hand');
-  assert.deepEqual(PRESETS.hand, { resolution: '128', 'min-feature': '2', relief: '1.5', step: '5', 'min-island': '25', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '150' });
+  assert.deepEqual(PRESETS.hand, { resolution: '128', 'min-feature': '2', relief: '1.5', step: '0', 'min-island': '25', 'strict-feature': 'true', 'straight-cuts': 'true', 'max-folds': '150' });
   // Straight cut lines: by hand and on a cutter, not on a laser (the generator's `Preset::options`).
   assert.deepEqual(Object.fromEntries(Object.entries(PRESETS).map(([name, p]) => [name, toOptions(controls(p)).straightCuts])), { hand: true, cutter: true, laser: false });
   assert.equal(presetOf(controls({ ...PRESETS.cutter, 'straight-cuts': 'false' })), 'custom', 'the cut lines are part of it');
@@ -152,8 +152,8 @@ test('presets: the controls each sets, found again from the values; by hand they
   assert.equal(presetOf({ ...PRESETS.laser, 'straight-cuts': undefined }), 'laser', 'a checkbox left out is off');
   assert.equal(presetOf(controls({ ...PRESETS.hand, relief: '1' })), 'custom', 'the relief is part of it');
   const o = toOptions(controls(PRESETS.hand));
-  assert.deepEqual([o.reliefMm, o.stepMm, o.minIslandMm2], [1.5, 5, 25]);
-  assert.equal(presetOf(controls({ ...PRESETS.hand, step: '0' })), 'custom', 'the roof steps are part of it');
+  assert.deepEqual([o.reliefMm, o.stepMm, o.minIslandMm2], [1.5, 0, 25]);
+  assert.equal(presetOf(controls({ ...PRESETS.hand, step: '5' })), 'custom', 'the roof steps are part of it');
   assert.equal(controlsFromOptions({ resolution: 64 }, {}).step, '0', 'options written before it: one-cell stairs');
   assert.equal(toOptions(controls(PRESETS.laser)).maxFolds, null, 'the laser has no fold limit');
 });

@@ -53,10 +53,9 @@ options:
   --min-island MM2   merge patches smaller than this area into their neighbours (default 0)
   --strict-feature   keep the minimum feature on the cut sheet, after smoothing (slower; set
                      by --for hand and cutter); --loose-feature: one pass on grid cells
-  --for TOOL         preset for the tool: hand (2 mm, at most 150 folds, straight cuts,
-                     5 mm roof steps), cutter (1 mm, 600 folds, N = 160, straight cuts,
-                     4 mm steps) or laser (0.3 mm, no limit, N = 256, smoothed cuts, 3 mm
-                     steps); options after it win
+  --for TOOL         preset for the tool: hand (2 mm, at most 150 folds, straight cuts),
+                     cutter (1 mm, 600 folds, N = 160, straight cuts) or laser (0.3 mm, no
+                     limit, N = 256, smoothed cuts); options after it win
   --max-folds N      fold budget: raise the minimum feature, then lower N, until the card has
                      at most N folds (none: no budget)
   --no-openings      do not cut automatic openings (arches, gaps between columns)

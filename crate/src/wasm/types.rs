@@ -81,7 +81,7 @@ export interface GenerateOptions {
    * (default 0: none). */
   reliefMm?: number;
   /** Slopes (roofs, ramps) drawn as steps of about this size on the sheet, mm, instead of
-   * one-cell stairs (default 0: one-cell stairs; the presets set 5, 4 and 3). */
+   * one-cell stairs (default 0: one-cell stairs; no preset sets it). */
   stepMm?: number;
   /** Patches smaller than this (mm² on the sheet) are merged into their neighbours (default 0). */
   minIslandMm2?: number;
