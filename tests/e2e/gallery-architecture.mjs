@@ -10,7 +10,7 @@
 
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { launch, ROOT, sizeViews } from './harness.mjs';
+import { launch, ROOT, shootViews, sizeViews } from './harness.mjs';
 
 const OUT =
   process.env.UPDATE_DOCS === '1' ? join(ROOT, 'docs/gallery/architecture') : join(ROOT, 'tests/artifacts/gallery-architecture');
@@ -46,12 +46,7 @@ try {
   }
 
   async function shoot(name) {
-    await page.click('#reset-view');
-    await h.frames();
-    await page.evaluate(() => new Promise((r) => setTimeout(r, 100)));
-    await h.frames();
-    await page.locator('#view3d').screenshot({ path: join(OUT, `${name}-3d.png`) });
-    await page.locator('#sheet2d svg.sheet-svg').screenshot({ path: join(OUT, `${name}-layout.png`) });
+    await shootViews(h, OUT, name);
     return page.evaluate(() => {
       const c = window.__popup.card;
       const o = c.options;

@@ -9,7 +9,7 @@
 
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { launch, ROOT, sizeViews } from './harness.mjs';
+import { launch, ROOT, shootViews, sizeViews } from './harness.mjs';
 
 const OUT = process.env.UPDATE_DOCS === '1' ? join(ROOT, 'docs/gallery/steps') : join(ROOT, 'tests/artifacts/gallery-steps');
 const WIDTH = 420;
@@ -23,12 +23,7 @@ try {
   await sizeViews(page, WIDTH);
 
   async function shoot(name) {
-    await page.click('#reset-view');
-    await h.frames();
-    await page.evaluate(() => new Promise((r) => setTimeout(r, 100)));
-    await h.frames();
-    await page.locator('#view3d').screenshot({ path: join(OUT, `${name}-3d.png`) });
-    await page.locator('#sheet2d svg.sheet-svg').screenshot({ path: join(OUT, `${name}-layout.png`) });
+    await shootViews(h, OUT, name);
     return page.evaluate(() => {
       const c = window.__popup.card;
       return { view: c.view.meanMm.toFixed(2), folds: c.stats.folds, step: c.options.stepMm, ok: c.report.ok };

@@ -10,7 +10,7 @@
 
 import { mkdirSync, readdirSync, statSync } from 'node:fs';
 import { basename, join } from 'node:path';
-import { launch, MODELS, ROOT, sizeViews } from './harness.mjs';
+import { launch, MODELS, ROOT, shootViews, sizeViews } from './harness.mjs';
 
 const OUT = process.env.UPDATE_DOCS === '1' ? join(ROOT, 'docs/gallery') : join(ROOT, 'tests/artifacts/gallery');
 const WIDTH = 600;
@@ -31,14 +31,9 @@ try {
   const shots = [];
 
   async function shoot(name) {
-    // The renderer follows the new size; let it draw twice.
-    await h.frames();
-    await page.evaluate(() => new Promise((r) => setTimeout(r, 100)));
-    await h.frames();
+    await shootViews(h, OUT, name, { reset: false });
     const p3 = join(OUT, `${name}-3d.png`);
     const p2 = join(OUT, `${name}-layout.png`);
-    await page.locator('#view3d').screenshot({ path: p3 });
-    await page.locator('#sheet2d svg.sheet-svg').screenshot({ path: p2 });
     const stats = await page.evaluate(() => {
       const c = window.__popup.card;
       return `${c.stats.patches} patches, verifier ${c.report.ok ? 'pass' : 'FAIL'}`;

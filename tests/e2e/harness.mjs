@@ -131,6 +131,20 @@ export async function sizeViews(page, w) {
   }, w);
 }
 
+/**
+ * The gallery scripts' pictures: the 3D view (its default view when `reset`) and the 2D
+ * layout of the card shown, as DIR/NAME-3d.png and DIR/NAME-layout.png.
+ */
+export async function shootViews(h, dir, name, { reset = true } = {}) {
+  if (reset) await h.page.click('#reset-view');
+  // The renderer follows a new size or view; let it draw twice.
+  await h.frames();
+  await h.page.evaluate(() => new Promise((r) => setTimeout(r, 100)));
+  await h.frames();
+  await h.page.locator('#view3d').screenshot({ path: join(dir, `${name}-3d.png`) });
+  await h.page.locator('#sheet2d svg.sheet-svg').screenshot({ path: join(dir, `${name}-layout.png`) });
+}
+
 /** The root of an SVG document, parsed in the page. */
 export function svgRoot(page, text) {
   return page.evaluate((t) => {
