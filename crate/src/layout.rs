@@ -84,6 +84,9 @@ pub struct Layout {
     /// Valley folds, the central fold among them.
     pub valleys: Vec<[[f64; 2]; 2]>,
     pub sheet: SheetFrame,
+    /// The message on the card (DESIGN §6.2), placed after the card is verified.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub message: Option<crate::message::Message>,
 }
 
 impl Layout {
@@ -183,7 +186,18 @@ pub(crate) fn build_on(
         }
     });
     let sheet = sheet_frame(d, sheet_mm, margin_mm);
-    Layout { dims: d, faces, patches, ground, backdrop, cuts, mountains, valleys, sheet }
+    Layout {
+        dims: d,
+        faces,
+        patches,
+        ground,
+        backdrop,
+        cuts,
+        mountains,
+        valleys,
+        sheet,
+        message: None,
+    }
 }
 
 /// Where a layout of these dimensions sits on the sheet: scaled to fit inside the margin,

@@ -26,6 +26,7 @@ pub mod lattice;
 pub mod refine;
 pub mod support;
 pub mod layout;
+pub mod message;
 pub mod verify;
 pub mod colour;
 pub mod folded;

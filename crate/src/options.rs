@@ -47,6 +47,67 @@ impl SvgStyle {
     }
 }
 
+/// Where a card's message lies (DESIGN §6.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "camelCase")]
+pub enum MessageOn {
+    /// On the ground, near its front edge; the letters' tops towards the fold.
+    #[default]
+    Ground,
+    /// On the backdrop, near its top edge; the letters' tops up.
+    Backdrop,
+}
+
+/// How a card's message is made (DESIGN §6.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "camelCase")]
+pub enum MessageMode {
+    /// Filled glyph outlines in the printed outputs.
+    #[default]
+    Print,
+    /// The glyphs cut out of the paper, with bridges that hold their counters.
+    Stencil,
+}
+
+/// Where the message sits between the card's free edge and the fold: the first place clear
+/// of every line from the free edge (`"edge"`) or from the fold (`"fold"`), or a distance in mm
+/// from the free edge (front edge of the ground, top edge of the backdrop) to the text.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum MessagePosition {
+    Mm(f64),
+    Place(MessagePlace),
+}
+
+/// The named places of [`MessagePosition`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum MessagePlace {
+    Edge,
+    Fold,
+}
+
+impl Default for MessagePosition {
+    fn default() -> Self {
+        MessagePosition::Place(MessagePlace::Edge)
+    }
+}
+
+impl MessagePosition {
+    /// "edge", "fold" or a number of mm.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "edge" => Ok(MessagePosition::Place(MessagePlace::Edge)),
+            "fold" => Ok(MessagePosition::Place(MessagePlace::Fold)),
+            _ => s.parse::<f64>().map(MessagePosition::Mm).map_err(|_| {
+                Error::options(format!(
+                    "unknown message position '{s}': use edge, fold or a distance in mm from the card's free edge"
+                ))
+            }),
+        }
+    }
+}
+
 /// Safety limits, each checked before the work it guards.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, rename_all = "camelCase")]
@@ -192,6 +253,15 @@ pub struct Options {
     /// Fold lines as perforations in the cutter SVG and the DXF (`export::lines`, DESIGN §6):
     /// `{dashMm, gapMm}`; `None`: fold lines. Changes only the outputs, not the card.
     pub perforate: Option<crate::export::Perforation>,
+    /// A message on the card, one or two lines ('\n' between them), drawn as glyph outlines
+    /// (DESIGN §6.2); empty: none.
+    pub message: String,
+    /// The ground or the backdrop.
+    pub message_on: MessageOn,
+    /// Cap height of the message's letters, mm (2 to 60).
+    pub message_size: f64,
+    pub message_position: MessagePosition,
+    pub message_mode: MessageMode,
 }
 
 impl Options {
@@ -227,6 +297,11 @@ impl Default for Options {
             limits: Limits::default(),
             edits: Default::default(),
             perforate: None,
+            message: String::new(),
+            message_on: MessageOn::Ground,
+            message_size: 6.0,
+            message_position: MessagePosition::default(),
+            message_mode: MessageMode::Print,
         }
     }
 }
@@ -287,6 +362,7 @@ impl Options {
         if let Some(p) = &self.perforate {
             p.check()?;
         }
+        crate::message::check(self)?;
         let f = self.min_feature_mm;
         if !(f.is_finite() && (0.0..=50.0).contains(&f)) {
             return Err(Error::options(format!(

@@ -484,6 +484,7 @@ fn finish(
             report.problems.iter().take(3).cloned().collect::<Vec<_>>().join("; ")
         )));
     }
+    let (layout, report) = with_message(layout, report, options, clock)?;
     let colours = if options.colour && mesh.surface.has_colour() {
         progress("colour", 0.9);
         let c = colour::colour(&layout, s0, placed, &mesh.surface, options.paper_rgb()?);
@@ -522,6 +523,27 @@ fn finish(
         colours,
         warnings: mesh.warnings.iter().cloned().chain(warnings).collect(),
     })
+}
+
+/// The verified card with its message placed (DESIGN §6.2) and verified again; as it is
+/// without one.
+fn with_message(
+    mut layout: Layout,
+    report: verify::Report,
+    options: &Options,
+    clock: &mut Clock,
+) -> Result<(Layout, verify::Report)> {
+    let Some(m) = crate::message::place(&layout, options)? else { return Ok((layout, report)) };
+    layout.message = Some(m);
+    let report = verify::verify(&layout);
+    clock.lap("message");
+    if !report.ok {
+        return Err(Error::internal(format!(
+            "the card with its message failed verification ({}); this is a bug in Popup, please report it with the model and options",
+            report.problems.iter().take(3).cloned().collect::<Vec<_>>().join("; ")
+        )));
+    }
+    Ok((layout, report))
 }
 
 /// The model's triangles placed in the card frame at 90°, in cells of the grid.

@@ -93,7 +93,18 @@ pub(super) fn layout_of(d: &Depths, jitter: bool) -> Layout {
     };
     let ground = faces[fid(0, m1 - 1)].patch;
     let backdrop = faces[fid(0, m0)].patch;
-    Layout { dims, faces, patches, ground, backdrop, cuts, mountains, valleys, sheet }
+    Layout {
+        dims,
+        faces,
+        patches,
+        ground,
+        backdrop,
+        cuts,
+        mountains,
+        valleys,
+        sheet,
+        message: None,
+    }
 }
 
 /// Ground and backdrop only.

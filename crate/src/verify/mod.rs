@@ -15,13 +15,16 @@
 //! 5. a patch ordering of Prop. 2 exists (a monotone fixpoint; rule 2 read per index, as the
 //!    proposition states it, see `prop2_order`);
 //! 6. the planar linkage in the YZ plane has no degree of freedom with ground and backdrop fixed
-//!    (DESIGN §4, beyond the paper's sufficient condition).
+//!    (DESIGN §4, beyond the paper's sufficient condition);
+//! 7. a message lies on ground or backdrop paper away from every line, and a stencil's pieces
+//!    are simple polygons apart from each other (nothing else comes loose).
 //!
 //! Lengths are in cells. The verifier never panics on a malformed layout: it reports.
 
 mod faces;
 mod freedom;
 mod lines;
+mod message;
 mod order;
 mod patches;
 mod sheet;
@@ -30,6 +33,7 @@ use crate::layout::Layout;
 use faces::check_faces;
 use freedom::degrees_of_freedom;
 use lines::check_lines;
+pub use message::stencil_problem;
 use order::{patch_graph, prop2_order};
 use patches::{build_topology, patch_name};
 use serde::Serialize;
@@ -104,9 +108,10 @@ enum Cat {
     Unclaimed,
     Order,
     Dof,
+    Message,
 }
 
-const CAT_NAMES: [&str; 9] = [
+const CAT_NAMES: [&str; 10] = [
     "sheet",
     "face",
     "vertex",
@@ -116,12 +121,13 @@ const CAT_NAMES: [&str; 9] = [
     "undrawn-line",
     "ordering",
     "degree-of-freedom",
+    "message",
 ];
 
 #[derive(Default)]
 struct Problems {
     lines: Vec<String>,
-    counts: [usize; 9],
+    counts: [usize; 10],
 }
 
 impl Problems {
@@ -212,6 +218,8 @@ pub fn verify(layout: &Layout) -> Report {
 
     // Check 4: folds and cuts against the claims.
     check_lines(layout, &sh, &cells, &topo, &mut pr, &mut report, &name);
+    // Check 7: the message on flat paper, a stencil's pieces apart.
+    message::check_message(layout, &sh, &cells, &topo, [ground, backdrop], &mut pr);
 
     let (hinges, adj) = patch_graph(&sh, &cells, &topo);
     report.hinges = hinges.len();

@@ -71,6 +71,7 @@ fn layout_with(d: &Depths, pos: &dyn Fn(usize, i32) -> [f64; 2]) -> Layout {
             mm_per_cell: 1.0,
             origin_mm: [0.0, 0.0],
         },
+        message: None,
     }
 }
 

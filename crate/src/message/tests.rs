@@ -1,0 +1,348 @@
+use super::*;
+use crate::layout::Layout;
+use crate::options::{MessageMode, MessageOn, MessagePosition, Options};
+use ttf_parser::OutlineBuilder;
+
+/// A tower at the back and two low posts at the front corners: flat ground in front of the
+/// tower, flat backdrop beside it.
+pub(crate) fn forecourt() -> crate::import::Mesh {
+    crate::sample::boxes(&[
+        ([-0.3, 0.0, -1.0], [0.3, 1.0, -0.6]),
+        ([-1.0, 0.0, 0.9], [-0.95, 0.1, 1.0]),
+        ([0.95, 0.0, 0.9], [1.0, 0.1, 1.0]),
+    ])
+}
+
+fn options(text: &str, on: MessageOn, mode: MessageMode) -> Options {
+    Options {
+        resolution: 48,
+        message: text.into(),
+        message_on: on,
+        message_mode: mode,
+        ..Default::default()
+    }
+}
+
+fn card(o: &Options) -> crate::error::Result<crate::pipeline::Card> {
+    crate::pipeline::generate_mesh(&forecourt(), o, &mut |_, _| {})
+}
+
+/// The 90° position (cells) of layout point p, from the 3D corners of the face under it
+/// (the affine map of the corner triangle holding it).
+fn lift(l: &Layout, p: [f64; 2]) -> [f64; 3] {
+    let (i, m) = (p[0].floor() as usize, p[1].floor() as i32);
+    let f = l.face(i, m);
+    let (c, d) = (&f.corners, &f.corners3d);
+    for t in [[0, 1, 2], [0, 2, 3]] {
+        let (a, b, e) = (c[t[0]], c[t[1]], c[t[2]]);
+        let det = (b[0] - a[0]) * (e[1] - a[1]) - (e[0] - a[0]) * (b[1] - a[1]);
+        let u = ((p[0] - a[0]) * (e[1] - a[1]) - (e[0] - a[0]) * (p[1] - a[1])) / det;
+        let v = ((b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1])) / det;
+        if u >= -1e-9 && v >= -1e-9 && u + v <= 1.0 + 1e-9 {
+            let (a3, b3, e3) = (d[t[0]], d[t[1]], d[t[2]]);
+            return [0, 1, 2].map(|k| a3[k] + u * (b3[k] - a3[k]) + v * (e3[k] - a3[k]));
+        }
+    }
+    panic!("no face holds {p:?}");
+}
+
+fn bbox(c: &[[f64; 2]]) -> [f64; 4] {
+    c.iter().fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, p| {
+        [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])]
+    })
+}
+
+#[test]
+fn curves_are_flattened_within_the_tolerance() {
+    let mut f = Flatten { tol: 0.05, contours: Vec::new(), cur: Vec::new() };
+    f.move_to(0.0, 0.0);
+    f.quad_to(10.0, 0.0, 10.0, 10.0);
+    f.curve_to(10.0, 20.0, -5.0, 20.0, 0.0, 0.0);
+    f.close();
+    assert_eq!(f.contours.len(), 1);
+    let poly = &f.contours[0];
+    let near = |q: [f64; 2]| {
+        (0..poly.len())
+            .map(|k| {
+                let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
+                let d = [b[0] - a[0], b[1] - a[1]];
+                let t = (((q[0] - a[0]) * d[0] + (q[1] - a[1]) * d[1])
+                    / (d[0] * d[0] + d[1] * d[1]))
+                    .clamp(0.0, 1.0);
+                dist(q, [a[0] + t * d[0], a[1] + t * d[1]])
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    for k in 0..=1000 {
+        let t = k as f64 / 1000.0;
+        let u = 1.0 - t;
+        let quad = [2.0 * u * t * 10.0 + t * t * 10.0, t * t * 10.0];
+        let cubic = [
+            u * u * u * 10.0 + 3.0 * u * u * t * 10.0 + 3.0 * u * t * t * -5.0,
+            u * u * u * 10.0 + 3.0 * u * u * t * 20.0 + 3.0 * u * t * t * 20.0,
+        ];
+        assert!(near(quad) <= 0.05, "quad at t = {t}: {}", near(quad));
+        assert!(near(cubic) <= 0.05, "cubic at t = {t}: {}", near(cubic));
+    }
+    assert!(poly.len() < 200, "{} points", poly.len());
+}
+
+#[test]
+fn text_is_set_in_closed_outlines_centred_on_its_block() {
+    let g = set_text("Hello\nWorld", 6.0).unwrap();
+    assert_eq!(g.len(), 10);
+    assert!(g.iter().all(|g| g.contours.iter().all(|c| c.len() >= 3 && c[0] != c[c.len() - 1])));
+    let h = ink(&g[..1]);
+    assert!((-h[1] - 6.0).abs() < 0.01, "the H's cap height is the size: {h:?}");
+    for line in 0..2 {
+        let b = ink(&g.iter().filter(|g| g.line == line).cloned().collect::<Vec<_>>());
+        assert!((b[0] + b[2]).abs() < 1.5, "line {line} centred: {b:?}");
+    }
+    let (l0, l1) = (ink(&g[..5]), ink(&g[5..]));
+    assert!(l1[1] > l0[3] - 2.0 && l1[1] > l0[1] + 6.0, "the second line below the first");
+}
+
+#[test]
+fn bad_text_is_refused_naming_the_problem() {
+    let err = |text: &str, size: f64| {
+        let o = Options { message: text.into(), message_size: size, ..Default::default() };
+        o.validate().unwrap_err().to_string()
+    };
+    assert!(err("one\ntwo\nthree", 6.0).contains("3 lines"));
+    let e = err("Ωmega ☃", 6.0);
+    assert!(e.contains("'Ω' (U+03A9)") && e.contains("'☃' (U+2603)"), "{e}");
+    assert!(err("tab\there", 6.0).contains("U+0009"));
+    assert!(err("   ", 6.0).contains("blank"));
+    assert!(err("ok", 0.5).contains("message size"));
+    assert!(err(&"x".repeat(81), 6.0).contains("81 characters"));
+    let o = Options { message: "Café Ünïcode ß".into(), ..Default::default() };
+    o.validate().unwrap();
+}
+
+/// The message reads upright from in front of the open card: on the 90° card a glyph's
+/// baseline→top runs away from the reader (−Y) on the ground and up (+Z) on the backdrop, and
+/// the first glyph lies to the reader's left (−X) of the second.
+#[test]
+fn the_message_is_upright_in_the_folded_card() {
+    for on in [MessageOn::Ground, MessageOn::Backdrop] {
+        let c = card(&options("TL", on, MessageMode::Print)).unwrap();
+        assert!(c.report.ok);
+        let l = &c.layout;
+        let m = l.message.as_ref().expect("placed");
+        assert_eq!(m.glyphs.len(), 2);
+        let (t, ll) = (bbox(&m.glyphs[0].contours[0]), bbox(&m.glyphs[1].contours[0]));
+        // The T's bar: the row of the T's outline that is widest, at the top of the glyph.
+        let pts = &m.glyphs[0].contours[0];
+        let wide: Vec<_> =
+            pts.iter().filter(|p| p[0] < t[0] + 0.05 || p[0] > t[2] - 0.05).collect();
+        let bar_s = wide.iter().map(|p| p[1]).sum::<f64>() / wide.len() as f64;
+        let (foot_s, mid) = (
+            if (bar_s - t[1]).abs() < (bar_s - t[3]).abs() { t[3] } else { t[1] },
+            (t[0] + t[2]) / 2.0,
+        );
+        let foot = lift(l, [mid, foot_s]);
+        let top = lift(l, [mid, bar_s]);
+        let up = [top[0] - foot[0], top[1] - foot[1], top[2] - foot[2]];
+        match on {
+            MessageOn::Ground => {
+                assert!(up[1] < -0.5 && up[2].abs() < 1e-9 && up[0].abs() < 1e-9, "{up:?}")
+            }
+            MessageOn::Backdrop => {
+                assert!(up[2] > 0.5 && up[1].abs() < 1e-9 && up[0].abs() < 1e-9, "{up:?}")
+            }
+        }
+        let (a, b) = (lift(l, [t[0], t[3]]), lift(l, [ll[0], ll[3]]));
+        assert!(a[0] < b[0], "T left of L as the reader sees them");
+        // The L's foot runs to the reader's right of its stem: its widest row is its base.
+        let lp = &m.glyphs[1].contours[0];
+        let right: Vec<_> = lp.iter().filter(|p| p[0] > ll[2] - 0.05).collect();
+        let foot_row = right.iter().map(|p| p[1]).sum::<f64>() / right.len() as f64;
+        let base = lift(l, [ll[2], foot_row]);
+        let stem_top = lift(l, [ll[0], if on == MessageOn::Ground { ll[1] } else { ll[1] }]);
+        match on {
+            MessageOn::Ground => {
+                assert!(base[1] > stem_top[1], "the L's foot is nearer the reader")
+            }
+            MessageOn::Backdrop => assert!(base[2] < stem_top[2], "the L's foot is lower"),
+        }
+    }
+}
+
+/// Every outline within its half and at least the clearance from every cut, fold and edge.
+#[test]
+fn the_message_keeps_clear_of_every_line() {
+    for on in [MessageOn::Ground, MessageOn::Backdrop] {
+        for mode in [MessageMode::Print, MessageMode::Stencil] {
+            let c = card(&options("Hi there\nPopup 24", on, mode)).unwrap();
+            let l = &c.layout;
+            let m = l.message.as_ref().unwrap();
+            let k = l.sheet.mm_per_cell;
+            let mut segs: Vec<[[f64; 2]; 2]> =
+                l.mountains.iter().chain(&l.valleys).copied().collect();
+            for cut in &l.cuts {
+                segs.extend(cut.windows(2).map(|w| [w[0], w[1]]));
+            }
+            let (lo, hi) = l.bounds();
+            segs.extend([
+                [[lo[0], lo[1]], [hi[0], lo[1]]],
+                [[hi[0], lo[1]], [hi[0], hi[1]]],
+                [[hi[0], hi[1]], [lo[0], hi[1]]],
+                [[lo[0], hi[1]], [lo[0], lo[1]]],
+            ]);
+            let outlines: Vec<&Vec<[f64; 2]>> = match mode {
+                MessageMode::Print => m.glyphs.iter().flat_map(|g| g.contours.iter()).collect(),
+                MessageMode::Stencil => m.pieces.iter().collect(),
+            };
+            assert!(!outlines.is_empty());
+            let mut least = f64::INFINITY;
+            for p in outlines.iter().flat_map(|c| c.iter()) {
+                assert_eq!(p[1] >= 0.0, on == MessageOn::Ground, "on its half");
+                for s in &segs {
+                    let d = [s[1][0] - s[0][0], s[1][1] - s[0][1]];
+                    let len2 = d[0] * d[0] + d[1] * d[1];
+                    let t = if len2 > 0.0 {
+                        (((p[0] - s[0][0]) * d[0] + (p[1] - s[0][1]) * d[1]) / len2).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    least = least.min(dist(*p, [s[0][0] + t * d[0], s[0][1] + t * d[1]]) * k);
+                }
+            }
+            assert!(least >= CLEARANCE_MM - 1e-6, "{on:?} {mode:?}: {least} mm from a line");
+        }
+    }
+}
+
+/// A stencil's counters stay held: on a 0.05 mm raster of the ink box, every pixel of paper
+/// (outside all pieces) is reached from the box's border without crossing a piece.
+#[test]
+fn a_stencil_leaves_no_loose_paper() {
+    let c = card(&options("OBA8\nade@%", MessageOn::Ground, MessageMode::Stencil)).unwrap();
+    assert!(c.report.ok, "{:?}", c.report.problems);
+    let l = &c.layout;
+    let m = l.message.as_ref().unwrap();
+    assert!(m.pieces.len() > m.glyphs.len(), "bridges split the glyphs with counters");
+    let mm: Vec<Vec<[f64; 2]>> = m.outlines_mm(l);
+    let b = mm.iter().fold(
+        [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY],
+        |b, c| {
+            let c = bbox(c);
+            [b[0].min(c[0]), b[1].min(c[1]), b[2].max(c[2]), b[3].max(c[3])]
+        },
+    );
+    let px = 0.05;
+    let (w, h) = (((b[2] - b[0]) / px) as usize + 3, ((b[3] - b[1]) / px) as usize + 3);
+    let mut cut = vec![false; w * h];
+    for (j, row) in cut.chunks_mut(w).enumerate() {
+        let y = b[1] + (j as f64 - 1.0 + 0.5) * px;
+        for (i, v) in row.iter_mut().enumerate() {
+            let x = b[0] + (i as f64 - 1.0 + 0.5) * px;
+            *v = mm.iter().any(|c| {
+                let mut inside = false;
+                for k in 0..c.len() {
+                    let (p, q) = (c[k], c[(k + 1) % c.len()]);
+                    if (p[1] > y) != (q[1] > y)
+                        && x < p[0] + (y - p[1]) / (q[1] - p[1]) * (q[0] - p[0])
+                    {
+                        inside = !inside;
+                    }
+                }
+                inside
+            });
+        }
+    }
+    let mut seen = vec![false; w * h];
+    let mut stack: Vec<usize> = (0..w).chain((0..w).map(|i| (h - 1) * w + i)).collect();
+    while let Some(k) = stack.pop() {
+        if seen[k] || cut[k] {
+            continue;
+        }
+        seen[k] = true;
+        let (i, j) = (k % w, k / w);
+        if i > 0 {
+            stack.push(k - 1)
+        }
+        if i + 1 < w {
+            stack.push(k + 1)
+        }
+        if j > 0 {
+            stack.push(k - w)
+        }
+        if j + 1 < h {
+            stack.push(k + w)
+        }
+    }
+    let loose = (0..w * h).filter(|&k| !cut[k] && !seen[k]).count();
+    assert_eq!(loose, 0, "{loose} pixels of paper are not joined to the card");
+    // Without the bridges the same raster has islands: the test can fail.
+    let whole: Vec<Vec<[f64; 2]>> = union(
+        &m.glyphs
+            .iter()
+            .map(|g| Glyph {
+                contours: g
+                    .contours
+                    .iter()
+                    .map(|c| c.iter().map(|p| l.sheet.to_mm(*p)).collect())
+                    .collect(),
+                ..g.clone()
+            })
+            .collect::<Vec<_>>(),
+    )
+    .into_iter()
+    .filter(|s| s.len() > 1)
+    .map(|s| s[1].clone())
+    .collect();
+    assert!(whole.len() >= 8, "the text has counters: {}", whole.len());
+}
+
+#[test]
+fn the_verifier_refuses_a_message_off_flat_paper_or_a_stencil_with_loose_paper() {
+    let c = card(&options("OK", MessageOn::Ground, MessageMode::Stencil)).unwrap();
+    assert!(c.report.ok);
+    // Two pieces overlapping: the paper between them would fall out.
+    let mut l = c.layout.clone();
+    let m = l.message.as_mut().unwrap();
+    let moved: Vec<[f64; 2]> = m.pieces[0].iter().map(|p| [p[0] + 0.05, p[1]]).collect();
+    m.pieces.push(moved);
+    let r = crate::verify::verify(&l);
+    assert!(!r.ok && r.problems.iter().any(|p| p.contains("meet")), "{:?}", r.problems);
+    // The message moved onto the central fold.
+    let mut l = c.layout.clone();
+    let m = l.message.as_mut().unwrap();
+    let s0 = m.bounds[1];
+    for p in m.pieces.iter_mut().flatten() {
+        p[1] -= s0;
+    }
+    let r = crate::verify::verify(&l);
+    assert!(!r.ok && r.problems.iter().any(|p| p.contains("not flat")), "{:?}", r.problems);
+}
+
+#[test]
+fn a_message_that_does_not_fit_is_refused_with_the_figures() {
+    let mut o = options(
+        "A much longer message than this card holds",
+        MessageOn::Ground,
+        MessageMode::Print,
+    );
+    o.message_size = 20.0;
+    let e = card(&o).err().unwrap().to_string();
+    assert!(e.contains("mm wide") && e.contains("--message-size"), "{e}");
+    // The tower fills the middle of the backdrop: the text goes beside it, or is refused at a
+    // position that puts it on the tower.
+    let mut o = options("Hi", MessageOn::Backdrop, MessageMode::Print);
+    o.message_size = 12.0;
+    let c = card(&o).unwrap();
+    let m = c.layout.message.as_ref().unwrap();
+    let mid = c.layout.dims.nx as f64 / 2.0;
+    assert!(m.bounds[2] < mid || m.bounds[0] > mid, "beside the tower: {:?}", m.bounds);
+    o.message_position = MessagePosition::Mm(0.5);
+    let e = card(&o).err().unwrap().to_string();
+    assert!(e.contains("within 2 mm of the card's edge"), "{e}");
+}
+
+#[test]
+fn no_message_leaves_the_layout_without_one() {
+    let c = card(&Options { resolution: 48, ..Default::default() }).unwrap();
+    assert!(c.layout.message.is_none());
+    assert!(!serde_json::to_string(&c.layout).unwrap().contains("message"));
+}
