@@ -268,6 +268,41 @@ fn set_text(text: &str, size_mm: f64) -> Result<Vec<Glyph>> {
     Ok(out)
 }
 
+/// Rows of empty cells to add in front of the ground (first) or on top of the backdrop
+/// (second) for the message's band at the free edge: its height, the clearance each side
+/// and a cell each side for the refined corners, at the sheet's scale with the band. None
+/// for no message, an unusable one (its error comes from [`check`]), or the position "fold"
+/// (the card as it is).
+pub fn room_cells(o: &Options, d: crate::card::GridDims) -> (usize, usize) {
+    if o.message.is_empty() || check(o).is_err() {
+        return (0, 0);
+    }
+    let from = match o.message_position {
+        MessagePosition::Place(MessagePlace::Fold) => return (0, 0),
+        MessagePosition::Place(MessagePlace::Edge) => 0.0,
+        MessagePosition::Mm(d) => d,
+    };
+    let Ok(glyphs) = set_text(&o.message, o.message_size) else { return (0, 0) };
+    let b = ink(&glyphs);
+    let c = CLEARANCE_MM.max(o.min_feature_mm);
+    let band = from.max(c) + (b[3] - b[1]) + c + STEP_MM;
+    let (wu, hu) = (o.sheet_width_mm - 2.0 * o.margin_mm, o.sheet_height_mm - 2.0 * o.margin_mm);
+    let rows = d.ny + d.nz;
+    let mut k = 0usize;
+    for _ in 0..8 {
+        let mpc = (wu / d.nx as f64).min(hu / (rows + k) as f64);
+        let next = ((band / mpc).ceil() as usize + 2).min(4 * rows);
+        if next == k {
+            break;
+        }
+        k = next;
+    }
+    match o.message_on {
+        MessageOn::Ground => (k, 0),
+        MessageOn::Backdrop => (0, k),
+    }
+}
+
 /// The ink box (x0, y0, x1, y1) of glyphs.
 fn ink(glyphs: &[Glyph]) -> [f64; 4] {
     let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];

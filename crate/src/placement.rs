@@ -403,12 +403,15 @@ pub struct Plan {
     pub walls: Option<Walls>,
 }
 
-/// The [`Plan`] of a search of `mesh` with `options`; `up` fixes the up axis, or it is
-/// detected.
+/// The [`Plan`] of a search of `mesh` with `options` (less the message); `up` fixes the up
+/// axis, or it is detected.
 pub fn plan(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Plan> {
     options.validate()?;
     let up_axis = up.unwrap_or_else(|| detect_up(mesh));
-    Ok(Plan { options: options.clone(), up_axis, walls: walls(mesh, up_axis) })
+    // The tries are made without the message: it does not change the ranking, and a place
+    // where it does not fit is the card's error, said once, not a failed try.
+    let options = Options { message: String::new(), ..options.clone() };
+    Ok(Plan { options, up_axis, walls: walls(mesh, up_axis) })
 }
 
 /// What the search does next ([`step`]).

@@ -375,11 +375,14 @@ fn voxelize_as(mesh: &Mesh, opts: &Options, lay: Lay) -> Result<Voxels> {
     };
     let GridFit { cell, phase, .. } = fit;
     let cells = |e: f64| (e / cell).floor() as usize + 1;
-    let dims = GridDims {
+    let mut dims = GridDims {
         nx: ((ext[0] / cell + phase).floor() as usize + 1) + 2 * MARGIN_X,
         ny: cells(ext[1]) + MARGIN_FRONT_TOP,
         nz: cells(ext[2]) + MARGIN_FRONT_TOP,
     };
+    // A band of empty cells for the message at the ground's front or the backdrop's top.
+    let (front, top) = crate::message::room_cells(opts, dims);
+    (dims.ny, dims.nz) = (dims.ny + front, dims.nz + top);
     let total = dims.nx as u64 * dims.ny as u64 * dims.nz as u64;
     if total > opts.limits.max_grid_cells {
         return Err(Error::limit(format!(

@@ -60,6 +60,15 @@ options:
   --no-supports      do not hold stairs and stepped roofs by supports at one end
   --no-colour        print the card without the model's colours
   --paper #RRGGBB    the paper's colour: ground, backdrop, what the model leaves (default #ffffff)
+  --message TEXT     a message on the card, one or two lines (a newline, or \\n, between
+                     them), drawn as letter outlines in every output
+  --message-on H     ground (default: near its front edge, tops towards the fold) or
+                     backdrop (near its top edge)
+  --message-size MM  the letters' cap height (default 6)
+  --message-position P  edge (default: the first clear place from the free edge), fold (the
+                     first from the fold) or a distance in mm from the free edge
+  --message-mode M   print (default: filled letters in the printed outputs) or stencil (the
+                     letters cut out, bridges holding their counters)
   --svg PATH         write the layout as SVG
   --style S          SVG style: print, cutter or simulator (default print); simulator also
                      writes the FOLD file for Origami Simulator (every face a triangle)
@@ -206,6 +215,27 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
                 let (w, h) = parse_sheet(&val(&mut it, &arg)?)?;
                 a.opts.sheet_width_mm = w;
                 a.opts.sheet_height_mm = h;
+            }
+            "--message" => a.opts.message = val(&mut it, &arg)?.replace("\\n", "\n"),
+            "--message-on" => {
+                a.opts.message_on = match val(&mut it, &arg)?.as_str() {
+                    "ground" => popup::options::MessageOn::Ground,
+                    "backdrop" => popup::options::MessageOn::Backdrop,
+                    v => return Err(format!("--message-on {v}: use ground or backdrop")),
+                }
+            }
+            "--message-size" => a.opts.message_size = num(&val(&mut it, &arg)?, &arg)?,
+            "--message-position" => {
+                a.opts.message_position =
+                    popup::options::MessagePosition::parse(&val(&mut it, &arg)?)
+                        .map_err(|e| e.message)?;
+            }
+            "--message-mode" => {
+                a.opts.message_mode = match val(&mut it, &arg)?.as_str() {
+                    "print" => popup::options::MessageMode::Print,
+                    "stencil" => popup::options::MessageMode::Stencil,
+                    v => return Err(format!("--message-mode {v}: use print or stencil")),
+                }
             }
             "--svg" => a.svg = Some(val(&mut it, &arg)?.into()),
             "--fold" => a.fold = Some(val(&mut it, &arg)?.into()),
@@ -370,7 +400,8 @@ fn run(mut a: Args) -> Result<(), String> {
     if !a.placed {
         let mut s = popup::placement::search(&mesh, &a.opts, None).map_err(|e| e.message)?;
         a.opts = s.candidates[0].apply(&a.opts);
-        searched = s.candidates[0].card.take();
+        // The search's cards have no message: the card is made again with it.
+        searched = s.candidates[0].card.take().filter(|_| a.opts.message.is_empty());
         let best = &s.candidates[0];
         let alt: Vec<String> = s.candidates[1..]
             .iter()
@@ -539,6 +570,21 @@ fn run(mut a: Args) -> Result<(), String> {
             c.paper[2]
         ),
         None => println!("colour      none"),
+    }
+    if let Some(m) = &l.message {
+        let on = if m.on == popup::options::MessageOn::Ground { "ground" } else { "backdrop" };
+        let how = match m.mode {
+            popup::options::MessageMode::Print => "printed".to_string(),
+            popup::options::MessageMode::Stencil => {
+                format!("a stencil of {} pieces, {:.2} mm bridges", m.pieces.len(), m.bridge_mm)
+            }
+        };
+        println!(
+            "message     {} letters on the {on}, {} mm tall, {:.1} mm from its free edge, {how}",
+            m.glyphs.len(),
+            m.size_mm,
+            m.from_edge_mm
+        );
     }
     for w in &card.warnings {
         println!("warning     {w}");

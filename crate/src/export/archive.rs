@@ -5,7 +5,7 @@
 use super::{dxf, svg_part, Part, Perforation};
 use crate::colour::ColourImage;
 use crate::layout::Layout;
-use crate::options::SvgStyle;
+use crate::options::{MessageMode, SvgStyle};
 use std::io::Write;
 
 /// A file name from the card's title: letters, digits, `-`, `_`, `.` and spaces kept, the
@@ -24,7 +24,7 @@ pub fn file_stem(title: &str) -> String {
 }
 
 /// The names and contents of the separate files: `STEM-cut.svg`, `STEM-score.svg`,
-/// `STEM-print.svg` (with colours only), `STEM-cut.dxf`, `STEM-score.dxf`.
+/// `STEM-print.svg` (with colours or a printed message only), `STEM-cut.dxf`, `STEM-score.dxf`.
 pub fn separate_files(
     layout: &Layout,
     title: &str,
@@ -34,7 +34,8 @@ pub fn separate_files(
     let stem = file_stem(title);
     let mut files = Vec::new();
     for (part, suffix) in Part::SEPARATE {
-        if part == Part::Print && colours.is_none() {
+        let printed = layout.message.as_ref().is_some_and(|m| m.mode == MessageMode::Print);
+        if part == Part::Print && colours.is_none() && !printed {
             continue;
         }
         let svg = svg_part(layout, SvgStyle::Cutter, title, colours, perforation, part);

@@ -7,6 +7,7 @@
 
 use crate::error::{Error, Result};
 use crate::layout::Layout;
+use crate::options::MessageMode;
 use std::collections::HashMap;
 
 /// How far (mm) a vertex may lie off the straight segment between its kept neighbours and
@@ -59,7 +60,14 @@ pub fn sheet_lines(layout: &Layout) -> SheetLines {
     }
     let on_fold = FoldIndex::new(mountains.iter().chain(&valleys));
     let junction = |p: [f64; 2]| seen.get(&key(p)).is_some_and(|&n| n >= 2) || on_fold.contains(p);
-    let cuts = raw.iter().map(|c| straight_runs(c, junction)).collect();
+    let mut cuts: Vec<Vec<[f64; 2]>> = raw.iter().map(|c| straight_runs(c, junction)).collect();
+    // A stencil message's pieces (DESIGN §6.2): closed cuts, the first point repeated.
+    if let Some(m) = layout.message.as_ref().filter(|m| m.mode == MessageMode::Stencil) {
+        cuts.extend(m.outlines_mm(layout).into_iter().filter(|c| !c.is_empty()).map(|mut c| {
+            c.push(c[0]);
+            c
+        }));
+    }
     SheetLines { cuts, mountains, valleys }
 }
 

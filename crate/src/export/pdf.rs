@@ -7,6 +7,7 @@ use super::card_rect_mm;
 use super::svg::{PRINT_MOUNTAIN_DASH, PRINT_VALLEY_DASH, PRINT_WIDTH_MM};
 use crate::colour::ColourImage;
 use crate::layout::Layout;
+use crate::options::MessageMode;
 use pdf_writer::{Content, Filter, Name, Pdf, Rect, Ref, Str};
 
 /// Points per millimetre (PDF user space is 1/72 inch).
@@ -132,6 +133,18 @@ pub(super) fn pdf_with(
     c.save_state();
     let k = PT_PER_MM as f32;
     c.transform([k, 0.0, 0.0, -k, 0.0, (h * PT_PER_MM) as f32]);
+    // A printed message (DESIGN §6.2): its glyphs filled, beneath the lines.
+    if let Some(m) = layout.message.as_ref().filter(|m| m.mode == MessageMode::Print) {
+        c.set_fill_rgb(0.0, 0.0, 0.0);
+        for g in m.outlines_mm(layout).iter().filter(|g| !g.is_empty()) {
+            c.move_to(g[0][0] as f32, g[0][1] as f32);
+            for q in &g[1..] {
+                c.line_to(q[0] as f32, q[1] as f32);
+            }
+            c.close_path();
+        }
+        c.fill_nonzero();
+    }
     c.set_line_width(PRINT_WIDTH_MM as f32);
     c.set_stroke_rgb(0.0, 0.0, 0.0);
     let (x0, y0, x1, y1) = card_rect_mm(layout);

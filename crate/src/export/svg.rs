@@ -5,7 +5,7 @@ use super::lines::{perforated, sheet_lines, Perforation};
 use super::{card_rect_mm, round3, Part};
 use crate::colour::ColourImage;
 use crate::layout::Layout;
-use crate::options::SvgStyle;
+use crate::options::{MessageMode, SvgStyle};
 use std::fmt::Write;
 
 const SVG_NS: &str = "http://www.w3.org/2000/svg";
@@ -173,6 +173,9 @@ pub(super) fn svg_with(
         if let Some(c) = colours {
             colour_layer(&mut out, c);
         }
+        if (style == SvgStyle::Print && part == Part::All) || part == Part::Print {
+            message_layer(&mut out, layout);
+        }
         let lines = sheet_lines(layout);
         let (x0, y0, x1, y1) = card_rect_mm(layout);
         if matches!(part, Part::All | Part::Cut) {
@@ -266,6 +269,34 @@ fn simulator_body(out: &mut String, layout: &Layout) {
             line(out, at(s[0]), at(s[1]), cut);
         }
     }
+}
+
+/// A printed message (DESIGN §6.2): its glyphs as one filled path (no `<text>`: cutting
+/// software refuses live text), in a `message` layer.
+fn message_layer(out: &mut String, layout: &Layout) {
+    let Some(m) = layout.message.as_ref().filter(|m| m.mode == MessageMode::Print) else {
+        return;
+    };
+    out.push_str(
+        r##"<g id="message" inkscape:groupmode="layer" inkscape:label="message" fill="#000000" fill-rule="nonzero" stroke="none">"##,
+    );
+    out.push_str("\n<path d=\"");
+    for (k, c) in m.outlines_mm(layout).iter().enumerate() {
+        for (j, p) in c.iter().enumerate() {
+            let cmd = if j == 0 {
+                if k == 0 {
+                    "M"
+                } else {
+                    " M"
+                }
+            } else {
+                " L"
+            };
+            let _ = write!(out, "{cmd}{},{}", num(p[0]), num(p[1]));
+        }
+        out.push('Z');
+    }
+    out.push_str("\"/>\n</g>\n");
 }
 
 /// The locked `colour` layer: one PNG of the card's rectangle, as a data URI.

@@ -327,10 +327,11 @@ fn a_message_that_does_not_fit_is_refused_with_the_figures() {
     o.message_size = 20.0;
     let e = card(&o).err().unwrap().to_string();
     assert!(e.contains("mm wide") && e.contains("--message-size"), "{e}");
-    // The tower fills the middle of the backdrop: the text goes beside it, or is refused at a
-    // position that puts it on the tower.
+    // Placed from the fold, on the card as it is, the tower fills the middle of the backdrop:
+    // the text goes beside it.
     let mut o = options("Hi", MessageOn::Backdrop, MessageMode::Print);
     o.message_size = 12.0;
+    o.message_position = MessagePosition::Place(crate::options::MessagePlace::Fold);
     let c = card(&o).unwrap();
     let m = c.layout.message.as_ref().unwrap();
     let mid = c.layout.dims.nx as f64 / 2.0;
@@ -345,4 +346,23 @@ fn no_message_leaves_the_layout_without_one() {
     let c = card(&Options { resolution: 48, ..Default::default() }).unwrap();
     assert!(c.layout.message.is_none());
     assert!(!serde_json::to_string(&c.layout).unwrap().contains("message"));
+}
+
+/// At the free edge (the default) the card gets a band of flat paper for the message: more
+/// rows in front of the ground, or on top of the backdrop, and the text centred in it.
+#[test]
+fn a_band_of_paper_is_added_for_the_message_at_the_free_edge() {
+    let plain = card(&Options { resolution: 48, ..Default::default() }).unwrap().layout.dims;
+    for on in [MessageOn::Ground, MessageOn::Backdrop] {
+        let c = card(&options("Hello", on, MessageMode::Print)).unwrap();
+        let (d, m) = (c.layout.dims, c.layout.message.as_ref().unwrap());
+        assert_eq!(d.nx, plain.nx);
+        match on {
+            MessageOn::Ground => assert!(d.ny > plain.ny && d.nz == plain.nz, "{d:?}"),
+            MessageOn::Backdrop => assert!(d.nz > plain.nz && d.ny == plain.ny, "{d:?}"),
+        }
+        let mid = (m.bounds[0] + m.bounds[2]) / 2.0;
+        assert!((mid - d.nx as f64 / 2.0).abs() < 0.5, "centred: {mid}");
+        assert!((m.from_edge_mm - CLEARANCE_MM).abs() < 1e-9);
+    }
 }
