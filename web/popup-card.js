@@ -34,7 +34,7 @@ import { download } from './save.js';
 
 /**
  * Attribute → generator option, and how the attribute's text is read.
- * @type {Record<string, [keyof GenerateOptions, 'number' | 'axis' | 'bool' | 'count' | 'text']>}
+ * @type {Record<string, [keyof GenerateOptions, 'number' | 'axis' | 'bool' | 'count' | 'text' | 'message' | 'position']>}
  */
 export const OPTIONS = {
   resolution: ['resolution', 'number'],
@@ -57,6 +57,11 @@ export const OPTIONS = {
   colour: ['colour', 'bool'],
   paper: ['paper', 'text'],
   'max-folds': ['maxFolds', 'count'],
+  message: ['message', 'message'],
+  'message-on': ['messageOn', 'text'],
+  'message-size': ['messageSize', 'number'],
+  'message-position': ['messagePosition', 'position'],
+  'message-mode': ['messageMode', 'text'],
 };
 
 const CSS = `
@@ -184,6 +189,8 @@ export class PopupCard extends HTMLElement {
       if (text === null) continue;
       if (kind === 'bool') o[key] = !isOff(text);
       else if (kind === 'axis' || kind === 'text') o[key] = text.trim().toLowerCase();
+      else if (kind === 'message') o[key] = text.replace(/\\n/g, '\n');
+      else if (kind === 'position') o[key] = /^(edge|fold)$/i.test(text.trim()) ? text.trim().toLowerCase() : Number(text);
       else if (kind === 'count' && /^(|none)$/i.test(text.trim())) o[key] = null;
       else o[key] = Number(text);
     }

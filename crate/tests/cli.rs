@@ -353,3 +353,76 @@ fn print_cut_writes_four_files_or_refuses_the_card_with_the_figures() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("silhouette"));
 }
+
+/// `--message` and its flags: a stencil on the backdrop in the SVG and the DXF, reported;
+/// a printed two-line message (the `\n` escape) in the SVG; bad text and flags refused.
+#[test]
+fn the_message_flags_write_the_message_or_refuse_it() {
+    let (svg, dxf) = (tmp("msg.svg"), tmp("msg.dxf"));
+    let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+        .args([&model("building-small-b.glb"), "--resolution", "48", "--no-search"])
+        .args(["--message", "Hello Bob", "--message-on", "backdrop", "--message-size", "7"])
+        .args(["--message-mode", "stencil", "--message-position", "edge", "--svg"])
+        .arg(&svg)
+        .arg("--dxf")
+        .arg(&dxf)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("verifier    pass"), "{text}");
+    assert!(
+        text.contains("message     8 letters on the backdrop, 7 mm tall")
+            && text.contains("stencil of"),
+        "{text}"
+    );
+    let s = std::fs::read_to_string(&svg).unwrap();
+    assert!(!s.contains("<text>Hello") && !s.contains(r#"id="message""#));
+    let d = std::fs::read_to_string(&dxf).unwrap();
+    let plain = Command::new(env!("CARGO_BIN_EXE_popup"))
+        .args([&model("building-small-b.glb"), "--resolution", "48", "--no-search", "--dxf"])
+        .arg(tmp("plain.dxf"))
+        .output()
+        .unwrap();
+    assert!(plain.status.success());
+    let p = std::fs::read_to_string(tmp("plain.dxf")).unwrap();
+    assert!(
+        d.matches("POLYLINE").count() >= p.matches("POLYLINE").count() + 8,
+        "the pieces are cut"
+    );
+    // Printed, two lines by the \n escape, after the placement search.
+    let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+        .args([
+            &model("building-small-b.glb"),
+            "--resolution",
+            "32",
+            "--message",
+            r"Hi\nthere",
+            "--svg",
+        ])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        text.contains("message     7 letters on the ground") && text.contains("printed"),
+        "{text}"
+    );
+    assert!(std::fs::read_to_string(&svg).unwrap().contains(r#"id="message""#));
+    for (flags, want) in [
+        (vec!["--message", "Ωmega"], "'Ω' (U+03A9)"),
+        (vec!["--message", "x", "--message-on", "roof"], "--message-on roof"),
+        (vec!["--message", "x", "--message-mode", "engrave"], "--message-mode engrave"),
+        (vec!["--message", "x", "--message-position", "middle"], "unknown message position"),
+        (vec!["--message", "x", "--message-size", "100"], "message size 100 mm"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+            .args([&model("building-small-b.glb"), "--resolution", "32", "--no-search"])
+            .args(&flags)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(want), "{flags:?}: {err}");
+    }
+}

@@ -104,6 +104,22 @@ export interface GenerateOptions {
    * `svg.cutter` and `dxf`: dash and gap in mm, each 0.1 to 100 (card stock: 1.5 and 1).
    * Null or absent: fold lines. */
   perforate?: { dashMm: number; gapMm: number } | null;
+  /** A message on the card, one or two lines ("\n" between them), drawn as glyph outlines
+   * of the embedded Popup Sans Bold (Latin-1); empty or absent: none. Refused, naming them,
+   * for more lines or characters the font lacks, and when it does not fit on flat paper. */
+  message?: string;
+  /** The ground (default: near its front edge, tops towards the fold) or the backdrop (near
+   * its top edge, tops up): upright for a reader in front of the open card. */
+  messageOn?: 'ground' | 'backdrop';
+  /** The letters' cap height, mm (2 to 60; default 6). */
+  messageSize?: number;
+  /** "edge" (default: a band of flat paper added at the free edge, the text in it), "fold"
+   * (the first clear place from the fold, on the card as it is) or a distance in mm from the
+   * free edge to the text. */
+  messagePosition?: 'edge' | 'fold' | number;
+  /** "print" (default: filled outlines in the printed outputs) or "stencil" (cut out, with
+   * bridges holding the counters; in every cut output). */
+  messageMode?: 'print' | 'stencil';
 }
 
 /** Hand edits of a card (paper §6). */
