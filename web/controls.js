@@ -10,7 +10,7 @@ import { CONTROL_IDS, PRESETS, presetOf, sheetSize } from './settings.js';
 export function readControls() {
   const v = /** @type {Controls} */ ({});
   for (const id of CONTROL_IDS) {
-    const el = /** @type {HTMLInputElement | HTMLSelectElement} */ ($(id));
+    const el = /** @type {HTMLInputElement | HTMLSelectElement | HTMLTextAreaElement} */ ($(id));
     v[id] = el instanceof HTMLInputElement && el.type === 'checkbox' ? String(el.checked) : el.value;
   }
   return v;
@@ -21,7 +21,7 @@ export function writeControls(values) {
   for (const id of CONTROL_IDS) {
     const value = values[id];
     if (value === undefined) continue;
-    const el = /** @type {HTMLInputElement | HTMLSelectElement} */ ($(id));
+    const el = /** @type {HTMLInputElement | HTMLSelectElement | HTMLTextAreaElement} */ ($(id));
     if (el instanceof HTMLInputElement && el.type === 'checkbox') el.checked = value !== 'false';
     else el.value = value;
   }
@@ -60,7 +60,7 @@ export function attachControls({ onChange }) {
       onChange();
     });
   }
-  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'min-island', 'strict-feature', 'straight-cuts', 'fit-grid', 'openings', 'supports', 'max-folds', 'model-colours', 'paper', 'perforate'])) {
+  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'min-island', 'strict-feature', 'straight-cuts', 'fit-grid', 'openings', 'supports', 'max-folds', 'model-colours', 'paper', 'perforate', 'message', 'message-on', 'message-size', 'message-mode'])) {
     // Number fields recompute on 'change' (Enter or leaving the field), not on every keystroke.
     $(id).addEventListener('change', () => {
       syncControlLabels();

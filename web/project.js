@@ -137,5 +137,8 @@ export function readProject(text) {
   if (perf != null && (typeof perf !== 'object' || !Number.isFinite(perf.dashMm) || !Number.isFinite(perf.gapMm))) {
     throw new Error('the project\'s "options.perforate" must be null or {"dashMm": 1.5, "gapMm": 1} (mm)');
   }
+  if (options.message !== undefined && typeof options.message !== 'string') {
+    throw new Error('the project\'s "options.message" must be text');
+  }
   return { model, options: /** @type {GenerateOptions} */ (options) };
 }

@@ -12,6 +12,7 @@ export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
   'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'min-island', 'strict-feature', 'straight-cuts',
   'fit-grid', 'openings', 'supports', 'max-folds', 'preset', 'model-colours', 'paper', 'perforate',
+  'message', 'message-on', 'message-size', 'message-mode',
 ]);
 
 /**
@@ -156,6 +157,10 @@ export function toOptions(c, detected) {
     colour: c['model-colours'] !== 'false',
     paper: /^#[0-9a-fA-F]{6}$/.test(c.paper ?? '') ? c.paper.toLowerCase() : WHITE,
     perforate: perforationOf(c.perforate),
+    message: c.message ?? '',
+    messageOn: c['message-on'] === 'backdrop' ? 'backdrop' : 'ground',
+    messageSize: c['message-size'] === undefined || c['message-size'] === '' ? 6 : Number(c['message-size']),
+    messageMode: c['message-mode'] === 'stencil' ? 'stencil' : 'print',
   };
 }
 
@@ -218,6 +223,10 @@ export function controlsFromOptions(options, defaults = {}) {
     'model-colours': String(d.colour !== false),
     paper: typeof d.paper === 'string' && /^#[0-9a-fA-F]{6}$/.test(d.paper) ? d.paper.toLowerCase() : WHITE,
     perforate: Object.entries(PERFORATIONS).find(([, p]) => d.perforate?.dashMm === p.dashMm && d.perforate?.gapMm === p.gapMm)?.[0] ?? '',
+    message: typeof d.message === 'string' ? d.message : '',
+    'message-on': d.messageOn === 'backdrop' ? 'backdrop' : 'ground',
+    'message-size': String(d.messageSize ?? 6),
+    'message-mode': d.messageMode === 'stencil' ? 'stencil' : 'print',
   };
   return { ...c, preset: presetOf(c) };
 }

@@ -15,6 +15,7 @@ const DEFAULT_CONTROLS = Object.freeze({
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
   'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'fit-grid': 'false', openings: 'true', supports: 'true', 'max-folds': '',
   preset: 'custom', 'model-colours': 'true', paper: '#ffffff', perforate: '',
+  message: '', 'message-on': 'ground', 'message-size': '6', 'message-mode': 'print',
 });
 const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
 
@@ -46,8 +47,9 @@ test('toOptions converts every control to the option the generator takes', () =>
     sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, reliefMm: 0,
     minIslandMm2: 0, strictFeature: false, straightCuts: true, fitGrid: true, openings: false, supports: false, maxFolds: null,
     colour: false, paper: '#ffeedd', perforate: null,
+    message: '', messageOn: 'ground', messageSize: 6, messageMode: 'print',
   });
-  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'straightCuts', 'fitGrid', 'maxFolds', 'colour', 'paper', 'perforate'].includes(k)) assert.equal(typeof v, 'number', k);
+  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'straightCuts', 'fitGrid', 'maxFolds', 'colour', 'paper', 'perforate', 'message', 'messageOn', 'messageMode'].includes(k)) assert.equal(typeof v, 'number', k);
   assert.equal(toOptions(controls()).colour, true, 'the model\'s colours are on by default');
   assert.equal(toOptions(controls({ paper: 'red' })).paper, '#ffffff', 'a colour the generator cannot read is white');
   assert.equal(toOptions(controls({ 'max-folds': '150' })).maxFolds, 150, 'a fold budget');
@@ -64,6 +66,11 @@ test('toOptions converts every control to the option the generator takes', () =>
     assert.equal(controlsFromOptions(toOptions(controls({ perforate: name }))).perforate, name, 'both ways');
   }
   assert.equal(controlsFromOptions({ perforate: { dashMm: 7, gapMm: 2 } }).perforate, '', 'not a preset: fold lines shown');
+  const m = toOptions(controls({ message: 'Happy\nBirthday', 'message-on': 'backdrop', 'message-size': '8.5', 'message-mode': 'stencil' }));
+  assert.deepEqual([m.message, m.messageOn, m.messageSize, m.messageMode], ['Happy\nBirthday', 'backdrop', 8.5, 'stencil']);
+  const back = controlsFromOptions(m);
+  assert.deepEqual([back.message, back['message-on'], back['message-size'], back['message-mode']], ['Happy\nBirthday', 'backdrop', '8.5', 'stencil'], 'both ways');
+  assert.equal(toOptions(controls({ 'message-on': 'roof', 'message-mode': 'x' })).messageOn, 'ground', 'only the two halves');
 });
 
 test('the up axis: auto is the detected axis, else Y; Y and Z are themselves', () => {
