@@ -43,8 +43,9 @@ pub struct FoldedMesh {
     pub line_kind: Vec<u8>,
     /// Bounding box of the card at 90°, mm: min xyz then max xyz.
     pub bounds: [f32; 6],
-    /// Per vertex: sRGB RGBA of its face (DESIGN §3.10); empty for a card without colours.
-    /// A coloured mesh gives each face its own four vertices, so colours do not blend.
+    /// Per vertex: sRGB RGBA of its face (DESIGN §3.10), alpha 0 for the paper; empty for a
+    /// card without colours or message. A coloured mesh gives each face its own four
+    /// vertices, so colours do not blend. A message's triangles come after the faces'.
     pub colour: Vec<u8>,
 }
 
@@ -127,6 +128,7 @@ pub fn folded_mesh(layout: &Layout, colours: Option<&crate::colour::Colours>) ->
         }
     }
     out.bounds = [lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]];
+    crate::message::mesh::add_to_mesh(layout, &mut out);
     out
 }
 

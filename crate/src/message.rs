@@ -17,6 +17,7 @@ use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::float::single::SingleFloatOverlay;
 use serde::Serialize;
 
+pub mod mesh;
 mod stencil;
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests;

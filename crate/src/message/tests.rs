@@ -366,3 +366,57 @@ fn a_band_of_paper_is_added_for_the_message_at_the_free_edge() {
         assert!((m.from_edge_mm - CLEARANCE_MM).abs() < 1e-9);
     }
 }
+
+/// The folded view's mesh carries the message: dark triangles just off the ground covering
+/// exactly the glyphs' area, after the faces' triangles, which keep the paper (alpha 0).
+#[test]
+fn the_folded_mesh_draws_the_message_on_the_paper() {
+    let c = card(&options("Popup 8", MessageOn::Ground, MessageMode::Print)).unwrap();
+    let l = &c.layout;
+    let mut bare = l.clone();
+    bare.message = None;
+    let (with, without) =
+        (crate::folded::folded_mesh(l, None), crate::folded::folded_mesh(&bare, None));
+    assert!(without.colour.is_empty());
+    let n0 = without.positions.len() / 3;
+    assert_eq!(with.positions[..3 * n0], without.positions[..]);
+    assert_eq!(with.indices[..without.indices.len()], without.indices[..]);
+    assert_eq!(with.colour.len(), with.positions.len() / 3 * 4);
+    assert!(with.colour[..4 * n0].iter().all(|&v| v == 0), "the faces stay paper");
+    let at = |v: u32| [0, 1, 2].map(|a| with.positions[3 * v as usize + a] as f64);
+    let mut area = 0.0;
+    for t in with.indices[without.indices.len()..].chunks(3) {
+        let (a, b, e) = (at(t[0]), at(t[1]), at(t[2]));
+        assert!(t.iter().all(|&v| v as usize >= n0 && with.colour[4 * v as usize + 3] == 255));
+        assert!(
+            [a, b, e].iter().all(|p| (p[2] - mesh::LIFT_MM).abs() < 1e-4),
+            "just above the ground"
+        );
+        area += ((b[0] - a[0]) * (e[1] - a[1]) - (e[0] - a[0]) * (b[1] - a[1])).abs() / 2.0;
+    }
+    let k = l.sheet.mm_per_cell;
+    let glyphs: f64 = union(&l.message.as_ref().unwrap().glyphs)
+        .iter()
+        .map(|s| {
+            s.iter()
+                .map(|c| {
+                    (0..c.len())
+                        .map(|i| {
+                            c[i][0] * c[(i + 1) % c.len()][1] - c[(i + 1) % c.len()][0] * c[i][1]
+                        })
+                        .sum::<f64>()
+                        .abs()
+                        / 2.0
+                })
+                .enumerate()
+                .map(|(i, a)| if i == 0 { a } else { -a })
+                .sum::<f64>()
+        })
+        .sum::<f64>()
+        * k
+        * k;
+    assert!(
+        area > 0.97 * glyphs && area < 1.001 * glyphs,
+        "{area} mm² of triangles, {glyphs} mm² of glyphs"
+    );
+}

@@ -163,7 +163,7 @@ impl Scene {
             verts.push(mesh.patch[i] as f32);
             // The face's colour (sRGB, alpha 1), or alpha 0: the paper tints.
             match mesh.colour.get(4 * i..4 * i + 4) {
-                Some(c) => verts.extend(c[..3].iter().map(|&v| v as f32 / 255.0).chain([1.0])),
+                Some(c) => verts.extend(c.iter().map(|&v| v as f32 / 255.0)),
                 None => verts.extend_from_slice(&[0.0; 4]),
             }
         }
