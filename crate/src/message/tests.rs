@@ -145,10 +145,10 @@ fn the_message_is_upright_in_the_folded_card() {
         let up = [top[0] - foot[0], top[1] - foot[1], top[2] - foot[2]];
         match on {
             MessageOn::Ground => {
-                assert!(up[1] < -0.5 && up[2].abs() < 1e-9 && up[0].abs() < 1e-9, "{up:?}")
+                assert!(up[1] < -0.5 && up[2].abs() < 1e-9 && up[0].abs() < 1e-9, "{up:?}");
             }
             MessageOn::Backdrop => {
-                assert!(up[2] > 0.5 && up[1].abs() < 1e-9 && up[0].abs() < 1e-9, "{up:?}")
+                assert!(up[2] > 0.5 && up[1].abs() < 1e-9 && up[0].abs() < 1e-9, "{up:?}");
             }
         }
         let (a, b) = (lift(l, [t[0], t[3]]), lift(l, [ll[0], ll[3]]));
@@ -158,10 +158,10 @@ fn the_message_is_upright_in_the_folded_card() {
         let right: Vec<_> = lp.iter().filter(|p| p[0] > ll[2] - 0.05).collect();
         let foot_row = right.iter().map(|p| p[1]).sum::<f64>() / right.len() as f64;
         let base = lift(l, [ll[2], foot_row]);
-        let stem_top = lift(l, [ll[0], if on == MessageOn::Ground { ll[1] } else { ll[1] }]);
+        let stem_top = lift(l, [ll[0], ll[1]]);
         match on {
             MessageOn::Ground => {
-                assert!(base[1] > stem_top[1], "the L's foot is nearer the reader")
+                assert!(base[1] > stem_top[1], "the L's foot is nearer the reader");
             }
             MessageOn::Backdrop => assert!(base[2] < stem_top[2], "the L's foot is lower"),
         }
@@ -260,16 +260,16 @@ fn a_stencil_leaves_no_loose_paper() {
         seen[k] = true;
         let (i, j) = (k % w, k / w);
         if i > 0 {
-            stack.push(k - 1)
+            stack.push(k - 1);
         }
         if i + 1 < w {
-            stack.push(k + 1)
+            stack.push(k + 1);
         }
         if j > 0 {
-            stack.push(k - w)
+            stack.push(k - w);
         }
         if j + 1 < h {
-            stack.push(k + w)
+            stack.push(k + w);
         }
     }
     let loose = (0..w * h).filter(|&k| !cut[k] && !seen[k]).count();
