@@ -73,10 +73,29 @@ pub enum MessageMode {
 /// of every line from the free edge (`"edge"`) or from the fold (`"fold"`), or a distance in mm
 /// from the free edge (front edge of the ground, top edge of the backdrop) to the text.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(untagged, try_from = "PositionRepr")]
 pub enum MessagePosition {
     Mm(f64),
     Place(MessagePlace),
+}
+
+/// [`MessagePosition`] as JSON gives it: a number, or a name checked by
+/// [`MessagePosition::parse`] (so an unknown one is named in the error).
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum PositionRepr {
+    Mm(f64),
+    Name(String),
+}
+
+impl TryFrom<PositionRepr> for MessagePosition {
+    type Error = String;
+    fn try_from(r: PositionRepr) -> std::result::Result<Self, String> {
+        match r {
+            PositionRepr::Mm(v) => Ok(MessagePosition::Mm(v)),
+            PositionRepr::Name(s) => MessagePosition::parse(&s).map_err(|e| e.message),
+        }
+    }
 }
 
 /// The named places of [`MessagePosition`].

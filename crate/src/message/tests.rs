@@ -420,3 +420,24 @@ fn the_folded_mesh_draws_the_message_on_the_paper() {
         "{area} mm² of triangles, {glyphs} mm² of glyphs"
     );
 }
+
+#[test]
+fn the_position_reads_from_json_as_a_name_or_mm() {
+    let read = |j: &str| serde_json::from_str::<Options>(j).map(|o| o.message_position);
+    assert_eq!(read(r#"{"messagePosition": 12.5}"#).unwrap(), MessagePosition::Mm(12.5));
+    assert_eq!(
+        read(r#"{"messagePosition": "fold"}"#).unwrap(),
+        MessagePosition::Place(crate::options::MessagePlace::Fold)
+    );
+    assert_eq!(read("{}").unwrap(), MessagePosition::default());
+    let e = read(r#"{"messagePosition": "middle"}"#).unwrap_err().to_string();
+    assert!(e.contains("unknown message position 'middle'"), "{e}");
+    let o: Options = serde_json::from_str(
+        r#"{"message": "Hi", "messageOn": "backdrop", "messageMode": "stencil", "messageSize": 9}"#,
+    )
+    .unwrap();
+    assert_eq!(
+        (o.message_on, o.message_mode, o.message_size),
+        (MessageOn::Backdrop, MessageMode::Stencil, 9.0)
+    );
+}
