@@ -12,9 +12,6 @@
 use crate::error::{Error, Result};
 use crate::layout::Layout;
 use crate::options::{MessageMode, MessageOn, MessagePlace, MessagePosition, Options};
-use i_overlay::core::fill_rule::FillRule;
-use i_overlay::core::overlay_rule::OverlayRule;
-use i_overlay::float::single::SingleFloatOverlay;
 use serde::Serialize;
 
 pub mod mesh;
@@ -598,11 +595,4 @@ pub fn place(layout: &Layout, o: &Options) -> Result<Option<Message>> {
         size_mm: o.message_size,
         bridge_mm,
     }))
-}
-
-/// The union of glyphs' contours (mm), as shapes: outer contour first, then holes.
-fn union(glyphs: &[Glyph]) -> Vec<Vec<Vec<[f64; 2]>>> {
-    let subj: Vec<Vec<[f64; 2]>> = glyphs.iter().flat_map(|g| g.contours.iter().cloned()).collect();
-    let none: Vec<Vec<[f64; 2]>> = Vec::new();
-    subj.overlay(&none, OverlayRule::Subject, FillRule::NonZero)
 }

@@ -274,25 +274,22 @@ fn a_stencil_leaves_no_loose_paper() {
     }
     let loose = (0..w * h).filter(|&k| !cut[k] && !seen[k]).count();
     assert_eq!(loose, 0, "{loose} pixels of paper are not joined to the card");
-    // Without the bridges the same raster has islands: the test can fail.
-    let whole: Vec<Vec<[f64; 2]>> = union(
-        &m.glyphs
-            .iter()
-            .map(|g| Glyph {
-                contours: g
-                    .contours
-                    .iter()
-                    .map(|c| c.iter().map(|p| l.sheet.to_mm(*p)).collect())
-                    .collect(),
-                ..g.clone()
-            })
-            .collect::<Vec<_>>(),
-    )
-    .into_iter()
-    .filter(|s| s.len() > 1)
-    .map(|s| s[1].clone())
-    .collect();
-    assert!(whole.len() >= 8, "the text has counters: {}", whole.len());
+    // The text has counters (contours wound against their glyph's outer one): without the
+    // bridges the raster would have islands.
+    let counters: usize = m
+        .glyphs
+        .iter()
+        .map(|g| {
+            let outer = g
+                .contours
+                .iter()
+                .map(|c| stencil::area2(c))
+                .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+                .unwrap();
+            g.contours.iter().filter(|c| stencil::area2(c).signum() != outer.signum()).count()
+        })
+        .sum();
+    assert!(counters >= 9, "the text has counters: {counters}");
 }
 
 #[test]
@@ -395,22 +392,16 @@ fn the_folded_mesh_draws_the_message_on_the_paper() {
         area += ((b[0] - a[0]) * (e[1] - a[1]) - (e[0] - a[0]) * (b[1] - a[1])).abs() / 2.0;
     }
     let k = l.sheet.mm_per_cell;
-    let glyphs: f64 = union(&l.message.as_ref().unwrap().glyphs)
+    let glyphs: f64 = l
+        .message
+        .as_ref()
+        .unwrap()
+        .glyphs
         .iter()
-        .map(|s| {
-            s.iter()
-                .map(|c| {
-                    (0..c.len())
-                        .map(|i| {
-                            c[i][0] * c[(i + 1) % c.len()][1] - c[(i + 1) % c.len()][0] * c[i][1]
-                        })
-                        .sum::<f64>()
-                        .abs()
-                        / 2.0
-                })
-                .enumerate()
-                .map(|(i, a)| if i == 0 { a } else { -a })
-                .sum::<f64>()
+        .map(|g| {
+            let a: Vec<f64> = g.contours.iter().map(|c| stencil::area2(c) / 2.0).collect();
+            let outer = a.iter().copied().max_by(|x, y| x.abs().total_cmp(&y.abs())).unwrap();
+            a.iter().sum::<f64>() * outer.signum()
         })
         .sum::<f64>()
         * k
