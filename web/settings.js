@@ -158,9 +158,9 @@ export function toOptions(c, detected) {
     paper: /^#[0-9a-fA-F]{6}$/.test(c.paper ?? '') ? c.paper.toLowerCase() : WHITE,
     perforate: perforationOf(c.perforate),
     message: c.message ?? '',
-    messageOn: c['message-on'] === 'backdrop' ? 'backdrop' : 'ground',
+    messageOn: /** @type {'ground' | 'backdrop'} */ (c['message-on'] === 'backdrop' ? 'backdrop' : 'ground'),
     messageSize: c['message-size'] === undefined || c['message-size'] === '' ? 6 : Number(c['message-size']),
-    messageMode: c['message-mode'] === 'stencil' ? 'stencil' : 'print',
+    messageMode: /** @type {'print' | 'stencil'} */ (c['message-mode'] === 'stencil' ? 'stencil' : 'print'),
   };
 }
 

@@ -63,26 +63,39 @@ pub(crate) fn triangulate(poly: &[[f64; 2]]) -> Vec<[usize; 3]> {
     out
 }
 
-/// The simple polygons (sheet mm) the view draws: a stencil's pieces, or the printed glyphs
-/// split by hairline bridges into polygons without holes.
+/// The simple polygons (sheet mm) the view draws: a stencil's pieces, or each printed glyph
+/// split by hairline bridges into polygons without holes (a glyph that does not split, such
+/// as 'ç' whose parts overlap: its outer contours, counters filled).
 fn shapes(layout: &Layout, m: &Message) -> Vec<Vec<[f64; 2]>> {
     match m.mode {
         MessageMode::Stencil => m.outlines_mm(layout),
-        MessageMode::Print => {
-            let mm: Vec<_> = m
-                .glyphs
-                .iter()
-                .map(|g| super::Glyph {
+        MessageMode::Print => m
+            .glyphs
+            .iter()
+            .flat_map(|g| {
+                let mm = super::Glyph {
                     contours: g
                         .contours
                         .iter()
                         .map(|c| c.iter().map(|p| layout.sheet.to_mm(*p)).collect())
                         .collect(),
                     ..g.clone()
+                };
+                stencil::glyph(&mm, 0.02).unwrap_or_else(|_| {
+                    let outer = mm.contours.iter().map(|c| area2(c)).fold(0.0, |a: f64, b| {
+                        if b.abs() > a.abs() {
+                            b
+                        } else {
+                            a
+                        }
+                    });
+                    mm.contours
+                        .into_iter()
+                        .filter(|c| area2(c).signum() == outer.signum())
+                        .collect()
                 })
-                .collect();
-            stencil::pieces(&mm, 0.02).unwrap_or_default()
-        }
+            })
+            .collect(),
     }
 }
 

@@ -143,23 +143,46 @@ fn glyph_pieces(contours: &[Vec<P>], bridge: f64) -> Option<Vec<Vec<P>>> {
     Some(out)
 }
 
+/// One glyph's pieces (sheet mm), or an `options` error naming the letter: contours that do
+/// not split, or parts that touch (a composite glyph such as 'ç', whose cedilla meets the c).
+pub(super) fn glyph(g: &Glyph, bridge: f64) -> Result<Vec<Vec<P>>> {
+    let fail = |why: &str| {
+        Error::options(format!(
+            "the message cannot be cut as a stencil: the letter '{}' {why}; leave it out or use \
+             messageMode print",
+            g.ch
+        ))
+    };
+    let ps: Vec<Vec<P>> = glyph_pieces(&g.contours, bridge)
+        .ok_or_else(|| fail(&format!("does not split into pieces at its {bridge:.2} mm bridges")))?
+        .into_iter()
+        .filter(|c| c.len() >= 3 && area2(c).abs() / 2.0 > 1e-4)
+        .collect();
+    match crate::verify::stencil_problem(&ps) {
+        Some(_) => Err(fail("has parts that touch, which a stencil cannot keep apart")),
+        None => Ok(ps),
+    }
+}
+
 /// The pieces cut out (sheet mm), each a simple polygon without holes, apart from each other.
 pub(super) fn pieces(glyphs: &[Glyph], bridge: f64) -> Result<Vec<Vec<P>>> {
-    let mut out = Vec::new();
-    for g in glyphs {
-        let Some(ps) = glyph_pieces(&g.contours, bridge) else {
+    let each: Vec<Vec<Vec<P>>> = glyphs.iter().map(|g| glyph(g, bridge)).collect::<Result<_>>()?;
+    for (k, w) in each.windows(2).enumerate() {
+        let two: Vec<Vec<P>> = w.concat();
+        if crate::verify::stencil_problem(&two).is_some() {
             return Err(Error::options(format!(
-                "the message cannot be cut as a stencil: the letter '{}' does not split into \
-                 pieces at its {bridge:.2} mm bridges; use messageMode print",
-                g.ch
+                "the message cannot be cut as a stencil: the letters '{}' and '{}' touch; put a \
+                 space between them or use messageMode print",
+                glyphs[k].ch,
+                glyphs[k + 1].ch
             )));
-        };
-        out.extend(ps.into_iter().filter(|c| c.len() >= 3 && area2(c).abs() / 2.0 > 1e-4));
+        }
     }
+    let out: Vec<Vec<P>> = each.concat();
     if let Some(why) = crate::verify::stencil_problem(&out) {
         return Err(Error::options(format!(
-            "the message cannot be cut as a stencil ({why}: letters touching, or a bridge \
-             leaving a sliver): use a larger messageSize, other letters, or messageMode print"
+            "the message cannot be cut as a stencil ({why}): use a larger messageSize, other \
+             letters, or messageMode print"
         )));
     }
     Ok(out)

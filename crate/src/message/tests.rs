@@ -432,3 +432,59 @@ fn the_position_reads_from_json_as_a_name_or_mm() {
         (MessageOn::Backdrop, MessageMode::Stencil, 9.0)
     );
 }
+
+/// Every character the font has, alone at 6 mm, cuts as a stencil: pieces without holes,
+/// apart from each other, covering the glyph less its bridges.
+#[test]
+fn every_character_of_the_font_cuts_as_a_stencil() {
+    let chars: String =
+        (' '..='~').chain('\u{a1}'..='\u{ff}').filter(|c| !c.is_control()).collect();
+    let mut failed = Vec::new();
+    for ch in chars.chars().filter(|c| *c != ' ') {
+        let g = set_text(&ch.to_string(), 6.0).unwrap();
+        if g.is_empty() {
+            continue;
+        }
+        if "Çç".contains(ch) {
+            // Composite: the cedilla overlaps the c.
+            let e = stencil::pieces(&g, 1.0).unwrap_err().to_string();
+            assert!(e.contains(&format!("the letter '{ch}' has parts that touch")), "{e}");
+            continue;
+        }
+        match stencil::pieces(&g, stencil::bridge_mm(6.0, 1.0)) {
+            Ok(p) => {
+                let area: f64 = p.iter().map(|c| stencil::area2(c).abs() / 2.0).sum();
+                let a: Vec<f64> = g[0].contours.iter().map(|c| stencil::area2(c) / 2.0).collect();
+                let outer = a.iter().copied().max_by(|x, y| x.abs().total_cmp(&y.abs())).unwrap();
+                let whole = a.iter().sum::<f64>() * outer.signum();
+                // '$' loses most: two small counters, two strips across a narrow glyph.
+                if !(area <= whole + 1e-6 && area > 0.5 * whole) {
+                    failed.push(format!("{ch}: {area:.2} of {whole:.2} mm²"));
+                }
+            }
+            Err(e) => failed.push(format!("{ch}: {e}")),
+        }
+    }
+    assert!(failed.is_empty(), "{failed:#?}");
+}
+
+/// Random text, printable or not, is either refused or placed: never a panic.
+#[test]
+fn random_text_is_refused_or_placed_never_a_panic() {
+    let mut rng = crate::test_util::Lcg(24);
+    let pool: Vec<char> = "aZ09 ,.!?éßØ@%&\n\r\t\u{0}\u{301}Ω☃😀~".chars().collect();
+    let layout = card(&Options { resolution: 32, ..Default::default() }).unwrap().layout;
+    for _ in 0..200 {
+        let n = rng.below(12) as usize;
+        let text: String = (0..n).map(|_| pool[rng.below(pool.len() as u64) as usize]).collect();
+        let o = Options {
+            message: text,
+            message_size: [1.0, 3.0, 6.0, 30.0, 80.0][rng.below(5) as usize],
+            message_mode: if rng.below(2) == 0 { MessageMode::Print } else { MessageMode::Stencil },
+            ..Default::default()
+        };
+        if o.validate().is_ok() {
+            let _ = place(&layout, &o);
+        }
+    }
+}
