@@ -39,7 +39,15 @@ pub fn cost(layout: &Layout) -> Cost {
     let mut length = 0.0;
     let mut corners = 0;
     let cos_corner = CORNER_DEG.to_radians().cos();
-    for line in &layout.cuts {
+    // A stencil message's pieces are cut too (DESIGN §6.2), each a closed line.
+    let stencil: Vec<Vec<[f64; 2]>> = layout
+        .message
+        .iter()
+        .flat_map(|m| m.pieces.iter())
+        .filter(|p| !p.is_empty())
+        .map(|p| p.iter().chain(&p[..1]).copied().collect())
+        .collect();
+    for line in layout.cuts.iter().chain(&stencil) {
         let closed = line.len() > 2 && line.first() == line.last();
         for w in line.windows(2) {
             length += ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt() * k;
@@ -84,7 +92,7 @@ pub fn cost(layout: &Layout) -> Cost {
     Cost {
         mountains,
         valleys,
-        cut_lines: layout.cuts.len(),
+        cut_lines: layout.cuts.len() + stencil.len(),
         cut_length_mm: length,
         corners,
         narrowest_mm: if narrowest.is_finite() { narrowest } else { 0.0 },

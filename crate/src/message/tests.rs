@@ -488,3 +488,29 @@ fn random_text_is_refused_or_placed_never_a_panic() {
         }
     }
 }
+
+/// A stencil's pieces are counted in what the card costs to cut; a printed message is not.
+#[test]
+fn a_stencil_adds_its_cuts_to_the_cost() {
+    let c = card(&options("OBA", MessageOn::Ground, MessageMode::Stencil)).unwrap();
+    let mut bare = c.layout.clone();
+    let pieces = bare.message.take().unwrap().pieces;
+    let (with, without) = (crate::cost::cost(&c.layout), crate::cost::cost(&bare));
+    assert_eq!(with.cut_lines, without.cut_lines + pieces.len());
+    let k = c.layout.sheet.mm_per_cell;
+    let len: f64 = pieces
+        .iter()
+        .map(|p| (0..p.len()).map(|i| dist(p[i], p[(i + 1) % p.len()])).sum::<f64>() * k)
+        .sum();
+    assert!((with.cut_length_mm - without.cut_length_mm - len).abs() < 1e-6);
+    assert!(with.hand_minutes > without.hand_minutes);
+    let p = card(&options("OBA", MessageOn::Ground, MessageMode::Print)).unwrap();
+    assert_eq!(
+        p.cost,
+        crate::cost::cost(&{
+            let mut l = p.layout.clone();
+            l.message = None;
+            l
+        })
+    );
+}
