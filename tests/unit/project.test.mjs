@@ -84,6 +84,19 @@ const START = Object.freeze({
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
   'min-feature': '1', relief: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'fit-grid': 'false', openings: 'true', supports: 'true', 'max-folds': '',
   preset: 'custom', 'model-colours': 'true', paper: '#ffffff', perforate: '',
+  message: '', 'message-on': 'ground', 'message-size': '6', 'message-mode': 'print',
+});
+
+test('a project keeps the message, both ways; a message that is not text is refused', () => {
+  const controls = { ...START, message: 'Happy\nBirthday', 'message-on': 'backdrop', 'message-size': '9', 'message-mode': 'stencil' };
+  const options = runOptions(controls, NO_EDITS, null, 'y');
+  const back = readProject(JSON.stringify(projectOf({ model: SAMPLE, options })));
+  assert.deepEqual([back.options.message, back.options.messageOn, back.options.messageSize, back.options.messageMode], ['Happy\nBirthday', 'backdrop', 9, 'stencil']);
+  const c = controlsFromOptions(back.options, toOptions(START));
+  assert.deepEqual([c.message, c['message-on'], c['message-size'], c['message-mode']], ['Happy\nBirthday', 'backdrop', '9', 'stencil']);
+  assert.throws(() => readProject(project({ options: { message: 42 } })), /"options.message" must be text/);
+  // A project written before the message: none.
+  assert.equal(controlsFromOptions({ resolution: 64 }, {}).message, '');
 });
 
 test('a project keeps the colour choice and the paper colour, both ways', () => {
