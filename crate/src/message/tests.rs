@@ -514,3 +514,23 @@ fn a_stencil_adds_its_cuts_to_the_cost() {
         })
     );
 }
+
+/// On the backdrop the view's triangles stand just in front of it (y = the lift) and above
+/// the fold, stencil pieces included.
+#[test]
+fn the_folded_mesh_puts_a_backdrop_message_in_front_of_the_backdrop() {
+    let c = card(&options("Hi O", MessageOn::Backdrop, MessageMode::Stencil)).unwrap();
+    let l = &c.layout;
+    let mut bare = l.clone();
+    bare.message = None;
+    let n0 = crate::folded::folded_mesh(&bare, None).positions.len() / 3;
+    let m = crate::folded::folded_mesh(l, None);
+    let extra = &m.positions[3 * n0..];
+    let pieces: usize = l.message.as_ref().unwrap().pieces.iter().map(|p| p.len()).sum();
+    assert_eq!(extra.len(), 3 * pieces);
+    for p in extra.chunks(3) {
+        assert!((p[1] as f64 - mesh::LIFT_MM).abs() < 1e-4 && p[2] > 0.0, "{p:?}");
+    }
+    assert!(m.orientation[n0..].iter().all(|&o| o == 1));
+    assert!(m.patch[n0..].iter().all(|&p| p == l.backdrop));
+}
