@@ -284,6 +284,10 @@ fn mesh_to_js(m: &FoldedMesh) -> Object {
     o
 }
 
+fn sheet_mm(layout: &crate::layout::Layout, p: [f64; 2]) -> [f64; 2] {
+    layout.sheet.to_mm(p)
+}
+
 fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, JsValue> {
     let layout = &card.layout;
     let mesh = folded_mesh(layout, card.colours.as_ref());
@@ -331,6 +335,25 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
         _ => set(&out, "colour", JsValue::NULL),
     }
     set(&out, "warnings", to_js(&card.warnings));
+    match &layout.message {
+        Some(m) => {
+            let o = Object::new();
+            let (a, b) = (
+                sheet_mm(layout, [m.bounds[0], m.bounds[1]]),
+                sheet_mm(layout, [m.bounds[2], m.bounds[3]]),
+            );
+            set(&o, "on", to_js(&m.on));
+            set(&o, "mode", to_js(&m.mode));
+            set(&o, "sizeMm", m.size_mm);
+            set(&o, "fromEdgeMm", m.from_edge_mm);
+            set(&o, "bridgeMm", m.bridge_mm);
+            set(&o, "boundsMm", to_js(&[a[0], a[1], b[0], b[1]]));
+            set(&o, "letters", m.glyphs.len() as u32);
+            set(&o, "pieces", m.pieces.len() as u32);
+            set(&out, "message", o);
+        }
+        None => set(&out, "message", JsValue::NULL),
+    }
     set(&out, "fold", export::fold_file_placed(layout, title, &card.placement));
     set(&out, "pdf", Uint8Array::from(&export::pdf_coloured(layout, title, image.as_ref())[..]));
 

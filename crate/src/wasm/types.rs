@@ -433,6 +433,25 @@ export interface CardResult {
   colour: CardColour | null;
   /** What the reader read liberally or left out (a missing texture, say): the card was made. */
   warnings: string[];
+  /** The message as placed (DESIGN §6.2), or null without one. */
+  message: CardMessage | null;
+}
+
+/** Where a card's message went. */
+export interface CardMessage {
+  on: "ground" | "backdrop";
+  mode: "print" | "stencil";
+  /** Cap height, mm. */
+  sizeMm: number;
+  /** From the free edge (front of the ground, top of the backdrop) to the text, mm. */
+  fromEdgeMm: number;
+  /** Stencil bridge width, mm (0 when printed). */
+  bridgeMm: number;
+  /** The text's ink box on the sheet, mm: [x0, y0, x1, y1]. */
+  boundsMm: [number, number, number, number];
+  letters: number;
+  /** Stencil pieces cut out (0 when printed). */
+  pieces: number;
 }
 
 /** Errors thrown by `generate`: a JS `Error` with the Rust message and its kind. */
