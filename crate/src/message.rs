@@ -37,6 +37,8 @@ pub const MAX_CHARS: usize = 80;
 pub const SIZE_MM: (f64, f64) = (2.0, 60.0);
 /// Step of the search for a clear place, mm.
 const STEP_MM: f64 = 0.25;
+/// Most steps of that search in each direction.
+const MAX_STEPS: usize = 400;
 
 /// One glyph of the message, placed: its closed contours (the last point is not repeated).
 #[derive(Debug, Clone, Serialize)]
@@ -336,14 +338,20 @@ pub(crate) fn segment_meets_box(a: [f64; 2], b: [f64; 2], r: [f64; 4]) -> bool {
     true
 }
 
-/// The base faces (column, row) that a box in cells, grown by one cell for the refined corners'
-/// safe zones, may touch.
-pub(crate) fn cells_near(layout: &Layout, r: [f64; 4]) -> impl Iterator<Item = (usize, i32)> {
+/// The range of base faces (columns i0..=i1, rows m0..=m1) that a box in cells, grown by one
+/// cell for the refined corners' safe zones, may touch; empty when i0 > i1 or m0 > m1.
+fn near_range(layout: &Layout, r: [f64; 4]) -> (usize, usize, i32, i32) {
     let d = layout.dims;
     let i0 = (crate::num::floor(r[0]) as i64 - 1).max(0) as usize;
-    let i1 = ((crate::num::floor(r[2]) as i64 + 1).max(0) as usize).min(d.nx - 1);
+    let i1 = ((crate::num::floor(r[2]) as i64 + 1).max(0) as usize).min(d.nx.saturating_sub(1));
     let m0 = (crate::num::floor(r[1]) as i64 - 1).max(d.m_min() as i64) as i32;
     let m1 = (crate::num::floor(r[3]) as i64 + 1).min(d.m_end() as i64 - 1) as i32;
+    (i0, i1, m0, m1)
+}
+
+/// The base faces (column, row) of [`near_range`].
+pub(crate) fn cells_near(layout: &Layout, r: [f64; 4]) -> impl Iterator<Item = (usize, i32)> {
+    let (i0, i1, m0, m1) = near_range(layout, r);
     (i0..=i1).flat_map(move |i| (m0..=m1).map(move |m| (i, m)))
 }
 
@@ -375,16 +383,14 @@ impl FreeCells {
     fn clear(&self, layout: &Layout, r: [f64; 4]) -> bool {
         let sh = &layout.sheet;
         let (p, q) = (sh.to_cells([r[0], r[1]]), sh.to_cells([r[2], r[3]]));
-        let (mut i0, mut i1, mut r0, mut r1) = (usize::MAX, 0, usize::MAX, 0);
-        for (i, m) in cells_near(layout, [p[0], p[1], q[0], q[1]]) {
-            let rr = (m - layout.dims.m_min()) as usize;
-            (i0, i1, r0, r1) = (i0.min(i), i1.max(i + 1), r0.min(rr), r1.max(rr + 1));
-        }
-        if i0 == usize::MAX {
+        let (i0, i1, m0, m1) = near_range(layout, [p[0], p[1], q[0], q[1]]);
+        if i0 > i1 || m0 > m1 {
             return false;
         }
+        let (r0, r1) =
+            ((m0 - layout.dims.m_min()) as usize, (m1 - layout.dims.m_min()) as usize + 1);
         let at = |i: usize, r: usize| self.sum[i * (self.rows + 1) + r];
-        at(i1, r1) + at(i0, r0) - at(i0, r1) - at(i1, r0) == 0
+        at(i1 + 1, r1) + at(i0, r0) - at(i0, r1) - at(i1 + 1, r0) == 0
     }
 }
 
@@ -491,21 +497,24 @@ pub fn place(layout: &Layout, o: &Options) -> Result<Option<Message>> {
         };
         (dy, [dx + b[0] - c, dy + b[1] - c, dx + b[2] + c, dy + b[3] + c])
     };
-    let steps = ((d_max - c) / STEP_MM).floor() as usize;
+    // Steps of 0.25 mm, coarser on a huge sheet (at most MAX_STEPS of each).
+    let step_d = STEP_MM.max((d_max - c) / MAX_STEPS as f64);
+    let steps = (((d_max - c) / step_d).floor() as usize).min(MAX_STEPS);
     let tries: Vec<f64> = match o.message_position {
         MessagePosition::Mm(d) => vec![d],
         MessagePosition::Place(MessagePlace::Edge) => {
-            (0..=steps).map(|k| c + k as f64 * STEP_MM).collect()
+            (0..=steps).map(|k| c + k as f64 * step_d).collect()
         }
         MessagePosition::Place(MessagePlace::Fold) => {
-            (0..=steps).map(|k| d_max - k as f64 * STEP_MM).collect()
+            (0..=steps).map(|k| d_max - k as f64 * step_d).collect()
         }
     };
     // Centred across the card first; else the shift nearest the centre that is clear.
     let room = ((cb[0] - ca[0] - w - 2.0 * c) / 2.0).max(0.0);
+    let step_x = STEP_MM.max(room / MAX_STEPS as f64);
     let shifts: Vec<f64> = std::iter::once(0.0)
-        .chain((1..=(room / STEP_MM).floor() as usize).flat_map(|k| {
-            let t = k as f64 * STEP_MM;
+        .chain((1..=((room / step_x).floor() as usize).min(MAX_STEPS)).flat_map(|k| {
+            let t = k as f64 * step_x;
             [t, -t]
         }))
         .collect();

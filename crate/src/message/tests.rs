@@ -534,3 +534,31 @@ fn the_folded_mesh_puts_a_backdrop_message_in_front_of_the_backdrop() {
     assert!(m.orientation[n0..].iter().all(|&o| o == 1));
     assert!(m.patch[n0..].iter().all(|&p| p == l.backdrop));
 }
+
+/// The prefix-sum test of a box agrees with looking at each face near it.
+#[test]
+fn the_quick_free_cells_test_agrees_with_the_faces() {
+    let c = card(&Options { resolution: 32, ..Default::default() }).unwrap();
+    let l = &c.layout;
+    let mut rng = crate::test_util::Lcg(7);
+    let (w, h) = (l.sheet.width_mm, l.sheet.height_mm);
+    for on in [MessageOn::Ground, MessageOn::Backdrop] {
+        let free = FreeCells::new(l, on);
+        let (mut yes, mut no) = (0, 0);
+        for _ in 0..2000 {
+            let x0 = rng.below(w as u64) as f64 + 0.37;
+            let y0 = rng.below(h as u64) as f64 + 0.61;
+            let r = [x0, y0, x0 + rng.below(40) as f64 + 0.5, y0 + rng.below(30) as f64 + 0.5];
+            let (p, q) = (l.sheet.to_cells([r[0], r[1]]), l.sheet.to_cells([r[2], r[3]]));
+            let cells: Vec<_> = cells_near(l, [p[0], p[1], q[0], q[1]]).collect();
+            let want = !cells.is_empty() && cells.iter().all(|&(i, m)| flat(l, i, m, on));
+            assert_eq!(free.clear(l, r), want, "{on:?} {r:?}");
+            if want {
+                yes += 1;
+            } else {
+                no += 1;
+            }
+        }
+        assert!(yes > 50 && no > 50, "both answers tried: {yes} / {no}");
+    }
+}
