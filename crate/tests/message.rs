@@ -179,6 +179,14 @@ fn the_message_reads_upright_in_the_fold_files_folded_form() {
         let l = &c.layout;
         let fold: serde_json::Value = serde_json::from_str(&export::fold_file(l, "card")).unwrap();
         let v2: Vec<[f64; 2]> = serde_json::from_value(fold["vertices_coords"].clone()).unwrap();
+        // The outlines ride along as `popup:message`, in the crease pattern's frame.
+        let msg = &fold["popup:message"];
+        assert_eq!(msg["mode"], "print");
+        let want: usize = l.message.as_ref().unwrap().glyphs.iter().map(|g| g.contours.len()).sum();
+        assert_eq!(msg["outlines"].as_array().unwrap().len(), want);
+        let mut bare = l.clone();
+        bare.message = None;
+        assert!(!export::fold_file(&bare, "card").contains("popup:message"));
         let frame = &fold["file_frames"][0];
         let v3: Vec<[f64; 3]> = serde_json::from_value(frame["vertices_coords"].clone()).unwrap();
         let faces: Vec<Vec<usize>> =

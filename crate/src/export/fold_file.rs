@@ -521,6 +521,30 @@ struct FoldFile<'a> {
     model_to_folded: Option<[[f64; 4]; 4]>,
     #[serde(rename = "popup:modelToFoldedUnits", skip_serializing_if = "Option::is_none")]
     model_to_folded_units: Option<Units>,
+    /// The card's message (DESIGN §6.2), in the crease pattern's frame.
+    #[serde(rename = "popup:message", skip_serializing_if = "Option::is_none")]
+    message: Option<FoldMessage>,
+}
+
+/// `popup:message`: the message's outlines (printed glyphs, or stencil pieces cut out), mm,
+/// in frame 0 (y up). Not in the faces: a stencil's holes are not cut out of the patch.
+#[derive(Serialize)]
+pub(super) struct FoldMessage {
+    mode: crate::options::MessageMode,
+    on: crate::options::MessageOn,
+    outlines: Vec<Vec<[f64; 2]>>,
+}
+
+/// The layout's message for [`write`].
+pub(super) fn fold_message(layout: &Layout) -> Option<FoldMessage> {
+    let m = layout.message.as_ref()?;
+    let h = layout.sheet.height_mm;
+    let outlines = m
+        .outlines_mm(layout)
+        .into_iter()
+        .map(|c| c.into_iter().map(|p| [super::round3(p[0]), super::round3(h - p[1])]).collect())
+        .collect();
+    Some(FoldMessage { mode: m.mode, on: m.on, outlines })
 }
 
 #[derive(Serialize)]
@@ -666,7 +690,7 @@ fn fold_len(g: &Graph, title: &str) -> usize {
 /// Frame 1 (`foldedForm`, inheriting the rest) has the 3D vertices of the card opened to 90°,
 /// in mm: x along the central fold, y up, z towards the viewer; ground y = 0, backdrop z = 0.
 pub fn fold_file(layout: &Layout, title: &str) -> String {
-    write(&graph(layout), title, None)
+    write(&graph(layout), title, None, fold_message(layout))
 }
 
 /// [`fold_file`] with the model's placement recorded (key `popup:modelToFolded`): the 4 × 4
@@ -674,7 +698,8 @@ pub fn fold_file(layout: &Layout, title: &str) -> String {
 /// (metres for glTF), to its place in the `foldedForm` frame, in mm — so that other tools can
 /// measure the card against the model.
 pub fn fold_file_placed(layout: &Layout, title: &str, placement: &Placement) -> String {
-    write(&graph(layout), title, Some(model_to_folded(placement, layout.sheet.mm_per_cell)))
+    let m = Some(model_to_folded(placement, layout.sheet.mm_per_cell));
+    write(&graph(layout), title, m, fold_message(layout))
 }
 
 /// [`fold_file`] for Origami Simulator: every face a triangle made here, one quadrilateral
@@ -683,7 +708,7 @@ pub fn fold_file_placed(layout: &Layout, title: &str, placement: &Placement) -> 
 /// given. Larger than [`fold_file`]: interior lattice vertices are written.
 pub fn fold_file_simulator(layout: &Layout, title: &str, placement: Option<&Placement>) -> String {
     let m = placement.map(|p| model_to_folded(p, layout.sheet.mm_per_cell));
-    write(&simulator_graph(layout), title, m)
+    write(&simulator_graph(layout), title, m, fold_message(layout))
 }
 
 /// The matrix of [`fold_file_placed`]: the file's axes mapped into the card frame and turned
@@ -700,7 +725,12 @@ pub fn model_to_folded(placement: &Placement, mm_per_cell: f64) -> [[f64; 4]; 4]
 }
 
 /// The FOLD text of a crease-pattern graph.
-pub(super) fn write(g: &Graph, title: &str, model_to_folded: Option<[[f64; 4]; 4]>) -> String {
+pub(super) fn write(
+    g: &Graph,
+    title: &str,
+    model_to_folded: Option<[[f64; 4]; 4]>,
+    message: Option<FoldMessage>,
+) -> String {
     // Cuts are written as the paper's edge (`B`), so the frames have no `C` edge.
     let cuts = "noCuts";
     let file = FoldFile {
@@ -732,6 +762,7 @@ pub(super) fn write(g: &Graph, title: &str, model_to_folded: Option<[[f64; 4]; 4
             to: "the foldedForm frame, mm",
             convention: "row-major; folded = M · model",
         }),
+        message,
     };
     let mut out = Vec::with_capacity(fold_len(g, title) + 1);
     if serde_json::to_writer(&mut out, &file).is_err() {

@@ -81,7 +81,7 @@ fn shoelace(ring: &[[f64; 2]]) -> f64 {
 
 /// The FOLD text of `l` with a vertex at every lattice vertex on a face's outline.
 fn lattice_text(l: &Layout, title: &str) -> String {
-    write(&lattice_graph(l), title, None)
+    write(&lattice_graph(l), title, None, None)
 }
 
 /// The kind of the layout edge between two layout faces beside one side.
