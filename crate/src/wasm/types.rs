@@ -107,6 +107,22 @@ export interface GenerateOptions {
    * `svg.cutter` and `dxf`: dash and gap in mm, each 0.1 to 100 (card stock: 1.5 and 1).
    * Null or absent: fold lines. */
   perforate?: { dashMm: number; gapMm: number } | null;
+  /** A message on the card, one or two lines ("\n" between them), drawn as glyph outlines
+   * of the embedded Popup Sans Bold (Latin-1); empty or absent: none. Refused, naming them,
+   * for more lines or characters the font lacks, and when it does not fit on flat paper. */
+  message?: string;
+  /** The ground (default: near its front edge, tops towards the fold) or the backdrop (near
+   * its top edge, tops up): upright for a reader in front of the open card. */
+  messageOn?: 'ground' | 'backdrop';
+  /** The letters' cap height, mm (2 to 60; default 6). */
+  messageSize?: number;
+  /** "edge" (default: a band of flat paper added at the free edge, the text in it), "fold"
+   * (the first clear place from the fold, on the card as it is) or a distance in mm from the
+   * free edge to the text. */
+  messagePosition?: 'edge' | 'fold' | number;
+  /** "print" (default: filled outlines in the printed outputs) or "stencil" (cut out, with
+   * bridges holding the counters; in every cut output). */
+  messageMode?: 'print' | 'stencil';
 }
 
 /** Hand edits of a card (paper §6). */
@@ -420,6 +436,25 @@ export interface CardResult {
   colour: CardColour | null;
   /** What the reader read liberally or left out (a missing texture, say): the card was made. */
   warnings: string[];
+  /** The message as placed (DESIGN §6.2), or null without one. */
+  message: CardMessage | null;
+}
+
+/** Where a card's message went. */
+export interface CardMessage {
+  on: "ground" | "backdrop";
+  mode: "print" | "stencil";
+  /** Cap height, mm. */
+  sizeMm: number;
+  /** From the free edge (front of the ground, top of the backdrop) to the text, mm. */
+  fromEdgeMm: number;
+  /** Stencil bridge width, mm (0 when printed). */
+  bridgeMm: number;
+  /** The text's ink box on the sheet, mm: [x0, y0, x1, y1]. */
+  boundsMm: [number, number, number, number];
+  letters: number;
+  /** Stencil pieces cut out (0 when printed). */
+  pieces: number;
 }
 
 /** Errors thrown by `generate`: a JS `Error` with the Rust message and its kind. */
