@@ -39,7 +39,7 @@ export const SVG_NS = 'http://www.w3.org/2000/svg';
  *   'edits': HTMLDivElement, 'edits-list': HTMLUListElement, 'clear-edits': HTMLButtonElement,
  *   'model-colours': HTMLInputElement, 'paper': HTMLInputElement, 'warnings': HTMLUListElement,
  *   'message': HTMLTextAreaElement, 'message-on': HTMLSelectElement, 'message-size': HTMLInputElement,
- *   'message-mode': HTMLSelectElement,
+ *   'message-mode': HTMLSelectElement, 'message-position': HTMLSelectElement,
  *   'openings': HTMLInputElement, 'supports': HTMLInputElement, 'openings-box': HTMLDivElement, 'openings-list': HTMLUListElement,
  *   'placement': HTMLDivElement, 'placement-status': HTMLSpanElement,
  *   'placement-stop': HTMLButtonElement, 'placement-retry': HTMLButtonElement,

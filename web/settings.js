@@ -12,7 +12,7 @@ export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
   'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'step', 'min-island', 'strict-feature', 'straight-cuts',
   'fit-grid', 'openings', 'supports', 'max-folds', 'preset', 'model-colours', 'paper', 'perforate',
-  'message', 'message-on', 'message-size', 'message-mode',
+  'message', 'message-on', 'message-position', 'message-size', 'message-mode',
 ]);
 
 /**
@@ -160,6 +160,7 @@ export function toOptions(c, detected) {
     perforate: perforationOf(c.perforate),
     message: c.message ?? '',
     messageOn: /** @type {'ground' | 'backdrop'} */ (c['message-on'] === 'backdrop' ? 'backdrop' : 'ground'),
+    messagePosition: /** @type {'edge' | 'fold'} */ (c['message-position'] === 'fold' ? 'fold' : 'edge'),
     messageSize: c['message-size'] === undefined || c['message-size'] === '' ? 6 : Number(c['message-size']),
     messageMode: /** @type {'print' | 'stencil'} */ (c['message-mode'] === 'stencil' ? 'stencil' : 'print'),
   };
@@ -227,6 +228,8 @@ export function controlsFromOptions(options, defaults = {}) {
     perforate: Object.entries(PERFORATIONS).find(([, p]) => d.perforate?.dashMm === p.dashMm && d.perforate?.gapMm === p.gapMm)?.[0] ?? '',
     message: typeof d.message === 'string' ? d.message : '',
     'message-on': d.messageOn === 'backdrop' ? 'backdrop' : 'ground',
+    // A distance in mm (the command line's, JS) is shown as the free edge it is measured from.
+    'message-position': d.messagePosition === 'fold' ? 'fold' : 'edge',
     'message-size': String(d.messageSize ?? 6),
     'message-mode': d.messageMode === 'stencil' ? 'stencil' : 'print',
   };

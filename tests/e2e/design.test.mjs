@@ -1,5 +1,5 @@
 // The page's design controls: a message typed in the settings is drawn on the card as letter
-// outlines (no live text), where it said; a character the font lacks is refused by name and
+// outlines (no live text), at the free edge or near the fold as asked; a character the font lacks is refused by name and
 // the previous card stays; "Roof steps" makes a new card with the step asked.
 //
 //   cd tests && node --test e2e/design.test.mjs
@@ -55,6 +55,20 @@ test('a message typed in the settings is drawn on the ground as outlines, and ve
   });
   assert.ok(!shown.texts.some((t) => /Happy|Anna/.test(t)), `no live text: ${shown.texts}`);
   assert.ok(shown.message > 0, 'the message is drawn on the sheet as paths');
+});
+
+test('"Near the fold" puts the message further from the free edge than "At the free edge"', { timeout: GEN_TIMEOUT * 2 }, async () => {
+  const edge = (await card()).message;
+  const n = await h.cardsShown();
+  await page.selectOption('#message-position', 'fold');
+  await h.waitForCard(n);
+  const fold = await card();
+  assert.ok(fold.ok && fold.message, 'a verified card with its message');
+  assert.ok(fold.message.fromEdgeMm > edge.fromEdgeMm + 5, `fold ${fold.message.fromEdgeMm} mm, edge ${edge.fromEdgeMm} mm from the free edge`);
+  const m = await h.cardsShown();
+  await page.selectOption('#message-position', 'edge');
+  await h.waitForCard(m);
+  assert.equal((await card()).message.fromEdgeMm, edge.fromEdgeMm, 'back at the edge');
 });
 
 test('a character the font lacks is refused by name, and the previous card stays', { timeout: GEN_TIMEOUT }, async () => {

@@ -84,7 +84,7 @@ const START = Object.freeze({
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
   'min-feature': '1', relief: '0', step: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'fit-grid': 'false', openings: 'true', supports: 'true', 'max-folds': '',
   preset: 'custom', 'model-colours': 'true', paper: '#ffffff', perforate: '',
-  message: '', 'message-on': 'ground', 'message-size': '6', 'message-mode': 'print',
+  message: '', 'message-on': 'ground', 'message-position': 'edge', 'message-size': '6', 'message-mode': 'print',
 });
 
 test('a project keeps the message, both ways; a message that is not text is refused', () => {

@@ -15,7 +15,7 @@ const DEFAULT_CONTROLS = Object.freeze({
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
   'min-feature': '1', relief: '0', step: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'fit-grid': 'false', openings: 'true', supports: 'true', 'max-folds': '',
   preset: 'custom', 'model-colours': 'true', paper: '#ffffff', perforate: '',
-  message: '', 'message-on': 'ground', 'message-size': '6', 'message-mode': 'print',
+  message: '', 'message-on': 'ground', 'message-position': 'edge', 'message-size': '6', 'message-mode': 'print',
 });
 const controls = (over = {}) => ({ ...DEFAULT_CONTROLS, ...over });
 
@@ -47,9 +47,9 @@ test('toOptions converts every control to the option the generator takes', () =>
     sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, reliefMm: 0, stepMm: 0,
     minIslandMm2: 0, strictFeature: false, straightCuts: true, fitGrid: true, openings: false, supports: false, maxFolds: null,
     colour: false, paper: '#ffeedd', perforate: null,
-    message: '', messageOn: 'ground', messageSize: 6, messageMode: 'print',
+    message: '', messageOn: 'ground', messagePosition: 'edge', messageSize: 6, messageMode: 'print',
   });
-  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'straightCuts', 'fitGrid', 'maxFolds', 'colour', 'paper', 'perforate', 'message', 'messageOn', 'messageMode'].includes(k)) assert.equal(typeof v, 'number', k);
+  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'straightCuts', 'fitGrid', 'maxFolds', 'colour', 'paper', 'perforate', 'message', 'messageOn', 'messagePosition', 'messageMode'].includes(k)) assert.equal(typeof v, 'number', k);
   assert.equal(toOptions(controls()).colour, true, 'the model\'s colours are on by default');
   assert.equal(toOptions(controls({ paper: 'red' })).paper, '#ffffff', 'a colour the generator cannot read is white');
   assert.equal(toOptions(controls({ 'max-folds': '150' })).maxFolds, 150, 'a fold budget');
@@ -71,6 +71,10 @@ test('toOptions converts every control to the option the generator takes', () =>
   const back = controlsFromOptions(m);
   assert.deepEqual([back.message, back['message-on'], back['message-size'], back['message-mode']], ['Happy\nBirthday', 'backdrop', '8.5', 'stencil'], 'both ways');
   assert.equal(toOptions(controls({ 'message-on': 'roof', 'message-mode': 'x' })).messageOn, 'ground', 'only the two halves');
+  assert.equal(toOptions(controls({ 'message-position': 'fold' })).messagePosition, 'fold');
+  assert.equal(toOptions(controls({ 'message-position': 'middle' })).messagePosition, 'edge', 'only the two places');
+  assert.equal(controlsFromOptions({ messagePosition: 'fold' }, {})['message-position'], 'fold', 'both ways');
+  assert.equal(controlsFromOptions({ messagePosition: 12 }, {})['message-position'], 'edge', 'a distance from the free edge shows as the edge');
 });
 
 test('the up axis: auto is the detected axis, else Y; Y and Z are themselves', () => {
