@@ -353,9 +353,7 @@ fn shape(
         strict: options.strict_feature,
         exact_planes: vox.fit.planar >= crate::voxelize::MIN_PLANAR,
     };
-    let accept = |t: &Depths| {
-        verify::verify(&layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm)).ok
-    };
+    let accept = |t: &Depths| verify::stands(t);
     let (s, rounds) = refine::detail_rounds(s0, s, &detail, weight, memo, accept);
     if detail.strict
         && hopeless.is_some_and(|max| layout::fold_count(&s) as f64 * BUDGET_HOPELESS > max as f64)
@@ -370,10 +368,7 @@ fn shape(
     progress("support", at + 0.005);
     let width = min_cells.max((SUPPORT_MIN_MM / mpc).ceil() as usize).max(2);
     let (mut s, held) = if options.supports {
-        support::hold_steps(s0, s, width, |t| {
-            let l = layout::build(t, &Vertices::lattice(t.dims), sheet, options.margin_mm);
-            verify::verify(&l).ok
-        })
+        support::hold_steps(s0, s, width, verify::stands)
     } else {
         (s, Vec::new())
     };

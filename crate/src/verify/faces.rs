@@ -3,6 +3,7 @@
 
 use super::sheet::{fmt_pt, Plane, Sheet, K_H, K_NONE, K_V};
 use super::{Cat, Problems, CORNER_NAMES, CORNER_OFFSETS, MAX_PLANE, NONE, TOL};
+use crate::card::{plane, Depths, Orientation, HOLE, UNSET};
 use crate::layout::Layout;
 
 /// What the faces say, per base face (cell) and per lattice vertex.
@@ -184,6 +185,57 @@ pub(super) fn check_faces(layout: &Layout, sh: &Sheet, pr: &mut Problems) -> Cel
                 }
             });
         }
+    }
+    cells
+}
+
+/// What the lattice layout of card `s` (every vertex at its lattice point, as
+/// `layout::build` lays it out with `Vertices::lattice`) would give [`check_faces`], read from
+/// the depths: each base face's plane from `card::plane`, the lattice vertices, the holes; and
+/// check 2's candidate rule (Prop. 1) on each plane. Checks 1's other rules hold on such a
+/// layout by construction (its faces are its cells, lifted).
+pub(super) fn cells_of_depths(s: &Depths, sh: &Sheet, pr: &mut Problems) -> Cells {
+    let n = sh.cells();
+    let mut cells = Cells {
+        face: (0..n as u32).collect(),
+        count: vec![1; n],
+        kind: vec![K_NONE; n],
+        c: vec![0; n],
+        vpos: Vec::with_capacity(sh.vertices()),
+        hole: vec![false; n],
+    };
+    for i in 0..=sh.nx as i64 {
+        for m in sh.m_min..=sh.m_end {
+            cells.vpos.push([i as f64, m as f64]);
+        }
+    }
+    for cell in 0..n {
+        let (i, m) = sh.cell_coords(cell);
+        let q = s.get(i as usize, m as i32);
+        if q == HOLE {
+            cells.hole[cell] = true;
+            continue;
+        }
+        if q == UNSET {
+            pr.add(Cat::Face, || format!("base face col {i}, row {m} has no face"));
+            continue;
+        }
+        let pl = match plane(m as i32, q) {
+            (Orientation::Horizontal, z) => Plane { kind: K_H, c: z as i64 },
+            (Orientation::Vertical, y) => Plane { kind: K_V, c: y as i64 },
+        };
+        let ((yb, zb), (yf, zf)) = (pl.yz(m), pl.yz(m + 1));
+        if yb.min(yf) < 0 || zb.min(zf) < 0 {
+            pr.add(Cat::Face, || {
+                format!(
+                    "the face of base face col {i}, row {m} on the {} is not a candidate of its \
+                     base face: it reaches behind the backdrop or below the ground (Prop. 1)",
+                    pl.describe()
+                )
+            });
+        }
+        cells.kind[cell] = pl.kind;
+        cells.c[cell] = pl.c as i32;
     }
     cells
 }

@@ -29,6 +29,7 @@ mod order;
 mod patches;
 mod sheet;
 
+use crate::card::Depths;
 use crate::layout::Layout;
 use faces::check_faces;
 use freedom::degrees_of_freedom;
@@ -138,6 +139,9 @@ impl Problems {
             self.lines.push(msg());
         }
     }
+    fn any(&self) -> bool {
+        self.counts.iter().any(|&n| n > 0)
+    }
     fn finish(mut self, report: &mut Report) {
         for (k, &n) in self.counts.iter().enumerate() {
             if n > PER_CATEGORY {
@@ -158,18 +162,74 @@ impl Problems {
 pub fn verify(layout: &Layout) -> Report {
     let mut pr = Problems::default();
     let mut report = Report { faces: layout.faces.len(), ..Default::default() };
-    let Some(sh) = Sheet::new(layout, &mut pr) else {
+    let Some(sh) = Sheet::new(layout.dims, &mut pr) else {
         pr.finish(&mut report);
         return report;
     };
-    report.base_faces = sh.cells();
     let cells = check_faces(layout, &sh, &mut pr);
+    check_card(&sh, &cells, Some(layout), false, pr, report)
+}
+
+/// The checks that decide whether card `s` stands, run on its depths instead of a layout: what
+/// [`verify`] finds on `s`'s lattice layout (`layout::build` with `Vertices::lattice`), whose
+/// faces are its cells lifted onto their planes and whose lines are drawn from the same
+/// joins, so that checks 1 and 4 hold on it by construction: check 2's candidate rule and
+/// checks 3, 5 and 6 (DESIGN §4). For the generator's tries (the detail pass, the supports),
+/// a fraction of the time of laying out and verifying each; a finished card is always laid out
+/// and given to [`verify`]. `crate/tests/verify_depths.rs` holds the two to the same answer.
+pub fn verify_depths(s: &Depths) -> Report {
+    depths_report(s, false)
+}
+
+/// [`verify_depths`]; with `quick`, it stops at the first check that finds a problem (the
+/// report then says only that it is not ok).
+fn depths_report(s: &Depths, quick: bool) -> Report {
+    let mut pr = Problems::default();
+    let mut report = Report { faces: s.dims.nx * s.dims.rows(), ..Default::default() };
+    let Some(sh) = Sheet::new(s.dims, &mut pr) else {
+        pr.finish(&mut report);
+        return report;
+    };
+    let cells = faces::cells_of_depths(s, &sh, &mut pr);
+    check_card(&sh, &cells, None, quick, pr, report)
+}
+
+/// Does card `s` stand: [`verify_depths`]`(s).ok`. With debug assertions (the tests) it is
+/// also held to [`verify`] of `s`'s lattice layout, on every try the generator makes.
+pub fn stands(s: &Depths) -> bool {
+    let ok = depths_report(s, true).ok;
+    debug_assert_eq!(
+        ok,
+        verify(&crate::layout::build(
+            s,
+            &crate::lattice::Vertices::lattice(s.dims),
+            [210.0, 297.0],
+            10.0
+        ))
+        .ok,
+        "verify_depths and verify disagree on a card of {:?}",
+        s.dims
+    );
+    ok
+}
+
+/// Checks 2 to 7 on the base faces' planes `cells` (check 4 and 7 only with the `layout` whose
+/// lines and message they read); with `quick`, none after the first that finds a problem.
+fn check_card(
+    sh: &Sheet,
+    cells: &faces::Cells,
+    layout: Option<&Layout>,
+    quick: bool,
+    mut pr: Problems,
+    mut report: Report,
+) -> Report {
+    report.base_faces = sh.cells();
     report.holes = cells.hole.iter().filter(|&&h| h).count();
-    let topo = build_topology(&sh, &cells);
+    let topo = build_topology(sh, cells);
     report.patches = topo.patches.len();
     report.horizontal_patches = topo.patches.iter().filter(|p| p.plane.kind == K_H).count();
     report.vertical_patches = report.patches - report.horizontal_patches;
-    let name = |p: u32| patch_name(&sh, &topo.patches[p as usize]);
+    let name = |p: u32| patch_name(sh, &topo.patches[p as usize]);
     let cell_desc = |cell: usize| match topo.patch_of[cell] {
         NONE => "no usable face".to_string(),
         p => name(p),
@@ -216,12 +276,21 @@ pub fn verify(layout: &Layout) -> Report {
         }
     }
 
-    // Check 4: folds and cuts against the claims.
-    check_lines(layout, &sh, &cells, &topo, &mut pr, &mut report, &name);
-    // Check 7: the message on flat paper, a stencil's pieces apart.
-    message::check_message(layout, &sh, &cells, &topo, [ground, backdrop], &mut pr);
+    if let Some(layout) = layout {
+        // Check 4: folds and cuts against the claims.
+        check_lines(layout, sh, cells, &topo, &mut pr, &mut report, &name);
+        // Check 7: the message on flat paper, a stencil's pieces apart.
+        message::check_message(layout, sh, cells, &topo, [ground, backdrop], &mut pr);
+    }
 
-    let (hinges, adj) = patch_graph(&sh, &cells, &topo);
+    let stop = |pr: Problems, mut report: Report| {
+        pr.finish(&mut report);
+        report
+    };
+    if quick && pr.any() {
+        return stop(pr, report);
+    }
+    let (hinges, adj) = patch_graph(sh, cells, &topo);
     report.hinges = hinges.len();
     let np = topo.patches.len();
 
@@ -251,6 +320,9 @@ pub fn verify(layout: &Layout) -> Report {
         });
     }
 
+    if quick && pr.any() {
+        return stop(pr, report);
+    }
     // Check 6: degrees of freedom of the planar linkage.
     let (dof, loose) = degrees_of_freedom(np, &adj, &hinges, &[g, b]);
     report.degrees_of_freedom = dof;

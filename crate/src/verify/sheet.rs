@@ -2,7 +2,6 @@
 //! vertices and edges the checks index.
 
 use super::{Cat, Problems, MAX_CELLS};
-use crate::layout::Layout;
 
 /// Orientation codes per cell: no usable face, horizontal (z = c), vertical (y = c).
 pub(super) const K_NONE: u8 = 0;
@@ -65,8 +64,7 @@ pub(super) struct Sheet {
 }
 
 impl Sheet {
-    pub(super) fn new(layout: &Layout, pr: &mut Problems) -> Option<Sheet> {
-        let d = layout.dims;
+    pub(super) fn new(d: crate::card::GridDims, pr: &mut Problems) -> Option<Sheet> {
         if d.nx == 0 || d.ny == 0 || d.nz == 0 {
             pr.add(Cat::Sheet, || {
                 format!(

@@ -602,7 +602,7 @@ fn a_slab_hinged_on_one_line_is_caught() {
     // The "place a connected pair" reading would have placed every patch.
     let l = layout_of(&d);
     let mut pr = Problems::default();
-    let sh = Sheet::new(&l, &mut pr).unwrap();
+    let sh = Sheet::new(l.dims, &mut pr).unwrap();
     let cells = check_faces(&l, &sh, &mut pr);
     let topo = build_topology(&sh, &cells);
     let (_, adj) = patch_graph(&sh, &cells, &topo);
