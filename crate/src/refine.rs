@@ -28,9 +28,16 @@ pub fn refine(s: &Depths, passes: u32) -> Vertices {
 /// vertex of degree 2, in index order, to the middle of its two cut neighbours, clamped to
 /// |Δx|, |Δs| ≤ `safe` about its lattice point, and Δs = 0 on a fold line.
 fn smooth(v: &mut Vertices, g: &CutGraph, passes: u32, safe: f64) {
+    let movable: Vec<usize> = (0..v.pos.len()).filter(|&k| g.deg[k] == 2).collect();
+    smooth_some(v, g, passes, safe, &movable);
+}
+
+/// [`smooth`] of the vertices `some` (movable, in index order) only. Each moves between its
+/// two cut neighbours, which lie on its chain (movable, or fixed at their lattice points): a
+/// chain smoothed alone ends where [`smooth`] of the whole card puts it, bit for bit.
+fn smooth_some(v: &mut Vertices, g: &CutGraph, passes: u32, safe: f64, some: &[usize]) {
     // The movable vertices with their lattice points (a few of all the vertices).
-    let movable: Vec<(usize, [f64; 2])> =
-        (0..v.pos.len()).filter(|&k| g.deg[k] == 2).map(|k| (k, v.pos[k])).collect();
+    let movable: Vec<(usize, [f64; 2])> = some.iter().map(|&k| (k, v.pos[k])).collect();
     for _ in 0..passes {
         for &(k, h) in &movable {
             let [a, b, ..] = g.nbr[k];
@@ -74,6 +81,61 @@ pub(crate) fn place_with_graph(s: &Depths, c: CutLines) -> (Vertices, CutGraph) 
     (v, g)
 }
 
+/// A card's cut-line vertices as [`place_with_graph`] places them, with the graph they were
+/// placed along: what [`place_again`] starts from for a change of that card.
+pub(crate) struct Placed {
+    pub v: Vertices,
+    pub g: CutGraph,
+}
+
+/// [`place_with_graph`] of card `t`, a change of the card `before` was placed for (the same
+/// grid): only the chains of cut lines the change touches are placed again, the others keep
+/// their vertices. Each chain is smoothed and straightened on its own ([`smooth_some`],
+/// [`simplify_chains`]), so the vertices are the same, bit for bit, as placing `t` whole.
+pub(crate) fn place_again(t: &Depths, c: CutLines, before: &Placed) -> Placed {
+    let lattice = Vertices::lattice(t.dims);
+    let g = cut_graph(t, &lattice);
+    if (!c.straight && c.smoothing == 0) || before.v.dims != t.dims {
+        let (v, g) = place_with_graph(t, c);
+        return Placed { v, g };
+    }
+    let b = &before.g;
+    let changed =
+        |k: usize| g.deg[k] != b.deg[k] || g.nbr[k] != b.nbr[k] || g.on_fold[k] != b.on_fold[k];
+    let mut v = before.v.clone();
+    for k in 0..g.deg.len() {
+        if g.deg[k] != 2 {
+            v.pos[k] = lattice.pos[k];
+        }
+    }
+    let redo: Vec<Chain> = chains(&g)
+        .into_iter()
+        .filter(|(a, ch, z)| changed(*a) || changed(*z) || ch.iter().any(|&k| changed(k)))
+        .collect();
+    // A closed loop's first vertex is movable too.
+    let loop_start = |ch: &Chain| (ch.0 == ch.2 && g.deg[ch.0] == 2).then_some(ch.0);
+    let mut some: Vec<usize> =
+        redo.iter().flat_map(|ch| ch.1.iter().copied().chain(loop_start(ch))).collect();
+    some.sort_unstable();
+    for &k in &some {
+        v.pos[k] = lattice.pos[k];
+    }
+    if c.straight {
+        smooth_some(&mut v, &g, c.smoothing, STRAIGHT_SAFE, &some);
+        simplify_chains(&mut v, &g, &redo);
+    } else {
+        smooth_some(&mut v, &g, c.smoothing, SAFE, &some);
+    }
+    debug_assert!(
+        v.pos
+            .iter()
+            .zip(&place(t, c).pos)
+            .all(|(a, b)| a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()),
+        "place_again differs from place"
+    );
+    Placed { v, g }
+}
+
 /// Straightens the cut lines of card `s`: the cut lines are first smoothed as [`refine`]
 /// does, with `passes` sweeps and safe zones of half-width [`STRAIGHT_SAFE`] (a segment along
 /// X on a fold line); then each chain of movable vertices (degree 2 in the cut graph) between
@@ -92,10 +154,19 @@ pub fn straighten(s: &Depths, passes: u32) -> Vertices {
 
 /// [`straighten`] of the lattice vertices `v` along their cut graph `g`.
 fn straighten_on(v: &mut Vertices, g: &CutGraph, passes: u32) {
-    let home = v.pos.clone();
-    let n = home.len();
-    let half = |k: usize| [STRAIGHT_SAFE, if g.on_fold[k] { 0.0 } else { STRAIGHT_SAFE }];
     smooth(v, g, passes, STRAIGHT_SAFE);
+    simplify_chains(v, g, &chains(g));
+}
+
+/// A chain of the cut graph: a fixed vertex (a junction or an end), the movable vertices
+/// (degree 2) from it along one of its cut edges, and the fixed vertex that ends them; a
+/// closed loop of movable vertices starts and ends at its first vertex.
+type Chain = (usize, Vec<usize>, usize);
+
+/// Every chain of `g`, each once: walked from its fixed vertex of the lower index along its
+/// cut edges in `g`'s order, then the closed loops from their first vertex.
+fn chains(g: &CutGraph) -> Vec<Chain> {
+    let n = g.deg.len();
     let mut done = vec![false; n];
     // Walks from fixed vertex `from` along its neighbour `first` to the next fixed vertex (or
     // back to `from` around a loop): the vertices in between.
@@ -132,14 +203,24 @@ fn straighten_on(v: &mut Vertices, g: &CutGraph, passes: u32) {
             chains.push((k, chain, k));
         }
     }
+    chains
+}
+
+/// The Douglas–Peucker part of [`straighten`] on `chains` of `g`, smoothed already: each
+/// chain on its own, from its start.
+fn simplify_chains(v: &mut Vertices, g: &CutGraph, chains: &[Chain]) {
+    let half = |k: usize| [STRAIGHT_SAFE, if g.on_fold[k] { 0.0 } else { STRAIGHT_SAFE }];
+    let (rows, m_min) = (v.dims.rows() + 1, v.dims.m_min() as f64);
+    let home = |k: usize| [(k / rows) as f64, (k % rows) as f64 + m_min];
     let mut pts = Vec::new();
     for (start, chain, end) in chains {
+        let (start, end) = (*start, *end);
         pts.clear();
         pts.push(v.pos[start]);
         pts.extend(chain.iter().map(|&k| v.pos[k]));
         pts.push(v.pos[end]);
         let zones: Vec<([f64; 2], [f64; 2])> = std::iter::once((v.pos[start], [0.0; 2]))
-            .chain(chain.iter().map(|&k| (home[k], half(k))))
+            .chain(chain.iter().map(|&k| (home(k), half(k))))
             .chain(std::iter::once((v.pos[end], [0.0; 2])))
             .collect();
         simplify_chain(&mut pts, &zones, 0, zones.len() - 1);
@@ -369,7 +450,17 @@ pub(crate) fn one_by_one_after(
 fn one_by_one(mut s: Depths, detail: &Detail, accept: impl Fn(&Depths) -> bool) -> (Depths, usize) {
     let budget = one_by_one_budget(s.dims);
     let hard = Detail { relief_cells: 0, ..*detail };
-    let mut left = to_merge(&s, &hard, false);
+    // The card's cut lines, placed again for each change where it changes them.
+    let place = |t: &Depths, before: Option<&Placed>| match before {
+        Some(b) => Some(place_again(t, detail.cuts, b)),
+        None if measures_on_sheet(&hard) => {
+            let (v, g) = place_with_graph(t, detail.cuts);
+            Some(Placed { v, g })
+        }
+        None => None,
+    };
+    let mut placed = place(&s, None);
+    let mut left = to_merge_on(&s, &hard, false, placed.as_ref().map(|p| &p.v));
     let mut failed: std::collections::HashSet<Vec<(usize, i32)>> = Default::default();
     let (mut kept, mut looked, mut verified) = (0, 0, 0);
     'named: loop {
@@ -386,7 +477,8 @@ fn one_by_one(mut s: Depths, detail: &Detail, accept: impl Fn(&Depths) -> bool) 
                 if looked > 2 * budget || verified >= budget {
                     break 'named;
                 }
-                let after = to_merge(&t, &hard, false);
+                let placed_t = place(&t, placed.as_ref());
+                let after = to_merge_on(&t, &hard, false, placed_t.as_ref().map(|p| &p.v));
                 if after.len() >= left.len() {
                     continue;
                 }
@@ -394,6 +486,7 @@ fn one_by_one(mut s: Depths, detail: &Detail, accept: impl Fn(&Depths) -> bool) 
                 if accept(&t) {
                     s = t;
                     left = after;
+                    placed = placed_t;
                     kept += 1;
                     continue 'named;
                 }
@@ -537,6 +630,22 @@ fn widened(s: &Depths, faces: &[(usize, i32)], detail: &Detail, forward: bool) -
 /// `spare_long`, a sliver at least [`LONG`] times the minimum long (an eave, a sill, a
 /// cornice) is left for the one-at-a-time part, which tries widening it first.
 fn to_merge(s: &Depths, detail: &Detail, spare_long: bool) -> Vec<Vec<(usize, i32)>> {
+    to_merge_on(s, detail, spare_long, None)
+}
+
+/// Does [`to_merge`] measure patches on the laid-out sheet (and so need the cut lines placed)?
+fn measures_on_sheet(detail: &Detail) -> bool {
+    detail.strict && detail.min_width > 0.0
+}
+
+/// [`to_merge`], with the card's cut lines placed as `detail.cuts` asks already (`placed`),
+/// or placed here when it needs them ([`measures_on_sheet`]).
+fn to_merge_on(
+    s: &Depths,
+    detail: &Detail,
+    spare_long: bool,
+    placed: Option<&Vertices>,
+) -> Vec<Vec<(usize, i32)>> {
     let d = s.dims;
     let rows = d.rows();
     let (ids, count) = patch_ids(s);
@@ -568,9 +677,16 @@ fn to_merge(s: &Depths, detail: &Detail, spare_long: bool) -> Vec<Vec<(usize, i3
             (sliver && !(spare_long && long)) || faces[p] < detail.island_cells
         })
         .collect();
-    if detail.strict && detail.min_width > 0.0 {
+    if measures_on_sheet(detail) {
         // Bounding boxes on the smoothed layout.
-        let v = place(s, detail.cuts);
+        let own;
+        let v = match placed {
+            Some(v) => v,
+            None => {
+                own = place(s, detail.cuts);
+                &own
+            }
+        };
         let mut lo = vec![[f64::INFINITY; 2]; count];
         let mut hi = vec![[f64::NEG_INFINITY; 2]; count];
         for i in 0..d.nx {
@@ -966,6 +1082,48 @@ mod tests {
         assert_eq!(b(250, 258, 163), 36);
         assert_eq!(b(496, 514, 325), ONE_BY_ONE_MIN);
         assert_eq!(b(0, 0, 0), ONE_BY_ONE);
+    }
+
+    #[test]
+    fn placing_a_change_again_gives_the_whole_placement_bit_for_bit() {
+        let mesh = crate::sample::organic(20_000);
+        let o = crate::Options { resolution: 96, ..Default::default() };
+        let s = crate::pipeline::generate_mesh(&mesh, &o, &mut |_, _| {}).unwrap().realized;
+        let d = s.dims;
+        let bits = |v: &Vertices| v.pos.iter().map(|p| p.map(f64::to_bits)).collect::<Vec<_>>();
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut below = |n: usize| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % n as u64) as usize
+        };
+        for cuts in [
+            CutLines { smoothing: 20, straight: true },
+            CutLines { smoothing: 20, straight: false },
+        ] {
+            let (v, g) = place_with_graph(&s, cuts);
+            let before = Placed { v, g };
+            let (mut redone, mut moved) = (0, 0);
+            for _ in 0..400 {
+                // A run of one column set to the depths beside it (a patch grown or cut back).
+                let mut t = s.clone();
+                let i = 1 + below(d.nx - 2);
+                let m0 = d.m_min() + 1 + below(d.rows() - 2) as i32;
+                for m in m0..(m0 + 1 + below(10) as i32).min(d.m_end() - 1) {
+                    t.set(i, m, s.get(i + 1, m));
+                }
+                if t == s {
+                    continue;
+                }
+                let again = place_again(&t, cuts, &before);
+                let whole = place(&t, cuts);
+                assert_eq!(bits(&again.v), bits(&whole), "{cuts:?}");
+                redone += 1;
+                moved += (bits(&whole) != bits(&before.v)) as usize;
+            }
+            assert!(redone > 30 && moved > 30, "{redone} changes, {moved} moved vertices");
+        }
     }
 
     #[test]
