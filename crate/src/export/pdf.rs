@@ -213,22 +213,11 @@ mod tests {
     use super::*;
     use crate::export::test_layouts::cards;
 
-    /// The numbers before operator `op` in the content stream, one list per occurrence.
-    fn ops(text: &str, op: &str) -> Vec<Vec<f64>> {
-        let mut out = Vec::new();
-        let mut nums: Vec<f64> = Vec::new();
-        for tok in text.split_whitespace() {
-            match tok.parse::<f64>() {
-                Ok(v) => nums.push(v),
-                Err(_) => {
-                    if tok == op {
-                        out.push(nums.clone());
-                    }
-                    nums.clear();
-                }
-            }
-        }
-        out
+    /// The numbers before operator `op` in the PDF's content stream as lopdf reads it, one
+    /// list per occurrence.
+    fn ops(bytes: &[u8], op: &str) -> Vec<Vec<f64>> {
+        let (_, all) = crate::export::test_layouts::read_pdf(bytes);
+        all.into_iter().filter(|(o, _)| o == op).map(|(_, n)| n).collect()
     }
 
     #[test]
@@ -238,24 +227,17 @@ mod tests {
             let text = String::from_utf8_lossy(&bytes);
             assert!(text.starts_with("%PDF-"), "{name}");
             // The page: the sheet in points.
-            let mb = text.split("/MediaBox [").nth(1).expect("a media box");
-            let v: Vec<f64> = mb
-                .split(']')
-                .next()
-                .unwrap()
-                .split_whitespace()
-                .map(|x| x.parse().unwrap())
-                .collect();
+            let (v, _) = crate::export::test_layouts::read_pdf(&bytes);
             assert!((v[2] / PT_PER_MM - l.sheet.width_mm).abs() < 0.01, "{name}: {v:?}");
             assert!((v[3] / PT_PER_MM - l.sheet.height_mm).abs() < 0.01, "{name}: {v:?}");
             // Drawing in mm: one transform of PT_PER_MM, y flipped; no colour layer.
             assert!(!text.contains("/Colour"));
-            let cm = ops(&text, "cm");
+            let cm = ops(&bytes, "cm");
             assert_eq!(cm.len(), 1, "{name}");
             assert!((cm[0][0] - PT_PER_MM).abs() < 1e-4 && (cm[0][3] + PT_PER_MM).abs() < 1e-4);
             // The scale bar: a horizontal line of exactly 10 mm (the first of the three strokes
             // drawn last before the text).
-            let (m, li) = (ops(&text, "m"), ops(&text, "l"));
+            let (m, li) = (ops(&bytes, "m"), ops(&bytes, "l"));
             let (a, b) = (&m[m.len() - 3], &li[li.len() - 3]);
             assert!(
                 (b[0] - a[0] - SCALE_BAR_MM).abs() < 1e-4 && (b[1] - a[1]).abs() < 1e-6,
@@ -289,8 +271,10 @@ mod tests {
         assert!(text.contains("/Subtype /Image") && text.contains("/Predictor 15"));
         assert!(text.contains(&format!("/Width {w}")) && text.contains(&format!("/Height {h}")));
         // Drawn first (beneath the lines), placed on its rectangle in points.
+        let (_, all) = crate::export::test_layouts::read_pdf(&bytes);
+        let before = &all[..all.iter().position(|(o, _)| o == "Do").expect("the image drawn")];
+        let cm: Vec<&Vec<f64>> = before.iter().filter(|(o, _)| o == "cm").map(|(_, n)| n).collect();
         let content = text.split("/Colour Do").next().unwrap();
-        let cm = ops(content, "cm");
         let r = img.rect_mm;
         let want = [(r[2] - r[0]) * PT_PER_MM, (r[3] - r[1]) * PT_PER_MM, r[0] * PT_PER_MM];
         let got = cm.last().unwrap();

@@ -171,3 +171,29 @@ pub(super) fn cards() -> Vec<(&'static str, Layout)> {
         ("built random", built(&random_depths(3))),
     ]
 }
+
+/// A PDF of one page read back by lopdf (its objects, page tree and content stream, decoded):
+/// the page's media box in points (its own or its page tree's) and the content stream's
+/// operators with their numeric operands, in order.
+#[cfg(not(target_arch = "wasm32"))]
+pub(crate) fn read_pdf(bytes: &[u8]) -> ([f64; 4], Vec<(String, Vec<f64>)>) {
+    let doc = lopdf::Document::load_mem(bytes).expect("lopdf reads the PDF");
+    let pages = doc.get_pages();
+    assert_eq!(pages.len(), 1, "one page");
+    let page = *pages.values().next().unwrap();
+    let mut node = doc.get_dictionary(page).unwrap();
+    let mb = loop {
+        if let Ok(b) = node.get(b"MediaBox") {
+            break doc.dereference(b).unwrap().1.as_array().unwrap().clone();
+        }
+        let parent = node.get(b"Parent").expect("a media box").as_reference().unwrap();
+        node = doc.get_dictionary(parent).unwrap();
+    };
+    let num = |o: &lopdf::Object| o.as_float().ok().map(f64::from);
+    let v: Vec<f64> = mb.iter().filter_map(num).collect();
+    assert_eq!(v.len(), 4, "a media box of four numbers");
+    let content = doc.get_page_content(page);
+    let ops = lopdf::content::Content::decode(&content).expect("a content stream").operations;
+    let ops = ops.into_iter().map(|op| (op.operator, op.operands.iter().filter_map(num).collect()));
+    ([v[0], v[1], v[2], v[3]], ops.collect())
+}

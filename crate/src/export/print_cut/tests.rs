@@ -1,5 +1,5 @@
-//! Print then cut read back: the SVGs by roxmltree, the PDF's content stream by hand (no PDF
-//! reader in the lock file), the zip by the `zip` crate.
+//! Print then cut read back: the SVGs by roxmltree, the PDF by lopdf (its objects, page tree
+//! and content stream), the zip by the `zip` crate.
 
 use super::*;
 use crate::export::test_layouts::{box_away, random_depths};
@@ -78,38 +78,25 @@ struct Pdf {
 }
 
 fn read_pdf(bytes: &[u8]) -> Pdf {
-    let text = String::from_utf8_lossy(bytes);
-    assert!(text.starts_with("%PDF-"));
-    let mb = text.split("/MediaBox [").nth(1).expect("a media box");
-    let v: Vec<f64> =
-        mb.split(']').next().unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect();
+    let (v, ops) = crate::export::test_layouts::read_pdf(bytes);
     let mut p = Pdf {
-        page_mm: [v[2] / PT_PER_MM, v[3] / PT_PER_MM],
+        page_mm: [(v[2] - v[0]) / PT_PER_MM, (v[3] - v[1]) / PT_PER_MM],
         cm: Vec::new(),
         filled: Vec::new(),
         stroked: Vec::new(),
     };
-    let (mut nums, mut path): (Vec<f64>, Vec<Pt>) = (Vec::new(), Vec::new());
-    // The content stream's operators: up to the cross-reference table (whose free entry
-    // ends in an `f` too).
-    let body = text.split("\nxref\n").next().unwrap();
-    for tok in body.split_whitespace() {
-        if let Ok(v) = tok.parse::<f64>() {
-            nums.push(v);
-            continue;
-        }
-        match tok {
-            "cm" => p.cm.push(nums.clone()),
-            "m" | "l" if nums.len() >= 2 => path.push([nums[nums.len() - 2], nums[nums.len() - 1]]),
-            "re" if nums.len() >= 4 => {
-                let r = &nums[nums.len() - 4..];
-                path.extend([[r[0], r[1]], [r[0] + r[2], r[1] + r[3]]]);
+    let mut path: Vec<Pt> = Vec::new();
+    for (op, nums) in ops {
+        match op.as_str() {
+            "cm" => p.cm.push(nums),
+            "m" | "l" if nums.len() == 2 => path.push([nums[0], nums[1]]),
+            "re" if nums.len() == 4 => {
+                path.extend([[nums[0], nums[1]], [nums[0] + nums[2], nums[1] + nums[3]]]);
             }
             "f" => p.filled.push(std::mem::take(&mut path)),
             "S" => p.stroked.push(std::mem::take(&mut path)),
             _ => {}
         }
-        nums.clear();
     }
     p
 }
