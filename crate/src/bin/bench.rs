@@ -92,7 +92,7 @@ fn main() {
             }
             "--threads" => threads = v.parse().expect("--threads N"),
             _ => {
-                eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic] [--json FILE] [--growth FILE.svg] [--no-search] [--presets all|MODEL,... [--threads N]]");
+                eprintln!("usage: popup-bench [--runs N] [--sizes 64,128,...] [--models building-small-c,organic] [--json FILE] [--growth FILE.svg] [--no-search] [--presets all|MODEL|PATH,... [--threads N]]");
                 std::process::exit(2);
             }
         }
@@ -242,6 +242,12 @@ fn presets(shared: &str, runs: usize, models: &[String], threads: usize) {
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     for model in models {
         let (_, mesh) = load(shared, model);
+        let path = std::path::Path::new(model);
+        let label = if path.is_file() {
+            path.file_stem().map_or(model.clone(), |s| s.to_string_lossy().into_owned())
+        } else {
+            model.clone()
+        };
         for preset in [Some(Preset::Hand), Some(Preset::Cutter), Some(Preset::Laser), None] {
             let opts = preset.map_or_else(Options::default, |p| p.options());
             let (mut wall, mut cpu) = (Vec::new(), Vec::new());
@@ -272,7 +278,7 @@ fn presets(shared: &str, runs: usize, models: &[String], threads: usize) {
                 None => ("-".into(), "-".into()),
             };
             println!(
-                "| {model} | {} | {} | {:.0} | {:.0} | {} | {folds} | {budget} | {tries} | {:.2} | {:.2} | {:.3} |",
+                "| {label} | {} | {} | {:.0} | {:.0} | {} | {folds} | {budget} | {tries} | {:.2} | {:.2} | {:.3} |",
                 mesh.triangles.len(),
                 preset.map_or("search (default)", |p| p.name()),
                 median(&mut wall),
@@ -300,13 +306,23 @@ fn cpu_ms() -> f64 {
 }
 
 /// The model of a benchmark row: a shared GLB by name, the 200,000-triangle organic blob, a
-/// benchmark model (`deep`, `wedge`) or a hard building (`stair`, …), all in memory.
+/// benchmark model (`deep`, `wedge`), a hard building (`stair`, …), or a model file by its
+/// path (`--presets /tmp/school_house.glb`), all in memory.
 fn load(shared: &str, model: &str) -> (Option<Vec<InputFile>>, Mesh) {
     if model == "organic" {
         return (None, sample::organic(200_000));
     }
     if let Some(mesh) = sample::bench_model(model).or_else(|| sample::hard_building(model)) {
         return (None, mesh);
+    }
+    // A model file given by its path (a public building fetched for the benchmark, say).
+    if std::path::Path::new(model).is_file() {
+        let bytes = std::fs::read(model).unwrap_or_else(|e| panic!("cannot read {model}: {e}"));
+        let name = std::path::Path::new(model).file_name().unwrap().to_string_lossy().into_owned();
+        let files = vec![InputFile { name, bytes }];
+        let mesh = import::load(&files, &Default::default())
+            .unwrap_or_else(|e| panic!("cannot import {model}: {}", e.message));
+        return (Some(files), mesh);
     }
     let path = format!("{shared}/{model}.glb");
     let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
