@@ -29,7 +29,12 @@ if (!existsSync(join(REPO_ROOT, 'web/pkg/popup_bg.wasm'))) {
   console.error('web/pkg is missing: run scripts/build-web.sh first');
   process.exit(1);
 }
-const model = readFileSync(join(REPO_ROOT, 'tests/models/building-small-c.glb'));
+// A model named after a GLB of tests/models (building-small-c, building-small-b, …) is read from
+// it; the others are built in memory by name.
+const glb = (name) => {
+  const path = join(REPO_ROOT, `tests/models/${name}.glb`);
+  return existsSync(path) ? [...readFileSync(path)] : null;
+};
 
 const server = await startServer({ port: 0 });
 const userDataDir = mkdtempSync(join(tmpdir(), 'popup-bench-'));
@@ -41,8 +46,7 @@ const context = await chromium.launchPersistentContext(userDataDir, {
 const rows = [];
 try {
   for (const name of models) {
-    // building-small-c is the shared GLB; the others are built in memory by name.
-    const bytes = name === 'building-small-c' ? [...model] : null;
+    const bytes = glb(name);
     for (const n of sizes) {
       // A fresh page per row: wasm memory only grows, so its size after the row is the row's peak.
       const page = await context.newPage();
