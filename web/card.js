@@ -133,7 +133,7 @@ export function showCard(card, model) {
     // Disabled, with the reason as its tooltip, when the card cannot be printed and cut so.
     const button = /** @type {HTMLButtonElement} */ ($(`download-print-cut-${m}`));
     const pc = card.printCut[m];
-    button.disabled = !pc.zip;
+    button.disabled = Boolean(pc.error);
     if (!button.dataset.hint) button.dataset.hint = button.title;
     button.title = pc.error ?? button.dataset.hint;
   }

@@ -1,14 +1,39 @@
 // @ts-check
 // Downloads: the card's SVG (in the chosen style), PDF, FOLD and DXF, the separate cut, score
 // and print files in one zip, print then cut for Silhouette and Cricut (zips), and the project
-// file.
+// file. The zips are built when their button is clicked, by the generator's worker from the
+// card's layout it holds (Generator.zip): a card carries none of their bytes.
 
 import { $ } from './dom.js';
 import { state } from './state.js';
 import { projectOf } from './project.js';
 import { download } from './save.js';
+import { showError } from './messages.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
+/** @typedef {import('./pkg/popup.js').ZipKind} ZipKind */
+
+/**
+ * Builds the shown card's zip `kind` and saves it as `TITLE-KIND.zip`; the button is busy
+ * meanwhile. A zip that cannot be built shows the error and leaves the card as it is.
+ * @param {HTMLButtonElement} button @param {ZipKind} kind
+ */
+async function downloadZip(button, kind) {
+  const shown = state.shown;
+  if (!shown || !state.generator || button.dataset.busy) return;
+  button.dataset.busy = '1';
+  button.setAttribute('aria-busy', 'true');
+  try {
+    const bytes = await state.generator.zip(shown.card, shown.model.files, shown.options, kind);
+    download(bytes, `${shown.card.title}-${kind}.zip`, 'application/zip');
+  } catch (e) {
+    const err = /** @type {{ message?: string, cancelled?: boolean }} */ (e);
+    if (!err?.cancelled) showError(`The ${kind} zip could not be made: ${err?.message ?? e}`);
+  } finally {
+    delete button.dataset.busy;
+    button.removeAttribute('aria-busy');
+  }
+}
 
 /** Wires the SVG, PDF, FOLD, DXF and Save project buttons. */
 export function attachDownloads() {
@@ -37,16 +62,12 @@ export function attachDownloads() {
     download(card.dxf, `${card.title}.dxf`, 'application/dxf');
   });
 
-  $('download-separate').addEventListener('click', () => {
-    const card = state.shown?.card;
-    if (!card) return;
-    download(card.separate, `${card.title}-separate.zip`, 'application/zip');
-  });
+  $('download-separate').addEventListener('click', () => downloadZip($('download-separate'), 'separate'));
 
   for (const m of /** @type {const} */ (['silhouette', 'cricut'])) {
-    $(`download-print-cut-${m}`).addEventListener('click', () => {
-      const zip = state.shown?.card.printCut[m].zip;
-      if (zip) download(zip, `${state.shown?.card.title}-print-cut-${m}.zip`, 'application/zip');
+    const button = $(`download-print-cut-${m}`);
+    button.addEventListener('click', () => {
+      if (!state.shown?.card.printCut[m].error) downloadZip(button, `print-cut-${m}`);
     });
   }
 

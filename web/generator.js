@@ -9,6 +9,7 @@
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./pkg/popup.js').PlacementSearch} PlacementSearch */
+/** @typedef {import('./pkg/popup.js').ZipKind} ZipKind */
 /** @typedef {import('./protocol.js').FromWorker} FromWorker */
 /** @typedef {import('./protocol.js').ToWorker} ToWorker */
 
@@ -23,6 +24,11 @@ import { SearchPool, poolSize } from './pool.js';
 
 /**
  * @typedef {{ id: number, resolve: (result: { card: CardResult, ms: number, upAxis?: 'y' | 'z' }) => void, reject: (err: RunError) => void }} Job
+ */
+
+/**
+ * A zip asked of the worker (`zip`): the message to post again to a new worker, and the card.
+ * @typedef {{ msg: Extract<ToWorker, { type: 'zip' }>, card: CardResult, resolve: (bytes: Uint8Array) => void, reject: (err: RunError) => void }} ZipJob
  */
 
 
@@ -63,6 +69,10 @@ export class Generator {
     this.nextId = 1;
     /** @type {Job | null} */
     this.job = null;
+    /** Zips asked for and not yet made, by message id. @type {Map<number, ZipJob>} */
+    this.zips = new Map();
+    /** The worker that made each card, which holds its layout for its zips (`zip`). @type {WeakMap<CardResult, Worker>} */
+    this.madeBy = new WeakMap();
     /** The placement search's workers (started with the first search, or `warmSearch`). */
     this.pool = new SearchPool(module, searchWorkers ?? poolSize(typeof navigator === 'undefined' ? undefined : navigator.hardwareConcurrency));
     this.failedStarts = 0;
@@ -126,6 +136,8 @@ export class Generator {
   restart() {
     this.worker.terminate();
     this.start();
+    // Zips asked for go to the new worker, which makes their cards again.
+    for (const z of this.zips.values()) this.post({ ...z.msg, key: null });
   }
 
   /** @param {string} message */
@@ -134,6 +146,9 @@ export class Generator {
     this.job = null;
     this.failedStarts += this.readyOnce ? 0 : 1;
     this.worker.terminate();
+    const zips = [...this.zips.values()];
+    this.zips.clear();
+    for (const z of zips) z.reject(Object.assign(new Error(`the zip could not be made: ${message}`), { kind: 'internal' }));
     if (this.failedStarts >= 3) {
       this.dead = true;
       this.onFatal(`${message}. The generator could not be started; reload the page.`);
@@ -157,7 +172,7 @@ export class Generator {
 
   /** Restarts an idle worker whose memory has grown past {@link MEMORY_RECYCLE_BYTES}. */
   recycleIfLarge() {
-    if (this.memory.bytes > MEMORY_RECYCLE_BYTES && !this.job && !this.dead) {
+    if (this.memory.bytes > MEMORY_RECYCLE_BYTES && !this.job && !this.zips.size && !this.dead) {
       this.memory.recycled++;
       this.restart();
     }
@@ -175,12 +190,29 @@ export class Generator {
       this.died(msg.message);
       return;
     }
+    const zip = msg.id === null ? undefined : this.zips.get(msg.id);
+    if (zip && (msg.type === 'zipped' || msg.type === 'error')) {
+      this.zips.delete(/** @type {number} */ (msg.id));
+      if (msg.type === 'zipped') {
+        // Made again (the worker had restarted): the card's layout is held under a new key.
+        if (msg.key !== zip.card.cardKey) {
+          zip.card.cardKey = msg.key;
+          this.madeBy.set(zip.card, this.worker);
+        }
+        zip.resolve(msg.bytes);
+      } else {
+        if (msg.fatal) this.restart();
+        zip.reject(Object.assign(new Error(msg.message), { kind: msg.kind }));
+      }
+      return;
+    }
     const job = this.job;
     if (!job || msg.id !== job.id) return; // a stale message of a cancelled run
     if (msg.type === 'progress') {
       this.onProgress(msg.stage, msg.fraction);
     } else if (msg.type === 'result') {
       this.job = null;
+      this.madeBy.set(msg.card, this.worker);
       job.resolve({ card: msg.card, ms: msg.ms, upAxis: msg.upAxis });
     } else if (msg.type === 'error') {
       this.job = null;
@@ -218,6 +250,33 @@ export class Generator {
       const id = this.nextId++;
       this.job = { id, resolve, reject };
       this.post({ type: 'run', id, files, options, ...(detect ? { detect } : {}) });
+    });
+  }
+
+  /**
+   * Builds one of `card`'s zips (`separate`, `print-cut-silhouette`, `print-cut-cricut`) in the
+   * worker, from the card's layout it holds: cards carry no zip until one is asked for. A card
+   * whose layout the worker no longer holds (it restarted, or has made other cards since) is
+   * made again from `files` and `options` (the exact ones it was made with: `Shown.options`),
+   * then zipped. Waits behind a card being made; a card run meanwhile does not cancel it.
+   * Rejects with the generator's error (`kind`: `options` when the card cannot be printed and
+   * cut for that machine, the reason in the message).
+   * @param {CardResult} card
+   * @param {InputFile[] | null} files the card's model's files (null: the sample)
+   * @param {GenerateOptions} options the options the card was made with
+   * @param {ZipKind} kind
+   * @returns {Promise<Uint8Array>}
+   */
+  zip(card, files, options, kind) {
+    if (this.dead) {
+      return Promise.reject(Object.assign(new Error('the generator could not be started; reload the page'), { reported: true }));
+    }
+    const held = this.madeBy.get(card) === this.worker && Number.isFinite(card.cardKey);
+    /** @type {Extract<ToWorker, { type: 'zip' }>} */
+    const msg = { type: 'zip', id: this.nextId++, key: held ? card.cardKey : null, kind, files, options };
+    return new Promise((resolve, reject) => {
+      this.zips.set(msg.id, { msg, card, resolve, reject });
+      this.post(msg);
     });
   }
 

@@ -135,6 +135,8 @@ export class PopupCard extends HTMLElement {
 
     /** @type {CardResult | null} */
     this._card = null;
+    /** What the card on screen was made from, for its zips (made on download). @type {{ files: InputFile[] | null, options: GenerateOptions } | null} */
+    this._made = null;
     /** @type {Source | undefined} set from script; wins over the attribute */
     this._src = undefined;
     /** @type {Generator | null} */
@@ -231,7 +233,11 @@ export class PopupCard extends HTMLElement {
    * `pdf`, `fold`, `dxf`, `separate` (the cut, score and print files in one zip) or
    * `print-cut-silhouette` / `print-cut-cricut` (print then cut, one zip). Throws if there is
    * no card yet, or if the card cannot be printed and cut for that machine (the reason).
+   * The zips are built when asked for, in the element's worker: for them it returns a promise
+   * of true once saved, or of false when the zip could not be built (the reason in the status
+   * and an `error` event; the card stays). The other kinds are saved at once.
    * @param {DownloadKind} [kind]
+   * @returns {void | Promise<boolean>}
    */
   download(kind = 'svg') {
     const card = this._card;
@@ -239,18 +245,41 @@ export class PopupCard extends HTMLElement {
     if (kind === 'pdf') return download(card.pdf, `${card.title}.pdf`, 'application/pdf');
     if (kind === 'fold') return download(card.fold, `${card.title}.fold`, 'application/json');
     if (kind === 'dxf') return download(card.dxf, `${card.title}.dxf`, 'application/dxf');
-    if (kind === 'separate') return download(card.separate, `${card.title}-separate.zip`, 'application/zip');
     if (kind === 'print-cut-silhouette' || kind === 'print-cut-cricut') {
       const pc = card.printCut[kind === 'print-cut-silhouette' ? 'silhouette' : 'cricut'];
-      if (!pc.zip) throw new Error(`popup-card: ${pc.error}`);
-      return download(pc.zip, `${card.title}-${kind}.zip`, 'application/zip');
+      if (pc.error) throw new Error(`popup-card: ${pc.error}`);
     }
+    if (kind === 'separate' || kind === 'print-cut-silhouette' || kind === 'print-cut-cricut') return this._downloadZip(card, kind);
     const style = kind === 'svg' ? 'print' : kind.replace(/^svg-/, '');
     if (!(style in card.svg)) {
       throw new Error(`popup-card: unknown download kind "${kind}": use svg, svg-cutter, svg-simulator, pdf, fold, dxf, separate, print-cut-silhouette or print-cut-cricut`);
     }
     const svg = card.svg[/** @type {keyof CardResult['svg']} */ (style)];
     download(svg, `${card.title}-${style}.svg`, 'image/svg+xml');
+  }
+
+  /**
+   * Builds `card`'s zip in the worker (made again there if it no longer holds the card) and
+   * saves it; a failure is shown and sent as an `error` event, never thrown.
+   * @param {CardResult} card @param {import('./pkg/popup.js').ZipKind} kind
+   * @returns {Promise<boolean>}
+   */
+  async _downloadZip(card, kind) {
+    const made = this._made;
+    try {
+      if (!made) throw new Error('the card is not known to the generator');
+      const gen = await this._generator();
+      const bytes = await gen.zip(card, made.files, made.options, kind);
+      download(bytes, `${card.title}-${kind}.zip`, 'application/zip');
+      return true;
+    } catch (err) {
+      const e = /** @type {RunError} */ (err);
+      const message = `popup-card: the ${kind} zip could not be made: ${e?.message ?? e}`;
+      this.ui.status.className = 'status error';
+      this.ui.status.textContent = message;
+      this.dispatchEvent(new CustomEvent('error', { detail: { message, kind: e?.kind ?? 'internal' } }));
+      return false;
+    }
   }
 
   /** Makes the card now (attributes and `src` changes do it by themselves). */
@@ -273,6 +302,7 @@ export class PopupCard extends HTMLElement {
       this._status('Starting…', 0);
       const { card, ms } = await gen.run(files, options);
       this._card = card;
+      this._made = { files, options };
       this._status(null);
       this._show();
       this.dispatchEvent(new CustomEvent('card', { detail: { card, ms } }));

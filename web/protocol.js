@@ -9,12 +9,16 @@
 //               {type: 'plan', id, key, files?, options}   (the pool's search in steps, pool.js:
 //               {type: 'step', id, plan, rounds}            the model read once per worker and
 //               {type: 'grow', id, key, files?, options}    search `key`; options: a try's)
+//               {type: 'zip', id, key, kind, files?, options}   (one of a card's zips, from the
+//                 layout the worker holds under `key` (`CardResult.cardKey`); `key` null or no
+//                 longer held: the card is made again from `files` and `options` first)
 // Messages out: {type: 'ready', version}
 //               {type: 'progress', id, stage, fraction}
 //               {type: 'result', id, card, ms, memoryBytes, upAxis?}   (`upAxis`: the one detected)
 //               {type: 'placement', id, search, ms, memoryBytes}
 //               {type: 'planned', id, plan, memoryBytes} · {type: 'stepped', id, step, memoryBytes}
 //               {type: 'grown', id, candidate, memoryBytes}
+//               {type: 'zipped', id, key, bytes, memoryBytes}   (`key`: the card's, new if made again)
 //               {type: 'error', id, message, kind, fatal, memoryBytes?}
 // `memoryBytes` is the size of the worker's wasm memory after the job (it never shrinks; the
 // page restarts a worker that has grown past a bound, between jobs).
@@ -32,6 +36,7 @@
 /** @typedef {import('./pkg/popup.js').PlacementStep} PlacementStep */
 /** @typedef {import('./pkg/popup.js').PlacementCandidate} PlacementCandidate */
 /** @typedef {import('./pkg/popup.js').PlacementOutcome} PlacementOutcome */
+/** @typedef {import('./pkg/popup.js').ZipKind} ZipKind */
 
 /**
  * @typedef {{ type: 'init', module?: WebAssembly.Module }
@@ -39,7 +44,8 @@
  *   | { type: 'search', id: number, files?: InputFile[] | null, options: GenerateOptions }
  *   | { type: 'plan', id: number, key: number, files?: InputFile[] | null, options: GenerateOptions }
  *   | { type: 'step', id: number, plan: PlacementPlan, rounds: PlacementOutcome[][] }
- *   | { type: 'grow', id: number, key: number, files?: InputFile[] | null, options: PlacementTry }} ToWorker
+ *   | { type: 'grow', id: number, key: number, files?: InputFile[] | null, options: PlacementTry }
+ *   | { type: 'zip', id: number, key: number | null, kind: ZipKind, files?: InputFile[] | null, options: GenerateOptions }} ToWorker
  */
 
 /**
@@ -50,6 +56,7 @@
  *   | { type: 'planned', id: number, plan: PlacementPlan, memoryBytes: number }
  *   | { type: 'stepped', id: number, step: PlacementStep, memoryBytes: number }
  *   | { type: 'grown', id: number, candidate: PlacementCandidate, memoryBytes: number }
+ *   | { type: 'zipped', id: number, key: number, bytes: Uint8Array, memoryBytes: number }
  *   | { type: 'error', id: number | null, message: string, kind: string, fatal: boolean, memoryBytes?: number }} FromWorker
  */
 

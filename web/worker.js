@@ -5,7 +5,7 @@
 // `fatal` means this worker cannot be used again (the module failed to load, or the wasm
 // trapped); the page then terminates it and starts a new one.
 
-import init, { PlacementModel, detectUp, generate, generateSample, modelImages, searchPlacement, searchStep, version } from './pkg/popup.js';
+import init, { PlacementModel, cardZip, detectUp, generate, generateSample, modelImages, searchPlacement, searchStep, version } from './pkg/popup.js';
 import { decodeImages } from './images.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
@@ -104,6 +104,34 @@ async function search({ id, files, options }) {
   }
 }
 
+/**
+ * One of a card's zips, from the layout this module holds under `key`; a card it no longer
+ * holds is made again first (the same options give the same card).
+ * @param {Extract<ToWorker, { type: 'zip' }>} msg
+ */
+async function zip({ id, key, kind, files, options }) {
+  await start();
+  if (broken) {
+    post({ type: 'error', id, message: broken, kind: 'internal', fatal: true });
+    return;
+  }
+  try {
+    let held = key;
+    let bytes = held === null ? undefined : cardZip(held, kind);
+    if (!bytes || held === null) {
+      const card = files
+        ? generate(files, options, undefined, await decodeImages(modelImages(files, options)))
+        : generateSample(options);
+      held = card.cardKey;
+      bytes = cardZip(held, kind);
+      if (!bytes) throw Object.assign(new Error('the card made again for its zip was not held'), { kind: 'internal' });
+    }
+    post({ type: 'zipped', id, key: held, bytes, memoryBytes: memoryBytes() }, [bytes.buffer]);
+  } catch (e) {
+    failed(id, e);
+  }
+}
+
 /** The model of the pool's search this worker last read (`key`: which search's). @type {{ key: number, model: PlacementModel } | null} */
 let placementModel = null;
 
@@ -162,5 +190,6 @@ self.onmessage = (e) => {
   if (msg?.type === 'init') start(msg.module);
   else if (msg?.type === 'run') queue = queue.then(() => run(msg));
   else if (msg?.type === 'search') queue = queue.then(() => search(msg));
+  else if (msg?.type === 'zip') queue = queue.then(() => zip(msg));
   else if (msg?.type === 'plan' || msg?.type === 'step' || msg?.type === 'grow') queue = queue.then(() => searchPart(msg));
 };

@@ -5,6 +5,9 @@
 //!   with the texture images the browser decoded (`modelImages(files, options?)` lists them);
 //! - `generateSample(options?, onProgress?)` runs it on the procedural temple of
 //!   [`crate::sample::temple`] (the page's built-in sample);
+//! - `cardZip(key, kind)` builds one of a card's zips (`separate`, `print-cut-silhouette`,
+//!   `print-cut-cricut`) when it is asked for, from the layout this module holds for the last
+//!   [`HELD_CARDS`] cards it made (`CardResult.cardKey`);
 //! - `defaultOptions()` and `version()`.
 //!
 //! Every failure comes back as a JS `Error` carrying the Rust message and a `kind`
@@ -288,7 +291,82 @@ fn sheet_mm(layout: &crate::layout::Layout, p: [f64; 2]) -> [f64; 2] {
     layout.sheet.to_mm(p)
 }
 
-fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, JsValue> {
+// ---------------------------------------------------------------------------------------------
+// The cards' zips, built on download (issue 25)
+
+/// How many of the last cards made this module holds the layout of, for their zips: the one
+/// on screen and the one before it (a card shown again from the page's history, or made in
+/// another worker, is made again for its zip; the same options give the same card).
+pub const HELD_CARDS: usize = 2;
+
+/// What a card's zips are built from.
+struct HeldCard {
+    key: u32,
+    layout: crate::layout::Layout,
+    colours: Option<crate::colour::Colours>,
+    perforate: Option<export::Perforation>,
+    title: String,
+}
+
+thread_local! {
+    /// The last [`HELD_CARDS`] cards, oldest first, and the next card's key.
+    static HELD: std::cell::RefCell<(Vec<HeldCard>, u32)> = const { std::cell::RefCell::new((Vec::new(), 1)) };
+}
+
+/// Holds `card`'s layout for its zips, the oldest held dropped; returns its key.
+fn hold(card: Card, options: &Options, title: &str) -> u32 {
+    HELD.with(|h| {
+        let (list, next) = &mut *h.borrow_mut();
+        let key = *next;
+        *next = next.wrapping_add(1).max(1);
+        if list.len() >= HELD_CARDS {
+            list.remove(0);
+        }
+        list.push(HeldCard {
+            key,
+            layout: card.layout,
+            colours: card.colours,
+            perforate: options.perforate,
+            title: title.to_string(),
+        });
+        key
+    })
+}
+
+/// One of a card's zips, built now from the layout held under `key` (the card's `cardKey`):
+/// `kind` is `separate`, `print-cut-silhouette` or `print-cut-cricut`. `undefined` when the
+/// card is no longer held (this module has made [`HELD_CARDS`] cards since, or is another
+/// instance): make the card again with the same files and options, then ask again with its
+/// key. Throws a `PopupError` of kind `options` when the card cannot take a print-then-cut
+/// zip (`printCut[machine].error`) or `kind` is unknown.
+#[cfg(feature = "generator")]
+#[wasm_bindgen(js_name = cardZip, unchecked_return_type = "Uint8Array | undefined")]
+pub fn card_zip(
+    key: u32,
+    #[wasm_bindgen(unchecked_param_type = "ZipKind")] kind: &str,
+) -> Result<JsValue, JsValue> {
+    install_panic_hook();
+    let kind = export::CardZip::parse(kind).map_err(|e| js_error(&e))?;
+    HELD.with(|h| {
+        let (list, _) = &*h.borrow();
+        let Some(c) = list.iter().find(|c| c.key == key) else {
+            return Ok(JsValue::UNDEFINED);
+        };
+        let zip = kind
+            .build(&c.layout, &c.title, c.colours.as_ref(), c.perforate.as_ref())
+            .map_err(|e| js_error(&e))?;
+        Ok(Uint8Array::from(&zip[..]).into())
+    })
+}
+
+/// The card as JS, its layout then held for its zips ([`hold`]).
+fn card_to_js(card: Card, options: &Options, title: &str) -> Result<JsValue, JsValue> {
+    let out = card_fields(&card, options, title)?;
+    set(&out, "cardKey", hold(card, options, title));
+    Ok(out.into())
+}
+
+fn card_fields(card: &Card, options: &Options, title: &str) -> Result<Object, JsValue> {
     let layout = &card.layout;
     let mesh = folded_mesh(layout, card.colours.as_ref());
     let out = Object::new();
@@ -303,20 +381,14 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     }
     set(&out, "svg", svg);
     set(&out, "dxf", export::dxf(layout, perforate, Part::All));
-    let zip = export::separate_zip(layout, title, image.as_ref(), perforate);
-    set(&out, "separate", Uint8Array::from(&zip[..]));
+    // The zips are built on download (`cardZip`); only whether each machine's print then cut
+    // fits is told now (a check of the card's rectangle: no file written).
     let print_cut = Object::new();
     for m in export::PrintCutMachine::ALL {
         let o = Object::new();
-        match export::print_cut_zip(layout, title, image.as_ref(), perforate, m) {
-            Ok(zip) => {
-                set(&o, "zip", Uint8Array::from(&zip[..]));
-                set(&o, "error", JsValue::NULL);
-            }
-            Err(e) => {
-                set(&o, "zip", JsValue::NULL);
-                set(&o, "error", e.message);
-            }
+        match export::CardZip::PrintCut(m).check(layout) {
+            Ok(()) => set(&o, "error", JsValue::NULL),
+            Err(e) => set(&o, "error", e.message),
         }
         set(&print_cut, m.name(), o);
     }
@@ -433,7 +505,7 @@ fn card_to_js(card: &Card, options: &Options, title: &str) -> Result<JsValue, Js
     set(&out, "stats", stats);
 
     set(&out, "options", to_js(options));
-    Ok(out.into())
+    Ok(out)
 }
 
 /// The lattice vertices on cut lines of the card, with their positions after refinement (read
@@ -507,7 +579,7 @@ pub fn generate(
     let mut progress = progress_fn(&on_progress);
     let card = pipeline::generate_decoded(&files, images, &options, &mut progress)
         .map_err(|e| js_error(&e))?;
-    card_to_js(&card, &options, &title)
+    card_to_js(card, &options, &title)
 }
 
 #[cfg(feature = "generator")]
@@ -557,7 +629,7 @@ pub fn generate_sample(
     let mesh = crate::sample::temple();
     let mut progress = progress_fn(&on_progress);
     let card = pipeline::generate_mesh(&mesh, &options, &mut progress).map_err(|e| js_error(&e))?;
-    card_to_js(&card, &options, "temple")
+    card_to_js(card, &options, "temple")
 }
 
 #[cfg(feature = "generator")]

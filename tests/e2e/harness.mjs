@@ -5,6 +5,7 @@ import { existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { inflateRawSync } from 'node:zlib';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../web/serve.mjs';
 
@@ -200,4 +201,33 @@ export function foreground({ data: d }) {
   let fg = 0;
   for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - r) + Math.abs(d[i + 1] - g) + Math.abs(d[i + 2] - b) > 40) fg++;
   return { share: fg / (d.length / 4), colours: counts.size };
+}
+
+/**
+ * The files of a zip archive (stored or deflated entries), read from its central directory:
+ * [{name, data}] in the archive's order.
+ * @param {Buffer} zip
+ */
+export function readZip(zip) {
+  let end = zip.length - 22;
+  while (end >= 0 && zip.readUInt32LE(end) !== 0x06054b50) end--;
+  if (end < 0) throw new Error('not a zip: no end of central directory');
+  const count = zip.readUInt16LE(end + 10);
+  let at = zip.readUInt32LE(end + 16);
+  const files = [];
+  for (let k = 0; k < count; k++) {
+    if (zip.readUInt32LE(at) !== 0x02014b50) throw new Error(`zip entry ${k}: no central header`);
+    const method = zip.readUInt16LE(at + 10);
+    const [packed, size] = [zip.readUInt32LE(at + 20), zip.readUInt32LE(at + 24)];
+    const [nameLen, extraLen, commentLen] = [zip.readUInt16LE(at + 28), zip.readUInt16LE(at + 30), zip.readUInt16LE(at + 32)];
+    const local = zip.readUInt32LE(at + 42);
+    const name = zip.toString('utf8', at + 46, at + 46 + nameLen);
+    const start = local + 30 + zip.readUInt16LE(local + 26) + zip.readUInt16LE(local + 28);
+    const raw = zip.subarray(start, start + packed);
+    const data = method === 0 ? raw : inflateRawSync(raw);
+    if (data.length !== size) throw new Error(`zip entry ${name}: ${data.length} bytes, ${size} declared`);
+    files.push({ name, data });
+    at += 46 + nameLen + extraLen + commentLen;
+  }
+  return files;
 }

@@ -12,7 +12,7 @@ import { execFileSync } from 'node:child_process';
 import { copyFileSync, cpSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { launch, ROOT, MODELS, GEN_TIMEOUT } from './harness.mjs';
+import { launch, readZip, ROOT, MODELS, GEN_TIMEOUT } from './harness.mjs';
 
 const MODEL = 'building-small-b.glb';
 let tmp;
@@ -157,6 +157,27 @@ test('the example shop page shows two working cards, loading each wasm module on
     const dl = await h.download(() => page.evaluate(() => document.querySelector('#townhouse').download('fold')));
     assert.equal(dl.name, 'building-small-b.fold');
     assert.equal(JSON.parse(dl.text).file_spec, 1.2);
+
+    // The zips are built when asked for, in the element's worker: the card carries none.
+    const el = await page.evaluate(() => {
+      const card = /** @type {any} */ (document.querySelector('#townhouse')).card;
+      return { separate: 'separate' in card, zip: 'zip' in card.printCut.silhouette, key: Number.isInteger(card.cardKey) };
+    });
+    assert.deepEqual(el, { separate: false, zip: false, key: true }, 'no zip on the card until asked for');
+    const sep = await h.download(() => page.evaluate(() => document.querySelector('#townhouse').download('separate')));
+    assert.equal(sep.name, 'building-small-b-separate.zip');
+    assert.equal(readZip(readFileSync(sep.path)).length, 5, 'the separate zip holds five files');
+    // An unknown zip fails in the worker: the error event and the status say so, the card stays.
+    const failed = await page.evaluate(async () => {
+      const el = /** @type {any} */ (document.querySelector('#townhouse'));
+      const title = el.card.title;
+      const seen = new Promise((r) => el.addEventListener('error', (e) => r(e.detail), { once: true }));
+      const ok = await el._downloadZip(el.card, 'print-cut-brother');
+      return { ok, detail: await seen, kept: el.card?.title === title };
+    });
+    assert.equal(failed.ok, false);
+    assert.equal(failed.kept, true);
+    assert.match(failed.detail.message, /zip could not be made.*print-cut-brother/);
 
     assert.deepEqual(h.consoleErrors, [], 'no console errors (a CSP violation would be one)');
     assert.deepEqual(h.foreignRequests, []);

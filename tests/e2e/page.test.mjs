@@ -10,7 +10,7 @@ import assert from 'node:assert/strict';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { launch, ROOT, MODELS, GEN_TIMEOUT, foreground, pixels } from './harness.mjs';
+import { launch, readZip, ROOT, MODELS, GEN_TIMEOUT, foreground, pixels } from './harness.mjs';
 
 const BUILDING = join(MODELS, 'building-small-b.glb');
 const CORRUPT = join(ROOT, 'tests/fixtures/corrupt.glb');
@@ -94,7 +94,7 @@ function inspectSvg(text) {
 async function downloadText(click) {
   const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 20_000 }), click()]);
   const path = await dl.path();
-  return { name: dl.suggestedFilename(), text: readFileSync(path, 'utf8') };
+  return { name: dl.suggestedFilename(), text: readFileSync(path, 'utf8'), path };
 }
 
 // -------------------------------------------------------------------------------------------
@@ -239,6 +239,29 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
   assert.equal(segs.filter((l) => l === 'VALLEY').length, p.valley.children, 'the valleys');
   assert.equal(segs.filter((l) => l === 'MOUNTAIN').length, p.mountain.children, 'the mountains');
 
+  // The zips are built on download (issue 25): the card carries none of their bytes.
+  const carried = await page.evaluate(() => {
+    const card = /** @type {any} */ (window).__popup.card;
+    return {
+      separate: 'separate' in card,
+      zips: Object.values(card.printCut).filter((pc) => 'zip' in pc).length,
+      key: Number.isInteger(card.cardKey),
+      bytes: Object.entries(card).filter(([, v]) => v instanceof Uint8Array).map(([k]) => k),
+    };
+  });
+  assert.deepEqual(carried, { separate: false, zips: 0, key: true, bytes: ['pdf'] }, 'no zip on the card until asked for');
+
+  // The separate cut, score and print files: built on click, read back.
+  const separate = await downloadText(() => page.click('#download-separate'));
+  assert.equal(separate.name, 'building-small-b-separate.zip');
+  const files = readZip(readFileSync(separate.path));
+  assert.deepEqual(files.map((f) => f.name).sort(), ['cut.dxf', 'cut.svg', 'print.svg', 'score.dxf', 'score.svg'].map((f) => `building-small-b-${f}`).sort());
+  for (const f of files) {
+    const text = f.data.toString('utf8');
+    if (f.name.endsWith('.svg')) assert.match(text, /^<\?xml|^<svg/, f.name);
+    else assert.match(text.trim().split('\n').slice(-1)[0], /EOF/, f.name);
+  }
+
   // Print then cut: each machine's button saves its zip of four files, or is disabled with
   // the reason (the figures and what to change) as its tooltip.
   for (const m of ['silhouette', 'cricut']) {
@@ -250,11 +273,10 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
     }
     const zip = await downloadText(() => page.click(button));
     assert.equal(zip.name, `building-small-b-print-cut-${m}.zip`);
-    assert.ok(zip.text.startsWith('PK'), 'a zip');
-    for (const f of ['print.svg', 'print.pdf', 'cut.svg', 'cut.dxf']) {
-      assert.ok(zip.text.includes(`building-small-b-${f}`), f);
-    }
+    const names = readZip(readFileSync(zip.path)).map((f) => f.name);
+    assert.deepEqual(names, ['print.svg', 'print.pdf', 'cut.svg', 'cut.dxf'].map((f) => `building-small-b-${f}`));
   }
+  assert.equal(await page.isVisible('#error'), false, 'no error shown');
 });
 
 test('a corrupt file shows an error and keeps the previous card', { timeout: GEN_TIMEOUT }, async () => {

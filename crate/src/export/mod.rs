@@ -73,6 +73,67 @@ impl Part {
         [(Part::Cut, "cut"), (Part::Score, "score"), (Part::Print, "print")];
 }
 
+/// A zip of a card's files, built only when asked for (the page's and `<popup-card>`'s
+/// downloads, issue 25): the separate cut, score and print files ([`separate_zip`]) or one
+/// machine's print then cut ([`print_cut_zip`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CardZip {
+    Separate,
+    PrintCut(PrintCutMachine),
+}
+
+impl CardZip {
+    pub const ALL: [CardZip; 3] = [
+        CardZip::Separate,
+        CardZip::PrintCut(PrintCutMachine::Silhouette),
+        CardZip::PrintCut(PrintCutMachine::Cricut),
+    ];
+
+    /// `separate`, `print-cut-silhouette` or `print-cut-cricut` (the download's name).
+    pub fn name(self) -> &'static str {
+        match self {
+            CardZip::Separate => "separate",
+            CardZip::PrintCut(PrintCutMachine::Silhouette) => "print-cut-silhouette",
+            CardZip::PrintCut(PrintCutMachine::Cricut) => "print-cut-cricut",
+        }
+    }
+
+    pub fn parse(s: &str) -> crate::error::Result<Self> {
+        Self::ALL.into_iter().find(|z| z.name() == s.trim()).ok_or_else(|| {
+            crate::error::Error::options(format!(
+                "no zip '{s}': give separate, print-cut-silhouette or print-cut-cricut"
+            ))
+        })
+    }
+
+    /// Whether `layout`'s card can have this zip: [`print_cut::check`] for print then cut
+    /// (the figures and the fix when it cannot), always for the separate files. Cheap: no
+    /// file is written.
+    pub fn check(self, layout: &Layout) -> crate::error::Result<()> {
+        match self {
+            CardZip::Separate => Ok(()),
+            CardZip::PrintCut(m) => print_cut::check(layout, m),
+        }
+    }
+
+    /// Builds the zip of `layout`'s card, its colour print from `colours` (at
+    /// [`COLOUR_DPI`], as the page's other outputs), or the error of [`CardZip::check`].
+    pub fn build(
+        self,
+        layout: &Layout,
+        title: &str,
+        colours: Option<&crate::colour::Colours>,
+        perforation: Option<&Perforation>,
+    ) -> crate::error::Result<Vec<u8>> {
+        self.check(layout)?;
+        let image = colours.map(|c| crate::colour::image(layout, c, COLOUR_DPI));
+        match self {
+            CardZip::Separate => Ok(separate_zip(layout, title, image.as_ref(), perforation)),
+            CardZip::PrintCut(m) => print_cut_zip(layout, title, image.as_ref(), perforation, m),
+        }
+    }
+}
+
 /// Sizes of what the page builds from every card, in bytes.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct OutputSizes {
@@ -80,15 +141,14 @@ pub struct OutputSizes {
     pub fold: usize,
     pub dxf: usize,
     pub mesh: usize,
-    /// The separate files' zip.
-    pub separate: usize,
-    /// The print-then-cut zips of every machine the card fits (DESIGN §6.1).
-    pub print_cut: usize,
+    /// How many of the card's zips it can have ([`CardZip::check`]): the zips themselves are
+    /// built on download only.
+    pub zips: usize,
 }
 
-/// Builds everything the page builds from a card — the SVG in all three styles, the FOLD
-/// file, the DXF, the separate files' and the print-then-cut zips and the folded 3D mesh —
-/// and drops it again, returning the sizes (for the benchmarks).
+/// Builds everything the page builds from every card — the SVG in all three styles, the FOLD
+/// file, the DXF, the zips' checks (not the zips: they are built on download, [`CardZip`])
+/// and the folded 3D mesh — and drops it again, returning the sizes (for the benchmarks).
 pub fn page_outputs(
     layout: &Layout,
     colours: Option<&crate::colour::Colours>,
@@ -104,12 +164,7 @@ pub fn page_outputs(
     }
     out.fold = fold_file(layout, title).len();
     out.dxf = dxf(layout, None, Part::All).len();
-    out.separate = separate_zip(layout, title, image.as_ref(), None).len();
-    out.print_cut = PrintCutMachine::ALL
-        .iter()
-        .filter_map(|&m| print_cut_zip(layout, title, image.as_ref(), None, m).ok())
-        .map(|z| z.len())
-        .sum();
+    out.zips = CardZip::ALL.iter().filter(|z| z.check(layout).is_ok()).count();
     let m = crate::folded::folded_mesh(layout, colours);
     out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len())
         + m.orientation.len()

@@ -380,11 +380,14 @@ export interface CardColour {
   dpi: number;
 }
 
-/** One machine's print-then-cut files as a zip, or why the card cannot take them. */
+/** Whether the card can be printed and cut with one machine: `error` null, or why not (the
+ * figures and what to change). The zip itself is built on download: `cardZip`. */
 export interface PrintCutZip {
-  zip: Uint8Array | null;
   error: string | null;
 }
+
+/** The zips of a card, built when asked for (`cardZip`, the worker's `zip` message). */
+export type ZipKind = 'separate' | 'print-cut-silhouette' | 'print-cut-cricut';
 
 /** A finished, verified card. */
 export interface CardResult {
@@ -398,15 +401,17 @@ export interface CardResult {
   /** The layout as DXF (AutoCAD R12 ASCII, mm): layers OUTLINE (the card's outer edge), CUT,
    * MOUNTAIN, VALLEY, straight runs as single segments, folds perforated with `perforate`. */
   dxf: string;
-  /** The cut, score and (with colours) print parts as separate files in one zip archive:
-   * TITLE-cut.svg, TITLE-score.svg, TITLE-print.svg (cutter style), TITLE-cut.dxf,
-   * TITLE-score.dxf, for machines that cut whatever one file holds. */
-  separate: Uint8Array;
-  /** Print then cut (DESIGN §6.1), one zip for each machine's software: TITLE-print.svg,
-   * TITLE-print.pdf (the colour print; Silhouette's Type 1 registration marks on it),
-   * TITLE-cut.svg and TITLE-cut.dxf (cutter style, no marks), all in the sheet's frame. `zip`
-   * is null and `error` says why (the figures and what to change) when the card overlaps
-   * Silhouette's marks or exceeds Cricut's 6.75 × 9.25 in Print Then Cut area. */
+  /** The key of the card's layout held by the module that made it, for its zips, built on
+   * download: `cardZip(cardKey, kind)` — `separate`, the cut, score and (with colours) print
+   * parts as separate files (TITLE-cut.svg, TITLE-score.svg, TITLE-print.svg (cutter style),
+   * TITLE-cut.dxf, TITLE-score.dxf, for machines that cut whatever one file holds), or
+   * `print-cut-silhouette` / `print-cut-cricut`. The module holds the last two cards it made. */
+  cardKey: number;
+  /** Print then cut (DESIGN §6.1), one zip for each machine's software, built on download
+   * (`cardZip`): TITLE-print.svg, TITLE-print.pdf (the colour print; Silhouette's Type 1
+   * registration marks on it), TITLE-cut.svg and TITLE-cut.dxf (cutter style, no marks), all
+   * in the sheet's frame. `error` says why not (the figures and what to change) when the card
+   * overlaps Silhouette's marks or exceeds Cricut's 6.75 × 9.25 in Print Then Cut area. */
   printCut: { silhouette: PrintCutZip; cricut: PrintCutZip };
   mesh: CardMesh;
   /** The placed model as a triangle soup at 90°, flattened xyz, mm. */
