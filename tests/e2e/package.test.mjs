@@ -166,7 +166,8 @@ test('the example shop page shows two working cards, loading each wasm module on
     assert.deepEqual(el, { separate: false, zip: false, key: true }, 'no zip on the card until asked for');
     const sep = await h.download(() => page.evaluate(() => document.querySelector('#townhouse').download('separate')));
     assert.equal(sep.name, 'building-small-b-separate.zip');
-    assert.equal(readZip(readFileSync(sep.path)).length, 5, 'the separate zip holds five files');
+    const names = readZip(readFileSync(sep.path)).map((f) => f.name);
+    assert.ok(names.includes('building-small-b-cut.svg') && names.includes('building-small-b-score.dxf'), `the separate zip: ${names}`);
     // An unknown zip fails in the worker: the error event and the status say so, the card stays.
     const failed = await page.evaluate(async () => {
       const el = /** @type {any} */ (document.querySelector('#townhouse'));

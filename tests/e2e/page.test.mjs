@@ -247,15 +247,18 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
       zips: Object.values(card.printCut).filter((pc) => 'zip' in pc).length,
       key: Number.isInteger(card.cardKey),
       bytes: Object.entries(card).filter(([, v]) => v instanceof Uint8Array).map(([k]) => k),
+      colour: card.colour !== null,
     };
   });
-  assert.deepEqual(carried, { separate: false, zips: 0, key: true, bytes: ['pdf'] }, 'no zip on the card until asked for');
+  const { colour, ...zipless } = carried;
+  assert.deepEqual(zipless, { separate: false, zips: 0, key: true, bytes: ['pdf'] }, 'no zip on the card until asked for');
 
-  // The separate cut, score and print files: built on click, read back.
+  // The separate cut, score and (with colours) print files: built on click, read back.
   const separate = await downloadText(() => page.click('#download-separate'));
   assert.equal(separate.name, 'building-small-b-separate.zip');
   const files = readZip(readFileSync(separate.path));
-  assert.deepEqual(files.map((f) => f.name).sort(), ['cut.dxf', 'cut.svg', 'print.svg', 'score.dxf', 'score.svg'].map((f) => `building-small-b-${f}`).sort());
+  const parts = ['cut.dxf', 'cut.svg', ...(colour ? ['print.svg'] : []), 'score.dxf', 'score.svg'];
+  assert.deepEqual(files.map((f) => f.name).sort(), parts.map((f) => `building-small-b-${f}`).sort());
   for (const f of files) {
     const text = f.data.toString('utf8');
     if (f.name.endsWith('.svg')) assert.match(text, /^<\?xml|^<svg/, f.name);
@@ -264,6 +267,7 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
 
   // Print then cut: each machine's button saves its zip of four files, or is disabled with
   // the reason (the figures and what to change) as its tooltip.
+  const saved = [];
   for (const m of ['silhouette', 'cricut']) {
     const button = `#download-print-cut-${m}`;
     if (await page.isDisabled(button)) {
@@ -275,7 +279,9 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
     assert.equal(zip.name, `building-small-b-print-cut-${m}.zip`);
     const names = readZip(readFileSync(zip.path)).map((f) => f.name);
     assert.deepEqual(names, ['print.svg', 'print.pdf', 'cut.svg', 'cut.dxf'].map((f) => `building-small-b-${f}`));
+    saved.push(m);
   }
+  assert.ok(saved.length >= 1, 'a print-then-cut zip was built and read back');
   assert.equal(await page.isVisible('#error'), false, 'no error shown');
 });
 
