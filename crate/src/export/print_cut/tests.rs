@@ -270,3 +270,50 @@ fn the_zip_holds_the_four_files_as_written() {
     let cut = String::from_utf8_lossy(&want[2].1).into_owned();
     assert_eq!(cut, svg_with(&l, SvgStyle::Cutter, "a/b", None, Some(&p), Part::All, true, &[]));
 }
+
+/// A zip's files, names and contents (its timestamps aside).
+fn entries(bytes: &[u8]) -> Vec<(String, Vec<u8>)> {
+    let mut z = zip::ZipArchive::new(std::io::Cursor::new(bytes)).unwrap();
+    (0..z.len())
+        .map(|k| {
+            let mut f = z.by_index(k).unwrap();
+            let mut got = Vec::new();
+            f.read_to_end(&mut got).unwrap();
+            (f.name().unwrap().to_string(), got)
+        })
+        .collect()
+}
+
+#[test]
+fn a_card_zip_is_checked_without_building_it_and_built_as_the_zips_are() {
+    use crate::export::{separate_zip, CardZip};
+    let p = Perforation::CARD;
+    for (sheet, margin) in [([210.0, 297.0], 10.0), ([210.0, 297.0], 32.0), ([148.0, 210.0], 32.0)]
+    {
+        let l = built(&random_depths(5), sheet, margin);
+        for m in Machine::ALL {
+            let zip = print_cut_zip(&l, "a/b", None, Some(&p), m);
+            let check = CardZip::PrintCut(m).check(&l);
+            assert_eq!(
+                check.as_ref().err().map(|e| (&e.message, e.kind)),
+                zip.as_ref().err().map(|e| (&e.message, e.kind)),
+                "{m:?} on {sheet:?} at {margin} mm: the check alone says what the zip would"
+            );
+            let built = CardZip::PrintCut(m).build(&l, "a/b", None, Some(&p));
+            match (zip, built) {
+                (Ok(a), Ok(b)) => assert_eq!(entries(&a), entries(&b)),
+                (Err(_), Err(e)) => assert_eq!(Some(e.message), check.err().map(|e| e.message)),
+                _ => panic!("{m:?}: build and print_cut_zip disagree"),
+            }
+        }
+        assert!(CardZip::Separate.check(&l).is_ok());
+        let sep = CardZip::Separate.build(&l, "a/b", None, Some(&p)).unwrap();
+        assert_eq!(entries(&sep), entries(&separate_zip(&l, "a/b", None, Some(&p))));
+    }
+    for z in CardZip::ALL {
+        assert_eq!(CardZip::parse(z.name()).unwrap(), z);
+    }
+    let e = CardZip::parse("print-cut-brother").unwrap_err();
+    assert_eq!(e.kind, crate::error::ErrorKind::Options);
+    assert!(e.message.contains("print-cut-silhouette"), "{}", e.message);
+}
