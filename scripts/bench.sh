@@ -5,8 +5,10 @@
 # every column) at N = 64, 128, 256 and 512; medians of RUNS runs (default 5), peak memory,
 # output sizes, the placement search apart from the card, and the wasm/native ratio measured
 # in the same run on the same machine; then the time after voxelization at eleven sizes
-# against N² log N, as a table and a chart (target/growth.svg).
-#   bash scripts/bench.sh [RUNS]
+# against N² log N, as a table and a chart (target/growth.svg); and the page itself (headless
+# Chromium, its worker pool): file picked -> searched card for four models × the presets
+# (tests/bench/presets-page.mjs, PAGE_RUNS runs, default 3).
+#   [PAGE_RUNS=3] bash scripts/bench.sh [RUNS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
@@ -25,6 +27,9 @@ echo "| model | N | import | voxelize | visible | realize | refine | openings | 
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 node tests/bench/wasm-bench.mjs "$json" --runs "$RUNS"
 rm -f "$json"
+echo
+echo "## the page in headless Chromium: file picked -> searched card, per model and preset (worker pool; median of PAGE_RUNS, default 3)"
+node tests/bench/presets-page.mjs --runs "${PAGE_RUNS:-3}"
 echo
 echo "## growth after voxelization, native (chart: target/growth.svg; docs/growth.svg, shown in docs/performance.md, is a copy)"
 ./target/release/popup-bench --runs "$RUNS" --growth target/growth.svg
