@@ -283,6 +283,29 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
   }
   assert.ok(saved.length >= 1, 'a print-then-cut zip was built and read back');
   assert.equal(await page.isVisible('#error'), false, 'no error shown');
+
+  // A zip that cannot be built (here: the card no longer held, and its options now refused
+  // when it is made again) shows the error and leaves the card on screen.
+  const shownBefore = await stats();
+  await page.evaluate(async () => {
+    const { state } = await import('./web/state.js');
+    const shown = /** @type {any} */ (state.shown);
+    /** @type {any} */ (window).__kept = { key: shown.card.cardKey, options: shown.options };
+    shown.card.cardKey = 0;
+    shown.options = { ...shown.options, resolution: -5 };
+  });
+  await page.click('#download-separate');
+  await page.waitForSelector('#error:not([hidden])', { timeout: GEN_TIMEOUT });
+  assert.match(await page.textContent('#error-text'), /separate zip could not be made.*resolution/);
+  assert.deepEqual(await stats(), shownBefore, 'the card stays');
+  await page.evaluate(async () => {
+    const { state } = await import('./web/state.js');
+    const shown = /** @type {any} */ (state.shown);
+    const kept = /** @type {any} */ (window).__kept;
+    shown.card.cardKey = kept.key;
+    shown.options = kept.options;
+  });
+  await page.click('#error-close');
 });
 
 test('a corrupt file shows an error and keeps the previous card', { timeout: GEN_TIMEOUT }, async () => {
