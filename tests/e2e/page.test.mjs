@@ -10,7 +10,7 @@ import assert from 'node:assert/strict';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { launch, ROOT, MODELS, GEN_TIMEOUT, foreground, pixels } from './harness.mjs';
+import { launch, readZip, ROOT, MODELS, GEN_TIMEOUT, foreground, pixels } from './harness.mjs';
 
 const BUILDING = join(MODELS, 'building-small-b.glb');
 const CORRUPT = join(ROOT, 'tests/fixtures/corrupt.glb');
@@ -94,7 +94,7 @@ function inspectSvg(text) {
 async function downloadText(click) {
   const [dl] = await Promise.all([page.waitForEvent('download', { timeout: 20_000 }), click()]);
   const path = await dl.path();
-  return { name: dl.suggestedFilename(), text: readFileSync(path, 'utf8') };
+  return { name: dl.suggestedFilename(), text: readFileSync(path, 'utf8'), path };
 }
 
 // -------------------------------------------------------------------------------------------
@@ -239,8 +239,35 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
   assert.equal(segs.filter((l) => l === 'VALLEY').length, p.valley.children, 'the valleys');
   assert.equal(segs.filter((l) => l === 'MOUNTAIN').length, p.mountain.children, 'the mountains');
 
+  // The zips are built on download (issue 25): the card carries none of their bytes.
+  const carried = await page.evaluate(() => {
+    const card = /** @type {any} */ (window).__popup.card;
+    return {
+      separate: 'separate' in card,
+      zips: Object.values(card.printCut).filter((pc) => 'zip' in pc).length,
+      key: Number.isInteger(card.cardKey),
+      bytes: Object.entries(card).filter(([, v]) => v instanceof Uint8Array).map(([k]) => k),
+      colour: card.colour !== null,
+    };
+  });
+  const { colour, ...zipless } = carried;
+  assert.deepEqual(zipless, { separate: false, zips: 0, key: true, bytes: ['pdf'] }, 'no zip on the card until asked for');
+
+  // The separate cut, score and (with colours) print files: built on click, read back.
+  const separate = await downloadText(() => page.click('#download-separate'));
+  assert.equal(separate.name, 'building-small-b-separate.zip');
+  const files = readZip(readFileSync(separate.path));
+  const parts = ['cut.dxf', 'cut.svg', ...(colour ? ['print.svg'] : []), 'score.dxf', 'score.svg'];
+  assert.deepEqual(files.map((f) => f.name).sort(), parts.map((f) => `building-small-b-${f}`).sort());
+  for (const f of files) {
+    const text = f.data.toString('utf8');
+    if (f.name.endsWith('.svg')) assert.match(text, /^<\?xml|^<svg/, f.name);
+    else assert.match(text.trim().split('\n').slice(-1)[0], /EOF/, f.name);
+  }
+
   // Print then cut: each machine's button saves its zip of four files, or is disabled with
   // the reason (the figures and what to change) as its tooltip.
+  const saved = [];
   for (const m of ['silhouette', 'cricut']) {
     const button = `#download-print-cut-${m}`;
     if (await page.isDisabled(button)) {
@@ -250,11 +277,35 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
     }
     const zip = await downloadText(() => page.click(button));
     assert.equal(zip.name, `building-small-b-print-cut-${m}.zip`);
-    assert.ok(zip.text.startsWith('PK'), 'a zip');
-    for (const f of ['print.svg', 'print.pdf', 'cut.svg', 'cut.dxf']) {
-      assert.ok(zip.text.includes(`building-small-b-${f}`), f);
-    }
+    const names = readZip(readFileSync(zip.path)).map((f) => f.name);
+    assert.deepEqual(names, ['print.svg', 'print.pdf', 'cut.svg', 'cut.dxf'].map((f) => `building-small-b-${f}`));
+    saved.push(m);
   }
+  assert.ok(saved.length >= 1, 'a print-then-cut zip was built and read back');
+  assert.equal(await page.isVisible('#error'), false, 'no error shown');
+
+  // A zip that cannot be built (here: the card no longer held, and its options now refused
+  // when it is made again) shows the error and leaves the card on screen.
+  const shownBefore = await stats();
+  await page.evaluate(async () => {
+    const { state } = await import('./web/state.js');
+    const shown = /** @type {any} */ (state.shown);
+    /** @type {any} */ (window).__kept = { key: shown.card.cardKey, options: shown.options };
+    shown.card.cardKey = 0;
+    shown.options = { ...shown.options, resolution: -5 };
+  });
+  await page.click('#download-separate');
+  await page.waitForSelector('#error:not([hidden])', { timeout: GEN_TIMEOUT });
+  assert.match(await page.textContent('#error-text'), /separate zip could not be made.*resolution/);
+  assert.deepEqual(await stats(), shownBefore, 'the card stays');
+  await page.evaluate(async () => {
+    const { state } = await import('./web/state.js');
+    const shown = /** @type {any} */ (state.shown);
+    const kept = /** @type {any} */ (window).__kept;
+    shown.card.cardKey = kept.key;
+    shown.options = kept.options;
+  });
+  await page.click('#error-close');
 });
 
 test('a corrupt file shows an error and keeps the previous card', { timeout: GEN_TIMEOUT }, async () => {
