@@ -112,9 +112,9 @@ try {
 } finally {
   const hc = await page.evaluate(() => navigator.hardwareConcurrency).catch(() => '?');
   await h.close();
-  console.log(`hardwareConcurrency ${hc}${root ? `, page of ${root}` : ''}${query}; median of N runs after one to warm up`);
+  console.log(`hardwareConcurrency ${hc}${root ? `, page of ${root}` : ''}${query}; median of the runs after one to warm up`);
   console.log('');
-  console.log('| model | preset | ms to the searched card | ms to the first card | folds | N |');
+  console.log('| model | preset | ms to the searched card | ms to the first card | folds | runs |');
   console.log('|---|---|---|---|---|---|');
   for (const r of rows) {
     console.log(`| ${r.model} | ${r.preset} | ${r.ms.toFixed(0)}${r.note ? ` (${r.note})` : ''} | ${r.first.toFixed(0)} | ${r.folds} | ${r.n} |`);
