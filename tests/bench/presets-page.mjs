@@ -14,6 +14,7 @@
 import { existsSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { launch, MODELS } from '../e2e/harness.mjs';
+import { watchCards } from './watch.mjs';
 
 const args = process.argv.slice(2);
 let runs = 3;
@@ -46,22 +47,7 @@ const idle = () =>
 /** Opens the model (picks its file, or clicks Sample) and times it to the searched card. */
 async function once(file) {
   await idle();
-  await page.evaluate(() => {
-    const w = /** @type {any} */ (window);
-    w.__t = { cards: [], placement: [], picked: 0 };
-    const mark = () => { w.__t.picked = performance.now(); };
-    document.getElementById('file-input').addEventListener('change', mark, { capture: true, once: true });
-    document.getElementById('load-sample').addEventListener('click', mark, { capture: true, once: true });
-    w.__obs?.disconnect();
-    w.__obs = new MutationObserver(() => {
-      const t = performance.now();
-      const cards = Number(document.body.dataset.cards ?? 0);
-      if (!w.__t.cards.length || w.__t.cards[w.__t.cards.length - 1].n !== cards) w.__t.cards.push({ n: cards, t });
-      const p = document.body.dataset.placement;
-      if (!w.__t.placement.length || w.__t.placement[w.__t.placement.length - 1].p !== p) w.__t.placement.push({ p, t });
-    });
-    w.__obs.observe(document.body, { attributes: true, attributeFilter: ['data-cards', 'data-placement'] });
-  });
+  await watchCards(page);
   const n0 = await h.cardsShown();
   if (file) await page.setInputFiles('#file-input', file);
   else await page.click('#load-sample');

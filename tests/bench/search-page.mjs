@@ -10,6 +10,7 @@
 
 import { resolve } from 'node:path';
 import { launch, MODELS } from '../e2e/harness.mjs';
+import { watchCards } from './watch.mjs';
 
 const model = resolve(process.argv[2] ?? `${MODELS}/building-small-c.glb`);
 const runs = Number(process.argv[3] ?? 5);
@@ -27,20 +28,7 @@ try {
   let pick = null;
   for (let i = 0; i <= runs; i++) {
     await h.idle();
-    await page.evaluate(() => {
-      const w = /** @type {any} */ (window);
-      w.__t = { cards: [], placement: [] };
-      document.getElementById('file-input').addEventListener('change', () => { w.__t.picked = performance.now(); }, { capture: true, once: true });
-      w.__obs?.disconnect();
-      w.__obs = new MutationObserver(() => {
-        const t = performance.now();
-        const cards = Number(document.body.dataset.cards ?? 0);
-        if (!w.__t.cards.length || w.__t.cards[w.__t.cards.length - 1].n !== cards) w.__t.cards.push({ n: cards, t });
-        const p = document.body.dataset.placement;
-        if (!w.__t.placement.length || w.__t.placement[w.__t.placement.length - 1].p !== p) w.__t.placement.push({ p, t });
-      });
-      w.__obs.observe(document.body, { attributes: true, attributeFilter: ['data-cards', 'data-placement'] });
-    });
+    await watchCards(page);
     const n0 = await h.cardsShown();
     await page.setInputFiles('#file-input', model);
     // The search's answer, then (applied) its card.
