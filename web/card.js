@@ -126,6 +126,7 @@ export function showCard(card, model) {
 
   $('download-svg').disabled = false;
   $('download-fold').disabled = false;
+  $('download-fold-simulator').disabled = false;
   $('download-pdf').disabled = false;
   $('download-dxf').disabled = false;
   $('download-separate').disabled = false;

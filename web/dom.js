@@ -27,7 +27,7 @@ export const SVG_NS = 'http://www.w3.org/2000/svg';
  *   'ground-out': HTMLOutputElement, 'backdrop-out': HTMLOutputElement,
  *   'smoothing-out': HTMLOutputElement,
  *   'svg-style': HTMLSelectElement, 'download-svg': HTMLButtonElement,
- *   'download-fold': HTMLButtonElement, 'download-pdf': HTMLButtonElement,
+ *   'download-fold': HTMLButtonElement, 'download-fold-simulator': HTMLButtonElement, 'download-pdf': HTMLButtonElement,
  *   'download-dxf': HTMLButtonElement, 'download-separate': HTMLButtonElement,
  *   'download-print-cut-silhouette': HTMLButtonElement, 'download-print-cut-cricut': HTMLButtonElement, 'perforate': HTMLSelectElement,
  *   'view3d-wrap': HTMLDivElement, 'view3d': HTMLCanvasElement, 'backend': HTMLSpanElement,

@@ -7,28 +7,30 @@
 import { $ } from './dom.js';
 import { state } from './state.js';
 import { projectOf } from './project.js';
-import { download } from './save.js';
+import { cardFileName, download } from './save.js';
 import { showError } from './messages.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
-/** @typedef {import('./pkg/popup.js').ZipKind} ZipKind */
+/** @typedef {import('./pkg/popup.js').FileKind} FileKind */
 
 /**
- * Builds the shown card's zip `kind` and saves it as `TITLE-KIND.zip`; the button is busy
- * meanwhile. A zip that cannot be built shows the error and leaves the card as it is.
- * @param {HTMLButtonElement} button @param {ZipKind} kind
+ * Builds the shown card's file `kind` (a zip, or the FOLD file for Origami Simulator) and
+ * saves it (`cardFileName`); the button is busy meanwhile. A file that cannot be built shows
+ * the error and leaves the card as it is.
+ * @param {HTMLButtonElement} button @param {FileKind} kind
  */
-async function downloadZip(button, kind) {
+async function downloadFile(button, kind) {
   const shown = state.shown;
   if (!shown || !state.generator || button.dataset.busy) return;
   button.dataset.busy = '1';
   button.setAttribute('aria-busy', 'true');
   try {
-    const bytes = await state.generator.zip(shown.card, shown.model.files, shown.options, kind);
-    download(bytes, `${shown.card.title}-${kind}.zip`, 'application/zip');
+    const bytes = await state.generator.file(shown.card, shown.model.files, shown.options, kind);
+    const { name, type } = cardFileName(shown.card.title, kind);
+    download(bytes, name, type);
   } catch (e) {
     const err = /** @type {{ message?: string, cancelled?: boolean }} */ (e);
-    if (!err?.cancelled) showError(`The ${kind} zip could not be made: ${err?.message ?? e}`);
+    if (!err?.cancelled) showError(`The ${kind === 'fold-simulator' ? 'Origami Simulator FOLD file' : `${kind} zip`} could not be made: ${err?.message ?? e}`);
   } finally {
     delete button.dataset.busy;
     button.removeAttribute('aria-busy');
@@ -56,18 +58,20 @@ export function attachDownloads() {
     download(card.fold, `${card.title}.fold`, 'application/json');
   });
 
+  $('download-fold-simulator').addEventListener('click', () => downloadFile($('download-fold-simulator'), 'fold-simulator'));
+
   $('download-dxf').addEventListener('click', () => {
     const card = state.shown?.card;
     if (!card) return;
     download(card.dxf, `${card.title}.dxf`, 'application/dxf');
   });
 
-  $('download-separate').addEventListener('click', () => downloadZip($('download-separate'), 'separate'));
+  $('download-separate').addEventListener('click', () => downloadFile($('download-separate'), 'separate'));
 
   for (const m of /** @type {const} */ (['silhouette', 'cricut'])) {
     const button = $(`download-print-cut-${m}`);
     button.addEventListener('click', () => {
-      if (!state.shown?.card.printCut[m].error) downloadZip(button, `print-cut-${m}`);
+      if (!state.shown?.card.printCut[m].error) downloadFile(button, `print-cut-${m}`);
     });
   }
 

@@ -9,7 +9,7 @@
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./pkg/popup.js').PlacementSearch} PlacementSearch */
-/** @typedef {import('./pkg/popup.js').ZipKind} ZipKind */
+/** @typedef {import('./pkg/popup.js').FileKind} FileKind */
 /** @typedef {import('./protocol.js').FromWorker} FromWorker */
 /** @typedef {import('./protocol.js').ToWorker} ToWorker */
 
@@ -28,7 +28,7 @@ import { SearchPool, poolSize } from './pool.js';
 
 /**
  * A zip asked of the worker (`zip`): the message to post again to a new worker, and the card.
- * @typedef {{ msg: Extract<ToWorker, { type: 'zip' }>, card: CardResult, resolve: (bytes: Uint8Array) => void, reject: (err: RunError) => void }} ZipJob
+ * @typedef {{ msg: Extract<ToWorker, { type: 'file' }>, card: CardResult, resolve: (bytes: Uint8Array) => void, reject: (err: RunError) => void }} FileJob
  */
 
 
@@ -69,8 +69,8 @@ export class Generator {
     this.nextId = 1;
     /** @type {Job | null} */
     this.job = null;
-    /** Zips asked for and not yet made, by message id. @type {Map<number, ZipJob>} */
-    this.zips = new Map();
+    /** Zips asked for and not yet made, by message id. @type {Map<number, FileJob>} */
+    this.fileJobs = new Map();
     /** The worker that made each card, which holds its layout for its zips (`zip`). @type {WeakMap<CardResult, Worker>} */
     this.madeBy = new WeakMap();
     /** The placement search's workers (started with the first search, or `warmSearch`). */
@@ -137,7 +137,7 @@ export class Generator {
     this.worker.terminate();
     this.start();
     // Zips asked for go to the new worker, which makes their cards again.
-    for (const z of this.zips.values()) this.post({ ...z.msg, key: null });
+    for (const z of this.fileJobs.values()) this.post({ ...z.msg, key: null });
   }
 
   /** @param {string} message */
@@ -146,9 +146,9 @@ export class Generator {
     this.job = null;
     this.failedStarts += this.readyOnce ? 0 : 1;
     this.worker.terminate();
-    const zips = [...this.zips.values()];
-    this.zips.clear();
-    for (const z of zips) z.reject(Object.assign(new Error(`the zip could not be made: ${message}`), { kind: 'internal' }));
+    const zips = [...this.fileJobs.values()];
+    this.fileJobs.clear();
+    for (const z of zips) z.reject(Object.assign(new Error(`the file could not be made: ${message}`), { kind: 'internal' }));
     if (this.failedStarts >= 3) {
       this.dead = true;
       this.onFatal(`${message}. The generator could not be started; reload the page.`);
@@ -172,7 +172,7 @@ export class Generator {
 
   /** Restarts an idle worker whose memory has grown past {@link MEMORY_RECYCLE_BYTES}. */
   recycleIfLarge() {
-    if (this.memory.bytes > MEMORY_RECYCLE_BYTES && !this.job && !this.zips.size && !this.dead) {
+    if (this.memory.bytes > MEMORY_RECYCLE_BYTES && !this.job && !this.fileJobs.size && !this.dead) {
       this.memory.recycled++;
       this.restart();
     }
@@ -190,10 +190,10 @@ export class Generator {
       this.died(msg.message);
       return;
     }
-    const zip = msg.id === null ? undefined : this.zips.get(msg.id);
-    if (zip && (msg.type === 'zipped' || msg.type === 'error')) {
-      this.zips.delete(/** @type {number} */ (msg.id));
-      if (msg.type === 'zipped') {
+    const zip = msg.id === null ? undefined : this.fileJobs.get(msg.id);
+    if (zip && (msg.type === 'made-file' || msg.type === 'error')) {
+      this.fileJobs.delete(/** @type {number} */ (msg.id));
+      if (msg.type === 'made-file') {
         // Made again (the worker had restarted): the card's layout is held under a new key.
         if (msg.key !== zip.card.cardKey) {
           zip.card.cardKey = msg.key;
@@ -254,28 +254,29 @@ export class Generator {
   }
 
   /**
-   * Builds one of `card`'s zips (`separate`, `print-cut-silhouette`, `print-cut-cricut`) in the
-   * worker, from the card's layout it holds: cards carry no zip until one is asked for. A card
+   * Builds one of `card`'s files built on download (the zips `separate`, `print-cut-silhouette`,
+   * `print-cut-cricut`, and `fold-simulator`, the FOLD file for Origami Simulator) in the
+   * worker, from the card's layout it holds: cards carry none of them until asked for. A card
    * whose layout the worker no longer holds (it restarted, or has made other cards since) is
    * made again from `files` and `options` (the exact ones it was made with: `Shown.options`),
-   * then zipped. Waits behind a card being made; a card run meanwhile does not cancel it.
+   * then the file built. Waits behind a card being made; a card run meanwhile does not cancel it.
    * Rejects with the generator's error (`kind`: `options` when the card cannot be printed and
    * cut for that machine, the reason in the message).
    * @param {CardResult} card
    * @param {InputFile[] | null} files the card's model's files (null: the sample)
    * @param {GenerateOptions} options the options the card was made with
-   * @param {ZipKind} kind
+   * @param {FileKind} kind
    * @returns {Promise<Uint8Array>}
    */
-  zip(card, files, options, kind) {
+  file(card, files, options, kind) {
     if (this.dead) {
       return Promise.reject(Object.assign(new Error('the generator could not be started; reload the page'), { reported: true }));
     }
     const held = this.madeBy.get(card) === this.worker && Number.isFinite(card.cardKey);
-    /** @type {Extract<ToWorker, { type: 'zip' }>} */
-    const msg = { type: 'zip', id: this.nextId++, key: held ? card.cardKey : null, kind, files, options };
+    /** @type {Extract<ToWorker, { type: 'file' }>} */
+    const msg = { type: 'file', id: this.nextId++, key: held ? card.cardKey : null, kind, files, options };
     return new Promise((resolve, reject) => {
-      this.zips.set(msg.id, { msg, card, resolve, reject });
+      this.fileJobs.set(msg.id, { msg, card, resolve, reject });
       this.post(msg);
     });
   }

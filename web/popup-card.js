@@ -22,14 +22,14 @@
 import { Generator } from './generator.js';
 import { createRenderer, generatorModule, renderBuild, renderModule } from './wasm.js';
 import { orbitGestures } from './orbit.js';
-import { download } from './save.js';
+import { cardFileName, download } from './save.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
 /** @typedef {import('./pkg/popup.js').GenerateOptions} GenerateOptions */
 /** @typedef {import('./pkg/popup.js').InputFile} InputFile */
 /** @typedef {import('./wasm.js').Renderer} Renderer */
 /** @typedef {import('./generator.js').RunError} RunError */
-/** @typedef {'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold' | 'dxf' | 'separate' | 'print-cut-silhouette' | 'print-cut-cricut'} DownloadKind */
+/** @typedef {'svg' | 'svg-print' | 'svg-cutter' | 'svg-simulator' | 'pdf' | 'fold' | 'fold-simulator' | 'dxf' | 'separate' | 'print-cut-silhouette' | 'print-cut-cricut'} DownloadKind */
 /** @typedef {string | File | Blob | ArrayBuffer | Uint8Array | File[] | InputFile[] | null} Source */
 
 /**
@@ -230,12 +230,13 @@ export class PopupCard extends HTMLElement {
 
   /**
    * Saves the card: `svg` (print style; also `svg-print`, `svg-cutter`, `svg-simulator`),
-   * `pdf`, `fold`, `dxf`, `separate` (the cut, score and print files in one zip) or
-   * `print-cut-silhouette` / `print-cut-cricut` (print then cut, one zip). Throws if there is
-   * no card yet, or if the card cannot be printed and cut for that machine (the reason).
-   * The zips are built when asked for, in the element's worker: for them it returns a promise
-   * of true once saved, or of false when the zip could not be built (the reason in the status
-   * and an `error` event; the card stays). The other kinds are saved at once.
+   * `pdf`, `fold`, `fold-simulator` (the FOLD file for Origami Simulator), `dxf`, `separate`
+   * (the cut, score and print files in one zip) or `print-cut-silhouette` / `print-cut-cricut`
+   * (print then cut, one zip). Throws if there is no card yet, or if the card cannot be
+   * printed and cut for that machine (the reason). The zips and the simulator's FOLD file are
+   * built when asked for, in the element's worker: for them it returns a promise of true once
+   * saved, or of false when the file could not be built (the reason in the status and an
+   * `error` event; the card stays). The other kinds are saved at once.
    * @param {DownloadKind} [kind]
    * @returns {void | Promise<boolean>}
    */
@@ -249,32 +250,33 @@ export class PopupCard extends HTMLElement {
       const pc = card.printCut[kind === 'print-cut-silhouette' ? 'silhouette' : 'cricut'];
       if (pc.error) throw new Error(`popup-card: ${pc.error}`);
     }
-    if (kind === 'separate' || kind === 'print-cut-silhouette' || kind === 'print-cut-cricut') return this._downloadZip(card, kind);
+    if (kind === 'separate' || kind === 'print-cut-silhouette' || kind === 'print-cut-cricut' || kind === 'fold-simulator') return this._downloadFile(card, kind);
     const style = kind === 'svg' ? 'print' : kind.replace(/^svg-/, '');
     if (!(style in card.svg)) {
-      throw new Error(`popup-card: unknown download kind "${kind}": use svg, svg-cutter, svg-simulator, pdf, fold, dxf, separate, print-cut-silhouette or print-cut-cricut`);
+      throw new Error(`popup-card: unknown download kind "${kind}": use svg, svg-cutter, svg-simulator, pdf, fold, fold-simulator, dxf, separate, print-cut-silhouette or print-cut-cricut`);
     }
     const svg = card.svg[/** @type {keyof CardResult['svg']} */ (style)];
     download(svg, `${card.title}-${style}.svg`, 'image/svg+xml');
   }
 
   /**
-   * Builds `card`'s zip in the worker (made again there if it no longer holds the card) and
+   * Builds `card`'s file `kind` in the worker (made again there if it no longer holds the card) and
    * saves it; a failure is shown and sent as an `error` event, never thrown.
-   * @param {CardResult} card @param {import('./pkg/popup.js').ZipKind} kind
+   * @param {CardResult} card @param {import('./pkg/popup.js').FileKind} kind
    * @returns {Promise<boolean>}
    */
-  async _downloadZip(card, kind) {
+  async _downloadFile(card, kind) {
     const made = this._made;
     try {
       if (!made) throw new Error('the card is not known to the generator');
       const gen = await this._generator();
-      const bytes = await gen.zip(card, made.files, made.options, kind);
-      download(bytes, `${card.title}-${kind}.zip`, 'application/zip');
+      const bytes = await gen.file(card, made.files, made.options, kind);
+      const { name, type } = cardFileName(card.title, kind);
+      download(bytes, name, type);
       return true;
     } catch (err) {
       const e = /** @type {RunError} */ (err);
-      const message = `popup-card: the ${kind} zip could not be made: ${e?.message ?? e}`;
+      const message = `popup-card: the ${kind} file could not be made: ${e?.message ?? e}`;
       this.ui.status.className = 'status error';
       this.ui.status.textContent = message;
       this.dispatchEvent(new CustomEvent('error', { detail: { message, kind: e?.kind ?? 'internal' } }));

@@ -9,7 +9,7 @@
 //               {type: 'plan', id, key, files?, options}   (the pool's search in steps, pool.js:
 //               {type: 'step', id, plan, rounds}            the model read once per worker and
 //               {type: 'grow', id, key, files?, options}    search `key`; options: a try's)
-//               {type: 'zip', id, key, kind, files?, options}   (one of a card's zips, from the
+//               {type: 'file', id, key, kind, files?, options}   (one of a card's files built on download, from the
 //                 layout the worker holds under `key` (`CardResult.cardKey`); `key` null or no
 //                 longer held: the card is made again from `files` and `options` first)
 // Messages out: {type: 'ready', version}
@@ -18,7 +18,7 @@
 //               {type: 'placement', id, search, ms, memoryBytes}
 //               {type: 'planned', id, plan, memoryBytes} · {type: 'stepped', id, step, memoryBytes}
 //               {type: 'grown', id, candidate, memoryBytes}
-//               {type: 'zipped', id, key, bytes, memoryBytes}   (`key`: the card's, new if made again)
+//               {type: 'made-file', id, key, bytes, memoryBytes}   (`key`: the card's, new if made again)
 //               {type: 'error', id, message, kind, fatal, memoryBytes?}
 // `memoryBytes` is the size of the worker's wasm memory after the job (it never shrinks; the
 // page restarts a worker that has grown past a bound, between jobs).
@@ -36,7 +36,7 @@
 /** @typedef {import('./pkg/popup.js').PlacementStep} PlacementStep */
 /** @typedef {import('./pkg/popup.js').PlacementCandidate} PlacementCandidate */
 /** @typedef {import('./pkg/popup.js').PlacementOutcome} PlacementOutcome */
-/** @typedef {import('./pkg/popup.js').ZipKind} ZipKind */
+/** @typedef {import('./pkg/popup.js').FileKind} FileKind */
 
 /**
  * @typedef {{ type: 'init', module?: WebAssembly.Module }
@@ -45,7 +45,7 @@
  *   | { type: 'plan', id: number, key: number, files?: InputFile[] | null, options: GenerateOptions }
  *   | { type: 'step', id: number, plan: PlacementPlan, rounds: PlacementOutcome[][] }
  *   | { type: 'grow', id: number, key: number, files?: InputFile[] | null, options: PlacementTry }
- *   | { type: 'zip', id: number, key: number | null, kind: ZipKind, files?: InputFile[] | null, options: GenerateOptions }} ToWorker
+ *   | { type: 'file', id: number, key: number | null, kind: FileKind, files?: InputFile[] | null, options: GenerateOptions }} ToWorker
  */
 
 /**
@@ -56,7 +56,7 @@
  *   | { type: 'planned', id: number, plan: PlacementPlan, memoryBytes: number }
  *   | { type: 'stepped', id: number, step: PlacementStep, memoryBytes: number }
  *   | { type: 'grown', id: number, candidate: PlacementCandidate, memoryBytes: number }
- *   | { type: 'zipped', id: number, key: number, bytes: Uint8Array, memoryBytes: number }
+ *   | { type: 'made-file', id: number, key: number, bytes: Uint8Array, memoryBytes: number }
  *   | { type: 'error', id: number | null, message: string, kind: string, fatal: boolean, memoryBytes?: number }} FromWorker
  */
 

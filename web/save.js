@@ -18,3 +18,14 @@ export function download(text, filename, type) {
   a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 10_000);
 }
+
+/**
+ * The name and MIME type a card's file built on download is saved under (`cardFile`): the
+ * zips `TITLE-KIND.zip`, the FOLD file for Origami Simulator `TITLE-simulator.fold`.
+ * @param {string} title @param {import('./pkg/popup.js').FileKind} kind
+ * @returns {{ name: string, type: string }}
+ */
+export function cardFileName(title, kind) {
+  if (kind === 'fold-simulator') return { name: `${title}-simulator.fold`, type: 'application/json' };
+  return { name: `${title}-${kind}.zip`, type: 'application/zip' };
+}

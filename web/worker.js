@@ -5,7 +5,7 @@
 // `fatal` means this worker cannot be used again (the module failed to load, or the wasm
 // trapped); the page then terminates it and starts a new one.
 
-import init, { PlacementModel, cardZip, detectUp, generate, generateSample, modelImages, searchPlacement, searchStep, version } from './pkg/popup.js';
+import init, { PlacementModel, cardFile, detectUp, generate, generateSample, modelImages, searchPlacement, searchStep, version } from './pkg/popup.js';
 import { decodeImages } from './images.js';
 
 /** @typedef {import('./pkg/popup.js').CardResult} CardResult */
@@ -105,11 +105,11 @@ async function search({ id, files, options }) {
 }
 
 /**
- * One of a card's zips, from the layout this module holds under `key`; a card it no longer
- * holds is made again first (the same options give the same card).
- * @param {Extract<ToWorker, { type: 'zip' }>} msg
+ * One of a card's files built on download, from the layout this module holds under `key`; a
+ * card it no longer holds is made again first (the same options give the same card).
+ * @param {Extract<ToWorker, { type: 'file' }>} msg
  */
-async function zip({ id, key, kind, files, options }) {
+async function makeFile({ id, key, kind, files, options }) {
   await start();
   if (broken) {
     post({ type: 'error', id, message: broken, kind: 'internal', fatal: true });
@@ -117,16 +117,16 @@ async function zip({ id, key, kind, files, options }) {
   }
   try {
     let held = key;
-    let bytes = held === null ? undefined : cardZip(held, kind);
+    let bytes = held === null ? undefined : cardFile(held, kind);
     if (!bytes || held === null) {
       const card = files
         ? generate(files, options, undefined, await decodeImages(modelImages(files, options)))
         : generateSample(options);
       held = card.cardKey;
-      bytes = cardZip(held, kind);
-      if (!bytes) throw Object.assign(new Error('the card made again for its zip was not held'), { kind: 'internal' });
+      bytes = cardFile(held, kind);
+      if (!bytes) throw Object.assign(new Error('the card made again for its file was not held'), { kind: 'internal' });
     }
-    post({ type: 'zipped', id, key: held, bytes, memoryBytes: memoryBytes() }, [bytes.buffer]);
+    post({ type: 'made-file', id, key: held, bytes, memoryBytes: memoryBytes() }, [bytes.buffer]);
   } catch (e) {
     failed(id, e);
   }
@@ -190,6 +190,6 @@ self.onmessage = (e) => {
   if (msg?.type === 'init') start(msg.module);
   else if (msg?.type === 'run') queue = queue.then(() => run(msg));
   else if (msg?.type === 'search') queue = queue.then(() => search(msg));
-  else if (msg?.type === 'zip') queue = queue.then(() => zip(msg));
+  else if (msg?.type === 'file') queue = queue.then(() => makeFile(msg));
   else if (msg?.type === 'plan' || msg?.type === 'step' || msg?.type === 'grow') queue = queue.then(() => searchPart(msg));
 };

@@ -5,8 +5,9 @@
 //!   with the texture images the browser decoded (`modelImages(files, options?)` lists them);
 //! - `generateSample(options?, onProgress?)` runs it on the procedural temple of
 //!   [`crate::sample::temple`] (the page's built-in sample);
-//! - `cardZip(key, kind)` builds one of a card's zips (`separate`, `print-cut-silhouette`,
-//!   `print-cut-cricut`) when it is asked for, from the layout this module holds for the last
+//! - `cardFile(key, kind)` builds one of a card's files (the zips `separate`,
+//!   `print-cut-silhouette`, `print-cut-cricut`, or `fold-simulator`, the FOLD file for
+//!   Origami Simulator) when it is asked for, from the layout this module holds for the last
 //!   [`HELD_CARDS`] cards it made (`CardResult.cardKey`);
 //! - `defaultOptions()` and `version()`.
 //!
@@ -299,12 +300,13 @@ fn sheet_mm(layout: &crate::layout::Layout, p: [f64; 2]) -> [f64; 2] {
 /// another worker, is made again for its zip; the same options give the same card).
 pub const HELD_CARDS: usize = 2;
 
-/// What a card's zips are built from.
+/// What a card's files built on download are built from.
 struct HeldCard {
     key: u32,
     layout: crate::layout::Layout,
     colours: Option<crate::colour::Colours>,
     perforate: Option<export::Perforation>,
+    placement: crate::voxelize::Placement,
     title: String,
 }
 
@@ -327,35 +329,43 @@ fn hold(card: Card, options: &Options, title: &str) -> u32 {
             layout: card.layout,
             colours: card.colours,
             perforate: options.perforate,
+            placement: card.placement,
             title: title.to_string(),
         });
         key
     })
 }
 
-/// One of a card's zips, built now from the layout held under `key` (the card's `cardKey`):
-/// `kind` is `separate`, `print-cut-silhouette` or `print-cut-cricut`. `undefined` when the
+/// One of a card's files built on download, built now from the layout held under `key` (the
+/// card's `cardKey`): `kind` is `separate`, `print-cut-silhouette`, `print-cut-cricut` (zips)
+/// or `fold-simulator` (the FOLD file for Origami Simulator, UTF-8 JSON). `undefined` when the
 /// card is no longer held (this module has made [`HELD_CARDS`] cards since, or is another
 /// instance): make the card again with the same files and options, then ask again with its
 /// key. Throws a `PopupError` of kind `options` when the card cannot take a print-then-cut
 /// zip (`printCut[machine].error`) or `kind` is unknown.
 #[cfg(feature = "generator")]
-#[wasm_bindgen(js_name = cardZip, unchecked_return_type = "Uint8Array | undefined")]
-pub fn card_zip(
+#[wasm_bindgen(js_name = cardFile, unchecked_return_type = "Uint8Array | undefined")]
+pub fn card_file(
     key: u32,
-    #[wasm_bindgen(unchecked_param_type = "ZipKind")] kind: &str,
+    #[wasm_bindgen(unchecked_param_type = "FileKind")] kind: &str,
 ) -> Result<JsValue, JsValue> {
     install_panic_hook();
-    let kind = export::CardZip::parse(kind).map_err(|e| js_error(&e))?;
+    let kind = export::CardFile::parse(kind).map_err(|e| js_error(&e))?;
     HELD.with(|h| {
         let (list, _) = &*h.borrow();
         let Some(c) = list.iter().find(|c| c.key == key) else {
             return Ok(JsValue::UNDEFINED);
         };
-        let zip = kind
-            .build(&c.layout, &c.title, c.colours.as_ref(), c.perforate.as_ref())
+        let bytes = kind
+            .build(
+                &c.layout,
+                &c.title,
+                c.colours.as_ref(),
+                c.perforate.as_ref(),
+                Some(&c.placement),
+            )
             .map_err(|e| js_error(&e))?;
-        Ok(Uint8Array::from(&zip[..]).into())
+        Ok(Uint8Array::from(&bytes[..]).into())
     })
 }
 
@@ -381,12 +391,12 @@ fn card_fields(card: &Card, options: &Options, title: &str) -> Result<Object, Js
     }
     set(&out, "svg", svg);
     set(&out, "dxf", export::dxf(layout, perforate, Part::All));
-    // The zips are built on download (`cardZip`); only whether each machine's print then cut
+    // The zips are built on download (`cardFile`); only whether each machine's print then cut
     // fits is told now (a check of the card's rectangle: no file written).
     let print_cut = Object::new();
     for m in export::PrintCutMachine::ALL {
         let o = Object::new();
-        match export::CardZip::PrintCut(m).check(layout) {
+        match export::CardFile::PrintCut(m).check(layout) {
             Ok(()) => set(&o, "error", JsValue::NULL),
             Err(e) => set(&o, "error", e.message),
         }

@@ -173,12 +173,12 @@ test('the example shop page shows two working cards, loading each wasm module on
       const el = /** @type {any} */ (document.querySelector('#townhouse'));
       const title = el.card.title;
       const seen = new Promise((r) => el.addEventListener('error', (e) => r(e.detail), { once: true }));
-      const ok = await el._downloadZip(el.card, 'print-cut-brother');
+      const ok = await el._downloadFile(el.card, 'print-cut-brother');
       return { ok, detail: await seen, kept: el.card?.title === title };
     });
     assert.equal(failed.ok, false);
     assert.equal(failed.kept, true);
-    assert.match(failed.detail.message, /zip could not be made.*print-cut-brother/);
+    assert.match(failed.detail.message, /file could not be made.*print-cut-brother/);
 
     assert.deepEqual(h.consoleErrors, [], 'no console errors (a CSP violation would be one)');
     assert.deepEqual(h.foreignRequests, []);

@@ -282,6 +282,18 @@ test('SVG and FOLD downloads are well-formed and named after the model', { timeo
     saved.push(m);
   }
   assert.ok(saved.length >= 1, 'a print-then-cut zip was built and read back');
+
+  // The FOLD file for Origami Simulator, built on click: every face a triangle (what its
+  // solver needs: nothing to ear-cut), the card's folds as M/V creases with their angles.
+  const simFold = await downloadText(() => page.click('#download-fold-simulator'));
+  assert.equal(simFold.name, 'building-small-b-simulator.fold');
+  const simJson = JSON.parse(readFileSync(simFold.path, 'utf8'));
+  assert.ok(simJson.faces_vertices.length > 100, `${simJson.faces_vertices.length} faces`);
+  assert.ok(simJson.faces_vertices.every((f) => f.length === 3), 'every face a triangle');
+  const kinds = new Set(simJson.edges_assignment);
+  assert.ok(['M', 'V', 'B'].every((k) => kinds.has(k)), [...kinds].join());
+  const creases = simJson.edges_assignment.map((a, i) => [a, simJson.edges_foldAngle[i]]).filter(([a]) => a === 'M' || a === 'V');
+  assert.ok(creases.every(([a, deg]) => (a === 'M' ? deg < 0 : deg > 0)), 'mountains fold negative, valleys positive');
   assert.equal(await page.isVisible('#error'), false, 'no error shown');
 
   // A zip that cannot be built (here: the card no longer held, and its options now refused

@@ -73,63 +73,73 @@ impl Part {
         [(Part::Cut, "cut"), (Part::Score, "score"), (Part::Print, "print")];
 }
 
-/// A zip of a card's files, built only when asked for (the page's and `<popup-card>`'s
-/// downloads, issue 25): the separate cut, score and print files ([`separate_zip`]) or one
-/// machine's print then cut ([`print_cut_zip`]).
+/// A file of a card built only when asked for (the page's and `<popup-card>`'s downloads,
+/// issue 25): a zip of the separate cut, score and print files ([`separate_zip`]), a zip of
+/// one machine's print then cut ([`print_cut_zip`]), or the FOLD file in Origami Simulator's
+/// form ([`fold_file_simulator`]: every face a triangle, megabytes at N = 128).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CardZip {
+pub enum CardFile {
     Separate,
     PrintCut(PrintCutMachine),
+    SimulatorFold,
 }
 
-impl CardZip {
-    pub const ALL: [CardZip; 3] = [
-        CardZip::Separate,
-        CardZip::PrintCut(PrintCutMachine::Silhouette),
-        CardZip::PrintCut(PrintCutMachine::Cricut),
+impl CardFile {
+    pub const ALL: [CardFile; 4] = [
+        CardFile::Separate,
+        CardFile::PrintCut(PrintCutMachine::Silhouette),
+        CardFile::PrintCut(PrintCutMachine::Cricut),
+        CardFile::SimulatorFold,
     ];
 
-    /// `separate`, `print-cut-silhouette` or `print-cut-cricut` (the download's name).
+    /// `separate`, `print-cut-silhouette`, `print-cut-cricut` or `fold-simulator` (the
+    /// download's name).
     pub fn name(self) -> &'static str {
         match self {
-            CardZip::Separate => "separate",
-            CardZip::PrintCut(PrintCutMachine::Silhouette) => "print-cut-silhouette",
-            CardZip::PrintCut(PrintCutMachine::Cricut) => "print-cut-cricut",
+            CardFile::Separate => "separate",
+            CardFile::PrintCut(PrintCutMachine::Silhouette) => "print-cut-silhouette",
+            CardFile::PrintCut(PrintCutMachine::Cricut) => "print-cut-cricut",
+            CardFile::SimulatorFold => "fold-simulator",
         }
     }
 
     pub fn parse(s: &str) -> crate::error::Result<Self> {
         Self::ALL.into_iter().find(|z| z.name() == s.trim()).ok_or_else(|| {
             crate::error::Error::options(format!(
-                "no zip '{s}': give separate, print-cut-silhouette or print-cut-cricut"
+                "no card file '{s}': give separate, print-cut-silhouette, print-cut-cricut or fold-simulator"
             ))
         })
     }
 
-    /// Whether `layout`'s card can have this zip: [`print_cut::check`] for print then cut
-    /// (the figures and the fix when it cannot), always for the separate files. Cheap: no
-    /// file is written.
+    /// Whether `layout`'s card can have this file: [`print_cut::check`] for print then cut
+    /// (the figures and the fix when it cannot), always for the others. Cheap: no file is
+    /// written.
     pub fn check(self, layout: &Layout) -> crate::error::Result<()> {
         match self {
-            CardZip::Separate => Ok(()),
-            CardZip::PrintCut(m) => print_cut::check(layout, m),
+            CardFile::Separate | CardFile::SimulatorFold => Ok(()),
+            CardFile::PrintCut(m) => print_cut::check(layout, m),
         }
     }
 
-    /// Builds the zip of `layout`'s card, its colour print from `colours` (at
-    /// [`COLOUR_DPI`], as the page's other outputs), or the error of [`CardZip::check`].
+    /// Builds the file of `layout`'s card (placed by `placement`, for the FOLD file's
+    /// model-to-folded transform), its colour print from `colours` (at [`COLOUR_DPI`], as the
+    /// page's other outputs), or the error of [`CardFile::check`].
     pub fn build(
         self,
         layout: &Layout,
         title: &str,
         colours: Option<&crate::colour::Colours>,
         perforation: Option<&Perforation>,
+        placement: Option<&crate::voxelize::Placement>,
     ) -> crate::error::Result<Vec<u8>> {
         self.check(layout)?;
-        let image = colours.map(|c| crate::colour::image(layout, c, COLOUR_DPI));
+        let image = || colours.map(|c| crate::colour::image(layout, c, COLOUR_DPI));
         match self {
-            CardZip::Separate => Ok(separate_zip(layout, title, image.as_ref(), perforation)),
-            CardZip::PrintCut(m) => print_cut_zip(layout, title, image.as_ref(), perforation, m),
+            CardFile::Separate => Ok(separate_zip(layout, title, image().as_ref(), perforation)),
+            CardFile::PrintCut(m) => print_cut_zip(layout, title, image().as_ref(), perforation, m),
+            CardFile::SimulatorFold => {
+                Ok(fold_file_simulator(layout, title, placement).into_bytes())
+            }
         }
     }
 }
@@ -141,13 +151,13 @@ pub struct OutputSizes {
     pub fold: usize,
     pub dxf: usize,
     pub mesh: usize,
-    /// How many of the card's zips it can have ([`CardZip::check`]): the zips themselves are
-    /// built on download only.
+    /// How many of the card's files built on download it can have ([`CardFile::check`]): the
+    /// files themselves are built on download only.
     pub zips: usize,
 }
 
 /// Builds everything the page builds from every card — the SVG in all three styles, the FOLD
-/// file, the DXF, the zips' checks (not the zips: they are built on download, [`CardZip`])
+/// file, the DXF, the zips' checks (not the zips: they are built on download, [`CardFile`])
 /// and the folded 3D mesh — and drops it again, returning the sizes (for the benchmarks).
 pub fn page_outputs(
     layout: &Layout,
@@ -164,7 +174,7 @@ pub fn page_outputs(
     }
     out.fold = fold_file(layout, title).len();
     out.dxf = dxf(layout, None, Part::All).len();
-    out.zips = CardZip::ALL.iter().filter(|z| z.check(layout).is_ok()).count();
+    out.zips = CardFile::ALL.iter().filter(|z| z.check(layout).is_ok()).count();
     let m = crate::folded::folded_mesh(layout, colours);
     out.mesh = 4 * (m.positions.len() + m.indices.len() + m.lines.len())
         + m.orientation.len()

@@ -381,13 +381,15 @@ export interface CardColour {
 }
 
 /** Whether the card can be printed and cut with one machine: `error` null, or why not (the
- * figures and what to change). The zip itself is built on download: `cardZip`. */
+ * figures and what to change). The zip itself is built on download: `cardFile`. */
 export interface PrintCutZip {
   error: string | null;
 }
 
-/** The zips of a card, built when asked for (`cardZip`, the worker's `zip` message). */
-export type ZipKind = 'separate' | 'print-cut-silhouette' | 'print-cut-cricut';
+/** The files of a card built when asked for (`cardFile`, the worker's `file` message): the
+ * zips `separate`, `print-cut-silhouette` and `print-cut-cricut`, and `fold-simulator`, the
+ * FOLD file in Origami Simulator's form (every face a triangle; JSON, megabytes at N = 128). */
+export type FileKind = 'separate' | 'print-cut-silhouette' | 'print-cut-cricut' | 'fold-simulator';
 
 /** A finished, verified card. */
 export interface CardResult {
@@ -402,13 +404,13 @@ export interface CardResult {
    * MOUNTAIN, VALLEY, straight runs as single segments, folds perforated with `perforate`. */
   dxf: string;
   /** The key of the card's layout held by the module that made it, for its zips, built on
-   * download: `cardZip(cardKey, kind)` — `separate`, the cut, score and (with colours) print
+   * download: `cardFile(cardKey, kind)` — `separate`, the cut, score and (with colours) print
    * parts as separate files (TITLE-cut.svg, TITLE-score.svg, TITLE-print.svg (cutter style),
    * TITLE-cut.dxf, TITLE-score.dxf, for machines that cut whatever one file holds), or
    * `print-cut-silhouette` / `print-cut-cricut`. The module holds the last two cards it made. */
   cardKey: number;
   /** Print then cut (DESIGN §6.1), one zip for each machine's software, built on download
-   * (`cardZip`): TITLE-print.svg, TITLE-print.pdf (the colour print; Silhouette's Type 1
+   * (`cardFile`): TITLE-print.svg, TITLE-print.pdf (the colour print; Silhouette's Type 1
    * registration marks on it), TITLE-cut.svg and TITLE-cut.dxf (cutter style, no marks), all
    * in the sheet's frame. `error` says why not (the figures and what to change) when the card
    * overlaps Silhouette's marks or exceeds Cricut's 6.75 × 9.25 in Print Then Cut area. */

@@ -272,35 +272,38 @@ fn entries(bytes: &[u8]) -> Vec<(String, Vec<u8>)> {
 }
 
 #[test]
-fn a_card_zip_is_checked_without_building_it_and_built_as_the_zips_are() {
-    use crate::export::{separate_zip, CardZip};
+fn a_card_file_is_checked_without_building_it_and_built_as_the_zips_and_the_fold_are() {
+    use crate::export::{separate_zip, CardFile};
     let p = Perforation::CARD;
     for (sheet, margin) in [([210.0, 297.0], 10.0), ([210.0, 297.0], 32.0), ([148.0, 210.0], 32.0)]
     {
         let l = built(&random_depths(5), sheet, margin);
         for m in Machine::ALL {
             let zip = print_cut_zip(&l, "a/b", None, Some(&p), m);
-            let check = CardZip::PrintCut(m).check(&l);
+            let check = CardFile::PrintCut(m).check(&l);
             assert_eq!(
                 check.as_ref().err().map(|e| (&e.message, e.kind)),
                 zip.as_ref().err().map(|e| (&e.message, e.kind)),
                 "{m:?} on {sheet:?} at {margin} mm: the check alone says what the zip would"
             );
-            let built = CardZip::PrintCut(m).build(&l, "a/b", None, Some(&p));
+            let built = CardFile::PrintCut(m).build(&l, "a/b", None, Some(&p), None);
             match (zip, built) {
                 (Ok(a), Ok(b)) => assert_eq!(entries(&a), entries(&b)),
                 (Err(_), Err(e)) => assert_eq!(Some(e.message), check.err().map(|e| e.message)),
                 _ => panic!("{m:?}: build and print_cut_zip disagree"),
             }
         }
-        assert!(CardZip::Separate.check(&l).is_ok());
-        let sep = CardZip::Separate.build(&l, "a/b", None, Some(&p)).unwrap();
+        assert!(CardFile::Separate.check(&l).is_ok());
+        let sep = CardFile::Separate.build(&l, "a/b", None, Some(&p), None).unwrap();
         assert_eq!(entries(&sep), entries(&separate_zip(&l, "a/b", None, Some(&p))));
+        // The simulator's FOLD file, as `fold_file_simulator` writes it.
+        let fold = CardFile::SimulatorFold.build(&l, "a/b", None, None, None).unwrap();
+        assert_eq!(fold, crate::export::fold_file_simulator(&l, "a/b", None).into_bytes());
     }
-    for z in CardZip::ALL {
-        assert_eq!(CardZip::parse(z.name()).unwrap(), z);
+    for z in CardFile::ALL {
+        assert_eq!(CardFile::parse(z.name()).unwrap(), z);
     }
-    let e = CardZip::parse("print-cut-brother").unwrap_err();
+    let e = CardFile::parse("print-cut-brother").unwrap_err();
     assert_eq!(e.kind, crate::error::ErrorKind::Options);
     assert!(e.message.contains("print-cut-silhouette"), "{}", e.message);
 }
