@@ -168,6 +168,11 @@ test('the example shop page shows two working cards, loading each wasm module on
     assert.equal(sep.name, 'building-small-b-separate.zip');
     const names = readZip(readFileSync(sep.path)).map((f) => f.name);
     assert.ok(names.includes('building-small-b-cut.svg') && names.includes('building-small-b-score.dxf'), `the separate zip: ${names}`);
+    // The FOLD file for Origami Simulator, built the same way: every face a triangle.
+    const sim = await h.download(() => page.evaluate(() => document.querySelector('#townhouse').download('fold-simulator')));
+    assert.equal(sim.name, 'building-small-b-simulator.fold');
+    const simFaces = JSON.parse(readFileSync(sim.path, 'utf8')).faces_vertices;
+    assert.ok(simFaces.length > 100 && simFaces.every((f) => f.length === 3), `${simFaces.length} faces, all triangles`);
     // An unknown zip fails in the worker: the error event and the status say so, the card stays.
     const failed = await page.evaluate(async () => {
       const el = /** @type {any} */ (document.querySelector('#townhouse'));
