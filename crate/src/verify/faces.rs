@@ -192,7 +192,7 @@ pub(super) fn check_faces(layout: &Layout, sh: &Sheet, pr: &mut Problems) -> Cel
 /// What the lattice layout of card `s` (every vertex at its lattice point, as
 /// `layout::build` lays it out with `Vertices::lattice`) would give [`check_faces`], read from
 /// the depths: each base face's plane from `card::plane`, the lattice vertices, the holes; and
-/// check 2's candidate rule (Prop. 1) on each plane. Checks 1's other rules hold on such a
+/// check 2's candidate rule (Prop. 1) on each plane. Check 1's other rules hold on such a
 /// layout by construction (its faces are its cells, lifted).
 pub(super) fn cells_of_depths(s: &Depths, sh: &Sheet, pr: &mut Problems) -> Cells {
     let n = sh.cells();
