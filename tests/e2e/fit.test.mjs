@@ -1,6 +1,7 @@
 // The page on a laptop screen (1280 × 800): nothing it shows is cut off or covered — the "Made
 // for" select's options, the error banner beside the views, the placement thumbnails in the
-// first screen — and what a fold budget reached is written out, not only in a tooltip.
+// first screen, the download buttons — and what a fold budget reached is written out, not
+// only in a tooltip.
 //
 //   cd tests && node --test e2e/fit.test.mjs
 
@@ -101,6 +102,27 @@ test('at 1280 × 800 the placement thumbnails are all in the first screen, none 
     assert.ok(c.left >= box.list.left - 0.5 && c.right <= box.list.right + 0.5, `thumbnail ${k + 1} is whole: ${JSON.stringify(c)} in ${JSON.stringify(box.list)}`);
     assert.ok(c.top >= 0 && c.bottom <= VIEWPORT.height, `thumbnail ${k + 1} is in the first screen: ${JSON.stringify(c)}`);
     assert.ok(c.img >= 80, `thumbnail ${k + 1} is big enough to see (${c.img} px)`);
+  }
+});
+
+test('at 1280 × 800 every download button is whole inside the settings panel, its label on show', async () => {
+  const box = await page.evaluate(() => {
+    const row = document.querySelector('.row.downloads');
+    const panel = row.parentElement.getBoundingClientRect();
+    return {
+      panel: { left: panel.left, right: panel.right },
+      row: { scroll: row.scrollWidth, client: row.clientWidth },
+      buttons: [...row.querySelectorAll('button')].map((b) => {
+        const r = b.getBoundingClientRect();
+        return { id: b.id, left: r.left, right: r.right, scroll: b.scrollWidth, client: b.clientWidth };
+      }),
+    };
+  });
+  assert.ok(box.buttons.length >= 8, `${box.buttons.length} download buttons`);
+  assert.ok(box.row.scroll <= box.row.client + 1, `no download button past the row's end: ${JSON.stringify(box.row)}`);
+  for (const b of box.buttons) {
+    assert.ok(b.left >= box.panel.left - 0.5 && b.right <= box.panel.right + 0.5, `${b.id} is inside the panel: ${JSON.stringify(b)} in ${JSON.stringify(box.panel)}`);
+    assert.ok(b.scroll <= b.client + 1, `${b.id}'s label is not cut off: ${JSON.stringify(b)}`);
   }
 });
 
