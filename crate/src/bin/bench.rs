@@ -318,7 +318,9 @@ fn load(shared: &str, model: &str) -> (Option<Vec<InputFile>>, Mesh) {
     // A model file given by its path (a public building fetched for the benchmark, say).
     if std::path::Path::new(model).is_file() {
         let bytes = std::fs::read(model).unwrap_or_else(|e| panic!("cannot read {model}: {e}"));
-        let name = std::path::Path::new(model).file_name().unwrap().to_string_lossy().into_owned();
+        let name = std::path::Path::new(model)
+            .file_name()
+            .map_or_else(|| model.to_string(), |n| n.to_string_lossy().into_owned());
         let files = vec![InputFile { name, bytes }];
         let mesh = import::load(&files, &Default::default())
             .unwrap_or_else(|e| panic!("cannot import {model}: {}", e.message));
