@@ -60,7 +60,7 @@ export function attachControls({ onChange }) {
       onChange();
     });
   }
-  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'step', 'min-island', 'strict-feature', 'straight-cuts', 'fit-grid', 'openings', 'supports', 'max-folds', 'model-colours', 'paper', 'perforate', 'message', 'message-on', 'message-position', 'message-size', 'message-mode'])) {
+  for (const id of /** @type {const} */ (['up-axis', 'sheet', 'orientation', 'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'step', 'min-island', 'strict-feature', 'straight-cuts', 'outlines', 'fit-grid', 'openings', 'supports', 'max-folds', 'model-colours', 'paper', 'perforate', 'message', 'message-on', 'message-position', 'message-size', 'message-mode'])) {
     // Number fields recompute on 'change' (Enter or leaving the field), not on every keystroke.
     $(id).addEventListener('change', () => {
       syncControlLabels();

@@ -20,7 +20,7 @@ export const SVG_NS = 'http://www.w3.org/2000/svg';
  *   'sheet': HTMLSelectElement, 'orientation': HTMLSelectElement, 'sheet-w': HTMLInputElement,
  *   'sheet-h': HTMLInputElement, 'margin': HTMLInputElement, 'min-feature': HTMLInputElement,
  *   'relief': HTMLInputElement, 'step': HTMLInputElement, 'min-island': HTMLInputElement, 'strict-feature': HTMLInputElement,
- *   'straight-cuts': HTMLInputElement,
+ *   'straight-cuts': HTMLInputElement, 'outlines': HTMLInputElement,
  *   'fit-grid': HTMLInputElement,
  *   'max-folds': HTMLInputElement, 'preset': HTMLSelectElement, 'budget-note': HTMLParagraphElement,
  *   'resolution-out': HTMLOutputElement, 'rotate-out': HTMLOutputElement,

@@ -44,6 +44,7 @@ export const OPTIONS = {
   backdrop: ['backdrop', 'number'],
   smoothing: ['smoothing', 'number'],
   'straight-cuts': ['straightCuts', 'bool'],
+  outlines: ['outlines', 'bool'],
   'fit-grid': ['fitGrid', 'bool'],
   'sheet-width': ['sheetWidthMm', 'number'],
   'sheet-height': ['sheetHeightMm', 'number'],

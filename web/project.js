@@ -122,7 +122,7 @@ export function readProject(text) {
   if (e !== undefined && (!isObject(e) || !list(e.cutouts) || !list(e.moves) || !list(e.closedOpenings))) {
     throw new Error('the project\'s "options.edits" must be {"cutouts": [...], "moves": [...], "closedOpenings": [...]}');
   }
-  for (const key of ['openings', 'supports', 'strictFeature', 'straightCuts', 'fitGrid']) {
+  for (const key of ['openings', 'supports', 'strictFeature', 'straightCuts', 'outlines', 'fitGrid']) {
     if (options[key] !== undefined && typeof options[key] !== 'boolean') {
       throw new Error(`the project's "options.${key}" must be true or false`);
     }

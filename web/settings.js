@@ -11,7 +11,7 @@
 export const CONTROL_IDS = /** @type {const} */ ([
   'resolution', 'rotate', 'ground', 'backdrop', 'smoothing', 'up-axis', 'sheet', 'orientation',
   'sheet-w', 'sheet-h', 'margin', 'min-feature', 'relief', 'step', 'min-island', 'strict-feature', 'straight-cuts',
-  'fit-grid', 'openings', 'supports', 'max-folds', 'preset', 'model-colours', 'paper', 'perforate',
+  'outlines', 'fit-grid', 'openings', 'supports', 'max-folds', 'preset', 'model-colours', 'paper', 'perforate',
   'message', 'message-on', 'message-position', 'message-size', 'message-mode',
 ]);
 
@@ -151,6 +151,7 @@ export function toOptions(c, detected) {
     minIslandMm2: Number(c['min-island'] ?? 0),
     strictFeature: c['strict-feature'] === 'true',
     straightCuts: c['straight-cuts'] === 'true',
+    outlines: c.outlines !== 'false',
     fitGrid: c['fit-grid'] === 'true',
     openings: c.openings !== 'false',
     supports: c.supports !== 'false',
@@ -219,6 +220,7 @@ export function controlsFromOptions(options, defaults = {}) {
     'min-island': String(d.minIslandMm2 ?? 0),
     'strict-feature': String(d.strictFeature === true),
     'straight-cuts': String(d.straightCuts === true),
+    outlines: String(d.outlines !== false),
     'fit-grid': String(d.fitGrid === true),
     openings: String(d.openings !== false),
     supports: String(d.supports !== false),

@@ -63,10 +63,27 @@ pub fn cost(layout: &Layout) -> Cost {
             }
         }
     }
-    let mut narrowest = f64::INFINITY;
-    for (p, patch) in layout.patches.iter().enumerate() {
+    let narrowest = widths(layout).map(|(_, w)| w * k).fold(f64::INFINITY, f64::min);
+    let (mountains, valleys) = (layout.mountains.len(), layout.valleys.len());
+    let seconds =
+        length / KNIFE_MM_PER_S + corners as f64 * CORNER_S + (mountains + valleys) as f64 * FOLD_S;
+    Cost {
+        mountains,
+        valleys,
+        cut_lines: layout.cuts.len() + stencil.len(),
+        cut_length_mm: length,
+        corners,
+        narrowest_mm: if narrowest.is_finite() { narrowest } else { 0.0 },
+        hand_minutes: seconds / 60.0,
+    }
+}
+
+/// The width of each pop-up patch of `layout` (not the ground's or the backdrop's): the
+/// shorter side of its bounding box on the sheet, cells; with the patch's index.
+pub(crate) fn widths(layout: &Layout) -> impl Iterator<Item = (usize, f64)> + '_ {
+    layout.patches.iter().enumerate().filter_map(|(p, patch)| {
         if p as u32 == layout.ground || p as u32 == layout.backdrop {
-            continue;
+            return None;
         }
         let mut lo = [f64::INFINITY; 2];
         let mut hi = [f64::NEG_INFINITY; 2];
@@ -82,20 +99,6 @@ pub fn cost(layout: &Layout) -> Cost {
                 }
             }
         }
-        if lo[0].is_finite() {
-            narrowest = narrowest.min((hi[0] - lo[0]).min(hi[1] - lo[1]) * k);
-        }
-    }
-    let (mountains, valleys) = (layout.mountains.len(), layout.valleys.len());
-    let seconds =
-        length / KNIFE_MM_PER_S + corners as f64 * CORNER_S + (mountains + valleys) as f64 * FOLD_S;
-    Cost {
-        mountains,
-        valleys,
-        cut_lines: layout.cuts.len() + stencil.len(),
-        cut_length_mm: length,
-        corners,
-        narrowest_mm: if narrowest.is_finite() { narrowest } else { 0.0 },
-        hand_minutes: seconds / 60.0,
-    }
+        lo[0].is_finite().then(|| (p, (hi[0] - lo[0]).min(hi[1] - lo[1])))
+    })
 }

@@ -25,6 +25,7 @@ pub mod steps;
 pub mod realize;
 pub mod lattice;
 pub mod refine;
+pub mod outline;
 pub mod support;
 pub mod layout;
 pub mod message;

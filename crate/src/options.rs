@@ -230,6 +230,10 @@ pub struct Options {
     /// junctions, each vertex within 0.45 cell of its lattice point (DESIGN §3.5; the hand
     /// and cutter presets set it).
     pub straight_cuts: bool,
+    /// Place the cut lines on the model's own outlines where it has them (DESIGN §3.5.2,
+    /// issue 23): straight where its edges are straight, at their place within the half cell
+    /// the verifier allows; off: on the lattice, smoothed and straightened only.
+    pub outlines: bool,
     /// Sheet width in mm (the direction of the central fold).
     pub sheet_width_mm: f64,
     /// Sheet height in mm (backdrop above, ground below).
@@ -303,6 +307,7 @@ impl Default for Options {
             backdrop: 0.0,
             smoothing: 20,
             straight_cuts: false,
+            outlines: true,
             sheet_width_mm: 210.0,
             sheet_height_mm: 297.0,
             margin_mm: 10.0,

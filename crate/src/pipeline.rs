@@ -126,7 +126,7 @@ fn within_budget(
     let mut grown = grow(mesh, options, progress, clock)?;
     let Some(max) = options.max_folds else {
         let shaped = shape(&mut grown, options, progress, clock, 0.7, None)?;
-        return finish(mesh, &grown, shaped.expect("a shape"), options, progress, clock);
+        return finish(mesh, grown.made(), shaped.expect("a shape"), options, progress, clock);
     };
     let over = |t: &Shaped| layout::fold_count(&t.s) > max as usize;
     let mut o = options.clone();
@@ -182,7 +182,7 @@ fn within_budget(
     }
     let (o, shaped) = kept.expect("a try finished");
     let met = !over(&shaped);
-    let mut card = finish(mesh, &grown, shaped, &o, progress, clock)?;
+    let mut card = finish(mesh, grown.made(), shaped, &o, progress, clock)?;
     card.budget = Some(Budget {
         max_folds: max,
         met,
@@ -260,6 +260,72 @@ struct Grown {
     weight: f64,
     memo: realize::PathMemo,
     placed: Vec<[[f64; 3]; 3]>,
+}
+
+/// What [`finish`] takes of a grown card: where the model was placed, S0 and the placed
+/// model, and what the growing reported.
+#[derive(Clone, Copy)]
+struct Made<'a> {
+    placement: Placement,
+    grid_fit: voxelize::GridFit,
+    triangles: usize,
+    s0: &'a Depths,
+    weight: f64,
+    placed: &'a [[[f64; 3]; 3]],
+    stepped: crate::steps::Stepped,
+}
+
+impl Grown {
+    fn made(&self) -> Made<'_> {
+        Made {
+            placement: self.vox.placement,
+            grid_fit: self.vox.fit,
+            triangles: self.vox.triangles,
+            s0: &self.s0,
+            weight: self.weight,
+            placed: &self.placed,
+            stepped: self.stepped,
+        }
+    }
+}
+
+/// `card` with its cut lines placed on the model's outlines (DESIGN §3.5.2), as if it had been
+/// made with `options.outlines`: the same depths, laid out, verified, coloured and measured
+/// again. The placement search grows its tries with the grid's lines (their ranking does not
+/// follow the outlines' pixels) and the chosen card is given its outlines here, not grown
+/// again. `card` as [`generate_mesh`] made it of `mesh` with `options` but for the outlines.
+pub fn with_outlines(mesh: &Mesh, card: Card, options: &Options) -> Result<Card> {
+    if !options.outlines {
+        return Ok(card);
+    }
+    let mut clock = Clock::new();
+    let placed = placed_model(mesh, &card.placement);
+    let made = Made {
+        placement: card.placement,
+        grid_fit: card.grid_fit,
+        triangles: card.triangles,
+        s0: &card.visible,
+        weight: card.path_weight,
+        placed: &placed,
+        stepped: card.steps,
+    };
+    let shaped = Shaped {
+        s: card.realized.clone(),
+        slivers_merged: card.slivers_merged,
+        held: card.held.clone(),
+        openings: card.openings.clone(),
+        checked: None,
+    };
+    // A fold budget's card was finished with the budget's minimum feature.
+    let o = Options {
+        min_feature_mm: card.budget.as_ref().map_or(options.min_feature_mm, |b| b.min_feature_mm),
+        ..options.clone()
+    };
+    let mut out = finish(mesh, made, shaped, &o, &mut |_, _| {}, &mut clock)?;
+    out.budget = card.budget;
+    out.timings = card.timings;
+    out.timings.extend(clock.laps);
+    Ok(out)
 }
 
 /// Place/voxelize → visible → realize.
@@ -447,25 +513,43 @@ fn shape(
 /// Layout → verify → colour → view: the card of `shaped`, grown as `grown`.
 fn finish(
     mesh: &Mesh,
-    grown: &Grown,
+    made: Made<'_>,
     shaped: Shaped,
     options: &Options,
     progress: Progress<'_>,
     clock: &mut Clock,
 ) -> Result<Card> {
     let Shaped { s, slivers_merged, held, openings, mut checked } = shaped;
-    let Grown { vox, s0, weight, placed, stepped, .. } = grown;
-    let (s0, placed) = (s0, placed.as_slice());
+    let Made { placement, grid_fit, triangles, s0, weight, placed, stepped } = made;
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
     let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
     let edits = &options.edits;
     let mut warnings = Vec::new();
     let (layout, report) = match checked.take() {
         // The openings' card, already laid out and verified.
-        Some((c, l, r)) if c == s && edits.cutouts.is_empty() && edits.moves.is_empty() => (l, r),
+        Some((c, l, r))
+            if c == s
+                && edits.cutouts.is_empty()
+                && edits.moves.is_empty()
+                && !options.outlines =>
+        {
+            (l, r)
+        }
         _ => {
-            let mut lay_out = |cuts: refine::CutLines, clock: &mut Clock| -> Result<_> {
-                let (mut v, g) = refine::place_with_graph(&s, cuts);
+            // The model's outlines (DESIGN §3.5.2), drawn once for the card's grid: a
+            // building's straight edges (walls that dominate, DESIGN §1.1), not the curves of a
+            // tree or a blob, which smoothing rounds.
+            let outlines = (options.outlines
+                && crate::placement::walls(mesh, options.up_axis).is_some_and(|w| w.dominate()))
+            .then(|| crate::outline::Outlines::new(placed, s.dims));
+            if outlines.is_some() {
+                clock.lap("outlines");
+            }
+            let mut lay_out = |cuts: refine::CutLines,
+                               outlines: Option<(&crate::outline::Outlines, &[bool])>,
+                               clock: &mut Clock|
+             -> Result<_> {
+                let (mut v, g) = refine::place_on_model(&s, cuts, outlines);
                 edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;
                 clock.lap("refine");
                 progress("layout", 0.82);
@@ -476,7 +560,35 @@ fn finish(
                 clock.lap("verify");
                 Ok((layout, report))
             };
-            let (layout, report) = lay_out(options.cut_lines(), clock)?;
+            let on_model = outlines.as_ref().map(|o| (o, &[][..]));
+            let (mut layout, mut report) = lay_out(options.cut_lines(), on_model, clock)?;
+            if let (true, Some(o)) = (report.ok, &outlines) {
+                // The outlines may narrow a patch the detail pass kept at the minimum feature:
+                // that patch's lines then stay the lattice's; if the card is still narrower,
+                // the lattice's lines throughout, if they keep it wider.
+                let off = crate::outline::narrow(&layout, options.min_feature_mm);
+                if off.iter().any(|&b| b) {
+                    let narrowest = cost::cost(&layout).narrowest_mm;
+                    let (l, r) = lay_out(options.cut_lines(), Some((o, &off)), clock)?;
+                    let (l, r) =
+                        if r.ok && cost::cost(&l).narrowest_mm >= options.min_feature_mm - 1e-9 {
+                            (l, r)
+                        } else {
+                            lay_out(options.cut_lines(), None, clock)?
+                        };
+                    if r.ok && cost::cost(&l).narrowest_mm > narrowest {
+                        (layout, report) = (l, r);
+                    }
+                }
+            }
+            if !report.ok && outlines.is_some() {
+                // The outlines are the verifier's to accept; refused, the lattice's lines.
+                warnings.push(format!(
+                    "the cut lines on the model's outlines were refused by the verifier ({}), so they follow the grid instead",
+                    report.problems.first().cloned().unwrap_or_default()
+                ));
+                (layout, report) = lay_out(options.cut_lines(), None, clock)?;
+            }
             if !report.ok && options.straight_cuts {
                 // The straight cut lines are the verifier's to accept; smoothed ones stay in
                 // the zones of the paper's refinement.
@@ -484,7 +596,7 @@ fn finish(
                     "the straightened cut lines were refused by the verifier ({}), so they are smoothed instead",
                     report.problems.first().cloned().unwrap_or_default()
                 ));
-                lay_out(refine::CutLines { straight: false, ..options.cut_lines() }, clock)?
+                lay_out(refine::CutLines { straight: false, ..options.cut_lines() }, None, clock)?
             } else {
                 (layout, report)
             }
@@ -514,9 +626,9 @@ fn finish(
     progress("done", 1.0);
     let cost = cost::cost(&layout);
     Ok(Card {
-        cell_size: vox.placement.cell,
-        placement: vox.placement,
-        grid_fit: vox.fit,
+        cell_size: placement.cell,
+        placement,
+        grid_fit,
         visible: s0.clone(),
         realized: s,
         layout,
@@ -524,14 +636,14 @@ fn finish(
         view,
         report,
         timings: std::mem::take(&mut clock.laps),
-        triangles: vox.triangles,
+        triangles,
         slivers_merged,
-        steps: *stepped,
+        steps: stepped,
         held,
         openings,
         cost,
         budget: None,
-        path_weight: *weight,
+        path_weight: weight,
         ghost,
         colours,
         warnings: mesh.warnings.iter().cloned().chain(warnings).collect(),

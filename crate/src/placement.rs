@@ -409,8 +409,10 @@ pub fn plan(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Plan> 
     options.validate()?;
     let up_axis = up.unwrap_or_else(|| detect_up(mesh));
     // The tries are made without the message: it does not change the ranking, and a place
-    // where it does not fit is the card's error, said once, not a failed try.
-    let options = Options { message: String::new(), ..options.clone() };
+    // where it does not fit is the card's error, said once, not a failed try. And with the
+    // grid's cut lines: the chosen card is given its outlines once (`pipeline::with_outlines`,
+    // or made again), and the ranking does not hang on where the outlines' pixels fall.
+    let options = Options { message: String::new(), outlines: false, ..options.clone() };
     Ok(Plan { options, up_axis, walls: walls(mesh, up_axis) })
 }
 

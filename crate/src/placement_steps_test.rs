@@ -210,7 +210,9 @@ fn the_steps_give_the_answer_the_search_gave_before_on_one_thread_and_four() {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             pool.install(f)
         };
-        let before = fingerprint(&on(4, &|| search_before_steps(&mesh, &o, None).unwrap()));
+        // The tries are grown with the grid's cut lines (`plan`), as before the outlines.
+        let grid_cuts = Options { outlines: false, ..o.clone() };
+        let before = fingerprint(&on(4, &|| search_before_steps(&mesh, &grid_cuts, None).unwrap()));
         for threads in [1, 4] {
             let now = fingerprint(&on(threads, &|| search(&mesh, &o, None).unwrap()));
             assert_eq!(now, before, "{name} on {threads} threads");

@@ -81,6 +81,73 @@ pub(crate) fn place_with_graph(s: &Depths, c: CutLines) -> (Vertices, CutGraph) 
     (v, g)
 }
 
+/// [`place_with_graph`] with the model's outlines ([`crate::outline`]): the vertices whose
+/// place the model defines (but those marked `off`, which may be empty) go there first and stay; smoothing and straightening place the
+/// others between them. Straightening keeps a placed vertex within [`OUTLINE_SLACK`] of its
+/// target, so a straight edge of the model, read a pixel this way or that, is one segment.
+pub(crate) fn place_on_model(
+    s: &Depths,
+    c: CutLines,
+    model: Option<(&crate::outline::Outlines, &[bool])>,
+) -> (Vertices, CutGraph) {
+    let Some((o, off)) = model else { return place_with_graph(s, c) };
+    let mut v = Vertices::lattice(s.dims);
+    let g = cut_graph(s, &v);
+    let safe = if c.straight { STRAIGHT_SAFE } else { SAFE };
+    let mut t = crate::outline::targets(s, &g, &v, o, safe);
+    for (k, _) in off.iter().enumerate().filter(|(_, &b)| b) {
+        t[k] = [f64::NAN; 2];
+    }
+    let mut pinned = vec![false; v.pos.len()];
+    for (k, t) in t.iter().enumerate() {
+        if t[0].is_finite() || t[1].is_finite() {
+            let h = v.pos[k];
+            v.pos[k] = [
+                if t[0].is_finite() { t[0] } else { h[0] },
+                if t[1].is_finite() { t[1] } else { h[1] },
+            ];
+            pinned[k] = true;
+        }
+    }
+    let free: Vec<usize> = (0..v.pos.len()).filter(|&k| g.deg[k] == 2 && !pinned[k]).collect();
+    smooth_some(&mut v, &g, c.smoothing, safe, &free);
+    if c.straight {
+        let (rows, m_min) = (v.dims.rows() + 1, v.dims.m_min() as f64);
+        let home = |k: usize| [(k / rows) as f64, (k % rows) as f64 + m_min];
+        let placed = v.pos.clone();
+        let zone = |k: usize| {
+            let h = home(k);
+            let half = [STRAIGHT_SAFE, if g.on_fold[k] { 0.0 } else { STRAIGHT_SAFE }];
+            if !pinned[k] {
+                return (h, half);
+            }
+            // The target's slack, inside the safe zone.
+            let p = placed[k];
+            let mut c = [0.0; 2];
+            let mut w = [0.0; 2];
+            for ax in 0..2 {
+                let slack = if t[k][ax].is_finite() { OUTLINE_SLACK } else { half[ax] };
+                let (lo, hi) =
+                    ((p[ax] - slack).max(h[ax] - half[ax]), (p[ax] + slack).min(h[ax] + half[ax]));
+                let (lo, hi) = if t[k][ax].is_finite() {
+                    (lo, hi)
+                } else {
+                    (h[ax] - half[ax], h[ax] + half[ax])
+                };
+                c[ax] = (lo + hi) / 2.0;
+                w[ax] = ((hi - lo) / 2.0).max(0.0);
+            }
+            (c, w)
+        };
+        simplify_chains_in(&mut v, &chains(&g), zone);
+    }
+    (v, g)
+}
+
+/// How far straightening may move a vertex from the model's edge, cells: about the depth
+/// maps' pixel ([`crate::outline`]).
+pub const OUTLINE_SLACK: f64 = 0.1;
+
 /// A card's cut-line vertices as [`place_with_graph`] places them, with the graph they were
 /// placed along: what [`place_again`] starts from for a change of that card.
 pub(crate) struct Placed {
@@ -212,6 +279,15 @@ fn simplify_chains(v: &mut Vertices, g: &CutGraph, chains: &[Chain]) {
     let half = |k: usize| [STRAIGHT_SAFE, if g.on_fold[k] { 0.0 } else { STRAIGHT_SAFE }];
     let (rows, m_min) = (v.dims.rows() + 1, v.dims.m_min() as f64);
     let home = |k: usize| [(k / rows) as f64, (k % rows) as f64 + m_min];
+    simplify_chains_in(v, chains, |k| (home(k), half(k)));
+}
+
+/// [`simplify_chains`] with each movable vertex's zone (centre, half-widths) given.
+fn simplify_chains_in(
+    v: &mut Vertices,
+    chains: &[Chain],
+    zone: impl Fn(usize) -> ([f64; 2], [f64; 2]),
+) {
     let mut pts = Vec::new();
     for (start, chain, end) in chains {
         let (start, end) = (*start, *end);
@@ -220,7 +296,7 @@ fn simplify_chains(v: &mut Vertices, g: &CutGraph, chains: &[Chain]) {
         pts.extend(chain.iter().map(|&k| v.pos[k]));
         pts.push(v.pos[end]);
         let zones: Vec<([f64; 2], [f64; 2])> = std::iter::once((v.pos[start], [0.0; 2]))
-            .chain(chain.iter().map(|&k| (home(k), half(k))))
+            .chain(chain.iter().map(|&k| zone(k)))
             .chain(std::iter::once((v.pos[end], [0.0; 2])))
             .collect();
         simplify_chain(&mut pts, &zones, 0, zones.len() - 1);

@@ -170,7 +170,7 @@ struct DepthMap {
 }
 
 /// A view: direction into the scene `d`, image axes `u` (right) and `v` (up), all unit.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 struct Camera {
     d: [f64; 3],
     u: [f64; 3],
@@ -504,6 +504,52 @@ fn deviations_of<const C: usize>(
             views,
         }
     })
+}
+
+/// The placed model alone as a depth map, `per_cell` pixels a cell, from `elevation_deg` above
+/// the front (0: the front, 90: straight down), clipped at the table and the wall: where the
+/// outline stage ([`crate::outline`]) reads the model's edges.
+#[derive(Debug)]
+pub(crate) struct ModelImage {
+    cam: Camera,
+    w: usize,
+    h: usize,
+    depth: Vec<f64>,
+}
+
+impl ModelImage {
+    pub(crate) fn new(
+        model: &[[[f64; 3]; 3]],
+        dims: GridDims,
+        elevation_deg: f64,
+        per_cell: f64,
+    ) -> Self {
+        let st = Stage::of_grid(dims);
+        let nx = dims.nx as f64;
+        let across = (nx * per_cell).round().max(1.0);
+        let (cam, w, h) = Camera::new(elevation_deg, nx, [0.0, st.depth], [0.0, st.height], across);
+        let empty = DepthMap { depth: vec![f64::INFINITY; w * h], pop: vec![false; w * h] };
+        let map = rasterize(&cam, w, h, &model_tris(model), Some([0.0, 0.0]), empty);
+        ModelImage { cam, w, h, depth: map.depth }
+    }
+    /// The pixel size, cells.
+    pub(crate) fn px(&self) -> f64 {
+        self.cam.px
+    }
+    /// How far along the view point `p` lies (the depth a surface through it would have).
+    pub(crate) fn depth_of(&self, p: [f64; 3]) -> f64 {
+        dot(p, self.cam.d)
+    }
+    /// The depth of the model's first surface on the ray through `p` (its pixel), infinite
+    /// where the ray meets none or leaves the image.
+    pub(crate) fn depth_at(&self, p: [f64; 3]) -> f64 {
+        let x = (dot(p, self.cam.u) - self.cam.o[0]) / self.cam.px;
+        let y = (dot(p, self.cam.v) - self.cam.o[1]) / self.cam.px;
+        if !(x >= 0.0 && y >= 0.0 && x < self.w as f64 && y < self.h as f64) {
+            return f64::INFINITY;
+        }
+        self.depth[y as usize * self.w + x as usize]
+    }
 }
 
 /// The depth maps of one view, rows from the bottom of the image up: per pixel the depth

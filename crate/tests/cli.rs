@@ -71,6 +71,34 @@ fn the_simulator_style_writes_a_triangulated_fold() {
     assert!(j["popup:modelToFolded"].is_array());
 }
 
+/// The cut lines on the model's outlines by default, `--grid-cuts` on the grid's (DESIGN
+/// §3.5.2): the same folds, other cut lines, both verified; the default prints its
+/// `outlines` timing.
+#[test]
+fn grid_cuts_puts_the_cut_lines_back_on_the_grid() {
+    let run = |extra: &[&str]| {
+        let svg = tmp(&format!("grid-cuts-{}.svg", extra.len()));
+        let out = Command::new(env!("CARGO_BIN_EXE_popup"))
+            .args(["sample:temple", "--no-search", "--svg"])
+            .arg(&svg)
+            .args(extra)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(text.contains("verifier    pass"), "{text}");
+        let svg = std::fs::read_to_string(&svg).unwrap();
+        let cut = svg.split("id=\"cut\"").nth(1).unwrap().split("</g>").next().unwrap().to_string();
+        let folds = text.lines().find(|l| l.starts_with("folds")).unwrap().to_string();
+        (text, cut, folds)
+    };
+    let (on, cut_on, folds_on) = run(&[]);
+    let (off, cut_off, folds_off) = run(&["--grid-cuts"]);
+    assert!(on.contains("outlines ") && !off.contains("outlines "), "{on}\n{off}");
+    assert_eq!(folds_on, folds_off);
+    assert_ne!(cut_on, cut_off, "the outlines moved no cut line");
+}
+
 /// `--step MM` draws the eaves house's roof as steps (DESIGN §3.3.1): fewer folds than its
 /// one-cell stairs, said on the "steps" line; a step out of range is refused by name.
 #[test]

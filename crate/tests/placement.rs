@@ -194,7 +194,14 @@ fn no_chosen_card_is_beaten_on_folds_and_view_by_another_the_search_tried() {
             );
         }
         // Every depth the search compared on the chosen rotation, grown at the full
-        // resolution too: none simpler and closer.
+        // resolution too: none simpler and closer, each card as the user gets it (its cut
+        // lines on the model's outlines), the chosen one too.
+        let chosen = generate_mesh(&mesh, &best.apply(&opts()), &mut |_, _| {}).unwrap();
+        let best = placement::Candidate {
+            view: placement::against_whole(&chosen, &mesh).0,
+            folds: chosen.layout.mountains.len() + chosen.layout.valleys.len(),
+            ..best.clone()
+        };
         for backdrop in placement::BACKDROPS {
             for ground in placement::GROUNDS {
                 let o = Options { backdrop, ground, ..best.apply(&opts()) };

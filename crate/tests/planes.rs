@@ -9,7 +9,6 @@ mod common;
 use popup::export::fold_file_placed;
 use popup::pipeline::{generate_mesh, Card};
 use popup::{sample, verify, Options};
-use serde_json::Value;
 
 fn card(size: [f32; 3], n: u32) -> Card {
     let mesh = sample::boxes(&[([0.0; 3], size)]);
@@ -20,28 +19,17 @@ fn card(size: [f32; 3], n: u32) -> Card {
     c
 }
 
-fn nums(v: &Value) -> Vec<f64> {
-    v.as_array().expect("an array").iter().map(|x| x.as_f64().expect("a number")).collect()
-}
-
 /// The folded form's planes off the ground and the backdrop, mm: the depths of its vertical
 /// faces and the heights of its horizontal ones; and the box's front depth and top height
 /// mapped into the same frame.
 fn planes(fold: &str, size: [f32; 3]) -> (Vec<f64>, Vec<f64>, f64, f64) {
-    let j: Value = serde_json::from_str(fold).expect("FOLD is JSON");
-    let p3: Vec<Vec<f64>> =
-        j["file_frames"][0]["vertices_coords"].as_array().unwrap().iter().map(nums).collect();
-    let m: Vec<Vec<f64>> = j["popup:modelToFolded"].as_array().unwrap().iter().map(nums).collect();
-    let map = |p: [f64; 3]| -> Vec<f64> {
-        (0..3).map(|r| (0..3).map(|c| m[r][c] * p[c]).sum::<f64>() + m[r][3]).collect()
-    };
+    let folded = common::Folded::read(fold);
     let [w, h, d] = size.map(f64::from);
-    let front = map([w / 2.0, h / 2.0, d])[2];
-    let top = map([w / 2.0, h, d / 2.0])[1];
+    let front = folded.map([w / 2.0, h / 2.0, d])[2];
+    let top = folded.map([w / 2.0, h, d / 2.0])[1];
     let (mut depths, mut heights) = (Vec::new(), Vec::new());
-    for f in j["faces_vertices"].as_array().unwrap() {
-        let vs: Vec<&Vec<f64>> =
-            f.as_array().unwrap().iter().map(|v| &p3[v.as_u64().unwrap() as usize]).collect();
+    for f in &folded.faces {
+        let vs = folded.face(f);
         let flat = |k: usize| vs.iter().all(|v| (v[k] - vs[0][k]).abs() < 1e-6);
         if flat(2) && vs[0][2] > 0.01 {
             depths.push(vs[0][2]);

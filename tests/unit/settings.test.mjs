@@ -45,11 +45,11 @@ test('toOptions converts every control to the option the generator takes', () =>
   assert.deepEqual(o, {
     resolution: 200, rotateDeg: -45, ground: 0.25, backdrop: 0.5, smoothing: 3, upAxis: 'z',
     sheetWidthMm: 297, sheetHeightMm: 210, marginMm: 7.5, minFeatureMm: 0.4, reliefMm: 0, stepMm: 0,
-    minIslandMm2: 0, strictFeature: false, straightCuts: true, fitGrid: true, openings: false, supports: false, maxFolds: null,
+    minIslandMm2: 0, strictFeature: false, straightCuts: true, outlines: true, fitGrid: true, openings: false, supports: false, maxFolds: null,
     colour: false, paper: '#ffeedd', perforate: null,
     message: '', messageOn: 'ground', messagePosition: 'edge', messageSize: 6, messageMode: 'print',
   });
-  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'straightCuts', 'fitGrid', 'maxFolds', 'colour', 'paper', 'perforate', 'message', 'messageOn', 'messagePosition', 'messageMode'].includes(k)) assert.equal(typeof v, 'number', k);
+  for (const [k, v] of Object.entries(o)) if (!['upAxis', 'openings', 'supports', 'strictFeature', 'straightCuts', 'outlines', 'fitGrid', 'maxFolds', 'colour', 'paper', 'perforate', 'message', 'messageOn', 'messagePosition', 'messageMode'].includes(k)) assert.equal(typeof v, 'number', k);
   assert.equal(toOptions(controls()).colour, true, 'the model\'s colours are on by default');
   assert.equal(toOptions(controls({ paper: 'red' })).paper, '#ffffff', 'a colour the generator cannot read is white');
   assert.equal(toOptions(controls({ 'max-folds': '150' })).maxFolds, 150, 'a fold budget');
@@ -57,6 +57,10 @@ test('toOptions converts every control to the option the generator takes', () =>
   assert.equal(toOptions(controls()).supports, true, 'supports are on by default');
   assert.equal(toOptions(controls()).straightCuts, false, 'the cut lines are smoothed by default');
   assert.equal(toOptions(controls()).fitGrid, false, 'the plain grid by default');
+  assert.equal(toOptions(controls()).outlines, true, 'the cut lines on the model\'s outlines by default');
+  assert.equal(toOptions(controls({ outlines: 'false' })).outlines, false, 'unchecked: the grid\'s lines');
+  assert.equal(controlsFromOptions({ resolution: 64 }, {}).outlines, 'true', 'options written before the outlines: on');
+  assert.equal(controlsFromOptions({ outlines: false }, {}).outlines, 'false');
   assert.equal(controlsFromOptions({ fitGrid: true }, {})['fit-grid'], 'true', 'a project with the grid on its planes');
   assert.equal(controlsFromOptions({ resolution: 64 }, {})['fit-grid'], 'false', 'options written before it: the plain grid');
   assert.equal(toOptions(controls()).perforate, null, 'fold lines by default');

@@ -44,6 +44,9 @@ options:
   --straight-cuts    straighten the cut lines after smoothing: few straight segments
                      between junctions (set by --for hand and cutter); --smooth-cuts: only
                      smooth them
+  --grid-cuts        cut lines on the grid only (smoothed, straightened), not placed on the
+                     model's own outlines (by default a cut lies where the model's edge is,
+                     within the half cell the verifier allows)
   --sheet WxH        sheet size in mm, or a4, a5, letter; add -landscape (default a4)
   --margin MM        empty border around the card on the sheet (default 10)
   --min-feature MM   merge patches narrower than this on the sheet (default 1)
@@ -192,6 +195,7 @@ fn parse(argv: Vec<String>) -> Result<Args, String> {
             "--min-island" => a.opts.min_island_mm2 = num(&val(&mut it, &arg)?, &arg)?,
             "--straight-cuts" => a.opts.straight_cuts = true,
             "--fit-grid" => a.opts.fit_grid = true,
+            "--grid-cuts" => a.opts.outlines = false,
             "--smooth-cuts" => a.opts.straight_cuts = false,
             "--strict-feature" => a.opts.strict_feature = true,
             "--loose-feature" => a.opts.strict_feature = false,
@@ -404,7 +408,12 @@ fn run(mut a: Args) -> Result<(), String> {
         let mut s = popup::placement::search(&mesh, &a.opts, None).map_err(|e| e.message)?;
         a.opts = s.candidates[0].apply(&a.opts);
         // The search's cards have no message: the card is made again with it.
-        searched = s.candidates[0].card.take().filter(|_| a.opts.message.is_empty());
+        searched = match s.candidates[0].card.take().filter(|_| a.opts.message.is_empty()) {
+            Some(c) => {
+                Some(popup::pipeline::with_outlines(&mesh, c, &a.opts).map_err(|e| e.message)?)
+            }
+            None => None,
+        };
         let best = &s.candidates[0];
         let alt: Vec<String> = s.candidates[1..]
             .iter()

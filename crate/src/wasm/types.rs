@@ -69,6 +69,9 @@ export interface GenerateOptions {
   /** Straighten the cut lines after smoothing them: few straight segments between junctions
    * (the hand and cutter presets set it; default false). */
   straightCuts?: boolean;
+  /** Place a building's straight cut lines on the model's own outlines, within the half cell
+   * the verifier allows (DESIGN §3.5.2). Default true; false: the grid's lines only. */
+  outlines?: boolean;
   /** Sheet width in mm (the direction of the central fold). */
   sheetWidthMm?: number;
   /** Sheet height in mm. */

@@ -24,3 +24,40 @@ pub fn shared(name: &str) -> InputFile {
 pub fn opts(n: u32) -> Options {
     Options { resolution: n, ..Options::default() }
 }
+
+/// A FOLD file's folded form, read as a reader of the format would: its vertices' 3D
+/// coordinates, its faces' vertex lists, and its `popup:modelToFolded` matrix as a map of
+/// model points into that frame.
+pub struct Folded {
+    pub coords: Vec<Vec<f64>>,
+    pub faces: Vec<Vec<usize>>,
+    matrix: Vec<Vec<f64>>,
+}
+
+impl Folded {
+    pub fn read(fold: &str) -> Folded {
+        let j: serde_json::Value = serde_json::from_str(fold).expect("FOLD is JSON");
+        let nums = |v: &serde_json::Value| -> Vec<f64> {
+            v.as_array().expect("an array").iter().map(|x| x.as_f64().expect("a number")).collect()
+        };
+        let coords =
+            j["file_frames"][0]["vertices_coords"].as_array().unwrap().iter().map(nums).collect();
+        let matrix = j["popup:modelToFolded"].as_array().unwrap().iter().map(nums).collect();
+        let faces = j["faces_vertices"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f.as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as usize).collect())
+            .collect();
+        Folded { coords, faces, matrix }
+    }
+    /// Model point `p` in the folded form's frame.
+    pub fn map(&self, p: [f64; 3]) -> Vec<f64> {
+        let m = &self.matrix;
+        (0..3).map(|r| (0..3).map(|c| m[r][c] * p[c]).sum::<f64>() + m[r][3]).collect()
+    }
+    /// Face `f`'s vertices' coordinates.
+    pub fn face(&self, f: &[usize]) -> Vec<&Vec<f64>> {
+        f.iter().map(|&v| &self.coords[v]).collect()
+    }
+}
