@@ -295,7 +295,8 @@ impl Grown {
 /// follow the outlines' pixels) and the chosen card is given its outlines here, not grown
 /// again. `card` as [`generate_mesh`] made it of `mesh` with `options` but for the outlines.
 pub fn with_outlines(mesh: &Mesh, card: Card, options: &Options) -> Result<Card> {
-    if !options.outlines {
+    // As `finish` decides: only where the walls dominate.
+    if !options.outlines || !walls_dominate(mesh, options) {
         return Ok(card);
     }
     let mut clock = Clock::new();
@@ -328,6 +329,12 @@ pub fn with_outlines(mesh: &Mesh, card: Card, options: &Options) -> Result<Card>
     Ok(out)
 }
 
+/// Do the model's walls dominate (DESIGN §1.1)? Where they do, its slopes are drawn as steps
+/// and its cut lines placed on its outlines; a tree's or a blob's curves are left alone.
+fn walls_dominate(mesh: &Mesh, options: &Options) -> bool {
+    crate::placement::walls(mesh, options.up_axis).is_some_and(|w| w.dominate())
+}
+
 /// Place/voxelize → visible → realize.
 fn grow(
     mesh: &Mesh,
@@ -345,8 +352,7 @@ fn grow(
     // roofs (walls that dominate, DESIGN §1.1), not the curves of a tree or a blob.
     let placed = placed_model(mesh, &vox.placement);
     let sheet = [options.sheet_width_mm, options.sheet_height_mm];
-    let walls = || crate::placement::walls(mesh, options.up_axis);
-    let step = if options.step_mm > 0.0 && walls().is_some_and(|w| w.dominate()) {
+    let step = if options.step_mm > 0.0 && walls_dominate(mesh, options) {
         (options.step_mm / layout::mm_per_cell(s0.dims, sheet, options.margin_mm)).round()
     } else {
         0.0
@@ -539,12 +545,14 @@ fn finish(
             // The model's outlines (DESIGN §3.5.2), drawn once for the card's grid: a
             // building's straight edges (walls that dominate, DESIGN §1.1), not the curves of a
             // tree or a blob, which smoothing rounds.
-            let outlines = (options.outlines
-                && crate::placement::walls(mesh, options.up_axis).is_some_and(|w| w.dominate()))
-            .then(|| crate::outline::Outlines::new(placed, s.dims));
+            let outlines = (options.outlines && walls_dominate(mesh, options))
+                .then(|| crate::outline::Outlines::new(placed, s.dims));
             if outlines.is_some() {
                 clock.lap("outlines");
             }
+            // One progress bar: a layout made again (the outlines refused or narrowed, the
+            // straight lines refused) moves it on, never back.
+            let mut laid = 0u32;
             let mut lay_out = |cuts: refine::CutLines,
                                outlines: Option<(&crate::outline::Outlines, &[bool])>,
                                clock: &mut Clock|
@@ -552,10 +560,12 @@ fn finish(
                 let (mut v, g) = refine::place_on_model(&s, cuts, outlines);
                 edit::move_vertices(&s, &mut v, &frame, &edits.moves)?;
                 clock.lap("refine");
-                progress("layout", 0.82);
+                let at = (0.82 + 0.02 * laid as f64).min(0.88);
+                laid += 1;
+                progress("layout", at);
                 let layout = layout::build_on(&s, &v, &g, sheet, options.margin_mm);
                 clock.lap("layout");
-                progress("verify", 0.85);
+                progress("verify", at + 0.01);
                 let report = verify::verify(&layout);
                 clock.lap("verify");
                 Ok((layout, report))

@@ -70,6 +70,7 @@ test('readProject says what is wrong with a file that is not a project it can re
   bad(project({ options: { openings: 'yes' } }), /"options.openings" must be true or false/);
   bad(project({ options: { supports: 1 } }), /"options.supports" must be true or false/);
   bad(project({ options: { straightCuts: 'yes' } }), /"options.straightCuts" must be true or false/);
+  bad(project({ options: { outlines: 'yes' } }), /"options.outlines" must be true or false/);
   bad(project({ options: { colour: 1 } }), /"options.colour" must be true or false/);
   bad(project({ options: { paper: 'white' } }), /"options.paper" must be a colour/);
   bad(project({ options: { perforate: { dashMm: '1' } } }), /"options.perforate" must be null or/);

@@ -13,7 +13,7 @@ import {
 const DEFAULT_CONTROLS = Object.freeze({
   resolution: '128', rotate: '0', ground: '0', backdrop: '0', smoothing: '20', 'up-axis': 'auto',
   sheet: 'a4', orientation: 'portrait', 'sheet-w': '210', 'sheet-h': '297', margin: '10',
-  'min-feature': '1', relief: '0', step: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', 'fit-grid': 'false', openings: 'true', supports: 'true', 'max-folds': '',
+  'min-feature': '1', relief: '0', step: '0', 'min-island': '0', 'strict-feature': 'false', 'straight-cuts': 'false', outlines: 'true', 'fit-grid': 'false', openings: 'true', supports: 'true', 'max-folds': '',
   preset: 'custom', 'model-colours': 'true', paper: '#ffffff', perforate: '',
   message: '', 'message-on': 'ground', 'message-position': 'edge', 'message-size': '6', 'message-mode': 'print',
 });
