@@ -66,3 +66,52 @@ fn a_box_side_between_grid_lines_is_cut_at_the_side_in_one_straight_line() {
         );
     }
 }
+
+/// The cutter SVG's cut layer, read by roxmltree: every segment of its polylines, mm.
+fn cut_segments(svg: &str) -> Vec<[[f64; 2]; 2]> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    let mut out = Vec::new();
+    for g in doc.descendants().filter(|n| n.has_tag_name("g") && n.attribute("id") == Some("cut")) {
+        for n in g.children().filter(|n| n.has_tag_name("polyline")) {
+            let v: Vec<f64> = n
+                .attribute("points")
+                .unwrap()
+                .split([' ', ','])
+                .map(|t| t.parse().unwrap())
+                .collect();
+            let pts: Vec<[f64; 2]> = v.chunks(2).map(|p| [p[0], p[1]]).collect();
+            out.extend(pts.windows(2).map(|w| [w[0], w[1]]));
+        }
+    }
+    out
+}
+
+/// The colonnade's columns (issue 23: "each straight vertical edge of the model is one
+/// straight cut segment"): on the model's outlines their sides are single vertical segments
+/// the columns' height, where the grid's lines break them into pieces; the cut layer has
+/// far fewer segments. Read from the cutter SVG, both cards verified.
+#[test]
+fn the_colonnades_columns_are_cut_in_one_straight_segment_a_side() {
+    let mesh = sample::hard_building("colonnade").expect("the colonnade");
+    let figures = |outlines: bool| {
+        let o = Options { outlines, ..Options::default() };
+        let c = generate_mesh(&mesh, &o, &mut |_, _| {}).expect("a card");
+        let r = verify::verify(&c.layout);
+        assert!(r.ok, "verifier: {:?}", r.problems);
+        let svg = popup::export::svg(&c.layout, popup::options::SvgStyle::Cutter, "");
+        let segs = cut_segments(&svg);
+        let long = segs
+            .iter()
+            .filter(|[a, b]| (a[0] - b[0]).abs() < 1e-3 && (a[1] - b[1]).abs() > 70.0)
+            .count();
+        (segs.len(), long)
+    };
+    let (n_on, long_on) = figures(true);
+    let (n_grid, long_grid) = figures(false);
+    eprintln!(
+        "colonnade: {n_on} cut segments, {long_on} vertical over 70 mm; on the grid {n_grid}, \
+         {long_grid}"
+    );
+    assert!(long_on >= long_grid + 8, "{long_on} long vertical cuts, the grid's {long_grid}");
+    assert!(5 * n_on < 4 * n_grid, "{n_on} cut segments, the grid's {n_grid}");
+}
