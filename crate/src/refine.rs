@@ -82,9 +82,10 @@ pub(crate) fn place_with_graph(s: &Depths, c: CutLines) -> (Vertices, CutGraph) 
 }
 
 /// [`place_with_graph`] with the model's outlines ([`crate::outline`]): the vertices whose
-/// place the model defines (but those marked `off`, which may be empty) go there first and stay; smoothing and straightening place the
-/// others between them. Straightening keeps a placed vertex within [`OUTLINE_SLACK`] of its
-/// target, so a straight edge of the model, read a pixel this way or that, is one segment.
+/// place the model defines (but those marked `off`, which may be empty) go there first and
+/// stay; smoothing and straightening place the others between them. Straightening keeps a
+/// placed vertex within [`OUTLINE_SLACK`] of its target, so a straight edge of the model,
+/// read a pixel this way or that, is one segment.
 pub(crate) fn place_on_model(
     s: &Depths,
     c: CutLines,
@@ -121,19 +122,15 @@ pub(crate) fn place_on_model(
             if !pinned[k] {
                 return (h, half);
             }
-            // The target's slack, inside the safe zone.
+            // The target's slack, inside the safe zone (an axis without a target: the zone;
+            // the vertex is at its lattice point along it).
             let p = placed[k];
             let mut c = [0.0; 2];
             let mut w = [0.0; 2];
             for ax in 0..2 {
                 let slack = if t[k][ax].is_finite() { OUTLINE_SLACK } else { half[ax] };
-                let (lo, hi) =
-                    ((p[ax] - slack).max(h[ax] - half[ax]), (p[ax] + slack).min(h[ax] + half[ax]));
-                let (lo, hi) = if t[k][ax].is_finite() {
-                    (lo, hi)
-                } else {
-                    (h[ax] - half[ax], h[ax] + half[ax])
-                };
+                let lo = (p[ax] - slack).max(h[ax] - half[ax]);
+                let hi = (p[ax] + slack).min(h[ax] + half[ax]);
                 c[ax] = (lo + hi) / 2.0;
                 w[ax] = ((hi - lo) / 2.0).max(0.0);
             }
