@@ -54,32 +54,7 @@ fn read_dxf(text: &str, h: f64) -> (Vec<Poly>, Vec<Line>) {
 
 /// The SVG's cut polylines (layer `cut`) and fold lines (layers `mountain`, `valley`).
 fn read_svg(text: &str) -> (Vec<Vec<Pt>>, Vec<[Pt; 2]>) {
-    let doc = roxmltree::Document::parse(text).expect("well-formed");
-    let mut cuts = Vec::new();
-    let mut folds = Vec::new();
-    for g in doc.descendants().filter(|n| n.has_tag_name("g")) {
-        match g.attribute("id") {
-            Some("cut") => {
-                for n in g.children().filter(|n| n.has_tag_name("polyline")) {
-                    let v: Vec<f64> = n
-                        .attribute("points")
-                        .unwrap()
-                        .split([' ', ','])
-                        .map(|t| t.parse().unwrap())
-                        .collect();
-                    cuts.push(v.chunks(2).map(|c| [c[0], c[1]]).collect());
-                }
-            }
-            Some("mountain" | "valley") => {
-                for n in g.children().filter(|n| n.has_tag_name("line")) {
-                    let a = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap();
-                    folds.push([[a("x1"), a("y1")], [a("x2"), a("y2")]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    (cuts, folds)
+    common::read_svg_lines(text)
 }
 
 /// Inner vertices (polyline, index) of `cuts` lying on the straight segment between their
@@ -307,13 +282,7 @@ fn read_marks(text: &str) -> (Vec<Vec<Pt>>, [f64; 4]) {
         let parent = n.parent().and_then(|p| p.attribute("id"));
         match (parent, n.tag_name().name()) {
             (Some("registration"), "polygon") => {
-                let v: Vec<f64> = n
-                    .attribute("points")
-                    .unwrap()
-                    .split([' ', ','])
-                    .map(|t| t.parse().unwrap())
-                    .collect();
-                marks.push(v.chunks(2).map(|c| [c[0], c[1]]).collect());
+                marks.push(common::points(n.attribute("points").unwrap()));
             }
             (Some("outline"), "rect") => {
                 let a = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap();

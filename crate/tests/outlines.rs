@@ -69,21 +69,8 @@ fn a_box_side_between_grid_lines_is_cut_at_the_side_in_one_straight_line() {
 
 /// The cutter SVG's cut layer, read by roxmltree: every segment of its polylines, mm.
 fn cut_segments(svg: &str) -> Vec<[[f64; 2]; 2]> {
-    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
-    let mut out = Vec::new();
-    for g in doc.descendants().filter(|n| n.has_tag_name("g") && n.attribute("id") == Some("cut")) {
-        for n in g.children().filter(|n| n.has_tag_name("polyline")) {
-            let v: Vec<f64> = n
-                .attribute("points")
-                .unwrap()
-                .split([' ', ','])
-                .map(|t| t.parse().unwrap())
-                .collect();
-            let pts: Vec<[f64; 2]> = v.chunks(2).map(|p| [p[0], p[1]]).collect();
-            out.extend(pts.windows(2).map(|w| [w[0], w[1]]));
-        }
-    }
-    out
+    let (cuts, _) = common::read_svg_lines(svg);
+    cuts.iter().flat_map(|pts| pts.windows(2).map(|w| [w[0], w[1]])).collect()
 }
 
 /// The colonnade's columns (issue 23: "each straight vertical edge of the model is one

@@ -61,3 +61,34 @@ impl Folded {
         f.iter().map(|&v| &self.coords[v]).collect()
     }
 }
+
+/// An SVG layout's cut polylines (layer `cut`) and fold lines (layers `mountain`, `valley`),
+/// mm, read by roxmltree.
+pub fn read_svg_lines(text: &str) -> (Vec<Vec<[f64; 2]>>, Vec<[[f64; 2]; 2]>) {
+    let doc = roxmltree::Document::parse(text).expect("well-formed");
+    let mut cuts = Vec::new();
+    let mut folds = Vec::new();
+    for g in doc.descendants().filter(|n| n.has_tag_name("g")) {
+        match g.attribute("id") {
+            Some("cut") => {
+                for n in g.children().filter(|n| n.has_tag_name("polyline")) {
+                    cuts.push(points(n.attribute("points").unwrap()));
+                }
+            }
+            Some("mountain" | "valley") => {
+                for n in g.children().filter(|n| n.has_tag_name("line")) {
+                    let a = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap();
+                    folds.push([[a("x1"), a("y1")], [a("x2"), a("y2")]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    (cuts, folds)
+}
+
+/// An SVG `points` attribute's points.
+pub fn points(text: &str) -> Vec<[f64; 2]> {
+    let v: Vec<f64> = text.split([' ', ',']).map(|t| t.parse().unwrap()).collect();
+    v.chunks(2).map(|c| [c[0], c[1]]).collect()
+}
