@@ -62,9 +62,12 @@ impl Folded {
     }
 }
 
+/// A layout's cut polylines and fold lines, mm.
+pub type SvgLines = (Vec<Vec<[f64; 2]>>, Vec<[[f64; 2]; 2]>);
+
 /// An SVG layout's cut polylines (layer `cut`) and fold lines (layers `mountain`, `valley`),
 /// mm, read by roxmltree.
-pub fn read_svg_lines(text: &str) -> (Vec<Vec<[f64; 2]>>, Vec<[[f64; 2]; 2]>) {
+pub fn read_svg_lines(text: &str) -> SvgLines {
     let doc = roxmltree::Document::parse(text).expect("well-formed");
     let mut cuts = Vec::new();
     let mut folds = Vec::new();
