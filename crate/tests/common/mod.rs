@@ -63,10 +63,12 @@ impl Folded {
 }
 
 /// A layout's cut polylines and fold lines, mm.
+#[cfg(not(target_arch = "wasm32"))]
 pub type SvgLines = (Vec<Vec<[f64; 2]>>, Vec<[[f64; 2]; 2]>);
 
 /// An SVG layout's cut polylines (layer `cut`) and fold lines (layers `mountain`, `valley`),
-/// mm, read by roxmltree.
+/// mm, read by roxmltree (a native-only test dependency).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn read_svg_lines(text: &str) -> SvgLines {
     let doc = roxmltree::Document::parse(text).expect("well-formed");
     let mut cuts = Vec::new();
