@@ -4,12 +4,13 @@
 //! The placed model is drawn twice as a depth map ([`ModelImage`]): from the front, where a
 //! vertical patch is seen, and from above, where a horizontal one is. A cut separates two
 //! faces; the nearer of them (along the card's diagonal view (0, 1, 1)) is the one whose edge
-//! the cut is. Along a line through the vertex, across the cut and in that face's plane, the
-//! model's depth is read in the face's view; its step away from the viewer nearest the cut, from
-//! the face's side (the model there within [`BEHIND`] of the face) to the other's, within
-//! [`REACH`] of the lattice point, is the model's edge and the vertex's target. A step, not
-//! a depth: the grid's rounding puts every face up to two cells in front of the surface it
-//! stands for, but the model's edge is where its surface drops, wherever the faces are.
+//! the cut is. Along a line across the cut at the middle of each of its lattice edges, in that
+//! face's plane, the model's depth is read in the face's view; its step away from the viewer
+//! nearest the cut, from the face's side (the model there within [`BEHIND`] of the face) to
+//! the other's, within [`REACH`] of the lattice line, is where the model's edge crosses. A
+//! step, not a depth: the grid's rounding puts every face up to two cells in front of the
+//! surface it stands for, but the model's edge is where its surface drops, wherever the faces
+//! are.
 //!
 //! Targets are given to the vertices whose place the model defines: the runs of cut that
 //! stand for one straight edge of the model ([`targets`]), each moved across to it whole, so
