@@ -531,22 +531,19 @@ fn finish(
     let frame = layout::sheet_frame(s.dims, sheet, options.margin_mm);
     let edits = &options.edits;
     let mut warnings = Vec::new();
+    // The model's outlines (DESIGN §3.5.2): a building's straight edges (walls that dominate,
+    // DESIGN §1.1), not the curves of a tree or a blob, which smoothing rounds.
+    let on_outlines = options.outlines && walls_dominate(mesh, options);
     let (layout, report) = match checked.take() {
         // The openings' card, already laid out and verified.
         Some((c, l, r))
-            if c == s
-                && edits.cutouts.is_empty()
-                && edits.moves.is_empty()
-                && !options.outlines =>
+            if c == s && edits.cutouts.is_empty() && edits.moves.is_empty() && !on_outlines =>
         {
             (l, r)
         }
         _ => {
-            // The model's outlines (DESIGN §3.5.2), drawn once for the card's grid: a
-            // building's straight edges (walls that dominate, DESIGN §1.1), not the curves of a
-            // tree or a blob, which smoothing rounds.
-            let outlines = (options.outlines && walls_dominate(mesh, options))
-                .then(|| crate::outline::Outlines::new(placed, s.dims));
+            // The model drawn once for the card's grid.
+            let outlines = on_outlines.then(|| crate::outline::Outlines::new(placed, s.dims));
             if outlines.is_some() {
                 clock.lap("outlines");
             }
