@@ -14,6 +14,10 @@ free_kb=$(df -Pk . | awk 'NR == 2 { print $4 }')
 if [ "${free_kb:-0}" -lt $((6 * 1024 * 1024)) ]; then
   echo "warning: $((${free_kb:-0} / 1024)) MB free on this disk; building and testing everything takes about 5 GB (target/): free some space or the run may fail" >&2
 fi
+# A one-off build gains nothing from incremental state (a third of target/ in a clean clone).
+if [ -n "${CI:-}" ]; then
+  export CARGO_INCREMENTAL=0
+fi
 phase() {
   local name="$1"; shift
   local t=$(date +%s)

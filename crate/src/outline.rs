@@ -59,9 +59,14 @@ impl Outlines {
     pub fn new(model: &[[[f64; 3]; 3]], dims: crate::card::GridDims) -> Self {
         // Whole pixels a cell, so that the pixels' edges fall on the lattice's lines.
         let per_cell = PER_CELL.min((2048 / dims.nx.max(1)) as f64).max(1.0);
+        // Across the fold snapped to 2⁻¹⁶ of a cell, as the voxelization does: a vertex and
+        // its mirror image (a float apart) then cover the same pixels of a symmetric model.
+        let snap = |v: f64| crate::num::round(v * 65536.0) / 65536.0;
+        let model: Vec<[[f64; 3]; 3]> =
+            model.iter().map(|t| t.map(|p| [snap(p[0]), p[1], p[2]])).collect();
         Outlines {
-            front: ModelImage::new(model, dims, 0.0, per_cell),
-            top: ModelImage::new(model, dims, 90.0, per_cell),
+            front: ModelImage::new(&model, dims, 0.0, per_cell),
+            top: ModelImage::new(&model, dims, 90.0, per_cell),
         }
     }
     fn image(&self, o: Orientation) -> &ModelImage {
@@ -150,7 +155,11 @@ fn crossing(
         }
         prev = now;
     }
-    found.into_iter().map(|f| f.0).min_by(|a, b| (a - c).abs().total_cmp(&(b - c).abs()))
+    // The nearest; two as near on both sides are the mirror of each other: then neither.
+    let dist = |t: f64| (t - c).abs();
+    let best = found.iter().map(|f| f.0).min_by(|a, b| dist(*a).total_cmp(&dist(*b)))?;
+    let tie = found.iter().any(|f| f.0 != best && (dist(f.0) - dist(best)).abs() < 1e-9);
+    (!tie).then_some(best)
 }
 
 /// Per lattice vertex of card `s`, where the model puts it (x, s), `NaN` where it does not:
@@ -178,10 +187,14 @@ pub(crate) fn targets(
         }
         found.sort_by(f64::total_cmp);
         let (lo, hi) = (found[0], found[found.len() - 1]);
-        (hi - lo <= STRAIGHT).then(|| found[found.len() / 2])
+        // The median, the middle two's mean when they are even: a run and its mirror image
+        // are placed alike.
+        let n = found.len();
+        (hi - lo <= STRAIGHT).then(|| 0.5 * (found[(n - 1) / 2] + found[n / 2]))
     };
     let mut run: Vec<usize> = Vec::new();
     let mut found: Vec<f64> = Vec::new();
+    let px = o.front.px();
     // Along x = i: runs of vertical cut edges; edge m spans rows m, between columns i − 1, i.
     for i in 0..=d.nx {
         let mut m0 = d.m_min();
@@ -220,7 +233,15 @@ pub(crate) fn targets(
                     found.clear();
                     for e in i0..i {
                         let (a, b) = (face(s, e as isize, m - 1), face(s, e as isize, m));
-                        found.extend(crossing(o, a, b, [e as f64 + 0.5, m as f64], 1));
+                        // Read at the two pixels either side of the column's middle (a pixel
+                        // edge), so that a column and its mirror image read the same.
+                        let x = e as f64 + 0.5;
+                        let at = |x: f64| crossing(o, a, b, [x, m as f64], 1);
+                        let two = [at(x - px / 2.0), at(x + px / 2.0)];
+                        let got: Vec<f64> = two.into_iter().flatten().collect();
+                        if !got.is_empty() {
+                            found.push(got.iter().sum::<f64>() / got.len() as f64);
+                        }
                     }
                     if let Some(y) = place(&mut found, run.len() - 1) {
                         for &k in &run {

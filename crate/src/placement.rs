@@ -75,6 +75,12 @@ pub struct Candidate {
     /// The card's mean deviation from its visible surface (Eq. 3 per base face), mm on the
     /// sheet: a placement further from it than the plain one ranks after it.
     pub e_mm: f64,
+    /// The view deviation against the whole model (mm) of the card as the user gets it, its
+    /// cut lines on the model's outlines (§3.5.2), where the try was asked for them (the
+    /// confirmed cards); what [`dominates`] compares. The ranking ([`score`]) stays on the
+    /// grid's lines.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delivered_mm: Option<f64>,
     /// The card's layout as a thumbnail (print-style SVG), where the try was grown in wasm
     /// (natively: `card`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -98,6 +104,7 @@ impl Candidate {
             hand_minutes: self.hand_minutes,
             resolution: self.resolution,
             e_mm: self.e_mm,
+            delivered_mm: self.delivered_mm,
             svg: self.svg.clone(),
             card: None,
         }
@@ -349,7 +356,8 @@ pub fn against_whole(card: &Card, mesh: &Mesh) -> (ViewDeviation, f64) {
 /// [`TURN_PENALTY`], which [`step`] applies): one try of the search, what [`Step::Grow`] asks
 /// for, each on its own (natively in parallel, on the page in a pool of workers).
 pub fn grow(mesh: &Mesh, o: &Options) -> Result<Candidate> {
-    let card = pipeline::generate_mesh(mesh, o, &mut |_, _| {})?;
+    let grid = Options { outlines: false, ..o.clone() };
+    let card = pipeline::generate_mesh(mesh, &grid, &mut |_, _| {})?;
     let (view, size) = against_whole(&card, mesh);
     let k = card.layout.sheet.mm_per_cell;
     let folds = card.cost.mountains + card.cost.valleys;
@@ -365,8 +373,20 @@ pub fn grow(mesh: &Mesh, o: &Options) -> Result<Candidate> {
         hand_minutes,
         resolution: o.resolution,
         e_mm: card.fidelity.mean_deviation * k,
+        delivered_mm: None,
         svg: None,
         card: Some(card),
+    })
+    .and_then(|mut c| {
+        // Asked for its outlines: the card as the user gets it, and its view for `dominates`.
+        if o.outlines {
+            if let Some(card) = c.card.take() {
+                let card = pipeline::with_outlines(mesh, card, o)?;
+                c.delivered_mm = Some(against_whole(&card, mesh).0.mean_mm);
+                c.card = Some(card);
+            }
+        }
+        Ok(c)
     })
 }
 
@@ -388,9 +408,11 @@ fn turn(deg: f64) -> f64 {
     }
 }
 
-/// Does `a` dominate `b` as a crafter sees it: fewer folds and closer to the whole model?
+/// Does `a` dominate `b` as a crafter sees it: fewer folds and closer to the whole model, as
+/// the cards are delivered (`delivered_mm`, else the ranked card's view)?
 pub fn dominates(a: &Candidate, b: &Candidate) -> bool {
-    a.folds < b.folds && a.view.mean_mm < b.view.mean_mm
+    let view = |c: &Candidate| c.delivered_mm.unwrap_or(c.view.mean_mm);
+    a.folds < b.folds && view(a) < view(b)
 }
 
 /// What the search works from besides the tries' outcomes ([`step`]): the settings, the up
@@ -399,6 +421,10 @@ pub fn dominates(a: &Candidate, b: &Candidate) -> bool {
 #[serde(rename_all = "camelCase")]
 pub struct Plan {
     pub options: Options,
+    /// The caller's `outlines`: the confirmed cards are given them (the tries are ranked on
+    /// the grid's lines, `options.outlines` false).
+    #[serde(default)]
+    pub outlines: bool,
     pub up_axis: UpAxis,
     pub walls: Option<Walls>,
 }
@@ -412,8 +438,9 @@ pub fn plan(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Plan> 
     // where it does not fit is the card's error, said once, not a failed try. And with the
     // grid's cut lines: the chosen card is given its outlines once (`pipeline::with_outlines`,
     // or made again), and the ranking does not hang on where the outlines' pixels fall.
+    let outlines = options.outlines;
     let options = Options { message: String::new(), outlines: false, ..options.clone() };
-    Ok(Plan { options, up_axis, walls: walls(mesh, up_axis) })
+    Ok(Plan { options, outlines, up_axis, walls: walls(mesh, up_axis) })
 }
 
 /// What the search does next ([`step`]).
@@ -573,10 +600,13 @@ pub fn step(plan: &Plan, rounds: &[Vec<Result<Candidate>>]) -> Result<Step> {
     // resolution and not at another, and a depth that saves folds on a coarse grid may not
     // on the fine one), and the plain placement (the file as it is) when the walls do not
     // set the front.
+    // Each confirmed card is also laid out on the model's outlines, as the user gets it: a
+    // card simpler and closer as delivered must not lose (`dominates`).
     let full = Options {
         resolution: options.resolution,
         max_folds: options.max_folds,
         colour: options.colour,
+        outlines: plan.outlines,
         ..base.clone()
     };
     let plain =

@@ -210,11 +210,12 @@ fn the_steps_give_the_answer_the_search_gave_before_on_one_thread_and_four() {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             pool.install(f)
         };
-        // The tries are grown with the grid's cut lines (`plan`), as before the outlines.
+        // As before the outlines: the confirmed cards on the grid's cut lines too (with the
+        // outlines they are also laid out on the model's, `Candidate::delivered_mm`).
         let grid_cuts = Options { outlines: false, ..o.clone() };
         let before = fingerprint(&on(4, &|| search_before_steps(&mesh, &grid_cuts, None).unwrap()));
         for threads in [1, 4] {
-            let now = fingerprint(&on(threads, &|| search(&mesh, &o, None).unwrap()));
+            let now = fingerprint(&on(threads, &|| search(&mesh, &grid_cuts, None).unwrap()));
             assert_eq!(now, before, "{name} on {threads} threads");
         }
         // One try at a time, each outcome through JSON and back (its card dropped).

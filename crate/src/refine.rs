@@ -38,14 +38,21 @@ fn smooth(v: &mut Vertices, g: &CutGraph, passes: u32, safe: f64) {
 fn smooth_some(v: &mut Vertices, g: &CutGraph, passes: u32, safe: f64, some: &[usize]) {
     // The movable vertices with their lattice points (a few of all the vertices).
     let movable: Vec<(usize, [f64; 2])> = some.iter().map(|&k| (k, v.pos[k])).collect();
+    // Each pass moves every vertex from its neighbours' places before the pass (Jacobi), so
+    // the result does not depend on the vertices' order: a cut and its mirror image are
+    // smoothed alike (DESIGN §3.5, symmetry).
+    let mut next = vec![[0.0; 2]; movable.len()];
     for _ in 0..passes {
-        for &(k, h) in &movable {
+        for (n, &(k, h)) in next.iter_mut().zip(&movable) {
             let [a, b, ..] = g.nbr[k];
             let (pa, pb) = (v.pos[a as usize], v.pos[b as usize]);
             let target = [(pa[0] + pb[0]) / 2.0, (pa[1] + pb[1]) / 2.0];
             let x = target[0].clamp(h[0] - safe, h[0] + safe);
             let y = if g.on_fold[k] { h[1] } else { target[1].clamp(h[1] - safe, h[1] + safe) };
-            v.pos[k] = [x, y];
+            *n = [x, y];
+        }
+        for (&(k, _), &p) in movable.iter().zip(&next) {
+            v.pos[k] = p;
         }
     }
 }
@@ -366,21 +373,33 @@ fn simplify_stretch(
         return;
     }
     // Split at the point farthest from the segment (from p, for a closed loop's zero segment).
-    let far = (a + 1..b)
-        .max_by(|&i, &j| {
-            let dist = |k: usize| {
-                let w = [pts[k][0] - p[0], pts[k][1] - p[1]];
-                if len2 > 1e-18 {
-                    (w[0] * d[1] - w[1] * d[0]).abs()
-                } else {
-                    w[0] * w[0] + w[1] * w[1]
-                }
-            };
-            dist(i).total_cmp(&dist(j))
-        })
-        .unwrap_or(a + 1);
-    work.push((far, b));
-    work.push((a, far));
+    // Of points as far, the one nearest the stretch's middle, and both when two are as near:
+    // the split does not depend on which end the chain starts from, so a cut and its mirror
+    // image are straightened alike (DESIGN §3.5, symmetry).
+    let dist = |k: usize| {
+        let w = [pts[k][0] - p[0], pts[k][1] - p[1]];
+        if len2 > 1e-18 {
+            (w[0] * d[1] - w[1] * d[0]).abs()
+        } else {
+            w[0] * w[0] + w[1] * w[1]
+        }
+    };
+    let top = (a + 1..b).map(dist).fold(f64::NEG_INFINITY, f64::max);
+    let tol = 1e-9 * top.abs().max(1e-9);
+    let off_middle = |k: usize| (2 * k).abs_diff(a + b);
+    let near = (a + 1..b).filter(|&k| dist(k) >= top - tol).map(off_middle).min().unwrap_or(0);
+    let mut cuts = [a + b - (a + b + near) / 2, (a + b + near) / 2];
+    if cuts[0] == cuts[1] || dist(cuts[0]) < top - tol || dist(cuts[1]) < top - tol {
+        // One split: the middle point, or the one of the two that is as far.
+        let k = if dist(cuts[1]) >= top - tol { cuts[1] } else { cuts[0] };
+        cuts = [k, k];
+    }
+    let (k0, k1) = (cuts[0].clamp(a + 1, b - 1), cuts[1].clamp(a + 1, b - 1));
+    work.push((k1, b));
+    if k1 > k0 {
+        work.push((k0, k1));
+    }
+    work.push((a, k0));
 }
 
 /// What the detail pass merges (DESIGN §3.5, paper §5.3's minimum feature and more): a patch
@@ -1019,7 +1038,7 @@ mod tests {
         // A box with a one-column-wide pillar in front of it.
         let mesh = crate::sample::boxes(&[
             ([0.0, 0.0, 0.0], [1.0, 0.6, 0.4]),
-            ([0.48, 0.0, 0.4], [0.52, 0.5, 0.6]),
+            ([0.49, 0.0, 0.4], [0.51, 0.5, 0.6]),
         ]);
         let opts = crate::Options { resolution: 32, ..Default::default() };
         let vox = crate::voxelize::voxelize(&mesh, &opts).unwrap();

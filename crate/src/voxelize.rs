@@ -279,14 +279,52 @@ pub fn for_bits(bits: &[u64], mut f: impl FnMut(usize)) {
     }
 }
 
-/// Places the model on the card and voxelizes it: with `fit_grid`, the grid laid on the
-/// model's planes, each surface on the grid plane nearest to it (DESIGN §3.2.1); otherwise
-/// the closed voxelization on the grid of size / N (§3.2).
 /// Under this share of its area facing an axis a model is not fitted (DESIGN §3.2.1).
 pub const MIN_PLANAR: f64 = 0.25;
 
+/// Is the model (triangles in the card frame, x from `lo` to `hi`) mirror-symmetric across X
+/// about its middle c? Its surface's moments of x − c, (x − c)·y and (x − c)·z (integrated
+/// exactly over each triangle, so a quad split along either diagonal gives the same) vanish,
+/// to 10⁻⁶ of their scale: a symmetric model's do up to float noise, a facade with a chimney
+/// at one end's by far more.
+fn mirror_symmetric(tris: &[[[f64; 3]; 3]], lo: f64, hi: f64) -> bool {
+    let c = (lo + hi) / 2.0;
+    let (mut m, mut scale) = ([0.0f64; 3], [0.0f64; 3]);
+    for t in tris {
+        let u = sub(t[1], t[0]);
+        let v = sub(t[2], t[0]);
+        let n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+        let a = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt() / 2.0;
+        let x = t.map(|p| p[0] - c);
+        let sx: f64 = x.iter().sum();
+        // ∫ g dA = A·mean(g) for linear g; ∫ g·h dA = A/12·(Σ gᵢhᵢ + Σgᵢ·Σhᵢ) for linear g, h.
+        let quad = |k: usize| {
+            let h = t.map(|p| p[k]);
+            a / 12.0 * ((0..3).map(|i| x[i] * h[i]).sum::<f64>() + sx * h.iter().sum::<f64>())
+        };
+        let got = [a * sx / 3.0, quad(1), quad(2)];
+        let size = a * x.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        for k in 0..3 {
+            m[k] += got[k];
+            scale[k] +=
+                if k == 0 { size } else { size * t.iter().map(|p| p[k].abs()).fold(0.0, f64::max) };
+        }
+    }
+    (0..3).all(|k| m[k].abs() <= 1e-6 * scale[k].max(f64::MIN_POSITIVE))
+}
+
+/// The columns' phase that centres a model `w` cells wide in whole columns: its sides lie the
+/// same fraction of a cell inside them, never on a column line, and its middle on a column
+/// line or a column's middle.
+fn centred_phase(w: f64) -> f64 {
+    ((w.floor() + 1.0 - w) / 2.0).clamp(0.0, 0.5)
+}
+
+/// Places the model on the card and voxelizes it: with `fit_grid`, the grid laid on the
+/// model's planes, each surface on the grid plane nearest to it (DESIGN §3.2.1); otherwise
+/// the closed voxelization on the grid of size / N (§3.2).
 pub fn voxelize(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
-    voxelize_as(mesh, opts, if opts.fit_grid { Lay::Fitted } else { Lay::Closed })
+    voxelize_as(mesh, opts, if opts.fit_grid { Lay::Fitted } else { Lay::Centred })
 }
 
 /// Places the model and marks every cell its surface touches, on the grid of size / N as it
@@ -301,7 +339,10 @@ pub fn voxelize_closed(mesh: &Mesh, opts: &Options) -> Result<Voxels> {
 enum Lay {
     /// [`fit_grid`], surfaces rounded to the nearest grid plane, columns by their middles.
     Fitted,
-    /// The grid of size / N, every cell a surface touches.
+    /// The grid of size / N centred across the model (its columns' coordinate snapped),
+    /// every cell a surface touches: the plain grid of a card.
+    Centred,
+    /// The grid of size / N as it falls, every cell a surface touches.
     Closed,
 }
 
@@ -364,14 +405,31 @@ fn voxelize_as(mesh: &Mesh, opts: &Options, lay: Lay) -> Result<Voxels> {
     // cent of size / N, the columns shifted by a fraction `phase` of a cell.
     // A model with few planes (an organic one) has nothing to lay the grid on: it keeps the
     // grid of size / N and the closed voxelization, whose outward cells keep thin parts.
-    let fit = match lay {
-        Lay::Fitted => fit_grid(&tris, [lo[0], backdrop, ground], cell),
-        Lay::Closed => GridFit { cell, phase: 0.0, misfit_before: 0.0, misfit: 0.0, planar: 0.0 },
+    // The plain grid of a mirror-symmetric model is centred across it: the same slack of a
+    // column at both sides, so that it is marked symmetrically (DESIGN §3.5.3). Any other
+    // model keeps the grid as it falls (one phase is as good as another, and its cards stay
+    // as they were).
+    let symmetric = lay != Lay::Closed && mirror_symmetric(&tris, lo[0], hi[0]);
+    let plain = if symmetric { Lay::Centred } else { Lay::Closed };
+    let plain_fit = |fit: GridFit| GridFit {
+        cell,
+        phase: if symmetric { centred_phase(ext[0] / cell) } else { 0.0 },
+        misfit_before: 0.0,
+        misfit: 0.0,
+        ..fit
     };
-    let (lay, fit) = if lay == Lay::Fitted && fit.planar < MIN_PLANAR {
-        (Lay::Closed, GridFit { cell, phase: 0.0, misfit_before: 0.0, misfit: 0.0, ..fit })
-    } else {
-        (lay, fit)
+    let none = GridFit { cell, phase: 0.0, misfit_before: 0.0, misfit: 0.0, planar: 0.0 };
+    let (lay, fit) = match lay {
+        Lay::Fitted => {
+            let fit = fit_grid(&tris, [lo[0], backdrop, ground], cell);
+            if fit.planar < MIN_PLANAR {
+                (plain, plain_fit(fit))
+            } else {
+                (Lay::Fitted, fit)
+            }
+        }
+        Lay::Centred => (plain, plain_fit(none)),
+        Lay::Closed => (Lay::Closed, none),
     };
     let GridFit { cell, phase, .. } = fit;
     let cells = |e: f64| (e / cell).floor() as usize + 1;
@@ -420,11 +478,12 @@ fn voxelize_as(mesh: &Mesh, opts: &Options, lay: Lay) -> Result<Voxels> {
     // grid plane nearest to it (DESIGN §3.2).
     // Snapped to 2⁻¹⁶ of a cell: a vertex that the fit put on a grid plane, or half a cell
     // off one, lies exactly there, whatever the last bits of the file's floats.
-    // (The closed voxelization takes the floats as they are: snapped, a vertex on a grid
-    // plane would touch the cells on both sides.)
+    // The closed voxelization snaps its columns' coordinate alone, so that a vertex and its
+    // mirror image (a float apart) touch the same columns, whichever side of a column line
+    // the file's last bits put them.
+    let snap = |v: f64| crate::num::round(v * SNAP) / SNAP;
     vox.triangles = match lay {
         Lay::Fitted => {
-            let snap = |v: f64| crate::num::round(v * SNAP) / SNAP;
             let grid = tris.iter().map(|t| {
                 t.map(|p| {
                     [
@@ -436,11 +495,12 @@ fn voxelize_as(mesh: &Mesh, opts: &Options, lay: Lay) -> Result<Voxels> {
             });
             mark_all(&mut vox, grid)
         }
-        Lay::Closed => tris
+        Lay::Centred | Lay::Closed => tris
             .iter()
             .filter(|t| {
-                let g =
-                    t.map(|p| [(p[0] - o[0]) / cell, (p[1] - o[1]) / cell, (p[2] - o[2]) / cell]);
+                let x = |v: f64| if lay == Lay::Centred { snap(v) } else { v };
+                let g = t
+                    .map(|p| [x((p[0] - o[0]) / cell), (p[1] - o[1]) / cell, (p[2] - o[2]) / cell]);
                 mark_triangle(&mut vox, dims, &g, Columns::Closed)
             })
             .count(),

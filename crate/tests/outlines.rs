@@ -41,8 +41,10 @@ fn right_side(size: [f32; 3], n: u32, outlines: bool) -> (f64, f64, f64, f64) {
 
 #[test]
 fn a_box_side_between_grid_lines_is_cut_at_the_side_in_one_straight_line() {
-    // Tall boxes: N counts along the height, so the side at x = w falls inside a column.
-    for (size, n) in [([1.37f32, 2.0, 0.93], 128), ([1.37, 2.0, 0.93], 100), ([1.1, 2.0, 0.7], 64)]
+    // Tall boxes: N counts along the height, so the side at x = w falls inside a column (a
+    // box is mirror-symmetric, so the grid is centred across it: its sides lie 0.46, 0.5 and
+    // 0.4 cell inside their columns).
+    for (size, n) in [([1.22f32, 2.0, 0.93], 128), ([1.22, 2.0, 0.93], 100), ([1.1, 2.0, 0.7], 64)]
     {
         let (right, spread, side, cell) = right_side(size, n, true);
         let (grid_right, ..) = right_side(size, n, false);

@@ -94,7 +94,11 @@ fn angle(deg: f64) -> f64 {
 /// Each model turned 0, 15, 30 and 45° about its up axis in the file: the search finds the
 /// walls at the turn and chooses the rotation that undoes it (at 45° either quarter turn:
 /// both face the viewer as squarely). On the shared buildings the card is the same (folds
-/// ±2, view deviation against the whole model within 0.5 mm; they come out identical). On
+/// ±2, view deviation against the whole model within 0.5 mm, issue 23's measure). The depths
+/// may differ where two give cards that close: building-small-c turned 15° takes backdrop
+/// 0.5 (38 folds, 9.14 mm) for the unturned card's 0 (37 folds, 9.11 mm), as the turn's
+/// float noise gives its 0 / 0 card 39 folds, and the 0.5 / 0 card is then simpler and
+/// closer as delivered (8.27 against 8.29 mm on the model's outlines, `dominates`). On
 /// the cube and the procedural buildings only the rotation is compared: their faces lie
 /// exactly on grid lines and on the backdrop fractions, where the voxelizer's closed cells
 /// (DESIGN §3.2) turn the 10⁻⁷ float noise of a turn into a whole cell — the cube's card at
@@ -139,9 +143,7 @@ fn a_model_turned_in_its_file_is_turned_back_and_gives_the_same_card() {
             // not to be compared with the unturned one's.
             if same_card.contains(&name)
                 && undone == 0.0
-                && (c.folds.abs_diff(f.folds) > 2
-                    || (c.view.mean_mm - f.view.mean_mm).abs() > 0.5
-                    || (c.backdrop, c.ground) != (f.backdrop, f.ground))
+                && (c.folds.abs_diff(f.folds) > 2 || (c.view.mean_mm - f.view.mean_mm).abs() > 0.5)
             {
                 bad.push(format!(
                     "{name} turned {deg}°: {} / {}, {} folds, {:.2} mm; unturned {} / {}, {} \

@@ -7,6 +7,7 @@
 mod common;
 
 use popup::export::fold_file_placed;
+use popup::options::Preset;
 use popup::pipeline::{generate_mesh, Card};
 use popup::{sample, verify, Options};
 
@@ -120,24 +121,98 @@ fn unmirrored(s: &popup::card::Depths) -> usize {
     (0..n / 2).filter(|&i| s.column(i) != s.column(n - 1 - i)).count()
 }
 
-/// A model mirror-symmetric across X has a mirror-symmetric visible surface S0 when the grid
-/// is laid on its planes: the fit snaps the columns' phase so that the mirror plane lies on a
-/// column line or a column's middle (DESIGN §3.2.1). On the plain grid S0 is not symmetric
-/// (16 to 45 columns differ from their mirror). The realized card is not symmetric yet either
-/// way: region growing takes ties in heap order (temple at N = 128: 14 columns).
-#[test]
-fn a_symmetric_model_laid_on_its_planes_is_seen_symmetric() {
-    for (name, mesh) in [("temple", sample::temple()), ("colonnade", sample::colonnade(6))] {
-        for n in [64, 128, 256] {
-            let o = Options { resolution: n, fit_grid: true, ..Options::default() };
-            let c = generate_mesh(&mesh, &o, &mut |_, _| {}).expect("a card");
-            assert!(verify::verify(&c.layout).ok);
-            assert_eq!(unmirrored(&c.visible), 0, "{name} at N = {n}: S0 is not symmetric");
-            let plain = Options { fit_grid: false, ..o };
-            let p = generate_mesh(&mesh, &plain, &mut |_, _| {}).expect("a card");
-            assert!(unmirrored(&p.visible) > 0, "{name} at N = {n}: the plain grid is symmetric");
+/// A segment of a crease pattern, mm.
+type Segment = ([f64; 2], [f64; 2]);
+
+/// How far a FOLD file's crease pattern is from its mirror image, mm: each cut's and fold's
+/// ends and middle mirrored about the middle of the folds' extent (the central fold aside),
+/// the largest distance to a segment of the same kind.
+fn sheet_asymmetry(fold: &str) -> f64 {
+    let j: serde_json::Value = serde_json::from_str(fold).expect("FOLD is JSON");
+    let v: Vec<[f64; 2]> = j["vertices_coords"]
+        .as_array()
+        .expect("vertices")
+        .iter()
+        .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+        .collect();
+    let mut segs: std::collections::HashMap<String, Vec<Segment>> = Default::default();
+    for (e, t) in j["edges_vertices"].as_array().unwrap().iter().zip(
+        j["edges_assignment"].as_array().unwrap().iter().map(|t| t.as_str().unwrap().to_string()),
+    ) {
+        let (a, b) = (e[0].as_u64().unwrap() as usize, e[1].as_u64().unwrap() as usize);
+        segs.entry(t).or_default().push((v[a], v[b]));
+    }
+    let width = v.iter().map(|p| p[0]).fold(f64::MIN, f64::max)
+        - v.iter().map(|p| p[0]).fold(f64::MAX, f64::min);
+    let folds: Vec<&Segment> = ["M", "V"]
+        .iter()
+        .flat_map(|t| segs.get(*t).into_iter().flatten())
+        .filter(|s| (s.0[0] - s.1[0]).abs() < 0.9 * width)
+        .collect();
+    let lo = folds.iter().map(|s| s.0[0].min(s.1[0])).fold(f64::MAX, f64::min);
+    let hi = folds.iter().map(|s| s.0[0].max(s.1[0])).fold(f64::MIN, f64::max);
+    let c = (lo + hi) / 2.0;
+    let to_seg = |p: [f64; 2], s: &Segment| {
+        let (a, b) = *s;
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let l = d[0] * d[0] + d[1] * d[1];
+        let t = if l == 0.0 {
+            0.0
+        } else {
+            (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l).clamp(0.0, 1.0)
+        };
+        (a[0] + t * d[0] - p[0]).hypot(a[1] + t * d[1] - p[1])
+    };
+    let mut worst: f64 = 0.0;
+    for list in segs.values() {
+        for &(a, b) in list {
+            for p in [a, b, [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0]] {
+                let q = [2.0 * c - p[0], p[1]];
+                worst = worst.max(list.iter().map(|s| to_seg(q, s)).fold(f64::MAX, f64::min));
+            }
         }
     }
+    worst
+}
+
+/// A model mirror-symmetric across X gives a mirror-symmetric card at every N, on either
+/// grid (DESIGN §3.2, §3.2.1, §3.4): the plain grid is centred across the model and the fit
+/// snaps the columns' phase, so that the mirror plane lies on a column line or a column's
+/// middle and S0 is symmetric; region growing then takes each commit's mirror with it, and
+/// smoothing, straightening and the outlines place a cut and its mirror image alike. Read
+/// back from the FOLD file, the sheet is its own mirror image within 0.1 mm (it was 5–21 mm
+/// off before).
+#[test]
+fn a_symmetric_model_gives_a_symmetric_card() {
+    let mut bad = Vec::new();
+    for (name, mesh) in [("temple", sample::temple()), ("colonnade", sample::colonnade(6))] {
+        for fit_grid in [false, true] {
+            for n in [64, 120, 124, 128, 132, 136, 256] {
+                let o = Options { resolution: n, fit_grid, ..Options::default() };
+                let c = generate_mesh(&mesh, &o, &mut |_, _| {}).expect("a card");
+                assert!(verify::verify(&c.layout).ok);
+                let (s0, s) = (unmirrored(&c.visible), unmirrored(&c.realized));
+                let sheet = sheet_asymmetry(&fold_file_placed(&c.layout, name, &c.placement));
+                if s0 + s > 0 || sheet > 0.1 {
+                    bad.push(format!(
+                        "{name} N = {n} fit {fit_grid}: S0 {s0}, S {s} columns, sheet {sheet:.3} mm"
+                    ));
+                }
+            }
+        }
+    }
+    // The presets: straight cuts, the strict minimum feature, the fold budget.
+    for (name, mesh) in [("temple", sample::temple()), ("colonnade", sample::colonnade(6))] {
+        for p in [Preset::Hand, Preset::Cutter, Preset::Laser] {
+            let c = generate_mesh(&mesh, &p.options(), &mut |_, _| {}).expect("a card");
+            assert!(verify::verify(&c.layout).ok);
+            let sheet = sheet_asymmetry(&fold_file_placed(&c.layout, name, &c.placement));
+            if unmirrored(&c.realized) > 0 || sheet > 0.1 {
+                bad.push(format!("{name} {p:?}: sheet {sheet:.3} mm"));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "not symmetric: {bad:#?}");
 }
 
 /// Thin parts laid exactly as thin as the model has them (the eaves of the house, a cell

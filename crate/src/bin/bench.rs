@@ -255,9 +255,14 @@ fn presets(shared: &str, runs: usize, models: &[String], threads: usize) {
             for run in 0..=runs {
                 let (t, c) = (std::time::Instant::now(), cpu_ms());
                 let mut s = popup::placement::search(&mesh, &opts, None).expect("placement search");
+                // The confirmed cards come on the model's outlines already (`deliveredMm`).
                 let got = s.candidates[0].card.take().expect("the best card");
-                let got = popup::pipeline::with_outlines(&mesh, got, &s.candidates[0].apply(&opts))
-                    .expect("the best card on the model's outlines");
+                let got = if s.candidates[0].delivered_mm.is_some() {
+                    got
+                } else {
+                    popup::pipeline::with_outlines(&mesh, got, &s.candidates[0].apply(&opts))
+                        .expect("the best card on the model's outlines")
+                };
                 assert!(got.report.ok, "{model}: the verifier refused the card");
                 if run > 0 {
                     wall.push(t.elapsed().as_secs_f64() * 1e3);

@@ -408,7 +408,10 @@ fn run(mut a: Args) -> Result<(), String> {
         let mut s = popup::placement::search(&mesh, &a.opts, None).map_err(|e| e.message)?;
         a.opts = s.candidates[0].apply(&a.opts);
         // The search's cards have no message: the card is made again with it.
+        // The confirmed cards come on the model's outlines already (`delivered_mm`).
+        let delivered = s.candidates[0].delivered_mm.is_some();
         searched = match s.candidates[0].card.take().filter(|_| a.opts.message.is_empty()) {
+            Some(c) if delivered => Some(c),
             Some(c) => {
                 Some(popup::pipeline::with_outlines(&mesh, c, &a.opts).map_err(|e| e.message)?)
             }

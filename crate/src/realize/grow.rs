@@ -30,6 +30,35 @@ struct Grower<'a> {
     words: usize,
     /// A path's cost is this times its mean error per face.
     path_weight: f64,
+    /// When S0 is mirror-symmetric across the fold's direction: the sum k of mirror columns
+    /// (column i's mirror is k − i) and the mirrored range of columns.
+    mirror: Option<Mirror>,
+}
+
+/// Column i ↔ column `k − i`, for i in `lo..=hi` (DESIGN §3.4, symmetry).
+#[derive(Debug, Clone, Copy)]
+struct Mirror {
+    k: usize,
+    lo: usize,
+    hi: usize,
+}
+
+impl Mirror {
+    /// The mirror of S0, when it has one: the columns that are not flat (ground and backdrop
+    /// only) read the same from both ends. None for a flat card.
+    fn of(s0: &Depths) -> Option<Mirror> {
+        let d = s0.dims;
+        let flat = |i: usize| (d.m_min()..d.m_end()).all(|m| s0.get(i, m) == q_min(m));
+        let lo = (0..d.nx).find(|&i| !flat(i))?;
+        let hi = (0..d.nx).rev().find(|&i| !flat(i))?;
+        let k = lo + hi;
+        (lo..=hi).all(|i| s0.column(i) == s0.column(k - i)).then_some(Mirror { k, lo, hi })
+    }
+
+    /// Column i's mirror, when it is another column.
+    fn of_column(&self, i: usize) -> Option<usize> {
+        (self.lo..=self.hi).contains(&i).then(|| self.k - i).filter(|&j| j != i)
+    }
 }
 
 /// Computes S from S0 with a path's cost `path_weight` times its mean error per face,
@@ -53,6 +82,7 @@ pub(super) fn grow(s0: &Depths, path_weight: f64, memo: &mut PathMemo) -> (Depth
         path_weight,
         visited_bits: vec![0; dims.nx * words],
         words,
+        mirror: Mirror::of(s0),
     };
     g.seed();
     g.grow();
@@ -297,19 +327,13 @@ impl Grower<'_> {
                 if self.face_ver[k] != e.ver || self.visited(i, em) {
                     continue;
                 }
-                // The run that held row m splits in two.
-                let (a, b) = self.run_around(i, em);
-                self.commit(i, em, e.q);
-                self.face_ver[k] += 1;
-                self.stats.faces += 1;
-                self.after_commit(i, em, em);
-                if a < em && em < b {
-                    let ka = self.key(i, a);
-                    self.run_ver[ka] += 1;
-                    self.push_run(i, a, em - 1);
-                    self.push_run(i, em + 1, b);
-                } else if a < b {
-                    self.shrink_run(i, a, b, em, e.q);
+                self.take_face(i, em, e.q);
+                // On a mirror-symmetric S0 the mirror face is taken with it, so that S is as
+                // symmetric as S0 whatever the queue's order between the two.
+                if let Some(j) = self.mirror.and_then(|mi| mi.of_column(i)) {
+                    if !self.visited(j, em) {
+                        self.take_face(j, em, e.q);
+                    }
                 }
             } else {
                 let (a, b) = (em, e.q);
@@ -338,18 +362,52 @@ impl Grower<'_> {
                     continue;
                 }
                 let path = self.dp.path.clone();
-                for (t, &q) in path.iter().enumerate() {
-                    let m = a + t as i32;
-                    self.commit(i, m, q);
-                    let k = self.key(i, m);
-                    self.face_ver[k] += 1;
+                self.take_path(i, a, b, &path);
+                // The mirror column's run is the same run with the same ends (the two columns
+                // were alike before this commit), so it takes the same path.
+                if let Some(j) = self.mirror.and_then(|mi| mi.of_column(i)) {
+                    if !self.visited(j, a) {
+                        debug_assert_eq!(self.run_around(j, a), (a, b));
+                        self.take_path(j, a, b, &path);
+                    }
                 }
-                self.run_ver[k] += 1;
-                self.stats.paths += 1;
-                self.stats.path_faces += path.len();
-                self.after_commit(i, a, b);
             }
         }
+    }
+
+    /// Visits face (i, m) at depth q alone, and re-queues what that changes: the split or
+    /// shrunk run that held it and its neighbours.
+    fn take_face(&mut self, i: usize, m: i32, q: i32) {
+        let k = self.key(i, m);
+        // The run that held row m splits in two.
+        let (a, b) = self.run_around(i, m);
+        self.commit(i, m, q);
+        self.face_ver[k] += 1;
+        self.stats.faces += 1;
+        self.after_commit(i, m, m);
+        if a < m && m < b {
+            let ka = self.key(i, a);
+            self.run_ver[ka] += 1;
+            self.push_run(i, a, m - 1);
+            self.push_run(i, m + 1, b);
+        } else if a < b {
+            self.shrink_run(i, a, b, m, q);
+        }
+    }
+
+    /// Visits rows a..=b of column i with `path`, and re-queues their neighbours.
+    fn take_path(&mut self, i: usize, a: i32, b: i32, path: &[i32]) {
+        for (t, &q) in path.iter().enumerate() {
+            let m = a + t as i32;
+            self.commit(i, m, q);
+            let k = self.key(i, m);
+            self.face_ver[k] += 1;
+        }
+        let k = self.key(i, a);
+        self.run_ver[k] += 1;
+        self.stats.paths += 1;
+        self.stats.path_faces += path.len();
+        self.after_commit(i, a, b);
     }
 
     /// Re-queues the unvisited side, front and back neighbours of rows a..=b of column i.

@@ -225,6 +225,10 @@ export interface PlacementCandidate {
   resolution: number;
   /** Its card's mean deviation from its visible surface, mm on the sheet. */
   eMm: number;
+  /** The view deviation against the whole model of its card with the cut lines on the
+   *  model's outlines, as the user gets it (the confirmed cards, when `outlines` is on):
+   *  what "simpler and closer never loses" compares. */
+  deliveredMm?: number;
   /** Its card's layout (print style), for a thumbnail. */
   svg: string;
 }
@@ -243,6 +247,8 @@ export interface PlacementSearch {
 /** What a placement search in steps works from (`PlacementModel.plan`). */
 export interface PlacementPlan {
   options: GenerateOptions;
+  /** The caller's `outlines`: the confirmed tries are also laid out on the model's outlines. */
+  outlines: boolean;
   upAxis: "y" | "z";
   walls: { rotateDeg: number; strength: number } | null;
 }
