@@ -331,7 +331,7 @@ pub fn with_outlines(mesh: &Mesh, card: Card, options: &Options) -> Result<Card>
 
 /// Do the model's walls dominate (DESIGN §1.1)? Where they do, its slopes are drawn as steps
 /// and its cut lines placed on its outlines; a tree's or a blob's curves are left alone.
-fn walls_dominate(mesh: &Mesh, options: &Options) -> bool {
+pub(crate) fn walls_dominate(mesh: &Mesh, options: &Options) -> bool {
     crate::placement::walls(mesh, options.up_axis).is_some_and(|w| w.dominate())
 }
 

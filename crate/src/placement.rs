@@ -378,8 +378,9 @@ pub fn grow(mesh: &Mesh, o: &Options) -> Result<Candidate> {
         card: Some(card),
     })
     .and_then(|mut c| {
-        // Asked for its outlines: the card as the user gets it, and its view for `dominates`.
-        if o.outlines {
+        // Asked for its outlines, and they apply (the walls dominate): the card as the user
+        // gets it, and its view for `dominates`.
+        if o.outlines && pipeline::walls_dominate(mesh, o) {
             if let Some(card) = c.card.take() {
                 let card = pipeline::with_outlines(mesh, card, o)?;
                 c.delivered_mm = Some(against_whole(&card, mesh).0.mean_mm);
