@@ -57,7 +57,26 @@ test('a message typed in the settings is drawn on the ground as outlines, and ve
   assert.ok(shown.message > 0, 'the message is drawn on the sheet as paths');
 });
 
-test('"Near the fold" puts the message further from the free edge than "At the free edge"', { timeout: GEN_TIMEOUT * 2 }, async () => {
+/** Sets a slider (input and change, as a drag ends) and waits for the card it makes. */
+async function slide(id, value) {
+  const n = await h.cardsShown();
+  await page.evaluate(
+    ([id, value]) => {
+      const el = /** @type {HTMLInputElement} */ (document.getElementById(id));
+      el.value = String(value);
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+      el.dispatchEvent(new Event('change', { bubbles: true }));
+    },
+    [id, value],
+  );
+  await h.waitForCard(n);
+}
+
+test('"Near the fold" puts the message further from the free edge than "At the free edge"', { timeout: GEN_TIMEOUT * 3 }, async () => {
+  // The searched temple stands on its stylobate out to the ground's free edge, so no flat
+  // ground is clear near the fold (the page says so, and keeps the card). With its foot cut at
+  // 15 % of its height, the ground in front of it is clear.
+  await slide('ground', 0.15);
   const edge = (await card()).message;
   const n = await h.cardsShown();
   await page.selectOption('#message-position', 'fold');
