@@ -436,9 +436,10 @@ pub fn plan(mesh: &Mesh, options: &Options, up: Option<UpAxis>) -> Result<Plan> 
     options.validate()?;
     let up_axis = up.unwrap_or_else(|| detect_up(mesh));
     // The tries are made without the message: it does not change the ranking, and a place
-    // where it does not fit is the card's error, said once, not a failed try. And with the
-    // grid's cut lines: the chosen card is given its outlines once (`pipeline::with_outlines`,
-    // or made again), and the ranking does not hang on where the outlines' pixels fall.
+    // where it does not fit is the card's error, said once, not a failed try. And ranked on
+    // the grid's cut lines, so that the ranking does not hang on where the outlines' pixels
+    // fall; the confirmed tries are also laid out on the outlines (`outlines`, [`grow`]), for
+    // [`dominates`] and the card delivered.
     let outlines = options.outlines;
     let options = Options { message: String::new(), outlines: false, ..options.clone() };
     Ok(Plan { options, outlines, up_axis, walls: walls(mesh, up_axis) })

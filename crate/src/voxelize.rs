@@ -478,9 +478,10 @@ fn voxelize_as(mesh: &Mesh, opts: &Options, lay: Lay) -> Result<Voxels> {
     // grid plane nearest to it (DESIGN §3.2).
     // Snapped to 2⁻¹⁶ of a cell: a vertex that the fit put on a grid plane, or half a cell
     // off one, lies exactly there, whatever the last bits of the file's floats.
-    // The closed voxelization snaps its columns' coordinate alone, so that a vertex and its
-    // mirror image (a float apart) touch the same columns, whichever side of a column line
-    // the file's last bits put them.
+    // The centred grid (a mirror-symmetric model's) snaps its columns' coordinate alone, so
+    // that a vertex and its mirror image (a float apart) touch the same columns, whichever
+    // side of a column line the file's last bits put them; the grid as it falls takes the
+    // floats as they are.
     let snap = |v: f64| crate::num::round(v * SNAP) / SNAP;
     vox.triangles = match lay {
         Lay::Fitted => {

@@ -473,6 +473,25 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_symmetric_s0_grows_a_symmetric_s_and_a_lopsided_one_has_no_mirror() {
+        let opts = crate::Options { resolution: 64, ..Default::default() };
+        let vox = crate::voxelize::voxelize(&crate::sample::temple(), &opts).unwrap();
+        let s0 = crate::visible::visible(&vox);
+        let m = Mirror::of(&s0).expect("the temple's S0 is symmetric");
+        let mirrored = |s: &Depths| (m.lo..=m.hi).all(|i| s.column(i) == s.column(m.k - i));
+        assert!(mirrored(&s0));
+        for w in crate::realize::PATH_WEIGHTS {
+            let (s, _) = grow(&s0, w, &mut PathMemo::default());
+            assert!(mirrored(&s), "path weight {w}: S is not symmetric");
+        }
+        // One face off its mirror: no mirror, and the growing is the one-sided one.
+        let mut lopsided = s0.clone();
+        let (i, mm) = (m.lo, s0.dims.m_min() + 1);
+        lopsided.set(i, mm, if s0.get(i, mm) == q_min(mm) { q_min(mm) + 1 } else { q_min(mm) });
+        assert!(Mirror::of(&lopsided).is_none());
+    }
+
+    #[test]
     fn unset_runs_are_found_across_words() {
         let mut seed = 7u64;
         for len in [1usize, 5, 63, 64, 65, 130, 200] {

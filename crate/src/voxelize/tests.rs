@@ -317,3 +317,42 @@ fn grid_limit_is_checked_before_allocating() {
     assert_eq!(e.kind, crate::ErrorKind::Limit);
     assert!(e.message.contains("maxGridCells"));
 }
+
+/// The model's triangles in the card frame, as `voxelize_as` reads them.
+fn card_tris(mesh: &Mesh) -> (Vec<[[f64; 3]; 3]>, f64, f64) {
+    let tris: Vec<[[f64; 3]; 3]> =
+        mesh.triangles.iter().map(|t| t.map(|v| to_card(v, UpAxis::Y, 0.0))).collect();
+    let xs = tris.iter().flatten().map(|p| p[0]);
+    let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    (tris, lo, hi)
+}
+
+#[test]
+fn mirror_symmetry_is_found_on_symmetric_models_only_and_centres_the_plain_grid() {
+    let symmetric =
+        [sample::temple(), sample::colonnade(6), sample::boxes(&[([0.0; 3], [1.0; 3])])];
+    for mesh in &symmetric {
+        let (tris, lo, hi) = card_tris(mesh);
+        assert!(mirror_symmetric(&tris, lo, hi));
+        // A quad split along its other diagonal is as symmetric.
+        let flipped: Vec<[[f64; 3]; 3]> = tris.iter().map(|t| [t[1], t[2], t[0]]).collect();
+        assert!(mirror_symmetric(&flipped, lo, hi));
+    }
+    // The house's chimney stands at one end; a box beside a smaller one is lopsided.
+    let lopsided = [
+        sample::eaves_house(),
+        sample::boxes(&[([0.0; 3], [1.0; 3]), ([1.0, 0.0, 0.0], [1.2, 0.5, 0.5])]),
+    ];
+    for mesh in &lopsided {
+        let (tris, lo, hi) = card_tris(mesh);
+        assert!(!mirror_symmetric(&tris, lo, hi));
+    }
+    // The centred phase: the same slack at both sides, the middle on a line or a middle.
+    for w in [10.0, 10.3, 87.68, 61.0, 0.4] {
+        let p = centred_phase(w);
+        let right = (w + p).floor() + 1.0 - (w + p);
+        assert!((p - right).abs() < 1e-9 && p > 0.0, "w {w}: {p} and {right}");
+        let mid = 2.0 * (p + w / 2.0);
+        assert!((mid - mid.round()).abs() < 1e-9, "w {w}: middle at {}", mid / 2.0);
+    }
+}
