@@ -483,6 +483,9 @@ mod tests {
         for w in crate::realize::PATH_WEIGHTS {
             let (s, _) = grow(&s0, w, &mut PathMemo::default());
             assert!(mirrored(&s), "path weight {w}: S is not symmetric");
+            let lattice = crate::lattice::Vertices::lattice(s.dims);
+            let layout = crate::layout::build(&s, &lattice, [210.0, 297.0], 10.0);
+            assert!(crate::verify::verify(&layout).ok, "path weight {w}: the verifier refuses S");
         }
         // One face off its mirror: no mirror, and the growing is the one-sided one.
         let mut lopsided = s0.clone();
